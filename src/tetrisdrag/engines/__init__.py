@@ -1,0 +1,31 @@
+"""Engines: interchangeable implementations of MODEL.md sections 5-7.
+
+Both engines have the same interface, and the same seed gives the same run
+bit for bit on either:
+
+``Engine(params, rng)``
+    places the object and deposits the bed;
+``settle() -> (moves, sweeps)``
+    relaxes without a cap and fixes ``h_s``;
+``step(k, max_sweeps) -> (yc, z, F, moves, sweeps, finished)``
+    one step of section 7 (raises :class:`~tetrisdrag.model.LatticeOverflow`);
+``configuration() -> (x, y, s)``, ``yc``, ``h_s``, ``last_cluster``, ``last_moved``
+    the state;
+``load(x, y, s, yc, h_s)``
+    replaces the configuration (checkpoints).
+"""
+
+from __future__ import annotations
+
+ENGINE_NAMES = ("fast", "reference")
+
+
+def engine_class(name: str):
+    """The engine class called ``name`` (``"fast"`` or ``"reference"``)."""
+    if name == "reference":
+        from .reference import ReferenceEngine
+        return ReferenceEngine
+    if name == "fast":
+        from .fast import FastEngine
+        return FastEngine
+    raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINE_NAMES)}")

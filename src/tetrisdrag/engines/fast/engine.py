@@ -1,0 +1,126 @@
+"""The fast engine: the kernels of :mod:`.kernels` behind the engine interface."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...model import FREE, NOT_A_SITE, OBJECT, PUSH, LatticeOverflow, Params, diamond_offsets, \
+    object_edges
+from . import kernels as K
+
+
+class FastEngine:
+    """Event-driven engine over flat arrays; same runs as the reference, bit for bit.
+
+    Memory: 4 bytes a site (``owner``) and about 30 bytes a dimer.
+    """
+
+    name = "fast"
+
+    def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True):
+        self.p = params
+        self.rng = rng
+        W, H = params.W, params.H
+        self.W, self.H = W, H
+        self.xc, self.yc = params.xc, params.yc0
+        self.obj_off = diamond_offsets(params.D)
+        self.freed_off, self.new_off = object_edges(self.obj_off, PUSH)
+        self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
+        self._place_object()
+        self.h_s = 0.0
+        cap = params.H0 * (W // 2)  # every dimer has its own lower site in rows < H0
+        self.dx = np.zeros(cap, np.int32)
+        self.dy = np.zeros(cap, np.int32)
+        self.ds = np.zeros(cap, np.int32)
+        self.n = 0
+        if deposit:
+            self.n = K.deposit(self.owner, W, params.H0, params.p_right, rng,
+                               self.dx, self.dy, self.ds)
+        self._trim()
+
+    def _place_object(self):
+        W2 = self.W // 2
+        x = (self.xc + self.obj_off[:, 0]) % self.W
+        y = self.yc + self.obj_off[:, 1]
+        self.owner[y * W2 + x // 2] = OBJECT
+
+    def _trim(self):
+        """Size the per-dimer arrays to the dimers there are; build the movable set."""
+        n, H = self.n, self.H
+        self.dx, self.dy, self.ds = (a[:n].copy() for a in (self.dx, self.dy, self.ds))
+        self.mv = (np.zeros(n, np.uint8), np.full(n, -1, np.int32), np.full(n, -1, np.int32),
+                   np.full(H, -1, np.int32), np.zeros(H, np.int32),
+                   np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
+        self.stamp = np.full(n, -1, np.int32)  # tag marks, by step
+        self.mark = np.full(n, -1, np.int32)  # moved marks, by relaxation
+        self.relax_id = 0
+        self.cluster = np.zeros(n, np.int32)
+        self.n_cluster = 0
+        self.moved = np.zeros(n, np.int32)
+        self.n_moved = 0
+        self.buf = np.zeros(self.W // 2, np.int32)
+        K.refresh_all(n, self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.W // 2)
+
+    # -- the engine interface ----------------------------------------------
+
+    def settle(self):
+        moves, sweeps = self.relax(None)
+        top = K.column_tops(self.n, self.dx, self.dy, self.ds, self.W)
+        self.h_s = int(top.sum()) / self.W
+        return moves, sweeps
+
+    def relax(self, max_sweeps):
+        self.relax_id += 1
+        moves, sweeps, self.n_moved = K.relax(
+            self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.H,
+            0 if max_sweeps is None else max_sweeps, self.rng, self.buf,
+            self.mark, self.relax_id, self.moved)
+        return moves, sweeps
+
+    def step(self, k, max_sweeps=None):
+        yc, D = self.yc, self.p.D
+        z = self.h_s - (yc + D)
+        n = K.tag(self.owner, self.dx, self.dy, self.ds, self.W, self.H, self.xc, yc,
+                  self.new_off, PUSH[0], PUSH[1], self.stamp, k, self.cluster)
+        top = K.lift_top(self.dy, self.cluster, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
+        if top >= self.H:
+            self._untag(n)
+            raise LatticeOverflow(k, self.H, top + 1)
+        K.lift(self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.H, self.xc, yc,
+               self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n, self.stamp, k)
+        self.n_cluster = n
+        self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
+        moves, sweeps = self.relax(max_sweeps)
+        return yc, z, n, moves, sweeps, self.yc - D > self.h_s
+
+    def _untag(self, n):
+        """Forget a refused step's tags, so that the state is as before it."""
+        self.stamp[self.cluster[:n]] = -1
+
+    @property
+    def last_cluster(self):
+        return np.sort(self.cluster[:self.n_cluster])
+
+    @property
+    def last_moved(self):
+        return np.sort(self.moved[:self.n_moved])
+
+    def configuration(self):
+        return self.dx.copy(), self.dy.copy(), self.ds.copy()
+
+    def occupancy(self):
+        W, H = self.W, self.H
+        grid = np.full((H, W), NOT_A_SITE, dtype=np.int32)
+        own = self.owner.reshape(H, W // 2)
+        grid[0::2, 0::2] = own[0::2]
+        grid[1::2, 1::2] = own[1::2]
+        return grid
+
+    def load(self, x, y, s, yc, h_s):
+        self.yc, self.h_s = int(yc), float(h_s)
+        self.owner[:] = FREE
+        self._place_object()
+        self.n = len(x)
+        self.dx, self.dy, self.ds = (np.asarray(a, dtype=np.int32).copy() for a in (x, y, s))
+        K.fill_owner(self.owner, self.n, self.dx, self.dy, self.ds, self.W)
+        self._trim()

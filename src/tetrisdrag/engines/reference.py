@@ -1,0 +1,213 @@
+"""The reference engine: MODEL.md read literally, in plain Python.
+
+This is the oracle every other engine is tested against.  It is written to be
+obviously right, not fast: each function follows one section of MODEL.md,
+sites are ``(x, y)`` tuples in a dict, and every sweep looks at every row.
+Keep it that way; speed belongs in :mod:`tetrisdrag.engines.fast`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model import FALL_MOVES, FREE, NOT_A_SITE, OBJECT, PUSH, LatticeOverflow, Params, \
+    diamond_offsets
+
+
+class ReferenceEngine:
+    """One bed and one object, advanced by MODEL.md sections 5-7.
+
+    Parameters
+    ----------
+    params : Params
+    rng : numpy.random.Generator
+        The run's generator; every draw is ``rng.random()`` (MODEL.md section 4).
+
+    The constructor places the object and deposits the bed (section 5, steps
+    1-2); call :meth:`settle` next.
+    """
+
+    name = "reference"
+
+    def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True):
+        self.p = params
+        self.rng = rng
+        self.W, self.H = params.W, params.H
+        self.xc, self.yc = params.xc, params.yc0
+        self.offsets = [tuple(o) for o in diamond_offsets(params.D).tolist()]
+        self.occ: dict[tuple[int, int], int] = {}
+        self.dimers: list[list[int]] = []  # dimer id -> [x, y, s]
+        self.h_s = 0.0
+        self.last_cluster: list[int] = []
+        self.last_moved: list[int] = []
+        for site in self.object_sites():
+            self.occ[site] = OBJECT
+        if deposit:
+            self._deposit()
+
+    # -- geometry -----------------------------------------------------------
+
+    def object_sites(self):
+        return [((self.xc + dx) % self.W, self.yc + dy) for dx, dy in self.offsets]
+
+    def dimer_sites(self, d):
+        x, y, s = self.dimers[d]
+        return [(x, y), ((x + s) % self.W, y + 1)]
+
+    def is_free(self, x, y):
+        """Section 1-2: not a dimer, not the object, not the floor."""
+        return y >= 0 and (x % self.W, y) not in self.occ
+
+    # -- random numbers (section 4) ------------------------------------------
+
+    def shuffle(self, a):
+        for i in range(len(a) - 1, 0, -1):
+            j = int(self.rng.random() * (i + 1))
+            a[i], a[j] = a[j], a[i]
+
+    # -- deposition (section 5) ----------------------------------------------
+
+    def _deposit(self):
+        for y in range(self.p.H0):
+            row = list(range(y % 2, self.W, 2))
+            self.shuffle(row)
+            for x in row:
+                if (x, y) in self.occ:
+                    continue
+                s = 1 if self.rng.random() < self.p.p_right else -1
+                if self.is_free(x + s, y + 1):
+                    self._add(x, y, s)
+
+    def _add(self, x, y, s):
+        d = len(self.dimers)
+        self.dimers.append([x, y, s])
+        for site in self.dimer_sites(d):
+            self.occ[site] = d
+
+    def settle(self):
+        """Relax without a cap and fix ``h_s`` (end of section 5)."""
+        moves, sweeps = self.relax(None)
+        top = [0] * self.W
+        for d in range(len(self.dimers)):
+            for x, y in self.dimer_sites(d):
+                top[x] = max(top[x], y + 1)
+        self.h_s = sum(top) / self.W
+        return moves, sweeps
+
+    # -- moves (section 2) ---------------------------------------------------
+
+    def first_allowed_move(self, d):
+        """The first allowed falling move of dimer ``d``, or None."""
+        x, y, s = self.dimers[d]
+        own = set(self.dimer_sites(d))
+        for _, fx, dy in FALL_MOVES:
+            mx = fx * s
+            targets = [((sx + mx) % self.W, sy + dy) for sx, sy in own]
+            if all(t in own or self.is_free(*t) for t in targets):
+                return mx, dy
+        return None
+
+    def apply_move(self, d, m):
+        for site in self.dimer_sites(d):
+            del self.occ[site]
+        x, y, s = self.dimers[d]
+        self.dimers[d] = [(x + m[0]) % self.W, y + m[1], s]
+        for site in self.dimer_sites(d):
+            self.occ[site] = d
+
+    # -- relaxation (section 6) ----------------------------------------------
+
+    def relax(self, max_sweeps):
+        moves = sweeps = 0
+        moved = set()
+        while max_sweeps is None or sweeps < max_sweeps:
+            applied = 0
+            for y in range(self.H):
+                M = sorted((d for d in range(len(self.dimers))
+                            if self.dimers[d][1] == y and self.first_allowed_move(d) is not None),
+                           key=lambda d: self.dimers[d][0])
+                self.shuffle(M)
+                for d in M:
+                    m = self.first_allowed_move(d)
+                    if m is not None:
+                        self.apply_move(d, m)
+                        moved.add(d)
+                        applied += 1
+            if applied == 0:
+                break
+            moves += applied
+            sweeps += 1
+        self.last_moved = sorted(moved)
+        return moves, sweeps
+
+    # -- one step (section 7) ------------------------------------------------
+
+    def tag(self):
+        """The lifted cluster C, grown from the object's newly occupied sites."""
+        obj = set(self.object_sites())
+        start = [((x + PUSH[0]) % self.W, y + PUSH[1]) for x, y in obj]
+        tagged, frontier = set(), [site for site in start if site not in obj]
+        while frontier:
+            site = frontier.pop()
+            d = self.occ.get(site)
+            if d is None or d == OBJECT or d in tagged:
+                continue
+            tagged.add(d)
+            frontier += [((x + PUSH[0]) % self.W, y + PUSH[1]) for x, y in self.dimer_sites(d)]
+        return sorted(tagged)
+
+    def lift(self, k, cluster):
+        """Move the object and the cluster up by PUSH at once, or raise."""
+        sites = self.object_sites() + [st for d in cluster for st in self.dimer_sites(d)]
+        top = max(y for _, y in sites) + PUSH[1]
+        if top >= self.H:
+            raise LatticeOverflow(k, self.H, top + 1)
+        for site in sites:
+            del self.occ[site]
+        self.yc += PUSH[1]
+        self.xc = (self.xc + PUSH[0]) % self.W
+        for site in self.object_sites():
+            self.occ[site] = OBJECT
+        for d in cluster:
+            x, y, s = self.dimers[d]
+            self.dimers[d] = [(x + PUSH[0]) % self.W, y + PUSH[1], s]
+            for site in self.dimer_sites(d):
+                self.occ[site] = d
+
+    def step(self, k, max_sweeps=None):
+        """Section 7: returns ``(yc, z, F, moves, sweeps, finished)``."""
+        yc = self.yc
+        z = self.h_s - (yc + self.p.D)
+        cluster = self.tag()
+        self.lift(k, cluster)
+        self.last_cluster = cluster
+        moves, sweeps = self.relax(max_sweeps)
+        finished = self.yc - self.p.D > self.h_s
+        return yc, z, len(cluster), moves, sweeps, finished
+
+    # -- configuration -------------------------------------------------------
+
+    def configuration(self):
+        """Dimer arrays ``x, y, s`` (int32, indexed by dimer id)."""
+        a = np.array(self.dimers, dtype=np.int32).reshape(-1, 3)
+        return a[:, 0].copy(), a[:, 1].copy(), a[:, 2].copy()
+
+    def occupancy(self):
+        """``(H, W)`` grid of what covers each site (see :mod:`tetrisdrag.model`)."""
+        grid = np.full((self.H, self.W), FREE, dtype=np.int32)
+        for y in range(self.H):
+            grid[y, (y + 1) % 2::2] = NOT_A_SITE
+        for (x, y), d in self.occ.items():
+            grid[y, x] = d
+        return grid
+
+    def load(self, x, y, s, yc, h_s):
+        """Replace the configuration (checkpoints; tests that corrupt a state)."""
+        self.yc = int(yc)
+        self.h_s = float(h_s)
+        self.dimers = [[int(a), int(b), int(c)] for a, b, c in zip(x, y, s)]
+        self.occ = {site: OBJECT for site in self.object_sites()}
+        for d in range(len(self.dimers)):
+            for site in self.dimer_sites(d):
+                self.occ[site] = d
+        self.last_cluster, self.last_moved = [], []

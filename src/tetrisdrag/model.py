@@ -1,0 +1,230 @@
+"""Parameters of the model and their validation (MODEL.md sections 1-3).
+
+Everything a user can get wrong about a run is checked here, once, before
+anything runs.  The geometry that every engine shares (which sites the object
+covers, where it starts, the move vectors) lives here too, so that a reader
+finds each rule of MODEL.md in one place.
+
+Examples
+--------
+>>> p = Params(W=64, H0=40, D=4, seed=1)
+>>> p.H                     # default height: room for the object and the heave
+112
+>>> p.xc, p.yc0
+(32, 4)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+PROTOCOL = 1
+
+#: Falling moves in priority order (MODEL.md section 2), as functions of s.
+#: Each entry: (name, dx factor of s, dy).  drop is (0, -2), slide along is
+#: (-s, -1), slide across is (+s, -1).
+FALL_MOVES = (("drop", 0, -2), ("slide_along", -1, -1), ("slide_across", +1, -1))
+
+#: Values of an occupancy grid that are not dimer ids (ids are >= 0).
+FREE, OBJECT, NOT_A_SITE = -1, -2, -3
+
+#: The push vector of protocol v1 (MODEL.md section 2): one vertical lattice step.
+PUSH = (0, 2)
+
+
+class TetrisError(Exception):
+    """Base of the errors this package raises on purpose."""
+
+
+class InvalidParameters(TetrisError, ValueError):
+    """A parameter or a combination of parameters is outside MODEL.md section 3."""
+
+
+class LatticeOverflow(TetrisError):
+    """A lift would put a site at ``y >= H`` (MODEL.md sections 1 and 7).
+
+    Attributes
+    ----------
+    k : int
+        The step that overflowed; it changed nothing.
+    needed_H : int
+        The smallest ``H`` that would have held this step.
+    """
+
+    def __init__(self, k: int, H: int, needed_H: int):
+        self.k, self.H, self.needed_H = k, H, needed_H
+        super().__init__(
+            f"step {k}: the lifted material would reach row {needed_H - 1} but the "
+            f"lattice has rows 0..{H - 1}; rerun with --H {suggest_H_after_overflow(H, needed_H)} "
+            f"(at least {needed_H})"
+        )
+
+
+class WrapWarning(UserWarning):
+    """``W < H0 + 4D``: the lifted wedge may reach around the periodic boundary."""
+
+
+def suggest_H_after_overflow(H: int, needed_H: int) -> int:
+    """A height that leaves the same margin again: the heave keeps growing."""
+    return max(needed_H, H) + max(16, (needed_H - H) + H // 4)
+
+
+def default_H(H0: int, D: int) -> int:
+    """Default lattice height: the bed, the object's exit, and room for the heave.
+
+    The lifted material bulges above the surface, more the deeper and wider the
+    object starts; ``H0 // 4`` rows of headroom held every run we tried up to
+    ``H0 = 4096`` (MODEL.md's minimum ``H0 + 2D + 2`` overflows routinely).
+    """
+    return H0 + 4 * D + 16 + H0 // 4
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
+
+@dataclass(frozen=True)
+class Params:
+    """The parameters of one run (MODEL.md section 3).
+
+    Parameters
+    ----------
+    W : int
+        Lattice width (columns, periodic). Even, ``>= 4`` and ``>= 2D + 4``.
+    H0 : int
+        Fill rows of the deposition. ``>= 2D + 2``.
+    D : int
+        Side of the diamond object, in links. ``>= 1``.
+    seed : int
+        Seed of ``numpy.random.default_rng``. ``>= 0``.
+    H : int, optional
+        Lattice height. ``>= H0 + 2D + 2``; default :func:`default_H`.
+    p_right : float
+        Probability that a deposited dimer leans right. In ``[0, 1]``.
+    max_sweeps : int or None
+        Cap on sweeps per relaxation after each step (finite drive speed);
+        None relaxes fully. Settling is never capped.
+    steps : int or None
+        Stop after this many steps at most (a step count only shortens a run).
+
+    Raises
+    ------
+    InvalidParameters
+        With a message that names the parameter and the fix.
+    """
+
+    W: int
+    H0: int
+    D: int
+    seed: int = 0
+    H: int | None = None
+    p_right: float = 0.5
+    max_sweeps: int | None = None
+    steps: int | None = None
+
+    def __post_init__(self):
+        for name in ("W", "H0", "D", "seed"):
+            if not _is_int(getattr(self, name)):
+                raise InvalidParameters(f"{name} must be an integer, got {getattr(self, name)!r}")
+        if self.H is None:
+            object.__setattr__(self, "H", default_H(self.H0, self.D))
+        for name in ("W", "H0", "D", "seed", "H"):
+            object.__setattr__(self, name, int(getattr(self, name)))
+        self._validate()
+        object.__setattr__(self, "p_right", float(self.p_right))
+
+    def _validate(self):
+        W, H, H0, D = self.W, self.H, self.H0, self.D
+        if not _is_int(H):
+            raise InvalidParameters(f"H must be an integer, got {H!r}")
+        if D < 1:
+            raise InvalidParameters(f"D must be >= 1, got {D}")
+        if W < 4 or W % 2:
+            raise InvalidParameters(f"W must be an even integer >= 4, got {W}")
+        if W < 2 * D + 4:
+            raise InvalidParameters(f"W must be >= 2D + 4 = {2 * D + 4} for D={D}, got {W}; "
+                                    f"increase --W or decrease --D")
+        if H0 < 2 * D + 2:
+            raise InvalidParameters(f"H0 must be >= 2D + 2 = {2 * D + 2} so the object starts "
+                                    f"buried, got {H0}; increase --H0 or decrease --D")
+        if H < H0 + 2 * D + 2:
+            raise InvalidParameters(f"H must be >= H0 + 2D + 2 = {H0 + 2 * D + 2}, got {H}; "
+                                    f"increase --H (or leave it out for the default)")
+        p = self.p_right
+        if isinstance(p, bool) or not isinstance(p, numbers.Real) or not 0.0 <= p <= 1.0 \
+                or math.isnan(p):
+            raise InvalidParameters(f"p_right must be a number in [0, 1], got {p!r}")
+        if self.seed < 0:
+            raise InvalidParameters(f"seed must be >= 0, got {self.seed}")
+        if self.max_sweeps is not None and (not _is_int(self.max_sweeps) or self.max_sweeps < 1):
+            raise InvalidParameters(f"max_sweeps must be none or an integer >= 1, "
+                                    f"got {self.max_sweeps!r}")
+        if self.steps is not None and (not _is_int(self.steps) or self.steps < 0):
+            raise InvalidParameters(f"steps must be none or an integer >= 0, got {self.steps!r}")
+
+    def warn_if_wrapping(self, stacklevel: int = 2) -> bool:
+        """Warn (:class:`WrapWarning`) if ``W < H0 + 4D``; return whether it did."""
+        if self.W < self.H0 + 4 * self.D:
+            warnings.warn(
+                f"W={self.W} < H0 + 4D = {self.H0 + 4 * self.D}: the lifted wedge may reach "
+                f"around the periodic boundary; use --W {self.H0 + 4 * self.D} or more to avoid it",
+                WrapWarning, stacklevel=stacklevel)
+            return True
+        return False
+
+    @property
+    def xc(self) -> int:
+        """The object's column: ``W/2`` if even, else ``W/2 + 1`` (MODEL.md section 3)."""
+        half = self.W // 2
+        return half if half % 2 == 0 else half + 1
+
+    @property
+    def yc0(self) -> int:
+        """The object's starting centre row, ``D``: its bottom vertex on row 0."""
+        return self.D
+
+    def as_dict(self) -> dict:
+        """Every parameter, ``None`` for the unset optional ones."""
+        return dataclasses.asdict(self)
+
+    def replace(self, **changes) -> "Params":
+        """A copy with some parameters changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+def diamond_offsets(D: int) -> np.ndarray:
+    """Site offsets ``(dx, dy)`` of the diamond ``|dx| + |dy| <= D`` on the lattice.
+
+    Only offsets with ``dx + dy`` of the parity of ``D`` are sites when the centre
+    column is even and the bottom vertex ``(xc, yc - D)`` is a site (MODEL.md
+    section 3): the object has exactly ``(D+1)**2`` sites. Rows ascend, then columns.
+
+    Examples
+    --------
+    >>> diamond_offsets(1).tolist()
+    [[0, -1], [-1, 0], [1, 0], [0, 1]]
+    """
+    out = [(dx, dy) for dy in range(-D, D + 1) for dx in range(-D, D + 1)
+           if abs(dx) + abs(dy) <= D and (dx + dy + D) % 2 == 0]
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
+
+
+def object_edges(offsets: np.ndarray, push=PUSH) -> tuple[np.ndarray, np.ndarray]:
+    """Offsets of ``O \\ (O + push)`` and ``(O + push) \\ O``, from the old centre.
+
+    The second is where tagging starts (MODEL.md 7.2); a lift frees the first
+    and covers the second, and nothing else about the object changes.
+    """
+    have = {tuple(o) for o in offsets.tolist()}
+    shifted = {(dx + push[0], dy + push[1]) for dx, dy in have}
+    freed = [o for o in offsets.tolist() if tuple(o) not in shifted]
+    new = [(dx + push[0], dy + push[1]) for dx, dy in offsets.tolist()
+           if (dx + push[0], dy + push[1]) not in have]
+    as_array = lambda a: np.array(a, dtype=np.int64).reshape(-1, 2)  # noqa: E731
+    return as_array(freed), as_array(new)

@@ -1,0 +1,265 @@
+"""The Python API: a :class:`Simulation` owns one bed, one object and one RNG.
+
+Examples
+--------
+>>> from tetrisdrag import Params, Simulation
+>>> sim = Simulation(Params(W=64, H0=40, D=4, seed=1))
+>>> settled = sim.settle()
+>>> record = sim.step()              # one step of MODEL.md section 7
+>>> records = sim.run()              # the rest of the withdrawal
+>>> records.F[:3], records.z[:3]     # doctest: +SKIP
+(array([..]), array([..]))
+>>> sim.state.x, sim.state.y, sim.state.s   # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import invariants
+from .engines import engine_class
+from .model import LatticeOverflow, Params, diamond_offsets
+from .rng import make_rng
+
+RECORD_FIELDS = ("k", "yc", "z", "F", "moves", "sweeps")
+
+
+@dataclass(frozen=True)
+class Settled:
+    """The bed after settling (MODEL.md section 5)."""
+
+    h_s: float
+    n_dimers: int
+    settle_moves: int
+    settle_sweeps: int
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """What MODEL.md section 8 reports for one step."""
+
+    k: int
+    yc: int
+    z: float
+    F: int
+    moves: int
+    sweeps: int
+
+
+@dataclass
+class StepRecords:
+    """Per-step records as growing lists, read as NumPy arrays."""
+
+    _rows: list = field(default_factory=list)
+
+    def append(self, r: StepRecord):
+        self._rows.append(r)
+
+    def __len__(self):
+        return len(self._rows)
+
+    def __getattr__(self, name):
+        if name in RECORD_FIELDS:
+            dtype = np.float64 if name == "z" else np.int64
+            return np.array([getattr(r, name) for r in self._rows], dtype=dtype)
+        raise AttributeError(name)
+
+    def as_arrays(self) -> dict[str, np.ndarray]:
+        """``{"k": ..., "yc": ..., "z": ..., "F": ..., "moves": ..., "sweeps": ...}``."""
+        return {name: getattr(self, name) for name in RECORD_FIELDS}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict) -> "StepRecords":
+        n = len(arrays["k"])
+        rows = [StepRecord(*(arrays[f][i].item() for f in RECORD_FIELDS)) for i in range(n)]
+        return cls(rows)
+
+
+@dataclass(frozen=True)
+class State:
+    """A read-only view of the configuration.
+
+    Attributes
+    ----------
+    x, y, s : ndarray of int32
+        Dimer lower sites and leanings, indexed by persistent dimer id.
+    xc, yc : int
+        The object's centre.
+    D, W, H : int
+    last_cluster : ndarray of int
+        Ids of the dimers lifted in the last step.
+    last_moved : ndarray of int
+        Ids of the dimers moved in the last relaxation (settling, before step 0).
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    s: np.ndarray
+    xc: int
+    yc: int
+    D: int
+    W: int
+    H: int
+    last_cluster: np.ndarray
+    last_moved: np.ndarray
+
+    @property
+    def n_dimers(self) -> int:
+        return len(self.x)
+
+    def object_sites(self) -> np.ndarray:
+        """``(n, 2)`` array of the object's sites ``(x, y)``."""
+        off = diamond_offsets(self.D)
+        return np.stack([(self.xc + off[:, 0]) % self.W, self.yc + off[:, 1]], axis=1)
+
+    def occupancy(self) -> np.ndarray:
+        """``(H, W)`` int32 grid as the engine holds it.
+
+        Values: dimer id, ``FREE`` (-1), ``OBJECT`` (-2), ``NOT_A_SITE`` (-3).
+        """
+        return self._grid()
+
+    _grid: object = field(default=None, repr=False, compare=False)
+
+
+class Simulation:
+    """One withdrawal of an object from a bed (MODEL.md sections 5-7).
+
+    Parameters
+    ----------
+    params : Params
+        Validated parameters; ``W < H0 + 4D`` warns (:class:`~tetrisdrag.model.WrapWarning`).
+    engine : {"fast", "reference"}
+        Both give identical runs; ``"reference"`` is slow and literal.
+    check : bool
+        Verify the invariants of MODEL.md section 9 after settling and after
+        every step; raise :class:`~tetrisdrag.invariants.InvariantViolation`.
+
+    Notes
+    -----
+    Construction deposits the bed (MODEL.md section 5); :meth:`settle` must
+    come before the first :meth:`step` (:meth:`run` settles if needed).
+    Observers attached with :meth:`attach` are called after every step.
+    """
+
+    def __init__(self, params: Params, engine: str = "fast", check: bool = False, *,
+                 _restore=None):
+        self.params = params
+        self.engine_name = engine
+        self.check = check
+        self.observers: list = []
+        if _restore is None:
+            params.warn_if_wrapping(stacklevel=3)
+            self.rng = make_rng(params.seed)
+            self._engine = engine_class(engine)(params, self.rng)
+            self.settled: Settled | None = None
+            self.records = StepRecords()
+            self.finished = params.steps == 0
+        else:
+            _restore(self)
+
+    # -- driving -------------------------------------------------------------
+
+    def settle(self) -> Settled:
+        """Relax the deposited bed fully and fix ``h_s`` (MODEL.md section 5)."""
+        if self.settled is not None:
+            return self.settled
+        moves, sweeps = self._engine.settle()
+        self.settled = Settled(self._engine.h_s, len(self._engine.configuration()[0]),
+                               moves, sweeps)
+        if self.check:
+            self.check_invariants(uncapped=True)
+        return self.settled
+
+    @property
+    def k(self) -> int:
+        """The index of the next step."""
+        return len(self.records)
+
+    def step(self) -> StepRecord:
+        """One step of MODEL.md section 7; raise LatticeOverflow or if finished."""
+        if self.settled is None:
+            raise RuntimeError("call settle() before step()")
+        if self.finished:
+            raise RuntimeError("the run has ended; nothing more to step")
+        k = self.k
+        free_before = invariants.newly_occupied_all_free(self.state) if self.check else None
+        yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
+        rec = StepRecord(k, yc, z, F, moves, sweeps)
+        self.records.append(rec)
+        steps = self.params.steps
+        self.finished = done or (steps is not None and self.k >= steps)
+        if self.check:
+            self.check_invariants(uncapped=self.params.max_sweeps is None, F=F,
+                                  newly_free=free_before)
+        for obs in self.observers:
+            obs.update(self, rec)
+        return rec
+
+    def run(self, progress=None, on_step=None) -> StepRecords:
+        """Settle if needed, then step until the run ends (MODEL.md section 7).
+
+        Parameters
+        ----------
+        progress : callable, optional
+            Called as ``progress(sim)`` after every step (a progress bar).
+        on_step : callable, optional
+            Called as ``on_step(sim, record)`` after every step.
+        """
+        self.settle()
+        while not self.finished:
+            rec = self.step()
+            if on_step is not None:
+                on_step(self, rec)
+            if progress is not None:
+                progress(self)
+        return self.records
+
+    def attach(self, observer):
+        """Call ``observer.update(sim, record)`` after every step; returns it."""
+        self.observers.append(observer)
+        if hasattr(observer, "start"):
+            observer.start(self)
+        return observer
+
+    # -- reading -------------------------------------------------------------
+
+    @property
+    def state(self) -> State:
+        x, y, s = self._engine.configuration()
+        e = self._engine
+        return State(x, y, s, int(e.xc), int(e.yc), self.params.D, self.params.W,
+                     self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
+                     np.asarray(e.last_moved, dtype=np.int64), e.occupancy)
+
+    @property
+    def h_s(self) -> float:
+        return self.settled.h_s
+
+    @property
+    def packing_fraction(self) -> float:
+        """Covered sites over lattice sites below ``h_s``, the object's excluded.
+
+        ``2 n_dimers / (W h_s / 2 - (D + 1)**2)``, after settling.
+        """
+        s = self.settle() if self.settled is None else self.settled
+        return 2 * s.n_dimers / (self.params.W * s.h_s / 2 - (self.params.D + 1) ** 2)
+
+    def expected_steps(self) -> int:
+        """Steps until the object leaves the bed (for progress bars)."""
+        D = self.params.D
+        full = math.floor(self.h_s - (self.params.yc0 - D)) // 2 + 1
+        return full if self.params.steps is None else min(full, self.params.steps)
+
+    def check_invariants(self, uncapped: bool = True, F: int | None = None,
+                         newly_free: bool | None = None):
+        """Raise InvariantViolation unless MODEL.md section 9 holds now.
+
+        ``F`` and ``newly_free`` (were the object's newly occupied sites all free
+        before the step) check the force invariant of the step just made.
+        """
+        invariants.check(self.state, n_dimers=self.settled.n_dimers if self.settled else None,
+                         uncapped=uncapped, F=F, newly_free=newly_free)
