@@ -9,5 +9,20 @@ JIT_OPTIONS = dict(cache=True, nogil=True, fastmath=False, boundscheck=False)
 
 
 def kernel(fn):
-    """Compile ``fn`` as a kernel with :data:`JIT_OPTIONS`."""
+    """Compile ``fn``, a kernel that allocates arrays, with :data:`JIT_OPTIONS`."""
     return njit(**JIT_OPTIONS)(fn)
+
+
+def nogc(fn):
+    """Compile ``fn``, which allocates nothing, without numba's reference counting.
+
+    Every array passed to a compiled call is otherwise increfed and decrefed
+    (atomic operations), which costs more than the small helpers' work: the
+    engine ran 3x slower with it.
+    """
+    return njit(_nrt=False, **JIT_OPTIONS)(fn)
+
+
+def leaf(fn):
+    """Like :func:`nogc`, and inlined by numba into every caller (tiny, hot helpers)."""
+    return njit(_nrt=False, inline="always", **JIT_OPTIONS)(fn)

@@ -20,7 +20,7 @@ Semantics are MODEL.md's to the last random draw; see
 
 import numpy as np
 
-from ._numba import kernel
+from ._numba import kernel, leaf, nogc
 
 FREE = -1
 OBJECT = -2
@@ -31,7 +31,7 @@ NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3
 
 # -- sites -------------------------------------------------------------------
 
-@kernel
+@leaf
 def wrap(x, W):
     """``x mod W`` for ``-W <= x < 2W`` (offsets here are small)."""
     if x < 0:
@@ -41,18 +41,18 @@ def wrap(x, W):
     return x
 
 
-@kernel
+@leaf
 def site(x, y, W, W2):
     return y * W2 + (wrap(x, W) >> 1)
 
 
-@kernel
+@leaf
 def is_free(owner, x, y, W, W2):
     """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
     return y >= 0 and owner[site(x, y, W, W2)] == FREE
 
 
-@kernel
+@leaf
 def first_move(owner, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
     diag = is_free(owner, x + s, y - 1, W, W2)  # needed by drop and by slide across
@@ -67,7 +67,7 @@ def first_move(owner, x, y, s, W, W2):
 
 # -- random numbers (MODEL.md section 4) --------------------------------------
 
-@kernel
+@nogc
 def shuffle(a, n, rng):
     for i in range(n - 1, 0, -1):
         j = int(rng.random() * (i + 1))
@@ -78,7 +78,7 @@ def shuffle(a, n, rng):
 
 # -- the movable set ------------------------------------------------------------
 
-@kernel
+@leaf
 def _link(d, row, mv):
     mflag, mnext, mprev, mhead, mcount, rowbits, mtot = mv
     mflag[d] = 1
@@ -94,7 +94,7 @@ def _link(d, row, mv):
     mtot[0] += 1
 
 
-@kernel
+@leaf
 def _unlink(d, row, mv):
     mflag, mnext, mprev, mhead, mcount, rowbits, mtot = mv
     mflag[d] = 0
@@ -111,7 +111,7 @@ def _unlink(d, row, mv):
     mtot[0] -= 1
 
 
-@kernel
+@leaf
 def refresh(d, owner, dx, dy, ds, mv, W, W2):
     """Bring ``mflag[d]`` up to date with the occupancy."""
     movable = first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE
@@ -121,15 +121,12 @@ def refresh(d, owner, dx, dy, ds, mv, W, W2):
         _unlink(d, dy[d], mv)
 
 
-@kernel
-def _refresh_at(x, y, owner, dx, dy, ds, mv, W, W2, H):
-    if 0 <= y < H:
-        o = owner[site(x, y, W, W2)]
-        if o >= 0:
-            refresh(o, owner, dx, dy, ds, mv, W, W2)
+# Lower sites of the dimers that need site (a, b): see refresh_around.
+NEED_DX = (0, -1, 1, -2, 2)
+NEED_DY = (2, 1, 1, 0, 0)
 
 
-@kernel
+@nogc
 def refresh_around(a, b, owner, dx, dy, ds, mv, W, W2, H):
     """Recheck every dimer that needs site ``(a, b)`` for one of its moves.
 
@@ -137,20 +134,21 @@ def refresh_around(a, b, owner, dx, dy, ds, mv, W, W2, H):
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
     ``(a, b+2)``, ``(a±1, b+1)`` or ``(a±2, b)``.
     """
-    _refresh_at(a, b + 2, owner, dx, dy, ds, mv, W, W2, H)
-    _refresh_at(a - 1, b + 1, owner, dx, dy, ds, mv, W, W2, H)
-    _refresh_at(a + 1, b + 1, owner, dx, dy, ds, mv, W, W2, H)
-    _refresh_at(a - 2, b, owner, dx, dy, ds, mv, W, W2, H)
-    _refresh_at(a + 2, b, owner, dx, dy, ds, mv, W, W2, H)
+    for i in range(5):
+        y = b + NEED_DY[i]
+        if y < H:
+            o = owner[site(a + NEED_DX[i], y, W, W2)]
+            if o >= 0:
+                refresh(o, owner, dx, dy, ds, mv, W, W2)
 
 
-@kernel
+@nogc
 def refresh_all(n, owner, dx, dy, ds, mv, W, W2):
     for d in range(n):
         refresh(d, owner, dx, dy, ds, mv, W, W2)
 
 
-@kernel
+@nogc
 def next_row(rowbits, y, H):
     """The lowest row ``>= y`` with a movable dimer, or -1."""
     if y >= H:
@@ -197,7 +195,7 @@ def deposit(owner, W, H0, p_right, rng, dx, dy, ds):
     return n
 
 
-@kernel
+@nogc
 def fill_owner(owner, n, dx, dy, ds, W):
     """Write dimers ``0..n-1`` into ``owner`` (which holds only the object)."""
     W2 = W // 2
@@ -222,13 +220,13 @@ def column_tops(n, dx, dy, ds, W):
 
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
-@kernel
+@leaf
 def _set_dimer(d, x, y, value, owner, ds, W, W2):
     owner[site(x, y, W, W2)] = value
     owner[site(x + ds[d], y + 1, W, W2)] = value
 
 
-@kernel
+@nogc
 def apply_move(d, code, owner, dx, dy, ds, mv, W, W2, H):
     """Move dimer ``d`` (movable, so in the set) and recheck what it touched."""
     x, y, s = dx[d], dy[d], ds[d]
@@ -254,21 +252,40 @@ def apply_move(d, code, owner, dx, dy, ds, mv, W, W2, H):
         refresh_around(nx + s, ny + 1, owner, dx, dy, ds, mv, W, W2, H)
 
 
-@kernel
-def _sort_small(a, n):
-    if n > 24:
-        a[:n].sort()
+@nogc
+def _sort(a, n):
+    """Sort ``a[:n]`` in place: insertion sort for the usual short rows, else heapsort."""
+    if n <= 24:
+        for i in range(1, n):
+            v = a[i]
+            j = i - 1
+            while j >= 0 and a[j] > v:
+                a[j + 1] = a[j]
+                j -= 1
+            a[j + 1] = v
         return
-    for i in range(1, n):
-        v = a[i]
-        j = i - 1
-        while j >= 0 and a[j] > v:
-            a[j + 1] = a[j]
-            j -= 1
-        a[j + 1] = v
+    for start in range(n // 2 - 1, -1, -1):
+        _sift(a, start, n)
+    for end in range(n - 1, 0, -1):
+        a[0], a[end] = a[end], a[0]
+        _sift(a, 0, end)
 
 
-@kernel
+@nogc
+def _sift(a, root, end):
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and a[child + 1] > a[child]:
+            child += 1
+        if a[root] >= a[child]:
+            return
+        a[root], a[child] = a[child], a[root]
+        root = child
+
+
+@nogc
 def relax(owner, dx, dy, ds, mv, W, H, max_sweeps, rng, buf, mark, mark_id, moved):
     """Sweeps until stable or ``max_sweeps`` (<= 0: no cap).
 
@@ -290,7 +307,7 @@ def relax(owner, dx, dy, ds, mv, W, H, max_sweeps, rng, buf, mark, mark_id, move
                 buf[m] = dx[d]
                 m += 1
                 d = mnext[d]
-            _sort_small(buf, m)
+            _sort(buf, m)
             for i in range(m):
                 buf[i] = owner[y * W2 + (buf[i] >> 1)]
             shuffle(buf, m, rng)
@@ -314,7 +331,7 @@ def relax(owner, dx, dy, ds, mv, W, H, max_sweeps, rng, buf, mark, mark_id, move
 
 # -- one step (MODEL.md section 7) ------------------------------------------------
 
-@kernel
+@nogc
 def tag(owner, dx, dy, ds, W, H, xc, yc, new_off, push_x, push_y, stamp, stamp_id, cluster):
     """Tag the lifted cluster into ``cluster``; return its size.
 
@@ -346,7 +363,7 @@ def tag(owner, dx, dy, ds, W, H, xc, yc, new_off, push_x, push_y, stamp, stamp_i
     return n
 
 
-@kernel
+@nogc
 def lift_top(dy, cluster, n, yc, obj_top, push_y):
     """The highest row anything would reach after the lift (``obj_top``: highest offset)."""
     top = yc + obj_top + push_y
@@ -357,7 +374,7 @@ def lift_top(dy, cluster, n, yc, obj_top, push_y):
     return top
 
 
-@kernel
+@nogc
 def _moved_before(x, y, owner, stamp, stamp_id, W, W2, H, push_x, push_y):
     """After a lift: was ``(x, y)`` covered by something that then moved?"""
     ty = y + push_y
@@ -367,7 +384,7 @@ def _moved_before(x, y, owner, stamp, stamp_id, W, W2, H, push_x, push_y):
     return o == OBJECT or (o >= 0 and stamp[o] == stamp_id)
 
 
-@kernel
+@nogc
 def _refresh_if_changed(x, y, owner, dx, dy, ds, mv, stamp, stamp_id, W, W2, H, px, py):
     o = owner[site(x, y, W, W2)]
     covered_before = (o >= 0 and stamp[o] != stamp_id) or \
@@ -376,7 +393,7 @@ def _refresh_if_changed(x, y, owner, dx, dy, ds, mv, stamp, stamp_id, W, W2, H, 
         refresh_around(x, y, owner, dx, dy, ds, mv, W, W2, H)
 
 
-@kernel
+@nogc
 def lift(owner, dx, dy, ds, mv, W, H, xc, yc, freed_off, new_off, push_x, push_y,
          cluster, n, stamp, stamp_id):
     """Move the object and the tagged cluster by the push vector, all at once.
