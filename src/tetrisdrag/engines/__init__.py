@@ -11,8 +11,10 @@ bit for bit on either:
     one step of section 7 (raises :class:`~tetrisdrag.model.LatticeOverflow`);
 ``configuration() -> (x, y, s)``, ``yc``, ``h_s``, ``last_cluster``, ``last_moved``
     the state;
-``load(x, y, s, yc, h_s)``
+``load(x, y, s, yc, h_s, last_cluster=(), last_moved=())``
     replaces the configuration (checkpoints).
+``occupancy() -> (H, W) int32 grid``
+    what covers each site, from the engine's own bookkeeping.
 """
 
 from __future__ import annotations

@@ -201,7 +201,7 @@ class ReferenceEngine:
             grid[y, x] = d
         return grid
 
-    def load(self, x, y, s, yc, h_s):
+    def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
         """Replace the configuration (checkpoints; tests that corrupt a state)."""
         self.yc = int(yc)
         self.h_s = float(h_s)
@@ -210,4 +210,5 @@ class ReferenceEngine:
         for d in range(len(self.dimers)):
             for site in self.dimer_sites(d):
                 self.occ[site] = d
-        self.last_cluster, self.last_moved = [], []
+        self.last_cluster = [int(d) for d in last_cluster]
+        self.last_moved = [int(d) for d in last_moved]

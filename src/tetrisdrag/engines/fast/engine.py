@@ -116,7 +116,7 @@ class FastEngine:
         grid[1::2, 1::2] = own[1::2]
         return grid
 
-    def load(self, x, y, s, yc, h_s):
+    def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
         self.yc, self.h_s = int(yc), float(h_s)
         self.owner[:] = FREE
         self._place_object()
@@ -124,3 +124,6 @@ class FastEngine:
         self.dx, self.dy, self.ds = (np.asarray(a, dtype=np.int32).copy() for a in (x, y, s))
         K.fill_owner(self.owner, self.n, self.dx, self.dy, self.ds, self.W)
         self._trim()
+        self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
+        self.cluster[:self.n_cluster] = last_cluster
+        self.moved[:self.n_moved] = last_moved

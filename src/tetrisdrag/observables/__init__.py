@@ -1,0 +1,25 @@
+"""Optional per-step extras, recorded by observers attached to a Simulation.
+
+Each observer has ``start(sim)``, ``update(sim, record)`` (called by
+:meth:`~tetrisdrag.simulation.Simulation.attach` and after every step),
+``to_dataset()`` for :func:`tetrisdrag.io.write_results` (``extras=``), and
+``state_dict()`` / ``load_state_dict(d)`` for checkpoints.  Attach them before
+the first step so that they cover every step of the run.
+
+Examples
+--------
+>>> from tetrisdrag.model import Params
+>>> from tetrisdrag.simulation import Simulation
+>>> sim = Simulation(Params(W=32, H0=20, D=2, seed=1), engine="reference")
+>>> prof = sim.attach(InterfaceProfile())
+>>> tr = sim.attach(Tracers(Tracers.on_grid(sim, 4, 3)))
+>>> _ = sim.run()
+>>> prof.to_dataset().interface_y.shape[0] == sim.k
+True
+"""
+
+from .interface import InterfaceProfile
+from .snapshots import Snapshots
+from .tracers import Tracers
+
+__all__ = ["InterfaceProfile", "Snapshots", "Tracers"]

@@ -1,0 +1,87 @@
+"""The lower boundary of the lifted material, column by column."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+import xarray as xr
+
+from ._rows import position_dtype, stack
+
+
+class InterfaceProfile:
+    """Per step, the lowest row covered by a lifted dimer in each column near the axis.
+
+    For each column offset ``r = -R..R`` from the object's axis ``xc``
+    (periodic distance), ``interface_y[step, r]`` is the lowest row ``y`` of a
+    site covered, in that column, by a dimer of ``state.last_cluster``: a
+    dimer's lower site counts at its row ``y``, its upper site at ``y + 1``.
+    Positions are those after the step's relaxation; -1 where no lifted
+    dimer covers the column.
+
+    Parameters
+    ----------
+    half_width : int, optional
+        ``R``; default ``W // 2 - 1``, the most that keeps the ``2R + 1``
+        columns distinct.
+    """
+
+    def __init__(self, half_width: int | None = None):
+        if half_width is not None and (not isinstance(half_width, numbers.Integral)
+                                       or isinstance(half_width, bool) or half_width < 0):
+            raise ValueError(f"half_width must be none or an integer >= 0, got {half_width!r}")
+        self.half_width = half_width
+        self.R: int | None = None
+        self._rows: list = []
+
+    def start(self, sim):
+        W = sim.params.W
+        R = W // 2 - 1 if self.half_width is None else int(self.half_width)
+        if R > W // 2 - 1:
+            raise ValueError(f"half_width={R} would wrap around the lattice of width {W}; "
+                             f"use at most W // 2 - 1 = {W // 2 - 1}")
+        self.R, self.W = R, W
+        self.dtype = position_dtype(W, sim.params.H)
+        self._rows = []
+
+    def update(self, sim, record):
+        self._rows.append(self.profile(sim.state))
+
+    def profile(self, state) -> np.ndarray:
+        """``interface_y`` of the current state: ``2R + 1`` rows, -1 where none."""
+        ids = state.last_cluster
+        x, y, s = state.x[ids], state.y[ids], state.s[ids]
+        cols = np.concatenate([x, (x + s) % self.W]).astype(np.int64)
+        rows = np.concatenate([y, y + 1]).astype(np.int64)
+        r = (cols - state.xc + self.W // 2) % self.W - self.W // 2
+        near = np.abs(r) <= self.R
+        lowest = np.full(2 * self.R + 1, np.iinfo(np.int64).max)
+        np.minimum.at(lowest, r[near] + self.R, rows[near])
+        lowest[lowest == np.iinfo(np.int64).max] = -1
+        return lowest.astype(self.dtype)
+
+    def to_dataset(self) -> xr.Dataset:
+        if self.R is None:
+            raise RuntimeError("attach the InterfaceProfile to a Simulation first")
+        r = np.arange(-self.R, self.R + 1, dtype=np.int32)
+        data = stack(self._rows, len(r), self.dtype)
+        return xr.Dataset(
+            {"interface_y": (("step", "r"), data, {
+                "long_name": "lowest row covered by a lifted dimer in column xc + r, "
+                             "after the step",
+                "units": "lattice rows",
+                "comment": "-1: no lifted dimer covers that column"})},
+            coords={"r": ("r", r, {"long_name": "column offset from the object's axis xc "
+                                                "(periodic)", "units": "lattice columns"})})
+
+    def state_dict(self) -> dict:
+        return {"half_width": np.array(self.R), "interface_y":
+                stack(self._rows, 2 * self.R + 1, self.dtype)}
+
+    def load_state_dict(self, d: dict):
+        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
+        if int(d["half_width"]) != self.R:
+            raise ValueError(f"the saved profile has half_width {int(d['half_width'])}, "
+                             f"this one {self.R}")
+        self._rows = list(np.asarray(d["interface_y"], dtype=self.dtype))

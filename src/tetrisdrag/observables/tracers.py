@@ -1,0 +1,93 @@
+"""Tracks of chosen dimers (the paper's Fig. 6)."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ._rows import position_dtype, stack
+
+
+class Tracers:
+    """Positions ``(x, y)`` of a set of dimers after settling and after every step.
+
+    Dimer ids are stable indices into ``state.x``, ``state.y``, ``state.s``.
+    ``x`` is the lower site's column in ``0..W-1``: a track that crosses the
+    periodic boundary jumps by ``W``.
+
+    Parameters
+    ----------
+    ids : sequence of int
+        The dimers to follow, e.g. from :meth:`on_grid`.
+    """
+
+    def __init__(self, ids):
+        self.ids = np.asarray(ids, dtype=np.int64).reshape(-1)
+        if len(np.unique(self.ids)) != len(self.ids):
+            raise ValueError("tracer ids must be distinct")
+        self._x: list = []
+        self._y: list = []
+
+    @staticmethod
+    def on_grid(sim, nx: int, ny: int) -> np.ndarray:
+        """Ids of the dimers nearest an ``nx`` by ``ny`` grid over the settled bed.
+
+        The grid points are the centres of ``nx * ny`` equal cells covering
+        columns ``0..W`` and rows ``0..h_s``; each picks the dimer whose centre
+        is nearest (periodic in ``x``).  A dimer nearest two points is listed once.
+        Settles ``sim`` if it has not settled.
+        """
+        if nx < 1 or ny < 1:
+            raise ValueError(f"the tracer grid needs nx, ny >= 1, got {nx}, {ny}")
+        sim.settle()
+        st, W = sim.state, sim.params.W
+        cx, cy = st.x + st.s / 2, st.y + 0.5
+        ids = []
+        for gy in (np.arange(ny) + 0.5) * sim.h_s / ny:
+            for gx in (np.arange(nx) + 0.5) * W / nx:
+                dx = (cx - gx + W / 2) % W - W / 2
+                ids.append(int(np.argmin(dx * dx + (cy - gy) ** 2)))
+        return np.array(list(dict.fromkeys(ids)), dtype=np.int64)
+
+    def start(self, sim):
+        sim.settle()
+        st = sim.state
+        if len(self.ids) and not (0 <= self.ids.min() and self.ids.max() < st.n_dimers):
+            raise ValueError(f"tracer ids must be in 0..{st.n_dimers - 1}")
+        self.dtype = position_dtype(sim.params.W, sim.params.H)
+        self.x0, self.y0 = st.x[self.ids].astype(self.dtype), st.y[self.ids].astype(self.dtype)
+        self._x, self._y = [], []
+
+    def update(self, sim, record):
+        st = sim.state
+        self._x.append(st.x[self.ids])
+        self._y.append(st.y[self.ids])
+
+    def to_dataset(self) -> xr.Dataset:
+        n = len(self.ids)
+        pos = {"units": "lattice columns"}
+        row = {"units": "lattice rows"}
+        return xr.Dataset({
+            "tracer_id": ("tracer", self.ids.astype(np.int32), {"long_name": "dimer id"}),
+            "tracer_x0": ("tracer", self.x0, {"long_name": "lower site's column after settling",
+                                              **pos}),
+            "tracer_y0": ("tracer", self.y0, {"long_name": "row after settling", **row}),
+            "tracer_x": (("step", "tracer"), stack(self._x, n, self.dtype),
+                         {"long_name": "lower site's column after the step", **pos}),
+            "tracer_y": (("step", "tracer"), stack(self._y, n, self.dtype),
+                         {"long_name": "row after the step", **row}),
+        })
+
+    def state_dict(self) -> dict:
+        n = len(self.ids)
+        return {"ids": self.ids, "x0": self.x0, "y0": self.y0,
+                "x": stack(self._x, n, self.dtype), "y": stack(self._y, n, self.dtype)}
+
+    def load_state_dict(self, d: dict):
+        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
+        if not np.array_equal(d["ids"], self.ids):
+            raise ValueError("the saved tracers follow other dimer ids")
+        self.x0 = np.asarray(d["x0"], dtype=self.dtype)
+        self.y0 = np.asarray(d["y0"], dtype=self.dtype)
+        self._x = list(np.asarray(d["x"], dtype=self.dtype))
+        self._y = list(np.asarray(d["y"], dtype=self.dtype))

@@ -1,0 +1,213 @@
+"""Results files: round trips through xarray and plain h5py, atomic writes, errors."""
+
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+from tetrisdrag.io import (NONE_IS, REQUIRED_ATTRS, ResultsFileError, atomic_write,
+                           params_from_results, read_results, write_results)
+from tetrisdrag.model import PROTOCOL, LatticeOverflow, Params
+from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
+from tetrisdrag.simulation import RECORD_FIELDS, Simulation
+from tetrisdrag.trace import config_sha256
+
+PARAMS = Params(W=32, H0=20, D=2, seed=1)
+
+
+@pytest.fixture(scope="module")
+def run():
+    """A finished reference run with every extra attached."""
+    sim = Simulation(PARAMS, engine="reference")
+    extras = [sim.attach(InterfaceProfile()), sim.attach(Tracers(Tracers.on_grid(sim, 4, 3))),
+              sim.attach(Snapshots(3))]
+    sim.run()
+    return sim, extras
+
+
+def scalar(v):
+    """An attribute as a Python value: h5py gives netCDF numbers as 1-element arrays."""
+    return np.asarray(v).reshape(-1)[0].item() if not isinstance(v, str) else v
+
+
+def check_attrs(attrs, sim):
+    attrs = {k: scalar(v) for k, v in attrs.items()}
+    assert set(REQUIRED_ATTRS) <= set(attrs)
+    for name in ("W", "H", "H0", "D", "p_right", "seed"):
+        assert attrs[name] == getattr(sim.params, name)
+    assert attrs["max_sweeps"] == -1 and attrs["steps"] == -1
+    assert attrs["none_is"] == NONE_IS
+    assert attrs["protocol"] == PROTOCOL
+    assert attrs["h_s"] == sim.h_s
+    assert attrs["n_dimers"] == sim.settled.n_dimers
+    assert attrs["settle_moves"] == sim.settled.settle_moves
+    assert attrs["settle_sweeps"] == sim.settled.settle_sweeps
+    assert attrs["packing_fraction"] == sim.packing_fraction
+    assert attrs["engine"] == "reference"
+    assert attrs["n_steps"] == sim.k and attrs["finished"] == 1
+    assert attrs["xc0"] == sim.params.xc
+    st = sim.state
+    assert attrs["final_config_sha256"] == config_sha256(st.x, st.y, st.s)
+    assert attrs["wall_time_s"] == 1.5
+    assert "error" not in attrs
+
+
+@pytest.mark.parametrize("suffix", [".nc", ".h5"])
+def test_round_trip_xarray(run, tmp_path, suffix):
+    sim, extras = run
+    path = write_results(tmp_path / f"run{suffix}", sim, wall_time_s=1.5, extras=extras)
+    with xr.open_dataset(path) as ds:
+        rec = sim.records.as_arrays()
+        for name in RECORD_FIELDS:
+            assert ds[name].dims == ("step",)
+            assert ds[name].dtype == (np.float64 if name == "z" else np.int64)
+            np.testing.assert_array_equal(ds[name].values, rec[name])
+        assert "units" in ds["z"].attrs and "force" in ds["F"].attrs["long_name"]
+        check_attrs(ds.attrs, sim)
+        assert {"interface_y", "tracer_x", "snapshot_x"} <= set(ds.data_vars)
+    assert os.listdir(tmp_path) == [path.name]
+
+
+@pytest.mark.parametrize("suffix", [".nc", ".h5"])
+def test_round_trip_plain_h5py(run, tmp_path, suffix):
+    sim, extras = run
+    path = write_results(tmp_path / f"run{suffix}", sim, wall_time_s=1.5, extras=extras)
+    with h5py.File(path, "r") as f:
+        for name, values in sim.records.as_arrays().items():
+            np.testing.assert_array_equal(f[name][()], values)
+        check_attrs(dict(f.attrs), sim)
+        assert f["snapshot_x"].compression == "gzip"
+
+
+def test_opens_without_tetrisdrag(run, tmp_path):
+    sim, extras = run
+    path = write_results(tmp_path / "run.h5", sim, wall_time_s=1.5, extras=extras)
+    code = ("import sys, h5py, xarray\n"
+            f"f = h5py.File({str(path)!r}, 'r'); print(int(f['F'][()].sum()))\n"
+            f"print(int(xarray.open_dataset({str(path)!r}).F.sum()))\n"
+            "assert 'tetrisdrag' not in sys.modules\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == [str(sim.records.F.sum())] * 2
+
+
+def test_read_results_and_params(run, tmp_path):
+    sim, extras = run
+    path = write_results(tmp_path / "run.nc", sim, wall_time_s=1.5, extras=extras)
+    ds = read_results(path)
+    os.remove(path)  # loaded into memory, the file closed
+    np.testing.assert_array_equal(ds.tracer_x.values[-1], sim.state.x[extras[1].ids])
+    assert params_from_results(ds) == sim.params
+
+
+def test_capped_run_stores_its_parameters(tmp_path):
+    sim = Simulation(PARAMS.replace(max_sweeps=2, steps=3), engine="reference")
+    sim.run()
+    ds = read_results(write_results(tmp_path / "run.nc", sim, wall_time_s=0.0))
+    assert (ds.attrs["max_sweeps"], ds.attrs["steps"], ds.sizes["step"]) == (2, 3, 3)
+    assert params_from_results(ds) == sim.params
+
+
+def test_overflow_run_records_the_error(tmp_path):
+    sim = Simulation(PARAMS.replace(H=26), engine="reference")
+    extras = [sim.attach(InterfaceProfile()), sim.attach(Snapshots(2))]
+    with pytest.raises(LatticeOverflow) as e:
+        sim.run()
+    path = write_results(tmp_path / "run.h5", sim, wall_time_s=0.1, extras=extras,
+                         error=e.value)
+    ds = read_results(path)
+    assert ds.attrs["finished"] == 0 and ds.attrs["n_steps"] == e.value.k == ds.sizes["step"]
+    assert ds.attrs["error"].startswith("LatticeOverflow: ")
+
+
+def test_zero_step_run(tmp_path):
+    sim = Simulation(PARAMS.replace(steps=0), engine="reference")
+    extras = [sim.attach(InterfaceProfile()), sim.attach(Tracers([0, 5]))]
+    sim.run()
+    ds = read_results(write_results(tmp_path / "run.nc", sim, wall_time_s=0.0, extras=extras))
+    assert ds.sizes["step"] == 0 and ds.interface_y.shape == (0, 31)
+
+
+def test_bad_suffix_names_the_allowed_ones(run, tmp_path):
+    with pytest.raises(ValueError, match=r"\.nc or \.h5"):
+        write_results(tmp_path / "run.csv", run[0], wall_time_s=0.0)
+    assert os.listdir(tmp_path) == []
+
+
+def test_extras_must_cover_every_step(tmp_path):
+    sim = Simulation(PARAMS, engine="reference")
+    sim.settle()
+    sim.step()
+    late = sim.attach(InterfaceProfile())
+    sim.step()
+    with pytest.raises(ValueError, match="attach observers before the first step"):
+        write_results(tmp_path / "run.nc", sim, wall_time_s=0.0, extras=[late])
+
+
+class Failing:
+    """An extra that breaks the writer: before writing, or halfway through it."""
+
+    def __init__(self, midway):
+        self.midway = midway
+
+    def to_dataset(self):
+        if not self.midway:
+            raise RuntimeError("boom")
+        # netCDF cannot store Python objects: xarray fails after creating the file.
+        bad = np.empty(10, dtype=object)
+        bad[:] = [{"a": 1}] * 10
+        return xr.Dataset({"bad": ("step", bad)})
+
+
+@pytest.mark.parametrize("midway", [False, True])
+def test_failed_write_keeps_the_old_file(run, tmp_path, midway):
+    sim, _ = run
+    path = write_results(tmp_path / "run.nc", sim, wall_time_s=1.5)
+    before = path.read_bytes()
+    with pytest.raises(Exception):
+        write_results(path, sim, wall_time_s=2.0, extras=[Failing(midway)])
+    assert path.read_bytes() == before
+    assert os.listdir(tmp_path) == ["run.nc"]
+
+
+def test_failed_first_write_leaves_nothing(run, tmp_path):
+    with pytest.raises(Exception):
+        write_results(tmp_path / "run.nc", run[0], wall_time_s=0.0, extras=[Failing(True)])
+    assert os.listdir(tmp_path) == []
+
+
+def test_atomic_write(tmp_path):
+    path = tmp_path / "out.png"
+    with atomic_write(path) as tmp:
+        assert tmp.parent == tmp_path and tmp.name.startswith(f".out.png.tmp-{os.getpid()}-")
+        assert tmp.suffix == ".png" and not path.exists()
+        tmp.write_text("new")
+    assert path.read_text() == "new" and not tmp.exists()
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_write(path) as tmp:
+            tmp.write_text("partial")
+            raise KeyboardInterrupt
+    assert path.read_text() == "new"
+    assert os.listdir(tmp_path) == ["out.png"]
+
+
+def test_read_results_errors(tmp_path):
+    with pytest.raises(ResultsFileError, match="missing.nc: no such results file"):
+        read_results(tmp_path / "missing.nc")
+    text = tmp_path / "text.nc"
+    text.write_text("k,F\n0,1\n")
+    with pytest.raises(ResultsFileError, match="text.nc: not an HDF5/netCDF4 file"):
+        read_results(text)
+    other = tmp_path / "other.h5"
+    with h5py.File(other, "w") as f:
+        f["F"] = np.arange(3)
+    with pytest.raises(ResultsFileError, match="other.h5: not a tetrisdrag results file"):
+        read_results(other)
+    plain = tmp_path / "plain.nc"
+    xr.Dataset({"F": ("step", np.arange(3))}).to_netcdf(plain, engine="h5netcdf")
+    with pytest.raises(ResultsFileError, match=r"plain.nc: not a tetrisdrag results file"):
+        read_results(plain)
