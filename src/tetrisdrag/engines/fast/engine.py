@@ -48,7 +48,7 @@ class FastEngine:
         """Size the per-dimer arrays to the dimers there are; build the movable set."""
         n, H = self.n, self.H
         self.dx, self.dy, self.ds = (a[:n].copy() for a in (self.dx, self.dy, self.ds))
-        self.mv = (np.zeros(n, np.uint8), np.full(n, -1, np.int32), np.full(n, -1, np.int32),
+        self.cs = (np.zeros(n, np.uint8), np.full(n, -1, np.int32), np.full(n, -1, np.int32),
                    np.full(H, -1, np.int32), np.zeros(H, np.int32),
                    np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
         self.stamp = np.full(n, -1, np.int32)  # tag marks, by step
@@ -59,7 +59,7 @@ class FastEngine:
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.refresh_all(n, self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.W // 2)
+        K.add_all(n, self.dy, self.cs)
 
     # -- the engine interface ----------------------------------------------
 
@@ -72,7 +72,7 @@ class FastEngine:
     def relax(self, max_sweeps):
         self.relax_id += 1
         moves, sweeps, self.n_moved = K.relax(
-            self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.H,
+            self.owner, self.dx, self.dy, self.ds, self.cs, self.W, self.H,
             0 if max_sweeps is None else max_sweeps, self.rng, self.buf,
             self.mark, self.relax_id, self.moved)
         return moves, sweeps
@@ -86,8 +86,8 @@ class FastEngine:
         if top >= self.H:
             self._untag(n)
             raise LatticeOverflow(k, self.H, top + 1)
-        K.lift(self.owner, self.dx, self.dy, self.ds, self.mv, self.W, self.H, self.xc, yc,
-               self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n, self.stamp, k)
+        K.lift(self.owner, self.dx, self.dy, self.ds, self.cs, self.W, self.H, self.xc, yc,
+               self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
         self.n_cluster = n
         self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
         moves, sweeps = self.relax(max_sweeps)

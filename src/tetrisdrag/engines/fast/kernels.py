@@ -6,13 +6,15 @@ Layout (shared by every kernel):
   ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``);
   a dimer id, ``FREE`` or ``OBJECT``.
 - ``dx, dy, ds``: int32 lower site and leaning of each dimer, by id.
-- the movable set ``mv = (mflag, mnext, mprev, mhead, mcount, rowbits, mtot)``:
-  ``mflag[d]`` is 1 iff dimer ``d`` is movable now.  The movable dimers of
-  each row form a doubly linked list (``mhead[row]``, ``mnext``, ``mprev``),
-  ``mcount[row]`` counts them, ``rowbits`` has bit ``row`` set iff the row has
-  any, and ``mtot[0]`` is the total.  The set is kept exact after every
-  change of occupancy by rechecking only the dimers that need a changed site,
-  so a relaxation costs what it moves, not what the lattice holds.
+- the candidates ``cs = (cflag, cnext, cprev, chead, ccount, rowbits, ctot)``:
+  a superset of the movable dimers, bucketed by row.  ``cflag[d]`` is 1 iff
+  ``d`` is a candidate; each row's candidates form a doubly linked list
+  (``chead[row]``, ``cnext``, ``cprev``), ``ccount[row]`` counts them,
+  ``rowbits`` has bit ``row`` set iff the row has any, ``ctot[0]`` is the total.
+  A dimer can only become movable when one of the sites it needs becomes free
+  or when it moves itself, so exactly those dimers are added; a sweep checks
+  a row's candidates when it reaches the row and drops those that cannot move.
+  A relaxation so costs what it moves, not what the lattice holds.
 
 Semantics are MODEL.md's to the last random draw; see
 :mod:`tetrisdrag.engines.reference` for the literal reading.
@@ -76,76 +78,82 @@ def shuffle(a, n, rng):
         a[j] = t
 
 
-# -- the movable set ------------------------------------------------------------
+# -- the candidates ----------------------------------------------------------------
 
 @leaf
-def _link(d, row, mv):
-    mflag, mnext, mprev, mhead, mcount, rowbits, mtot = mv
-    mflag[d] = 1
-    head = mhead[row]
-    mprev[d] = -1
-    mnext[d] = head
+def add_candidate(d, row, cs):
+    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
+    if cflag[d]:
+        return
+    cflag[d] = 1
+    head = chead[row]
+    cprev[d] = -1
+    cnext[d] = head
     if head >= 0:
-        mprev[head] = d
-    mhead[row] = d
-    mcount[row] += 1
-    if mcount[row] == 1:
+        cprev[head] = d
+    chead[row] = d
+    ccount[row] += 1
+    if ccount[row] == 1:
         rowbits[row >> 6] |= U1 << np.uint64(row & 63)
-    mtot[0] += 1
+    ctot[0] += 1
 
 
 @leaf
-def _unlink(d, row, mv):
-    mflag, mnext, mprev, mhead, mcount, rowbits, mtot = mv
-    mflag[d] = 0
-    p, n = mprev[d], mnext[d]
+def remove_candidate(d, row, cs):
+    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
+    cflag[d] = 0
+    p, n = cprev[d], cnext[d]
     if p >= 0:
-        mnext[p] = n
+        cnext[p] = n
     else:
-        mhead[row] = n
+        chead[row] = n
     if n >= 0:
-        mprev[n] = p
-    mcount[row] -= 1
-    if mcount[row] == 0:
+        cprev[n] = p
+    ccount[row] -= 1
+    if ccount[row] == 0:
         rowbits[row >> 6] &= ~(U1 << np.uint64(row & 63))
-    mtot[0] -= 1
+    ctot[0] -= 1
 
 
 @leaf
-def refresh(d, owner, dx, dy, ds, mv, W, W2):
-    """Bring ``mflag[d]`` up to date with the occupancy."""
-    movable = first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE
-    if movable and not mv[0][d]:
-        _link(d, dy[d], mv)
-    elif not movable and mv[0][d]:
-        _unlink(d, dy[d], mv)
+def _take_row(row, cs):
+    """Empty ``row``'s list; return its old head: the caller walks it with ``cnext``
+    and clears each ``cflag``."""
+    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
+    head = chead[row]
+    chead[row] = -1
+    ctot[0] -= ccount[row]
+    ccount[row] = 0
+    rowbits[row >> 6] &= ~(U1 << np.uint64(row & 63))
+    return head
 
 
-# Lower sites of the dimers that need site (a, b): see refresh_around.
+# Lower sites of the dimers that need site (a, b): see freed.
 NEED_DX = (0, -1, 1, -2, 2)
 NEED_DY = (2, 1, 1, 0, 0)
 
 
 @nogc
-def refresh_around(a, b, owner, dx, dy, ds, mv, W, W2, H):
-    """Recheck every dimer that needs site ``(a, b)`` for one of its moves.
+def freed(a, b, owner, dy, cs, W, W2, H):
+    """Site ``(a, b)`` became free: every dimer that needs it becomes a candidate.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
-    ``(a, b+2)``, ``(a±1, b+1)`` or ``(a±2, b)``.
+    ``(a, b+2)``, ``(a±1, b+1)`` or ``(a±2, b)``.  (Whatever covers one of
+    those sites is added: a superset is all the candidates need to be.)
     """
     for i in range(5):
         y = b + NEED_DY[i]
         if y < H:
             o = owner[site(a + NEED_DX[i], y, W, W2)]
             if o >= 0:
-                refresh(o, owner, dx, dy, ds, mv, W, W2)
+                add_candidate(o, dy[o], cs)
 
 
 @nogc
-def refresh_all(n, owner, dx, dy, ds, mv, W, W2):
+def add_all(n, dy, cs):
     for d in range(n):
-        refresh(d, owner, dx, dy, ds, mv, W, W2)
+        add_candidate(d, dy[d], cs)
 
 
 @nogc
@@ -227,10 +235,11 @@ def _set_dimer(d, x, y, value, owner, ds, W, W2):
 
 
 @nogc
-def apply_move(d, code, owner, dx, dy, ds, mv, W, W2, H):
-    """Move dimer ``d`` (movable, so in the set) and recheck what it touched."""
+def apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H):
+    """Move dimer ``d`` by its first allowed move ``code``."""
     x, y, s = dx[d], dy[d], ds[d]
-    _unlink(d, y, mv)
+    if cs[0][d]:  # re-added to its row by an earlier move of this row: it leaves the row
+        remove_candidate(d, y, cs)
     _set_dimer(d, x, y, FREE, owner, ds, W, W2)
     if code == DROP:
         nx, ny = x, y - 2
@@ -240,16 +249,10 @@ def apply_move(d, code, owner, dx, dy, ds, mv, W, W2, H):
         nx, ny = wrap(x + s, W), y - 1
     dx[d], dy[d] = nx, ny
     _set_dimer(d, nx, ny, d, owner, ds, W, W2)
-    refresh(d, owner, dx, dy, ds, mv, W, W2)
-    # Only sites whose occupancy changed can change anyone's movability.
-    if code == ALONG:  # the lower site stays covered: it becomes the upper one
-        refresh_around(x + s, y + 1, owner, dx, dy, ds, mv, W, W2, H)
-        refresh_around(x - s, y - 1, owner, dx, dy, ds, mv, W, W2, H)
-    else:
-        refresh_around(x, y, owner, dx, dy, ds, mv, W, W2, H)
-        refresh_around(x + s, y + 1, owner, dx, dy, ds, mv, W, W2, H)
-        refresh_around(nx, ny, owner, dx, dy, ds, mv, W, W2, H)
-        refresh_around(nx + s, ny + 1, owner, dx, dy, ds, mv, W, W2, H)
+    add_candidate(d, ny, cs)
+    freed(x + s, y + 1, owner, dy, cs, W, W2, H)
+    if code != ALONG:  # sliding along, the old lower site becomes the new upper one
+        freed(x, y, owner, dy, cs, W, W2, H)
 
 
 @nogc
@@ -286,36 +289,38 @@ def _sift(a, root, end):
 
 
 @nogc
-def relax(owner, dx, dy, ds, mv, W, H, max_sweeps, rng, buf, mark, mark_id, moved):
-    """Sweeps until stable or ``max_sweeps`` (<= 0: no cap).
+def relax(owner, dx, dy, ds, cs, W, H, max_sweeps, rng, buf, mark, mark_id, moved):
+    """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
     Returns ``(moves, sweeps, n_moved)``; ``moved[:n_moved]`` lists the dimers
     moved at least once, each once (``mark[d] == mark_id`` marks them).
     """
     W2 = W // 2
-    mhead, mnext, mflag, rowbits, mtot = mv[3], mv[1], mv[0], mv[5], mv[6]
+    cflag, cnext, rowbits, ctot = cs[0], cs[1], cs[5], cs[6]
     moves = 0
     sweeps = 0
     n_moved = 0
-    while mtot[0] > 0 and (max_sweeps <= 0 or sweeps < max_sweeps):
+    while ctot[0] > 0 and (max_sweeps <= 0 or sweeps < max_sweeps):
         applied = 0
         y = next_row(rowbits, 0, H)
         while y >= 0:
             m = 0
-            d = mhead[y]
-            while d >= 0:  # M: this row's movable dimers, ascending x
-                buf[m] = dx[d]
-                m += 1
-                d = mnext[d]
+            d = _take_row(y, cs)
+            while d >= 0:  # M: the row's movable dimers, by ascending x
+                cflag[d] = 0
+                if first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE:
+                    buf[m] = dx[d]
+                    m += 1
+                d = cnext[d]
             _sort(buf, m)
             for i in range(m):
                 buf[i] = owner[y * W2 + (buf[i] >> 1)]
             shuffle(buf, m, rng)
             for i in range(m):
                 d = buf[i]
-                if mflag[d]:
-                    code = first_move(owner, dx[d], dy[d], ds[d], W, W2)
-                    apply_move(d, code, owner, dx, dy, ds, mv, W, W2, H)
+                code = first_move(owner, dx[d], dy[d], ds[d], W, W2)
+                if code != NO_MOVE:
+                    apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H)
                     applied += 1
                     if mark[d] != mark_id:
                         mark[d] = mark_id
@@ -375,37 +380,18 @@ def lift_top(dy, cluster, n, yc, obj_top, push_y):
 
 
 @nogc
-def _moved_before(x, y, owner, stamp, stamp_id, W, W2, H, push_x, push_y):
-    """After a lift: was ``(x, y)`` covered by something that then moved?"""
-    ty = y + push_y
-    if ty >= H:
-        return False
-    o = owner[site(x + push_x, ty, W, W2)]
-    return o == OBJECT or (o >= 0 and stamp[o] == stamp_id)
-
-
-@nogc
-def _refresh_if_changed(x, y, owner, dx, dy, ds, mv, stamp, stamp_id, W, W2, H, px, py):
-    o = owner[site(x, y, W, W2)]
-    covered_before = (o >= 0 and stamp[o] != stamp_id) or \
-        _moved_before(x, y, owner, stamp, stamp_id, W, W2, H, px, py)
-    if covered_before != (o != FREE):
-        refresh_around(x, y, owner, dx, dy, ds, mv, W, W2, H)
-
-
-@nogc
-def lift(owner, dx, dy, ds, mv, W, H, xc, yc, freed_off, new_off, push_x, push_y,
-         cluster, n, stamp, stamp_id):
+def lift(owner, dx, dy, ds, cs, W, H, xc, yc, freed_off, new_off, push_x, push_y,
+         cluster, n):
     """Move the object and the tagged cluster by the push vector, all at once.
 
     The object is kept as its edges: ``freed_off`` (``O \\ (O + push)``) and
     ``new_off`` (``(O + push) \\ O``), offsets from the old centre.
     """
     W2 = W // 2
-    for i in range(n):  # their rows change: leave the movable lists first
+    for i in range(n):  # their rows change: leave the candidate lists first
         d = cluster[i]
-        if mv[0][d]:
-            _unlink(d, dy[d], mv)
+        if cs[0][d]:
+            remove_candidate(d, dy[d], cs)
         _set_dimer(d, dx[d], dy[d], FREE, owner, ds, W, W2)
     for i in range(freed_off.shape[0]):
         owner[site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)] = FREE
@@ -414,20 +400,17 @@ def lift(owner, dx, dy, ds, mv, W, H, xc, yc, freed_off, new_off, push_x, push_y
         dx[d] = wrap(dx[d] + push_x, W)
         dy[d] += push_y
         _set_dimer(d, dx[d], dy[d], d, owner, ds, W, W2)
+        add_candidate(d, dy[d], cs)
     for i in range(new_off.shape[0]):
         owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
-    for i in range(n):
-        refresh(cluster[i], owner, dx, dy, ds, mv, W, W2)
-    # Interior sites stay covered; recheck around those that changed.
+    # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
         d = cluster[i]
         for k in range(2):
-            x, y = dx[d] + k * ds[d], dy[d] + k
-            _refresh_if_changed(x, y, owner, dx, dy, ds, mv, stamp, stamp_id, W, W2, H,
-                                push_x, push_y)
-            _refresh_if_changed(x - push_x, y - push_y, owner, dx, dy, ds, mv, stamp, stamp_id,
-                                W, W2, H, push_x, push_y)
-    for edge in (freed_off, new_off):
-        for i in range(edge.shape[0]):
-            _refresh_if_changed(xc + edge[i, 0], yc + edge[i, 1], owner, dx, dy, ds, mv,
-                                stamp, stamp_id, W, W2, H, push_x, push_y)
+            x, y = dx[d] + k * ds[d] - push_x, dy[d] + k - push_y
+            if owner[site(x, y, W, W2)] == FREE:
+                freed(x, y, owner, dy, cs, W, W2, H)
+    for i in range(freed_off.shape[0]):
+        x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
+        if owner[site(x, y, W, W2)] == FREE:
+            freed(x, y, owner, dy, cs, W, W2, H)
