@@ -274,8 +274,17 @@ def cmd_run(args) -> int:
     bar = progress_bar(sim.expected_steps(), "withdrawal", quiet=quiet)
     bar.update(sim.k)
     error = None
+    # The picture shows the bed mid-withdrawal, where the lifted wedge is clearest.
+    picture_k = max(sim.expected_steps() // 2 - 1, 0)
+    picture = {}
+
+    def on_step(rec):
+        bar.update(1)
+        if png is not None and rec.k == picture_k:
+            picture["state"] = sim.state
+
     try:
-        _drive(sim, args, lambda r: bar.update(1))
+        _drive(sim, args, on_step)
     except LatticeOverflow as e:
         error = e
     finally:
@@ -284,7 +293,10 @@ def cmd_run(args) -> int:
     write_results(out, sim, wall_time_s=wall, extras=sim.observers, error=error)
     if png is not None:
         from .plot import save_snapshot
-        save_snapshot(sim.state, png)
+        state = picture.get("state", sim.state)
+        k = picture_k if "state" in picture else sim.k - 1
+        save_snapshot(state, png, title=f"W={sim.params.W} H0={sim.params.H0} D={sim.params.D} "
+                                        f"seed={sim.params.seed}: after step {k}")
     if not quiet:
         from .summary import summary
         print(summary(sim, wall))

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import FALL_MOVES, FREE, OBJECT, PUSH, TetrisError, diamond_offsets
+from .model import FALL_MOVES, FREE, OBJECT, PUSH, TetrisError, diamond_offsets, object_edges
 
 
 class InvariantViolation(TetrisError, AssertionError):
@@ -28,12 +28,15 @@ OBJECT_SHAPE = "the object is exactly the diamond at its current yc"
 FORCE = "F >= 0, and F = 0 whenever the object's newly occupied sites are all free"
 
 
-def check(state, n_dimers=None, uncapped=True, F=None, newly_free=None):
+def check(state, grid=None, n_dimers=None, uncapped=True, F=None, newly_free=None):
     """Raise :class:`InvariantViolation` unless every invariant holds.
 
     Parameters
     ----------
     state : tetrisdrag.simulation.State
+    grid : ndarray, optional
+        The engine's own ``(H, W)`` occupancy grid (``engine.occupancy()``),
+        checked against the dimer arrays; default ``state.occupancy()``.
     n_dimers : int, optional
         The count after deposition.
     uncapped : bool
@@ -47,7 +50,7 @@ def check(state, n_dimers=None, uncapped=True, F=None, newly_free=None):
     if n_dimers is not None and state.n_dimers != n_dimers:
         raise InvariantViolation(DIMER_COUNT, f"{state.n_dimers} dimers, {n_dimers} after deposition")
     _check_sites(state)
-    grid = state.occupancy()
+    grid = state.occupancy() if grid is None else grid
     _check_grid(state, grid)
     if uncapped:
         movable = movable_mask(state.x, state.y, state.s, grid, W)
@@ -119,16 +122,8 @@ def movable_mask(x, y, s, grid, W):
     return movable
 
 
-def newly_occupied_all_free(state) -> bool:
-    """Whether the sites ``(O + PUSH) \\ O`` are all free now (for the force invariant)."""
-    off = diamond_offsets(state.D)
-    have = {tuple(o) for o in off.tolist()}
-    grid = state.occupancy()
-    for dx, dy in off.tolist():
-        t = (dx + PUSH[0], dy + PUSH[1])
-        if t in have:
-            continue
-        y = state.yc + t[1]
-        if y >= state.H or grid[y, (state.xc + t[0]) % state.W] != FREE:
-            return False
-    return True
+def newly_occupied_all_free(state, grid) -> bool:
+    """Whether the sites ``(O + PUSH) \\ O`` are all free in ``grid`` (the force invariant)."""
+    new = object_edges(diamond_offsets(state.D), PUSH)[1]
+    x, y = (state.xc + new[:, 0]) % state.W, state.yc + new[:, 1]
+    return bool(np.all(y < state.H) and np.all(grid[y, x] == FREE))

@@ -55,24 +55,22 @@ class LatticeOverflow(TetrisError):
         The step that overflowed; it changed nothing.
     needed_H : int
         The smallest ``H`` that would have held this step.
+    safe_H : int or None
+        An ``H`` that no later step can overflow either: lifted material rises
+        by the push, 2 rows a step, and nothing else rises; and the run does
+        not depend on ``H`` otherwise.
     """
 
-    def __init__(self, k: int, H: int, needed_H: int):
-        self.k, self.H, self.needed_H = k, H, needed_H
-        super().__init__(
-            f"step {k}: the lifted material would reach row {needed_H - 1} but the "
-            f"lattice has rows 0..{H - 1}; rerun with --H {suggest_H_after_overflow(H, needed_H)} "
-            f"(at least {needed_H})"
-        )
+    def __init__(self, k: int, H: int, needed_H: int, safe_H: int | None = None):
+        self.k, self.H, self.needed_H, self.safe_H = k, H, needed_H, safe_H
+        fix = (f"rerun with --H {safe_H} (enough for the whole run)" if safe_H else
+               f"rerun with a taller lattice, at least --H {needed_H}")
+        super().__init__(f"step {k}: the lifted material would reach row {needed_H - 1} but the "
+                         f"lattice has rows 0..{H - 1}; {fix}")
 
 
 class WrapWarning(UserWarning):
     """``W < H0 + 4D``: the lifted wedge may reach around the periodic boundary."""
-
-
-def suggest_H_after_overflow(H: int, needed_H: int) -> int:
-    """A height that leaves the same margin again: the heave keeps growing."""
-    return max(needed_H, H) + max(16, (needed_H - H) + H // 4)
 
 
 def default_H(H0: int, D: int) -> int:

@@ -21,7 +21,7 @@ import numpy as np
 
 from . import invariants
 from .engines import engine_class
-from .model import LatticeOverflow, Params, diamond_offsets
+from .model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, diamond_offsets
 from .rng import make_rng
 
 RECORD_FIELDS = ("k", "yc", "z", "F", "moves", "sweeps")
@@ -80,7 +80,7 @@ class StepRecords:
 
 @dataclass(frozen=True)
 class State:
-    """A read-only view of the configuration.
+    """A snapshot of the configuration: copies, unaffected by later steps.
 
     Attributes
     ----------
@@ -116,13 +116,20 @@ class State:
         return np.stack([(self.xc + off[:, 0]) % self.W, self.yc + off[:, 1]], axis=1)
 
     def occupancy(self) -> np.ndarray:
-        """``(H, W)`` int32 grid as the engine holds it.
+        """``(H, W)`` int32 grid of what covers each site, from these arrays.
 
-        Values: dimer id, ``FREE`` (-1), ``OBJECT`` (-2), ``NOT_A_SITE`` (-3).
+        Values: dimer id, ``FREE`` (-1), ``OBJECT`` (-2), ``NOT_A_SITE`` (-3)
+        (constants in :mod:`tetrisdrag.model`).
         """
-        return self._grid()
-
-    _grid: object = field(default=None, repr=False, compare=False)
+        grid = np.full((self.H, self.W), FREE, dtype=np.int32)
+        grid[0::2, 1::2] = NOT_A_SITE
+        grid[1::2, 0::2] = NOT_A_SITE
+        ids = np.arange(self.n_dimers, dtype=np.int32)
+        grid[self.y, self.x] = ids
+        grid[self.y + 1, (self.x + self.s) % self.W] = ids
+        o = self.object_sites()
+        grid[o[:, 1], o[:, 0]] = OBJECT
+        return grid
 
 
 class Simulation:
@@ -186,8 +193,12 @@ class Simulation:
         if self.finished:
             raise RuntimeError("the run has ended; nothing more to step")
         k = self.k
-        free_before = invariants.newly_occupied_all_free(self.state) if self.check else None
-        yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
+        free_before = invariants.newly_occupied_all_free(self.state, self._engine.occupancy()) \
+            if self.check else None
+        try:
+            yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
+        except LatticeOverflow as e:
+            raise LatticeOverflow(k, e.H, e.needed_H, self._safe_H(k, e.needed_H)) from None
         rec = StepRecord(k, yc, z, F, moves, sweeps)
         self.records.append(rec)
         steps = self.params.steps
@@ -198,6 +209,15 @@ class Simulation:
         for obs in self.observers:
             obs.update(self, rec)
         return rec
+
+    def _safe_H(self, k: int, needed_H: int) -> int:
+        """A height no step of this run can overflow (see LatticeOverflow.safe_H)."""
+        p = self.params
+        y_bot = self._engine.yc + 2 - p.D  # after step k's move
+        left = 0 if y_bot > self.h_s else math.floor((self.h_s - y_bot) / 2) + 1
+        if p.steps is not None:
+            left = min(left, p.steps - k - 1)
+        return max(needed_H, p.H) + 2 * left
 
     def run(self, progress=None, on_step=None) -> StepRecords:
         """Settle if needed, then step until the run ends (MODEL.md section 7).
@@ -233,7 +253,7 @@ class Simulation:
         e = self._engine
         return State(x, y, s, int(e.xc), int(e.yc), self.params.D, self.params.W,
                      self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
-                     np.asarray(e.last_moved, dtype=np.int64), e.occupancy)
+                     np.asarray(e.last_moved, dtype=np.int64))
 
     @property
     def h_s(self) -> float:
@@ -261,5 +281,6 @@ class Simulation:
         ``F`` and ``newly_free`` (were the object's newly occupied sites all free
         before the step) check the force invariant of the step just made.
         """
-        invariants.check(self.state, n_dimers=self.settled.n_dimers if self.settled else None,
+        invariants.check(self.state, grid=self._engine.occupancy(),
+                         n_dimers=self.settled.n_dimers if self.settled else None,
                          uncapped=uncapped, F=F, newly_free=newly_free)

@@ -128,26 +128,28 @@ def _take_row(row, cs):
     return head
 
 
-# Lower sites of the dimers that need site (a, b): see freed.
+# The dimers that need site (a, b) have their lower site at (a + NEED_DX[i],
+# b + NEED_DY[i]) and, where NEED_S[i] is not 0, that leaning (see freed).
 NEED_DX = (0, -1, 1, -2, 2)
 NEED_DY = (2, 1, 1, 0, 0)
+NEED_S = (0, 0, 0, 1, -1)
 
 
 @nogc
-def freed(a, b, owner, dy, cs, W, W2, H):
+def freed(a, b, owner, dx, dy, ds, cs, W, W2, H):
     """Site ``(a, b)`` became free: every dimer that needs it becomes a candidate.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
-    ``(a, b+2)``, ``(a±1, b+1)`` or ``(a±2, b)``.  (Whatever covers one of
-    those sites is added: a superset is all the candidates need to be.)
+    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.
     """
     for i in range(5):
         y = b + NEED_DY[i]
         if y < H:
-            o = owner[site(a + NEED_DX[i], y, W, W2)]
-            if o >= 0:
-                add_candidate(o, dy[o], cs)
+            x = wrap(a + NEED_DX[i], W)
+            o = owner[site(x, y, W, W2)]
+            if o >= 0 and dy[o] == y and dx[o] == x and (NEED_S[i] == 0 or ds[o] == NEED_S[i]):
+                add_candidate(o, y, cs)
 
 
 @nogc
@@ -250,9 +252,9 @@ def apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H):
     dx[d], dy[d] = nx, ny
     _set_dimer(d, nx, ny, d, owner, ds, W, W2)
     add_candidate(d, ny, cs)
-    freed(x + s, y + 1, owner, dy, cs, W, W2, H)
+    freed(x + s, y + 1, owner, dx, dy, ds, cs, W, W2, H)
     if code != ALONG:  # sliding along, the old lower site becomes the new upper one
-        freed(x, y, owner, dy, cs, W, W2, H)
+        freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
 
 
 @nogc
@@ -409,8 +411,8 @@ def lift(owner, dx, dy, ds, cs, W, H, xc, yc, freed_off, new_off, push_x, push_y
         for k in range(2):
             x, y = dx[d] + k * ds[d] - push_x, dy[d] + k - push_y
             if owner[site(x, y, W, W2)] == FREE:
-                freed(x, y, owner, dy, cs, W, W2, H)
+                freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
         if owner[site(x, y, W, W2)] == FREE:
-            freed(x, y, owner, dy, cs, W, W2, H)
+            freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
