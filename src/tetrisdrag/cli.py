@@ -239,19 +239,6 @@ def _output_paths(opts, params, no_png):
     return out, png
 
 
-def _attach_observers(sim, opts):
-    from . import observables
-    if opts.get("interface"):
-        sim.attach(observables.InterfaceProfile())
-    if opts.get("tracers"):
-        nx, ny = opts["tracers"]
-        sim.attach(observables.Tracers(observables.Tracers.on_grid(sim, nx, ny)))
-    if opts.get("snapshot_every"):
-        if opts["snapshot_every"] < 1:
-            raise UserError(f"--snapshot-every must be >= 1, got {opts['snapshot_every']}")
-        sim.attach(observables.Snapshots(opts["snapshot_every"]))
-
-
 def cmd_run(args) -> int:
     from .io import write_results
     from .progress import progress_bar
@@ -270,7 +257,13 @@ def cmd_run(args) -> int:
     out, png = _output_paths(opts, sim.params, args.no_png)
     sim.settle()
     if not args.resume:
-        _attach_observers(sim, opts)
+        from .runner import RunSpec, attach_observers
+        try:
+            spec = RunSpec(sim.params, interface=bool(opts.get("interface")),
+                           tracers=opts.get("tracers"), snapshot_every=opts.get("snapshot_every"))
+        except ValueError as e:
+            raise UserError(str(e)) from None
+        attach_observers(sim, spec)
     bar = progress_bar(sim.expected_steps(), "withdrawal", quiet=quiet)
     bar.update(sim.k)
     error = None
