@@ -70,6 +70,10 @@ def _rebuild_observer(name: str, state: dict):
         return observables.Tracers(state["ids"])
     if name == "Snapshots":
         return observables.Snapshots(int(state["every"]))
+    if name == "SurfaceProfile":
+        return observables.SurfaceProfile()
+    if name == "WakeVoid":
+        return observables.WakeVoid(int(state["depth"]))
     raise CheckpointError(f"the checkpoint has an observer of unknown class {name!r}")
 
 

@@ -94,6 +94,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="record the lifted cluster's interface profile every step")
     run.add_argument("--tracers", type=_tracer_grid, metavar="NXxNY",
                      help="record tracks of dimers picked on an NX by NY grid")
+    run.add_argument("--surface", action="store_true", default=None,
+                     help="record the free-surface height of every column every step (heave)")
+    run.add_argument("--wake", action="store_true", default=None,
+                     help="record the void in the object's wake every step (stick-slip)")
     run.add_argument("--snapshot-every", dest="snapshot_every", type=int, metavar="N",
                      help="store the full configuration every N steps")
     run.add_argument("-q", "--quiet", action="store_true", default=None,
@@ -215,7 +219,7 @@ def cmd_trace(args) -> int:
 # -- run -----------------------------------------------------------------------------
 
 RUN_KEYS = PARAM_KEYS + ("engine", "check", "output", "png", "interface", "tracers",
-                         "snapshot_every", "quiet")
+                         "snapshot_every", "surface", "wake", "quiet")
 
 
 def _run_options(args) -> dict:
@@ -260,7 +264,8 @@ def cmd_run(args) -> int:
         from .runner import RunSpec, attach_observers
         try:
             spec = RunSpec(sim.params, interface=bool(opts.get("interface")),
-                           tracers=opts.get("tracers"), snapshot_every=opts.get("snapshot_every"))
+                           tracers=opts.get("tracers"), snapshot_every=opts.get("snapshot_every"),
+                           surface=bool(opts.get("surface")), wake=bool(opts.get("wake")))
         except ValueError as e:
             raise UserError(str(e)) from None
         attach_observers(sim, spec)

@@ -79,6 +79,8 @@ KEYS = {
     "interface": _BOOL,
     "tracers": ("a positive integer or a list of two of them", _tracers, "[8, 6]"),
     "snapshot_every": ("a positive integer", _positive, "10"),
+    "surface": _BOOL,
+    "wake": _BOOL,
     "quiet": _BOOL,
 }
 

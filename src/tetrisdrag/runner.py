@@ -32,6 +32,10 @@ class RunSpec:
         Record :class:`~tetrisdrag.observables.Tracers` on an ``nx`` by ``ny`` grid.
     snapshot_every : int or None
         Record :class:`~tetrisdrag.observables.Snapshots` every N steps.
+    surface : bool
+        Record :class:`~tetrisdrag.observables.SurfaceProfile` (the heave).
+    wake : bool
+        Record :class:`~tetrisdrag.observables.WakeVoid` (stick-slip).
     """
 
     params: Params
@@ -40,6 +44,8 @@ class RunSpec:
     interface: bool = False
     tracers: tuple[int, int] | None = None
     snapshot_every: int | None = None
+    surface: bool = False
+    wake: bool = False
 
     def __post_init__(self):
         if self.snapshot_every is not None and self.snapshot_every < 1:
@@ -65,6 +71,10 @@ def attach_observers(sim: Simulation, spec: RunSpec):
         sim.attach(observables.Tracers(observables.Tracers.on_grid(sim, *spec.tracers)))
     if spec.snapshot_every:
         sim.attach(observables.Snapshots(spec.snapshot_every))
+    if spec.surface:
+        sim.attach(observables.SurfaceProfile())
+    if spec.wake:
+        sim.attach(observables.WakeVoid())
 
 
 def run_to_file(spec: RunSpec, path, on_step=None) -> RunOutcome:

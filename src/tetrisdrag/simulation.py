@@ -255,6 +255,35 @@ class Simulation:
                      self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
                      np.asarray(e.last_moved, dtype=np.int64))
 
+    # Cheap reads for observers: each costs what it returns, not the lattice.
+
+    @property
+    def last_cluster(self) -> np.ndarray:
+        """Sorted ids of the dimers lifted in the last step."""
+        return np.asarray(self._engine.last_cluster, dtype=np.int64)
+
+    @property
+    def last_moved(self) -> np.ndarray:
+        """Sorted ids of the dimers moved in the last relaxation."""
+        return np.asarray(self._engine.last_moved, dtype=np.int64)
+
+    @property
+    def object_center(self) -> tuple[int, int]:
+        return int(self._engine.xc), int(self._engine.yc)
+
+    def positions(self, ids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``x, y, s`` of the dimers ``ids`` now."""
+        return self._engine.positions(np.asarray(ids, dtype=np.int64))
+
+    def window(self, x0: int, x1: int, y0: int, y1: int) -> np.ndarray:
+        """The occupancy of columns ``x0 <= x < x1`` (periodic) and rows ``y0 <= y < y1``."""
+        y0, y1 = max(y0, 0), min(y1, self.params.H)
+        return self._engine.occupancy((x0, x1, y0, y1))
+
+    def column_tops(self, cols, start) -> np.ndarray:
+        """Per column: 1 + its highest row ``<= start`` covered by a dimer (0 if none)."""
+        return self._engine.column_tops(cols, start)
+
     @property
     def h_s(self) -> float:
         return self.settled.h_s

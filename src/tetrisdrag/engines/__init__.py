@@ -13,8 +13,11 @@ bit for bit on either:
     the state;
 ``load(x, y, s, yc, h_s, last_cluster=(), last_moved=())``
     replaces the configuration (checkpoints).
-``occupancy() -> (H, W) int32 grid``
-    what covers each site, from the engine's own bookkeeping.
+``occupancy(window=None) -> int32 grid``
+    what covers each site, from the engine's own bookkeeping; ``window =
+    (x0, x1, y0, y1)`` (columns periodic) for a part of it, at its cost;
+``positions(ids) -> (x, y, s)``, ``column_tops(cols, start)``
+    cheap reads for observers: a step must not cost the lattice's area.
 """
 
 from __future__ import annotations

@@ -192,14 +192,29 @@ class ReferenceEngine:
         a = np.array(self.dimers, dtype=np.int32).reshape(-1, 3)
         return a[:, 0].copy(), a[:, 1].copy(), a[:, 2].copy()
 
-    def occupancy(self):
-        """``(H, W)`` grid of what covers each site (see :mod:`tetrisdrag.model`)."""
-        grid = np.full((self.H, self.W), FREE, dtype=np.int32)
-        for y in range(self.H):
-            grid[y, (y + 1) % 2::2] = NOT_A_SITE
-        for (x, y), d in self.occ.items():
-            grid[y, x] = d
+    def positions(self, ids):
+        """``x, y, s`` of the dimers ``ids``."""
+        a = np.array([self.dimers[d] for d in ids], dtype=np.int32).reshape(-1, 3)
+        return a[:, 0], a[:, 1], a[:, 2]
+
+    def occupancy(self, window=None):
+        """Grid of what covers each site (see :mod:`tetrisdrag.model`).
+
+        ``window = (x0, x1, y0, y1)``: columns ``x0 <= x < x1`` (periodic), rows
+        ``y0 <= y < y1``; default the whole lattice.
+        """
+        x0, x1, y0, y1 = (0, self.W, 0, self.H) if window is None else window
+        grid = np.empty((y1 - y0, x1 - x0), dtype=np.int32)
+        for j, y in enumerate(range(y0, y1)):
+            for i, x in enumerate(range(x0, x1)):
+                grid[j, i] = NOT_A_SITE if (x + y) % 2 else self.occ.get((x % self.W, y), FREE)
         return grid
+
+    def column_tops(self, cols, start):
+        """Per column: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
+        return np.array([next((y + 1 for y in range(st, -1, -1)
+                               if self.occ.get((x, y), OBJECT) >= 0), 0)
+                         for x, st in zip(cols, start)], dtype=np.int64)
 
     def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
         """Replace the configuration (checkpoints; tests that corrupt a state)."""

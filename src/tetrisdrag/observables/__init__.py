@@ -20,6 +20,8 @@ True
 
 from .interface import InterfaceProfile
 from .snapshots import Snapshots
+from .surface import SurfaceProfile
 from .tracers import Tracers
+from .wake import WakeVoid
 
-__all__ = ["InterfaceProfile", "Snapshots", "Tracers"]
+__all__ = ["InterfaceProfile", "Snapshots", "SurfaceProfile", "Tracers", "WakeVoid"]

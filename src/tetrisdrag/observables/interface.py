@@ -46,15 +46,18 @@ class InterfaceProfile:
         self._rows = []
 
     def update(self, sim, record):
-        self._rows.append(self.profile(sim.state))
+        x, y, s = sim.positions(sim.last_cluster)
+        self._rows.append(self._profile(x, y, s, sim.object_center[0]))
 
     def profile(self, state) -> np.ndarray:
-        """``interface_y`` of the current state: ``2R + 1`` rows, -1 where none."""
+        """``interface_y`` of a state: ``2R + 1`` rows, -1 where none."""
         ids = state.last_cluster
-        x, y, s = state.x[ids], state.y[ids], state.s[ids]
+        return self._profile(state.x[ids], state.y[ids], state.s[ids], state.xc)
+
+    def _profile(self, x, y, s, xc) -> np.ndarray:
         cols = np.concatenate([x, (x + s) % self.W]).astype(np.int64)
         rows = np.concatenate([y, y + 1]).astype(np.int64)
-        r = (cols - state.xc + self.W // 2) % self.W - self.W // 2
+        r = (cols - xc + self.W // 2) % self.W - self.W // 2
         near = np.abs(r) <= self.R
         lowest = np.full(2 * self.R + 1, np.iinfo(np.int64).max)
         np.minimum.at(lowest, r[near] + self.R, rows[near])

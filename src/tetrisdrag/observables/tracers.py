@@ -59,9 +59,9 @@ class Tracers:
         self._x, self._y = [], []
 
     def update(self, sim, record):
-        st = sim.state
-        self._x.append(st.x[self.ids])
-        self._y.append(st.y[self.ids])
+        x, y, _ = sim.positions(self.ids)
+        self._x.append(x)
+        self._y.append(y)
 
     def to_dataset(self) -> xr.Dataset:
         n = len(self.ids)

@@ -108,13 +108,21 @@ class FastEngine:
     def configuration(self):
         return self.dx.copy(), self.dy.copy(), self.ds.copy()
 
-    def occupancy(self):
+    def positions(self, ids):
+        return self.dx[ids], self.dy[ids], self.ds[ids]
+
+    def occupancy(self, window=None):
         W, H = self.W, self.H
-        grid = np.full((H, W), NOT_A_SITE, dtype=np.int32)
-        own = self.owner.reshape(H, W // 2)
-        grid[0::2, 0::2] = own[0::2]
-        grid[1::2, 1::2] = own[1::2]
+        x0, x1, y0, y1 = (0, W, 0, H) if window is None else window
+        ys = np.arange(y0, y1)[:, None]
+        xs = np.arange(x0, x1)[None, :] % W
+        grid = self.owner[ys * (W // 2) + xs // 2]
+        grid[(xs + ys) % 2 == 1] = NOT_A_SITE
         return grid
+
+    def column_tops(self, cols, start):
+        return K.column_tops_from(self.owner, self.W, np.asarray(cols, np.int64),
+                                  np.asarray(start, np.int64))
 
     def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
         self.yc, self.h_s = int(yc), float(h_s)

@@ -228,6 +228,22 @@ def column_tops(n, dx, dy, ds, W):
     return top
 
 
+@kernel
+def column_tops_from(owner, W, cols, start):
+    """Per column in ``cols``: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
+    W2 = W // 2
+    out = np.zeros(cols.shape[0], np.int64)
+    for i in range(cols.shape[0]):
+        x = cols[i]
+        y = start[i]
+        if (x + y) & 1:
+            y -= 1
+        while y >= 0 and owner[y * W2 + (x >> 1)] < 0:
+            y -= 2
+        out[i] = y + 1 if y >= 0 else 0
+    return out
+
+
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
 @leaf
