@@ -12,7 +12,14 @@ from . import kernels as K
 class FastEngine:
     """Event-driven engine over flat arrays; same runs as the reference, bit for bit.
 
-    Memory: 4 bytes a site (``owner``) and about 30 bytes a dimer.
+    Memory: 4 bytes a site (``owner``) and about 40 bytes a dimer.
+
+    Inside, dimers are numbered by their position after deposition (rows, then
+    columns), so that neighbours on the lattice are neighbours in memory: the
+    deposition's own order is shuffled within each row, which spreads a
+    step's work over memory in proportion to the width.  ``ext[i]`` is the
+    persistent id (deposition order, as in MODEL.md) of internal dimer ``i``;
+    everything this class returns speaks persistent ids.
     """
 
     name = "fast"
@@ -45,9 +52,15 @@ class FastEngine:
         self.owner[y * W2 + x // 2] = OBJECT
 
     def _trim(self):
-        """Size the per-dimer arrays to the dimers there are; build the movable set."""
+        """Size the per-dimer arrays to the dimers there are, renumber, add all candidates."""
         n, H = self.n, self.H
-        self.dx, self.dy, self.ds = (a[:n].copy() for a in (self.dx, self.dy, self.ds))
+        order = np.lexsort((self.dx[:n], self.dy[:n]))
+        self.ext = order.astype(np.int32)
+        self.int_of = np.empty(n, np.int32)
+        self.int_of[order] = np.arange(n, dtype=np.int32)
+        self.dx, self.dy, self.ds = (a[:n][order] for a in (self.dx, self.dy, self.ds))
+        covered = self.owner >= 0
+        self.owner[covered] = self.int_of[self.owner[covered]]
         self.cs = (np.zeros(n, np.uint8), np.full(n, -1, np.int32), np.full(n, -1, np.int32),
                    np.full(H, -1, np.int32), np.zeros(H, np.int32),
                    np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
@@ -99,17 +112,21 @@ class FastEngine:
 
     @property
     def last_cluster(self):
-        return np.sort(self.cluster[:self.n_cluster])
+        return np.sort(self.ext[self.cluster[:self.n_cluster]])
 
     @property
     def last_moved(self):
-        return np.sort(self.moved[:self.n_moved])
+        return np.sort(self.ext[self.moved[:self.n_moved]])
 
     def configuration(self):
-        return self.dx.copy(), self.dy.copy(), self.ds.copy()
+        out = tuple(np.empty(self.n, np.int32) for _ in range(3))
+        for a, internal in zip(out, (self.dx, self.dy, self.ds)):
+            a[self.ext] = internal
+        return out
 
     def positions(self, ids):
-        return self.dx[ids], self.dy[ids], self.ds[ids]
+        i = self.int_of[ids]
+        return self.dx[i], self.dy[i], self.ds[i]
 
     def occupancy(self, window=None):
         W, H = self.W, self.H
@@ -117,6 +134,8 @@ class FastEngine:
         ys = np.arange(y0, y1)[:, None]
         xs = np.arange(x0, x1)[None, :] % W
         grid = self.owner[ys * (W // 2) + xs // 2]
+        covered = grid >= 0
+        grid[covered] = self.ext[grid[covered]]
         grid[(xs + ys) % 2 == 1] = NOT_A_SITE
         return grid
 
@@ -133,5 +152,5 @@ class FastEngine:
         K.fill_owner(self.owner, self.n, self.dx, self.dy, self.ds, self.W)
         self._trim()
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
-        self.cluster[:self.n_cluster] = last_cluster
-        self.moved[:self.n_moved] = last_moved
+        self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]
+        self.moved[:self.n_moved] = self.int_of[np.asarray(last_moved, dtype=np.int64)]
