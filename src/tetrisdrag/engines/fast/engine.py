@@ -72,7 +72,7 @@ class FastEngine:
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.add_all(n, self.dy, self.cs)
+        K.add_movable(n, self.owner, self.dx, self.dy, self.ds, self.cs, self.W)
 
     # -- the engine interface ----------------------------------------------
 

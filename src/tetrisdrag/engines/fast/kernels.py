@@ -12,8 +12,9 @@ Layout (shared by every kernel):
   (``chead[row]``, ``cnext``, ``cprev``), ``ccount[row]`` counts them,
   ``rowbits`` has bit ``row`` set iff the row has any, ``ctot[0]`` is the total.
   A dimer can only become movable when one of the sites it needs becomes free
-  or when it moves itself, so exactly those dimers are added; a sweep checks
-  a row's candidates when it reaches the row and drops those that cannot move.
+  or when it moves itself, so only those dimers are checked and added if
+  movable then; a sweep checks a row's candidates again when it reaches the
+  row (other moves may have blocked them) and drops those that cannot move.
   A relaxation so costs what it moves, not what the lattice holds.
 
 Semantics are MODEL.md's to the last random draw; see
@@ -128,6 +129,14 @@ def _take_row(row, cs):
     return head
 
 
+@leaf
+def add_if_movable(d, owner, dx, dy, ds, cs, W, W2):
+    """Add ``d`` if it can move now; if it cannot, only a site it needs becoming
+    free (or its own move) can change that, and either adds it again."""
+    if not cs[0][d] and first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE:
+        add_candidate(d, dy[d], cs)
+
+
 # The dimers that need site (a, b) have their lower site at (a + NEED_DX[i],
 # b + NEED_DY[i]) and, where NEED_S[i] is not 0, that leaning (see freed).
 NEED_DX = (0, -1, 1, -2, 2)
@@ -149,13 +158,13 @@ def freed(a, b, owner, dx, dy, ds, cs, W, W2, H):
             x = wrap(a + NEED_DX[i], W)
             o = owner[site(x, y, W, W2)]
             if o >= 0 and dy[o] == y and dx[o] == x and (NEED_S[i] == 0 or ds[o] == NEED_S[i]):
-                add_candidate(o, y, cs)
+                add_if_movable(o, owner, dx, dy, ds, cs, W, W2)
 
 
 @nogc
-def add_all(n, dy, cs):
+def add_movable(n, owner, dx, dy, ds, cs, W):
     for d in range(n):
-        add_candidate(d, dy[d], cs)
+        add_if_movable(d, owner, dx, dy, ds, cs, W, W // 2)
 
 
 @nogc
@@ -267,10 +276,10 @@ def apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H):
         nx, ny = wrap(x + s, W), y - 1
     dx[d], dy[d] = nx, ny
     _set_dimer(d, nx, ny, d, owner, ds, W, W2)
-    add_candidate(d, ny, cs)
     freed(x + s, y + 1, owner, dx, dy, ds, cs, W, W2, H)
     if code != ALONG:  # sliding along, the old lower site becomes the new upper one
         freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
+    add_if_movable(d, owner, dx, dy, ds, cs, W, W2)
 
 
 @nogc
@@ -418,9 +427,10 @@ def lift(owner, dx, dy, ds, cs, W, H, xc, yc, freed_off, new_off, push_x, push_y
         dx[d] = wrap(dx[d] + push_x, W)
         dy[d] += push_y
         _set_dimer(d, dx[d], dy[d], d, owner, ds, W, W2)
-        add_candidate(d, dy[d], cs)
     for i in range(new_off.shape[0]):
         owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
+    for i in range(n):
+        add_if_movable(cluster[i], owner, dx, dy, ds, cs, W, W2)
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
         d = cluster[i]
