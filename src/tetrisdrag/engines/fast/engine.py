@@ -12,11 +12,11 @@ from . import kernels as K
 class FastEngine:
     """Event-driven engine over flat arrays; same runs as the reference, bit for bit.
 
-    Memory: 4 bytes a site (``owner``) and about 40 bytes a dimer.
+    Memory: 4 bytes a site (``owner``) and about 48 bytes a dimer.
 
     Inside, dimers are numbered by their position after deposition (rows, then
     columns), so that neighbours on the lattice are neighbours in memory: the
-    deposition's own order is shuffled within each row, which spreads a
+    deposition's own order is shuffled within each row, which would spread a
     step's work over memory in proportion to the width.  ``ext[i]`` is the
     persistent id (deposition order, as in MODEL.md) of internal dimer ``i``;
     everything this class returns speaks persistent ids.
@@ -35,15 +35,10 @@ class FastEngine:
         self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
-        cap = params.H0 * (W // 2)  # every dimer has its own lower site in rows < H0
-        self.dx = np.zeros(cap, np.int32)
-        self.dy = np.zeros(cap, np.int32)
-        self.ds = np.zeros(cap, np.int32)
-        self.n = 0
-        if deposit:
-            self.n = K.deposit(self.owner, W, params.H0, params.p_right, rng,
-                               self.dx, self.dy, self.ds)
-        self._trim()
+        cap = params.H0 * (W // 2) if deposit else 0  # a lower site each, in rows < H0
+        x, y, s = (np.zeros(cap, np.int32) for _ in range(3))
+        n = K.deposit(self.owner, W, params.H0, params.p_right, rng, x, y, s) if deposit else 0
+        self._build(x[:n], y[:n], s[:n])
 
     def _place_object(self):
         W2 = self.W // 2
@@ -51,64 +46,62 @@ class FastEngine:
         y = self.yc + self.obj_off[:, 1]
         self.owner[y * W2 + x // 2] = OBJECT
 
-    def _trim(self):
-        """Size the per-dimer arrays to the dimers there are, renumber, add all candidates."""
-        n, H = self.n, self.H
-        order = np.lexsort((self.dx[:n], self.dy[:n]))
+    def _build(self, x, y, s):
+        """The dimer records, numbered by position; ``owner`` must hold persistent ids."""
+        n, H = len(x), self.H
+        order = np.lexsort((x, y))
         self.ext = order.astype(np.int32)
         self.int_of = np.empty(n, np.int32)
         self.int_of[order] = np.arange(n, dtype=np.int32)
-        self.dx, self.dy, self.ds = (a[:n][order] for a in (self.dx, self.dy, self.ds))
         covered = self.owner >= 0
         self.owner[covered] = self.int_of[self.owner[covered]]
-        self.cs = (np.zeros(n, np.uint8), np.full(n, -1, np.int32), np.full(n, -1, np.int32),
-                   np.full(H, -1, np.int32), np.zeros(H, np.int32),
-                   np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
-        self.stamp = np.full(n, -1, np.int32)  # tag marks, by step
-        self.mark = np.full(n, -1, np.int32)  # moved marks, by relaxation
+        self.dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
+        self.dim[:, K.X], self.dim[:, K.Y], self.dim[:, K.S] = x[order], y[order], s[order]
+        self.dim[:, K.CFLAG] = 0
+        self.rows = (np.full(H, -1, np.int32), np.zeros(H, np.int32),
+                     np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
         self.relax_id = 0
         self.cluster = np.zeros(n, np.int32)
         self.n_cluster = 0
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.add_movable(n, self.owner, self.dx, self.dy, self.ds, self.cs, self.W)
+        K.add_movable(n, self.owner, self.dim, self.rows, self.W)
+
+    @property
+    def n(self) -> int:
+        return self.dim.shape[0]
 
     # -- the engine interface ----------------------------------------------
 
     def settle(self):
         moves, sweeps = self.relax(None)
-        top = K.column_tops(self.n, self.dx, self.dy, self.ds, self.W)
-        self.h_s = int(top.sum()) / self.W
+        self.h_s = int(K.column_tops(self.dim, self.W).sum()) / self.W
         return moves, sweeps
 
     def relax(self, max_sweeps):
         self.relax_id += 1
         moves, sweeps, self.n_moved = K.relax(
-            self.owner, self.dx, self.dy, self.ds, self.cs, self.W, self.H,
-            0 if max_sweeps is None else max_sweeps, self.rng, self.buf,
-            self.mark, self.relax_id, self.moved)
+            self.owner, self.dim, self.rows, self.W, self.H,
+            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self.relax_id,
+            self.moved)
         return moves, sweeps
 
     def step(self, k, max_sweeps=None):
         yc, D = self.yc, self.p.D
         z = self.h_s - (yc + D)
-        n = K.tag(self.owner, self.dx, self.dy, self.ds, self.W, self.H, self.xc, yc,
-                  self.new_off, PUSH[0], PUSH[1], self.stamp, k, self.cluster)
-        top = K.lift_top(self.dy, self.cluster, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
+        n = K.tag(self.owner, self.dim, self.W, self.H, self.xc, yc, self.new_off,
+                  PUSH[0], PUSH[1], k, self.cluster)
+        top = K.lift_top(self.dim, self.cluster, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
         if top >= self.H:
-            self._untag(n)
+            self.dim[self.cluster[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)
-        K.lift(self.owner, self.dx, self.dy, self.ds, self.cs, self.W, self.H, self.xc, yc,
+        K.lift(self.owner, self.dim, self.rows, self.W, self.H, self.xc, yc,
                self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
         self.n_cluster = n
         self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
         moves, sweeps = self.relax(max_sweeps)
         return yc, z, n, moves, sweeps, self.yc - D > self.h_s
-
-    def _untag(self, n):
-        """Forget a refused step's tags, so that the state is as before it."""
-        self.stamp[self.cluster[:n]] = -1
 
     @property
     def last_cluster(self):
@@ -120,13 +113,13 @@ class FastEngine:
 
     def configuration(self):
         out = tuple(np.empty(self.n, np.int32) for _ in range(3))
-        for a, internal in zip(out, (self.dx, self.dy, self.ds)):
-            a[self.ext] = internal
+        for a, field in zip(out, (K.X, K.Y, K.S)):
+            a[self.ext] = self.dim[:, field]
         return out
 
     def positions(self, ids):
-        i = self.int_of[ids]
-        return self.dx[i], self.dy[i], self.ds[i]
+        rec = self.dim[self.int_of[ids]]
+        return rec[:, K.X], rec[:, K.Y], rec[:, K.S]
 
     def occupancy(self, window=None):
         W, H = self.W, self.H
@@ -147,10 +140,12 @@ class FastEngine:
         self.yc, self.h_s = int(yc), float(h_s)
         self.owner[:] = FREE
         self._place_object()
-        self.n = len(x)
-        self.dx, self.dy, self.ds = (np.asarray(a, dtype=np.int32).copy() for a in (x, y, s))
-        K.fill_owner(self.owner, self.n, self.dx, self.dy, self.ds, self.W)
-        self._trim()
+        x, y, s = (np.asarray(a, dtype=np.int32) for a in (x, y, s))
+        W2 = self.W // 2
+        ids = np.arange(len(x), dtype=np.int32)
+        self.owner[y * W2 + x // 2] = ids
+        self.owner[(y + 1) * W2 + (x + s) % self.W // 2] = ids
+        self._build(x, y, s)
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
         self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]
         self.moved[:self.n_moved] = self.int_of[np.asarray(last_moved, dtype=np.int64)]

@@ -4,18 +4,20 @@ Layout (shared by every kernel):
 
 - ``owner``: int32 over the lattice's sites, ``y * W2 + (x >> 1)`` with
   ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``);
-  a dimer id, ``FREE`` or ``OBJECT``.
-- ``dx, dy, ds``: int32 lower site and leaning of each dimer, by id.
-- the candidates ``cs = (cflag, cnext, cprev, chead, ccount, rowbits, ctot)``:
-  a superset of the movable dimers, bucketed by row.  ``cflag[d]`` is 1 iff
-  ``d`` is a candidate; each row's candidates form a doubly linked list
-  (``chead[row]``, ``cnext``, ``cprev``), ``ccount[row]`` counts them,
-  ``rowbits`` has bit ``row`` set iff the row has any, ``ctot[0]`` is the total.
-  A dimer can only become movable when one of the sites it needs becomes free
-  or when it moves itself, so only those dimers are checked and added if
-  movable then; a sweep checks a row's candidates again when it reaches the
-  row (other moves may have blocked them) and drops those that cannot move.
-  A relaxation so costs what it moves, not what the lattice holds.
+  a dimer's index, ``FREE`` or ``OBJECT``.
+- ``dim``: one int32 record of 8 fields per dimer, ``dim[d, X]`` etc.: its
+  lower site and leaning, and the engine's bookkeeping.  One record is half a
+  cache line: what a step does to a dimer costs one memory access.
+- the candidates: a superset of the movable dimers, bucketed by row.
+  ``dim[d, CFLAG]`` is 1 iff ``d`` is one; each row's candidates form a doubly
+  linked list (``chead[row]``, ``dim[d, CNEXT]``, ``dim[d, CPREV]``), and
+  ``rows = (chead, ccount, rowbits, ctot)`` holds the heads, the counts per
+  row, a bit per row that has any, and the total.  A dimer can only become
+  movable when one of the sites it needs becomes free or when it moves
+  itself, so only those dimers are checked, and added if movable then; a
+  sweep checks a row's candidates again when it reaches the row (other moves
+  may have blocked them) and drops those that cannot move.  A relaxation so
+  costs what it moves, not what the lattice holds.
 
 Semantics are MODEL.md's to the last random draw; see
 :mod:`tetrisdrag.engines.reference` for the literal reading.
@@ -30,6 +32,12 @@ OBJECT = -2
 U1 = np.uint64(1)
 ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
 NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3
+
+# Fields of a dimer's record: lower site (X, Y), leaning S; candidate flag and
+# links; the step that last tagged it (STAMP), the relaxation that last moved
+# it (MARK).
+X, Y, S, CFLAG, CNEXT, CPREV, STAMP, MARK = range(8)
+N_FIELDS = 8
 
 
 # -- sites -------------------------------------------------------------------
@@ -68,6 +76,11 @@ def first_move(owner, x, y, s, W, W2):
     return NO_MOVE
 
 
+@leaf
+def move_of(owner, dim, d, W, W2):
+    return first_move(owner, dim[d, X], dim[d, Y], dim[d, S], W, W2)
+
+
 # -- random numbers (MODEL.md section 4) --------------------------------------
 
 @nogc
@@ -82,16 +95,16 @@ def shuffle(a, n, rng):
 # -- the candidates ----------------------------------------------------------------
 
 @leaf
-def add_candidate(d, row, cs):
-    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
-    if cflag[d]:
+def add_candidate(d, row, dim, rows):
+    chead, ccount, rowbits, ctot = rows
+    if dim[d, CFLAG]:
         return
-    cflag[d] = 1
+    dim[d, CFLAG] = 1
     head = chead[row]
-    cprev[d] = -1
-    cnext[d] = head
+    dim[d, CPREV] = -1
+    dim[d, CNEXT] = head
     if head >= 0:
-        cprev[head] = d
+        dim[head, CPREV] = d
     chead[row] = d
     ccount[row] += 1
     if ccount[row] == 1:
@@ -100,16 +113,16 @@ def add_candidate(d, row, cs):
 
 
 @leaf
-def remove_candidate(d, row, cs):
-    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
-    cflag[d] = 0
-    p, n = cprev[d], cnext[d]
+def remove_candidate(d, row, dim, rows):
+    chead, ccount, rowbits, ctot = rows
+    dim[d, CFLAG] = 0
+    p, n = dim[d, CPREV], dim[d, CNEXT]
     if p >= 0:
-        cnext[p] = n
+        dim[p, CNEXT] = n
     else:
         chead[row] = n
     if n >= 0:
-        cprev[n] = p
+        dim[n, CPREV] = p
     ccount[row] -= 1
     if ccount[row] == 0:
         rowbits[row >> 6] &= ~(U1 << np.uint64(row & 63))
@@ -117,10 +130,10 @@ def remove_candidate(d, row, cs):
 
 
 @leaf
-def _take_row(row, cs):
-    """Empty ``row``'s list; return its old head: the caller walks it with ``cnext``
-    and clears each ``cflag``."""
-    cflag, cnext, cprev, chead, ccount, rowbits, ctot = cs
+def _take_row(row, rows):
+    """Empty ``row``'s list; return its old head: the caller walks it with CNEXT
+    and clears each CFLAG."""
+    chead, ccount, rowbits, ctot = rows
     head = chead[row]
     chead[row] = -1
     ctot[0] -= ccount[row]
@@ -130,11 +143,11 @@ def _take_row(row, cs):
 
 
 @leaf
-def add_if_movable(d, owner, dx, dy, ds, cs, W, W2):
+def add_if_movable(d, owner, dim, rows, W, W2):
     """Add ``d`` if it can move now; if it cannot, only a site it needs becoming
     free (or its own move) can change that, and either adds it again."""
-    if not cs[0][d] and first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE:
-        add_candidate(d, dy[d], cs)
+    if not dim[d, CFLAG] and move_of(owner, dim, d, W, W2) != NO_MOVE:
+        add_candidate(d, dim[d, Y], dim, rows)
 
 
 # The dimers that need site (a, b) have their lower site at (a + NEED_DX[i],
@@ -145,8 +158,8 @@ NEED_S = (0, 0, 0, 1, -1)
 
 
 @nogc
-def freed(a, b, owner, dx, dy, ds, cs, W, W2, H):
-    """Site ``(a, b)`` became free: every dimer that needs it becomes a candidate.
+def freed(a, b, owner, dim, rows, W, W2, H):
+    """Site ``(a, b)`` became free: every dimer that needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
@@ -157,19 +170,20 @@ def freed(a, b, owner, dx, dy, ds, cs, W, W2, H):
         if y < H:
             x = wrap(a + NEED_DX[i], W)
             o = owner[site(x, y, W, W2)]
-            if o >= 0 and dy[o] == y and dx[o] == x and (NEED_S[i] == 0 or ds[o] == NEED_S[i]):
-                add_if_movable(o, owner, dx, dy, ds, cs, W, W2)
+            if o >= 0 and dim[o, Y] == y and dim[o, X] == x and \
+                    (NEED_S[i] == 0 or dim[o, S] == NEED_S[i]):
+                add_if_movable(o, owner, dim, rows, W, W2)
 
 
 @nogc
-def add_movable(n, owner, dx, dy, ds, cs, W):
+def add_movable(n, owner, dim, rows, W):
     for d in range(n):
-        add_if_movable(d, owner, dx, dy, ds, cs, W, W // 2)
+        add_if_movable(d, owner, dim, rows, W, W // 2)
 
 
 @nogc
 def next_row(rowbits, y, H):
-    """The lowest row ``>= y`` with a movable dimer, or -1."""
+    """The lowest row ``>= y`` with a candidate, or -1."""
     if y >= H:
         return -1
     w = y >> 6
@@ -214,24 +228,15 @@ def deposit(owner, W, H0, p_right, rng, dx, dy, ds):
     return n
 
 
-@nogc
-def fill_owner(owner, n, dx, dy, ds, W):
-    """Write dimers ``0..n-1`` into ``owner`` (which holds only the object)."""
-    W2 = W // 2
-    for d in range(n):
-        owner[site(dx[d], dy[d], W, W2)] = d
-        owner[site(dx[d] + ds[d], dy[d] + 1, W, W2)] = d
-
-
 @kernel
-def column_tops(n, dx, dy, ds, W):
+def column_tops(dim, W):
     """Per column, 1 + the highest row covered by a dimer (0 if none)."""
     top = np.zeros(W, np.int64)
-    for d in range(n):
-        y = dy[d]
-        if y + 1 > top[dx[d]]:
-            top[dx[d]] = y + 1
-        xu = wrap(dx[d] + ds[d], W)
+    for d in range(dim.shape[0]):
+        x, y = dim[d, X], dim[d, Y]
+        if y + 1 > top[x]:
+            top[x] = y + 1
+        xu = wrap(x + dim[d, S], W)
         if y + 2 > top[xu]:
             top[xu] = y + 2
     return top
@@ -256,30 +261,30 @@ def column_tops_from(owner, W, cols, start):
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
 @leaf
-def _set_dimer(d, x, y, value, owner, ds, W, W2):
+def _set_dimer(x, y, s, value, owner, W, W2):
     owner[site(x, y, W, W2)] = value
-    owner[site(x + ds[d], y + 1, W, W2)] = value
+    owner[site(x + s, y + 1, W, W2)] = value
 
 
 @nogc
-def apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H):
+def apply_move(d, code, owner, dim, rows, W, W2, H):
     """Move dimer ``d`` by its first allowed move ``code``."""
-    x, y, s = dx[d], dy[d], ds[d]
-    if cs[0][d]:  # re-added to its row by an earlier move of this row: it leaves the row
-        remove_candidate(d, y, cs)
-    _set_dimer(d, x, y, FREE, owner, ds, W, W2)
+    x, y, s = dim[d, X], dim[d, Y], dim[d, S]
+    if dim[d, CFLAG]:  # re-added to its row by an earlier move of this row: it leaves
+        remove_candidate(d, y, dim, rows)
+    _set_dimer(x, y, s, FREE, owner, W, W2)
     if code == DROP:
         nx, ny = x, y - 2
     elif code == ALONG:
         nx, ny = wrap(x - s, W), y - 1
     else:
         nx, ny = wrap(x + s, W), y - 1
-    dx[d], dy[d] = nx, ny
-    _set_dimer(d, nx, ny, d, owner, ds, W, W2)
-    freed(x + s, y + 1, owner, dx, dy, ds, cs, W, W2, H)
+    dim[d, X], dim[d, Y] = nx, ny
+    _set_dimer(nx, ny, s, d, owner, W, W2)
+    freed(x + s, y + 1, owner, dim, rows, W, W2, H)
     if code != ALONG:  # sliding along, the old lower site becomes the new upper one
-        freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
-    add_if_movable(d, owner, dx, dy, ds, cs, W, W2)
+        freed(x, y, owner, dim, rows, W, W2, H)
+    add_if_movable(d, owner, dim, rows, W, W2)
 
 
 @nogc
@@ -316,14 +321,14 @@ def _sift(a, root, end):
 
 
 @nogc
-def relax(owner, dx, dy, ds, cs, W, H, max_sweeps, rng, buf, mark, mark_id, moved):
+def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
     """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
     Returns ``(moves, sweeps, n_moved)``; ``moved[:n_moved]`` lists the dimers
-    moved at least once, each once (``mark[d] == mark_id`` marks them).
+    moved at least once, each once (``dim[d, MARK] == mark_id`` marks them).
     """
     W2 = W // 2
-    cflag, cnext, rowbits, ctot = cs[0], cs[1], cs[5], cs[6]
+    rowbits, ctot = rows[2], rows[3]
     moves = 0
     sweeps = 0
     n_moved = 0
@@ -332,25 +337,25 @@ def relax(owner, dx, dy, ds, cs, W, H, max_sweeps, rng, buf, mark, mark_id, move
         y = next_row(rowbits, 0, H)
         while y >= 0:
             m = 0
-            d = _take_row(y, cs)
+            d = _take_row(y, rows)
             while d >= 0:  # M: the row's movable dimers, by ascending x
-                cflag[d] = 0
-                if first_move(owner, dx[d], dy[d], ds[d], W, W2) != NO_MOVE:
-                    buf[m] = dx[d]
+                dim[d, CFLAG] = 0
+                if move_of(owner, dim, d, W, W2) != NO_MOVE:
+                    buf[m] = dim[d, X]
                     m += 1
-                d = cnext[d]
+                d = dim[d, CNEXT]
             _sort(buf, m)
             for i in range(m):
                 buf[i] = owner[y * W2 + (buf[i] >> 1)]
             shuffle(buf, m, rng)
             for i in range(m):
                 d = buf[i]
-                code = first_move(owner, dx[d], dy[d], ds[d], W, W2)
+                code = move_of(owner, dim, d, W, W2)
                 if code != NO_MOVE:
-                    apply_move(d, code, owner, dx, dy, ds, cs, W, W2, H)
+                    apply_move(d, code, owner, dim, rows, W, W2, H)
                     applied += 1
-                    if mark[d] != mark_id:
-                        mark[d] = mark_id
+                    if dim[d, MARK] != mark_id:
+                        dim[d, MARK] = mark_id
                         moved[n_moved] = d
                         n_moved += 1
             y = next_row(rowbits, y + 1, H)
@@ -364,11 +369,11 @@ def relax(owner, dx, dy, ds, cs, W, H, max_sweeps, rng, buf, mark, mark_id, move
 # -- one step (MODEL.md section 7) ------------------------------------------------
 
 @nogc
-def tag(owner, dx, dy, ds, W, H, xc, yc, new_off, push_x, push_y, stamp, stamp_id, cluster):
+def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
     """Tag the lifted cluster into ``cluster``; return its size.
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
-    follows ``site + push`` from every tagged dimer (``stamp[d] == stamp_id``).
+    follows ``site + push`` from every tagged dimer (``dim[d, STAMP] == stamp_id``).
     """
     W2 = W // 2
     n = 0
@@ -376,8 +381,8 @@ def tag(owner, dx, dy, ds, W, H, xc, yc, new_off, push_x, push_y, stamp, stamp_i
         y = yc + new_off[i, 1]
         if y < H:
             o = owner[site(xc + new_off[i, 0], y, W, W2)]
-            if o >= 0 and stamp[o] != stamp_id:
-                stamp[o] = stamp_id
+            if o >= 0 and dim[o, STAMP] != stamp_id:
+                dim[o, STAMP] = stamp_id
                 cluster[n] = o
                 n += 1
     head = 0
@@ -385,30 +390,29 @@ def tag(owner, dx, dy, ds, W, H, xc, yc, new_off, push_x, push_y, stamp, stamp_i
         d = cluster[head]
         head += 1
         for k in range(2):
-            ty = dy[d] + k + push_y
+            ty = dim[d, Y] + k + push_y
             if ty < H:
-                o = owner[site(dx[d] + k * ds[d] + push_x, ty, W, W2)]
-                if o >= 0 and stamp[o] != stamp_id:
-                    stamp[o] = stamp_id
+                o = owner[site(dim[d, X] + k * dim[d, S] + push_x, ty, W, W2)]
+                if o >= 0 and dim[o, STAMP] != stamp_id:
+                    dim[o, STAMP] = stamp_id
                     cluster[n] = o
                     n += 1
     return n
 
 
 @nogc
-def lift_top(dy, cluster, n, yc, obj_top, push_y):
+def lift_top(dim, cluster, n, yc, obj_top, push_y):
     """The highest row anything would reach after the lift (``obj_top``: highest offset)."""
     top = yc + obj_top + push_y
     for i in range(n):
-        t = dy[cluster[i]] + 1 + push_y
+        t = dim[cluster[i], Y] + 1 + push_y
         if t > top:
             top = t
     return top
 
 
 @nogc
-def lift(owner, dx, dy, ds, cs, W, H, xc, yc, freed_off, new_off, push_x, push_y,
-         cluster, n):
+def lift(owner, dim, rows, W, H, xc, yc, freed_off, new_off, push_x, push_y, cluster, n):
     """Move the object and the tagged cluster by the push vector, all at once.
 
     The object is kept as its edges: ``freed_off`` (``O \\ (O + push)``) and
@@ -417,28 +421,28 @@ def lift(owner, dx, dy, ds, cs, W, H, xc, yc, freed_off, new_off, push_x, push_y
     W2 = W // 2
     for i in range(n):  # their rows change: leave the candidate lists first
         d = cluster[i]
-        if cs[0][d]:
-            remove_candidate(d, dy[d], cs)
-        _set_dimer(d, dx[d], dy[d], FREE, owner, ds, W, W2)
+        if dim[d, CFLAG]:
+            remove_candidate(d, dim[d, Y], dim, rows)
+        _set_dimer(dim[d, X], dim[d, Y], dim[d, S], FREE, owner, W, W2)
     for i in range(freed_off.shape[0]):
         owner[site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)] = FREE
     for i in range(n):
         d = cluster[i]
-        dx[d] = wrap(dx[d] + push_x, W)
-        dy[d] += push_y
-        _set_dimer(d, dx[d], dy[d], d, owner, ds, W, W2)
+        dim[d, X] = wrap(dim[d, X] + push_x, W)
+        dim[d, Y] += push_y
+        _set_dimer(dim[d, X], dim[d, Y], dim[d, S], d, owner, W, W2)
     for i in range(new_off.shape[0]):
         owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
     for i in range(n):
-        add_if_movable(cluster[i], owner, dx, dy, ds, cs, W, W2)
+        add_if_movable(cluster[i], owner, dim, rows, W, W2)
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
         d = cluster[i]
         for k in range(2):
-            x, y = dx[d] + k * ds[d] - push_x, dy[d] + k - push_y
+            x, y = dim[d, X] + k * dim[d, S] - push_x, dim[d, Y] + k - push_y
             if owner[site(x, y, W, W2)] == FREE:
-                freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
+                freed(x, y, owner, dim, rows, W, W2, H)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
         if owner[site(x, y, W, W2)] == FREE:
-            freed(x, y, owner, dx, dy, ds, cs, W, W2, H)
+            freed(x, y, owner, dim, rows, W, W2, H)
