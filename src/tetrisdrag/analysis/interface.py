@@ -1,0 +1,213 @@
+"""Shape of the interface between lifted and resting material, and the poweroid fit.
+
+The per-step extra ``interface_y(step, r)`` holds, for each column offset
+``r`` from the object's axis (the extra ``r``; ``0, 1, ...`` if absent),
+the lowest row of a lifted dimer, ``-1`` if none. Its depth below the
+initial surface is ``z_I = h_s - interface_y``. A poweroid
+``z_I(r) = z0 - A r^alpha`` encloses a lifted area ``~ z^(1 + 1/alpha)``,
+so ``lambda = 1 + 1/alpha``.
+
+Examples
+--------
+>>> from tetrisdrag.analysis import lambda_alpha_consistency
+>>> c = lambda_alpha_consistency(2.05, 0.03, 0.95, 0.04)
+>>> round(c.lambda_pred, 3), c.consistent
+(2.053, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize, stats
+
+from .runs import as_runs, by_size
+
+
+@dataclass(frozen=True)
+class PoweroidFit:
+    """Fit of ``z_I(r) = z0 - A r^alpha`` at one depth.
+
+    Attributes
+    ----------
+    depth : float
+        Target depth of the profile.
+    z0, A, alpha : float
+    alpha_se : float
+        Standard error of ``alpha`` (standard errors of ``z_I`` taken as
+        absolute weights).
+    alpha_ci : tuple of float
+        Normal interval at the requested level.
+    cov : ndarray, shape (3, 3)
+        Covariance of ``(z0, A, alpha)``.
+    r_range : tuple of float
+        Smallest and largest ``r`` fitted.
+    """
+
+    depth: float
+    z0: float
+    A: float
+    alpha: float
+    alpha_se: float
+    alpha_ci: tuple
+    cov: np.ndarray
+    r_range: tuple
+
+
+class InterfaceProfile:
+    """Mean interface depth ``z_I(|r|)`` at fixed object depths, for one size.
+
+    Each run contributes the mean over its steps with ``|z - depth| <=
+    tolerance`` and over both sides ``+-r``; ``z_I`` and its standard error
+    are the mean and ``std(ddof=1)/sqrt(n)`` over runs. Columns without a
+    lifted dimer are left out of the mean and counted in ``fraction``.
+
+    Parameters
+    ----------
+    depths : sequence of float
+        Object depths ``z`` at which to take profiles.
+    tolerance : float, default 1.0
+        Half-width of the depth window; 1 takes one step per run.
+
+    Attributes
+    ----------
+    D : int
+    r : ndarray, shape (n_r,)
+        Distinct ``|r|``.
+    z : ndarray, shape (n_depths,)
+        Mean depth of the steps used at each target depth.
+    z_I, se : ndarray, shape (n_depths, n_r)
+        Mean interface depth and its standard error (NaN where ``n < 2``).
+    n : ndarray of int, shape (n_depths, n_r)
+        Runs contributing.
+    fraction : ndarray, shape (n_depths, n_r)
+        Fraction of (step, side) columns with a lifted dimer.
+    """
+
+    def __init__(self, depths, tolerance: float = 1.0):
+        self.depths = np.atleast_1d(np.asarray(depths, float))
+        self.tolerance = tolerance
+
+    def compute(self, runs) -> "InterfaceProfile":
+        """Average the interfaces of the runs (one size, with ``interface_y``); returns self."""
+        groups = by_size(as_runs(runs))
+        if len(groups) != 1:
+            raise ValueError(f"InterfaceProfile takes runs of one size, got D = {list(groups)}")
+        (self.D, group), = groups.items()
+        Y = [np.asarray(r.extras["interface_y"], float) for r in group]
+        r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(Y[0].shape[1]))))
+        self.r, col = np.unique(r_abs, return_inverse=True)
+        nd, nr = len(self.depths), len(self.r)
+        per_run = np.full((len(group), nd, nr), np.nan)
+        lifted, total = np.zeros((nd, nr)), np.zeros((nd, nr))
+        zsum, zcnt = np.zeros(nd), np.zeros(nd)
+        for i, (run, y) in enumerate(zip(group, Y)):
+            zi = np.where(y >= 0, run.h_s - y, np.nan)
+            for j, d in enumerate(self.depths):
+                steps = np.abs(run.z - d) <= self.tolerance
+                if not steps.any():
+                    continue
+                zsum[j] += run.z[steps].sum()
+                zcnt[j] += steps.sum()
+                block = zi[steps]
+                have = ~np.isnan(block)
+                cnt = np.bincount(col, have.sum(0), nr)
+                lifted[j] += cnt
+                total[j] += np.bincount(col, np.full(len(col), steps.sum()), nr)
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    per_run[i, j] = np.bincount(col, np.nansum(block, 0), nr) / cnt
+        self.n = np.sum(~np.isnan(per_run), axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            self.z = zsum / zcnt
+            self.z_I = np.nansum(per_run, 0) / self.n
+            var = np.nansum((per_run - self.z_I) ** 2, 0) / (self.n - 1)
+            self.se = np.where(self.n > 1, np.sqrt(var / self.n), np.nan)
+            self.fraction = lifted / total
+        return self
+
+    def fit(self, r_min=None, r_max=None, min_fraction=0.9, ci=0.95) -> list[PoweroidFit]:
+        """Fit the poweroid at each depth (scipy ``curve_fit``).
+
+        Parameters
+        ----------
+        r_min : float, optional
+            Smallest ``|r|`` fitted; default ``D + 1``, the first column
+            beside the object, whose own top edge shapes ``z_I`` above it.
+        r_max : float, optional
+            Largest ``|r|`` fitted; default: no limit.
+        min_fraction : float, default 0.9
+            Columns lifted in fewer steps are left out: near the wedge's edge
+            the mean over the lifted steps only is censored, biased deep,
+            which flattens the profile (with half the steps lifted, alpha
+            comes out ~0.05 low in a test with interface noise of 2 rows).
+        ci : float, default 0.95
+
+        Returns
+        -------
+        list of PoweroidFit
+            One per depth; ``alpha`` is NaN where fewer than 4 columns qualify.
+        """
+        r_min = self.D + 1 if r_min is None else r_min
+        r_max = np.inf if r_max is None else r_max
+        zq = stats.norm.ppf(0.5 + ci / 2)
+        fits = []
+        for j, d in enumerate(self.depths):
+            ok = ((self.r >= r_min) & (self.r <= r_max) & (self.fraction[j] >= min_fraction)
+                  & np.isfinite(self.se[j]) & (self.se[j] > 0))
+            r, zi, se = self.r[ok], self.z_I[j, ok], self.se[j, ok]
+            if len(r) < 4:
+                nan3 = np.full((3, 3), np.nan)
+                fits.append(PoweroidFit(d, np.nan, np.nan, np.nan, np.nan, (np.nan, np.nan), nan3,
+                                        (np.nan, np.nan)))
+                continue
+            slope = max((zi[0] - zi[-1]) / (r[-1] - r[0]), 1e-3)
+            p, cov = optimize.curve_fit(
+                lambda r, z0, A, alpha: z0 - A * r**alpha, r, zi,
+                p0=(zi[0] + slope * r[0], slope, 1.0), sigma=se, absolute_sigma=True,
+                bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]))
+            s = float(np.sqrt(cov[2, 2]))
+            fits.append(PoweroidFit(d, *map(float, p), s, (p[2] - zq * s, p[2] + zq * s), cov,
+                                    (float(r[0]), float(r[-1]))))
+        return fits
+
+
+@dataclass(frozen=True)
+class Consistency:
+    """Comparison of a force exponent with ``1 + 1/alpha``.
+
+    Attributes
+    ----------
+    lambda_pred, lambda_pred_se : float
+        ``1 + 1/alpha`` and its propagated error ``alpha_se / alpha^2``.
+    zscore : float
+        ``(lambda - lambda_pred) / sqrt(lambda_se^2 + lambda_pred_se^2)``.
+    consistent : bool
+        ``|zscore| <= n_sigma``.
+    """
+
+    lambda_pred: float
+    lambda_pred_se: float
+    zscore: float
+    consistent: bool
+
+
+def lambda_alpha_consistency(lambda_, lambda_se, alpha, alpha_se, n_sigma=2.0) -> Consistency:
+    """Check ``lambda = 1 + 1/alpha`` within the errors.
+
+    Parameters
+    ----------
+    lambda_, lambda_se : float
+        Force exponent and its standard error (from a 95 % interval
+        ``(lo, hi)``, ``(hi - lo) / 3.92``).
+    alpha, alpha_se : float
+        Poweroid exponent and its standard error.
+    n_sigma : float, default 2.0
+
+    Returns
+    -------
+    Consistency
+    """
+    pred, pred_se = 1 + 1 / alpha, alpha_se / alpha**2
+    zs = (lambda_ - pred) / np.hypot(lambda_se, pred_se)
+    return Consistency(float(pred), float(pred_se), float(zs), bool(abs(zs) <= n_sigma))

@@ -1,0 +1,138 @@
+"""Runs as the analysis layer sees them, and the depth window shared by all modules.
+
+A *run* is one withdrawal: per-step depths ``z`` (``z_k = h_s - y_top``,
+decreasing by 2 per step), forces ``F`` and the run's parameters. Every
+compute object accepts a single run or a list of runs, each an
+:class:`xarray.Dataset` (dimension ``step``, variables ``z, F, ...``,
+attributes ``D, H0, W, seed, h_s``) or a :class:`Run`.
+
+Examples
+--------
+>>> import numpy as np
+>>> from tetrisdrag.analysis import Run, as_runs, select
+>>> run = Run(z=np.array([10.5, 8.5, 6.5, 4.5]), F=np.array([9, 7, 4, 2]), D=2)
+>>> run.h_s                      # z[0] = h_s - 2D at the start (MODEL.md 3, 7)
+14.5
+>>> select(as_runs(run), z_min_D=3.0)[0].z
+array([10.5,  8.5,  6.5])
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+_CORE = ("z", "F")
+#: Default depth window of the fits, in units of D (see :func:`select`).
+Z_MIN_D = 2.0
+FLOOR_D = 2.0
+
+# Extras that are not indexed by step; every other extra is, along axis 0.
+_STATIC = ("r", "tracer_x0", "tracer_y0")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run: per-step ``z`` and ``F``, parameters, and optional extras.
+
+    Parameters
+    ----------
+    z : array_like of float
+        Depth of the object's top below the initial surface, per step.
+    F : array_like of int
+        Force (number of lifted dimers), per step.
+    D : int
+        Object size.
+    h_s : float, optional
+        Initial surface height. Defaults to ``z[0] + 2*D``, exact for runs
+        that start at ``yc = D`` as MODEL.md prescribes.
+    H0, W, seed : int, optional
+        Fill rows, lattice width, seed.
+    extras : dict of str to ndarray, optional
+        Other per-run arrays by name: ``surface_y``, ``interface_y``, ``r``,
+        ``tracer_x``, ``tracer_y``, ``tracer_x0``, ``tracer_y0``,
+        ``wake_void``. All but ``r``, ``tracer_x0`` and ``tracer_y0`` are
+        per step, with the step as their first axis.
+    """
+
+    z: np.ndarray
+    F: np.ndarray
+    D: int
+    h_s: float | None = None
+    H0: int | None = None
+    W: int | None = None
+    seed: int | None = None
+    extras: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        z = np.asarray(self.z, dtype=np.float64)
+        F = np.asarray(self.F)
+        if z.shape != F.shape or z.ndim != 1:
+            raise ValueError(f"z and F must be 1-D of equal length, got {z.shape} and {F.shape}")
+        object.__setattr__(self, "z", z)
+        object.__setattr__(self, "F", F)
+        if self.h_s is None and len(z):
+            object.__setattr__(self, "h_s", float(z[0] + 2 * self.D))
+
+    @classmethod
+    def from_dataset(cls, ds) -> "Run":
+        """Build a run from an :class:`xarray.Dataset` as written by the simulator."""
+        extras = {name: ds[name].values for name in ds.data_vars if name not in _CORE}
+        if "r" in ds.variables:
+            extras["r"] = ds["r"].values
+        a = ds.attrs
+        return cls(
+            z=ds["z"].values, F=ds["F"].values, D=int(a["D"]),
+            h_s=float(a["h_s"]) if "h_s" in a else None,
+            H0=a.get("H0"), W=a.get("W"), seed=a.get("seed"), extras=extras,
+        )
+
+    def masked(self, keep: np.ndarray) -> "Run":
+        """The run restricted to the steps where ``keep`` is true (extras too)."""
+        extras = {k: (v if k in _STATIC else np.asarray(v)[keep])
+                  for k, v in self.extras.items()}
+        return Run(self.z[keep], self.F[keep], self.D, self.h_s, self.H0, self.W,
+                   self.seed, extras)
+
+
+def as_runs(data) -> list[Run]:
+    """Normalise a run, a Dataset, or a sequence of them to a list of :class:`Run`."""
+    if isinstance(data, Run) or hasattr(data, "data_vars"):
+        data = [data]
+    return [d if isinstance(d, Run) else Run.from_dataset(d) for d in data]
+
+
+def by_size(runs: list[Run]) -> dict[int, list[Run]]:
+    """Group runs by object size ``D``, in ascending ``D``."""
+    groups: dict[int, list[Run]] = {}
+    for run in runs:
+        groups.setdefault(run.D, []).append(run)
+    return dict(sorted(groups.items()))
+
+
+def select(runs, z_min_D: float = 0.0, floor_D: float | None = None) -> list[Run]:
+    """Drop the surface layer and the start at the floor.
+
+    Parameters
+    ----------
+    runs : Run, Dataset or sequence of them
+    z_min_D : float, default 0
+        Keep steps with ``z >= z_min_D * D``: near the surface the lifted
+        wedge is a few grains and no longer scales.
+    floor_D : float, optional
+        Keep steps whose object bottom is at least ``floor_D * D`` rows above
+        the floor, i.e. ``z <= h_s - (2 + floor_D) * D``: at the start the
+        floor, not the bed, bounds the wedge. ``None`` keeps them all.
+
+    Returns
+    -------
+    list of Run
+    """
+    out = []
+    for run in as_runs(runs):
+        keep = run.z >= z_min_D * run.D
+        if floor_D is not None:
+            keep &= run.z <= run.h_s - (2 + floor_D) * run.D
+        out.append(run.masked(keep))
+    return out

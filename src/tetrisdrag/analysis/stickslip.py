@@ -1,0 +1,120 @@
+"""Stick-slip: large force drops, their coincidence with wake-void collapses, sizes.
+
+A slip at step ``k`` is a drop ``F_k - F_{k+1}`` that is large relative
+to the local force level: ``(F_k - F_{k+1}) / m_k`` above the
+``quantile`` of ``|F_k - F_{k+1}| / m_k`` over all steps of all runs,
+with ``m_k`` the mean force in a centred window of steps. The relative
+measure keeps deep steps (large forces, large drops) from taking all the
+events.
+
+Examples
+--------
+>>> import numpy as np
+>>> from tetrisdrag.analysis import Run, SlipEvents
+>>> F = np.array([10, 11, 10, 12, 3, 11, 10, 11, 12, 10])
+>>> ev = SlipEvents(quantile=0.9, window=5).compute(Run(z=20.0 - 2 * np.arange(10), F=F, D=1))
+>>> ev.k, ev.size
+(array([3]), array([9]))
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .runs import as_runs
+
+
+class SlipEvents:
+    """Detect slip events in runs.
+
+    Parameters
+    ----------
+    quantile : float, default 0.9
+        Quantile of the relative absolute changes that a drop must exceed.
+    window : int, default 9
+        Steps in the centred window of the local mean (shorter at the ends).
+    require_void_collapse : bool, default False
+        Keep only drops at which the wake void shrinks, i.e. the per-step
+        extra ``wake_void`` (void size, or a flag) decreases from step ``k``
+        to ``k + 1``; runs without ``wake_void`` then raise ``KeyError``.
+
+    Attributes
+    ----------
+    threshold : float
+        The relative-drop threshold.
+    run, k : ndarray of int
+        Run index and step of each event (the drop is from ``k`` to ``k + 1``).
+    z : ndarray
+        Depth ``z_k``.
+    size : ndarray of int
+        Drop ``F_k - F_{k+1}``, in dimers.
+    relative_size : ndarray
+        Drop over the local mean.
+    void_collapse : ndarray of bool or None
+        Whether the wake void shrank at each event, ``None`` unless every
+        run has ``wake_void``.
+    """
+
+    def __init__(self, quantile=0.9, window=9, require_void_collapse=False):
+        self.quantile, self.window = quantile, window
+        self.require_void_collapse = require_void_collapse
+
+    def _local_mean(self, F):
+        kernel = np.ones(self.window)
+        return np.convolve(F, kernel, "same") / np.convolve(np.ones(len(F)), kernel, "same")
+
+    def compute(self, runs) -> "SlipEvents":
+        """Find the events of the runs; returns self."""
+        runs = as_runs(runs)
+        per_run = []
+        for run in runs:
+            F = run.F.astype(float)
+            drop, m = F[:-1] - F[1:], self._local_mean(F)[:-1]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                per_run.append((drop, np.where(m > 0, drop / m, np.nan)))
+        allrel = np.concatenate([np.abs(rel) for _, rel in per_run])
+        self.threshold = float(np.nanquantile(allrel, self.quantile))
+        have_void = all("wake_void" in r.extras for r in runs)
+        if self.require_void_collapse and not have_void:
+            raise KeyError("require_void_collapse needs the extra 'wake_void' in every run")
+        cols = {n: [] for n in ("run", "k", "z", "size", "relative_size", "void_collapse")}
+        for i, (run, (drop, rel)) in enumerate(zip(runs, per_run)):
+            hit = (drop > 0) & (rel > self.threshold)
+            if have_void:
+                void = np.asarray(run.extras["wake_void"], float)
+                collapse = void[1:] < void[:-1]
+                if self.require_void_collapse:
+                    hit &= collapse
+                cols["void_collapse"].append(collapse[hit])
+            k = np.flatnonzero(hit)
+            cols["run"].append(np.full(len(k), i))
+            cols["k"].append(k)
+            cols["z"].append(run.z[k])
+            cols["size"].append(drop[k].astype(np.int64))
+            cols["relative_size"].append(rel[k])
+        for name, parts in cols.items():
+            setattr(self, name, np.concatenate(parts) if parts else None)
+        return self
+
+    def size_distribution(self, n_bins=12, relative=False):
+        """Histogram of event sizes in logarithmic bins.
+
+        Parameters
+        ----------
+        n_bins : int, default 12
+        relative : bool, default False
+            Histogram ``relative_size`` instead of ``size``.
+
+        Returns
+        -------
+        edges : ndarray, shape (n_bins + 1,)
+            Log-spaced from the smallest to the largest size.
+        density : ndarray, shape (n_bins,)
+            Counts over (number of events * bin width): integrates to 1.
+        """
+        s = self.relative_size if relative else self.size
+        if len(s) == 0:
+            raise ValueError("no slip events to histogram")
+        edges = np.geomspace(s.min(), s.max() * (1 + 1e-9), n_bins + 1)
+        density, _ = np.histogram(s, edges, density=True)
+        return edges, density

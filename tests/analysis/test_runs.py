@@ -1,0 +1,39 @@
+import numpy as np
+import pytest
+
+from tetrisdrag.analysis import Run, as_runs, by_size, select
+
+
+def test_from_dataset_keeps_attrs_and_extras(make_runs):
+    (ds,) = make_runs([3], 1, lambda z, D: z)
+    ds["surface_y"] = ("step", np.arange(ds.sizes["step"], dtype=float))
+    run = as_runs(ds)[0]
+    assert run.D == 3 and run.h_s == ds.attrs["h_s"] and run.W == ds.attrs["W"]
+    np.testing.assert_array_equal(run.F, ds["F"].values)
+    assert set(run.extras) == {"k", "surface_y"}
+
+
+def test_default_h_s_is_start_depth_plus_2D():
+    assert Run(z=[7.5, 5.5], F=[1, 0], D=3).h_s == 13.5
+
+
+def test_mismatched_lengths_raise():
+    with pytest.raises(ValueError):
+        Run(z=[1.0, 2.0], F=[1], D=1)
+
+
+def test_select_window_and_per_step_extras_only():
+    z = 20.0 - 2.0 * np.arange(12)            # h_s = 24, D = 2
+    run = Run(z=z, F=np.arange(12), D=2,
+              extras={"wake_void": np.arange(12), "tracer_x0": np.arange(12) * 10})
+    (out,) = select(run, z_min_D=2.0, floor_D=2.0)
+    # keep 4 <= z <= 24 - 4*2 = 16
+    np.testing.assert_array_equal(out.z, [16, 14, 12, 10, 8, 6, 4])
+    np.testing.assert_array_equal(out.extras["wake_void"], out.F)
+    np.testing.assert_array_equal(out.extras["tracer_x0"], np.arange(12) * 10)
+
+
+def test_by_size_sorted():
+    runs = [Run(z=[1.0], F=[0], D=D) for D in (4, 1, 4)]
+    assert {D: len(g) for D, g in by_size(runs).items()} == {1: 1, 4: 2}
+    assert list(by_size(runs)) == [1, 4]
