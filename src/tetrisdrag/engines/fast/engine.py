@@ -47,16 +47,18 @@ class FastEngine:
         self.owner[y * W2 + x // 2] = OBJECT
 
     def _build(self, x, y, s):
-        """The dimer records, numbered by position; ``owner`` must hold persistent ids."""
-        n, H = len(x), self.H
+        """The dimer records, numbered by position, and their sites in ``owner``."""
+        n, H, W2 = len(x), self.H, self.W // 2
         order = np.lexsort((x, y))
         self.ext = order.astype(np.int32)
         self.int_of = np.empty(n, np.int32)
         self.int_of[order] = np.arange(n, dtype=np.int32)
-        covered = self.owner >= 0
-        self.owner[covered] = self.int_of[self.owner[covered]]
+        x, y, s = x[order], y[order], s[order]
+        code = (np.arange(n, dtype=np.int32) << 2) | (s > 0)
+        self.owner[y * W2 + x // 2] = code
+        self.owner[(y + 1) * W2 + (x + s) % self.W // 2] = code | 2
         self.dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
-        self.dim[:, K.X], self.dim[:, K.Y], self.dim[:, K.S] = x[order], y[order], s[order]
+        self.dim[:, K.X], self.dim[:, K.Y], self.dim[:, K.S] = x, y, s
         self.dim[:, K.CFLAG] = 0
         self.rows = (np.full(H, -1, np.int32), np.zeros(H, np.int32),
                      np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
@@ -128,7 +130,7 @@ class FastEngine:
         xs = np.arange(x0, x1)[None, :] % W
         grid = self.owner[ys * (W // 2) + xs // 2]
         covered = grid >= 0
-        grid[covered] = self.ext[grid[covered]]
+        grid[covered] = self.ext[grid[covered] >> 2]
         grid[(xs + ys) % 2 == 1] = NOT_A_SITE
         return grid
 
@@ -140,12 +142,7 @@ class FastEngine:
         self.yc, self.h_s = int(yc), float(h_s)
         self.owner[:] = FREE
         self._place_object()
-        x, y, s = (np.asarray(a, dtype=np.int32) for a in (x, y, s))
-        W2 = self.W // 2
-        ids = np.arange(len(x), dtype=np.int32)
-        self.owner[y * W2 + x // 2] = ids
-        self.owner[(y + 1) * W2 + (x + s) % self.W // 2] = ids
-        self._build(x, y, s)
+        self._build(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
         self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]
         self.moved[:self.n_moved] = self.int_of[np.asarray(last_moved, dtype=np.int64)]

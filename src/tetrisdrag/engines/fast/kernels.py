@@ -3,8 +3,10 @@
 Layout (shared by every kernel):
 
 - ``owner``: int32 over the lattice's sites, ``y * W2 + (x >> 1)`` with
-  ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``);
-  a dimer's index, ``FREE`` or ``OBJECT``.
+  ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``):
+  ``FREE``, ``OBJECT``, or for a dimer ``d`` covering the site
+  ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`).  Which site of which
+  leaning a site is, is then known without reading the dimer's record.
 - ``dim``: one int32 record of 8 fields per dimer, ``dim[d, X]`` etc.: its
   lower site and leaning, and the engine's bookkeeping.  One record is half a
   cache line: what a step does to a dimer costs one memory access.
@@ -74,6 +76,12 @@ def first_move(owner, x, y, s, W, W2):
     if diag and is_free(owner, x + 2 * s, y, W, W2):
         return ACROSS
     return NO_MOVE
+
+
+@leaf
+def cover(d, upper, s):
+    """The ``owner`` value of a site covered by dimer ``d`` (its upper site or not)."""
+    return (d << 2) | (upper << 1) | (1 if s > 0 else 0)
 
 
 @leaf
@@ -170,9 +178,11 @@ def freed(a, b, owner, dim, rows, W, W2, H):
         if y < H:
             x = wrap(a + NEED_DX[i], W)
             o = owner[site(x, y, W, W2)]
-            if o >= 0 and dim[o, Y] == y and dim[o, X] == x and \
-                    (NEED_S[i] == 0 or dim[o, S] == NEED_S[i]):
-                add_if_movable(o, owner, dim, rows, W, W2)
+            if o >= 0 and o & 2 == 0:  # a dimer's lower site
+                s = 1 if o & 1 else -1
+                if (NEED_S[i] == 0 or s == NEED_S[i]) and \
+                        first_move(owner, x, y, s, W, W2) != NO_MOVE:
+                    add_candidate(o >> 2, y, dim, rows)
 
 
 @nogc
@@ -220,7 +230,7 @@ def deposit(owner, W, H0, p_right, rng, dx, dy, ds):
                 continue
             s = 1 if rng.random() < p_right else -1
             up = site(x + s, y + 1, W, W2)
-            if owner[up] == FREE:
+            if owner[up] == FREE:  # the engine renumbers and encodes these
                 owner[y * W2 + (x >> 1)] = n
                 owner[up] = n
                 dx[n], dy[n], ds[n] = x, y, s
@@ -261,9 +271,10 @@ def column_tops_from(owner, W, cols, start):
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
 @leaf
-def _set_dimer(x, y, s, value, owner, W, W2):
-    owner[site(x, y, W, W2)] = value
-    owner[site(x + s, y + 1, W, W2)] = value
+def _set_dimer(x, y, s, d, owner, W, W2):
+    """Cover dimer ``d``'s sites, or free them if ``d`` is FREE."""
+    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
+    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
 
 
 @nogc
@@ -346,7 +357,7 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
                 d = dim[d, CNEXT]
             _sort(buf, m)
             for i in range(m):
-                buf[i] = owner[y * W2 + (buf[i] >> 1)]
+                buf[i] = owner[y * W2 + (buf[i] >> 1)] >> 2
             shuffle(buf, m, rng)
             for i in range(m):
                 d = buf[i]
@@ -380,7 +391,7 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
     for i in range(new_off.shape[0]):
         y = yc + new_off[i, 1]
         if y < H:
-            o = owner[site(xc + new_off[i, 0], y, W, W2)]
+            o = owner[site(xc + new_off[i, 0], y, W, W2)] >> 2
             if o >= 0 and dim[o, STAMP] != stamp_id:
                 dim[o, STAMP] = stamp_id
                 cluster[n] = o
@@ -392,7 +403,7 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
         for k in range(2):
             ty = dim[d, Y] + k + push_y
             if ty < H:
-                o = owner[site(dim[d, X] + k * dim[d, S] + push_x, ty, W, W2)]
+                o = owner[site(dim[d, X] + k * dim[d, S] + push_x, ty, W, W2)] >> 2
                 if o >= 0 and dim[o, STAMP] != stamp_id:
                     dim[o, STAMP] = stamp_id
                     cluster[n] = o
