@@ -28,6 +28,8 @@ png = "run.png"
 interface = true
 tracers = 6
 snapshot_every = 10
+surface = true
+wake = false
 quiet = false
 """
 

@@ -21,8 +21,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from . import observables
+from . import invariants, observables
 from .engines import engine_class
+from .invariants import InvariantViolation
 from .io import atomic_write
 from .model import PROTOCOL, Params, TetrisError
 from .rng import rng_from_state_json, rng_state_json
@@ -80,36 +81,58 @@ def _rebuild_observer(name: str, state: dict):
 def load_checkpoint(path, check: bool | None = None) -> Simulation:
     """Rebuild the Simulation saved in ``path``, its observers included.
 
+    The configuration is checked (MODEL.md section 9, but for movable dimers,
+    which a capped relaxation may leave) before it is returned.
+
     Parameters
     ----------
     check : bool, optional
         Override the saved ``check`` setting.
+
+    Raises
+    ------
+    CheckpointError
+        If the file is missing, not a checkpoint, or damaged.
     """
     path = Path(path)
     try:
         f = h5py.File(path, "r")
-    except (OSError, FileNotFoundError) as e:
+    except OSError as e:
         raise CheckpointError(f"{path}: cannot open as a checkpoint ({e.__class__.__name__}); "
                               f"pass a file written by --checkpoint") from None
-    with f:
-        if f.attrs.get("format") != FORMAT:
-            raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file written "
-                                  f"by --checkpoint")
-        if int(f.attrs["protocol"]) != PROTOCOL:
-            raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this tetrisdrag "
-                                  f"runs protocol {PROTOCOL}")
-        saved = [f["observers"][k] for k in sorted(f["observers"], key=int)]
-        data = {k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")}
-        records = {k: f["records"][k][()] for k in f["records"]}
-        attrs = dict(f.attrs)
-        obs_states = [(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in saved]
+    try:
+        with f:
+            if f.attrs.get("format") != FORMAT:
+                raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
+                                      f"written by --checkpoint")
+            if int(f.attrs["protocol"]) != PROTOCOL:
+                raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
+                                      f"tetrisdrag runs protocol {PROTOCOL}")
+            saved = _read(f)
+        sim = _rebuild(*saved, check)
+        invariants.check(sim.state, grid=sim._engine.occupancy(),
+                         n_dimers=sim.settled.n_dimers, uncapped=False)
+    except (KeyError, ValueError, TypeError, IndexError, InvariantViolation) as e:
+        raise CheckpointError(f"{path}: a damaged checkpoint ({e.__class__.__name__}: "
+                              f"{str(e)[:120]}); write it again with --checkpoint") from None
+    return sim
 
+
+def _read(f):
+    data = {k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")}
+    records = {k: f["records"][k][()] for k in f["records"]}
+    groups = [f["observers"][k] for k in sorted(f["observers"], key=int)]
+    observers = [(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups]
+    return dict(f.attrs), data, records, observers
+
+
+def _rebuild(attrs, data, records, observers, check):
     params = Params(**json.loads(attrs["params"]))
     settled = Settled(**json.loads(attrs["settled"]))
 
     def restore(sim):
         sim.rng = rng_from_state_json(attrs["rng_state"])
-        sim._engine = engine_class(attrs["engine"])(params, sim.rng, deposit=False)
+        sim._engine = engine_class(str(attrs["engine"]))(params, sim.rng, deposit=False)
         sim._engine.load(data["x"], data["y"], data["s"], int(attrs["yc"]), settled.h_s,
                          data["last_cluster"], data["last_moved"])
         sim.settled = settled
@@ -118,6 +141,6 @@ def load_checkpoint(path, check: bool | None = None) -> Simulation:
 
     sim = Simulation(params, engine=str(attrs["engine"]),
                      check=bool(attrs["check"]) if check is None else check, _restore=restore)
-    for name, state in obs_states:
+    for name, state in observers:
         sim.attach(_rebuild_observer(name, state)).load_state_dict(state)
     return sim

@@ -127,7 +127,7 @@ class Params:
     steps: int | None = None
 
     def __post_init__(self):
-        for name in ("W", "H0", "D", "seed"):
+        for name in ("W", "H0", "D", "seed") + (() if self.H is None else ("H",)):
             if not _is_int(getattr(self, name)):
                 raise InvalidParameters(f"{name} must be an integer, got {getattr(self, name)!r}")
         if self.H is None:
@@ -139,8 +139,6 @@ class Params:
 
     def _validate(self):
         W, H, H0, D = self.W, self.H, self.H0, self.D
-        if not _is_int(H):
-            raise InvalidParameters(f"H must be an integer, got {H!r}")
         if D < 1:
             raise InvalidParameters(f"D must be >= 1, got {D}")
         if W < 4 or W % 2:

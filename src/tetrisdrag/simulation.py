@@ -282,6 +282,8 @@ class Simulation:
 
     def column_tops(self, cols, start) -> np.ndarray:
         """Per column: 1 + its highest row ``<= start`` covered by a dimer (0 if none)."""
+        cols = np.asarray(cols, dtype=np.int64) % self.params.W
+        start = np.clip(np.asarray(start, dtype=np.int64), -1, self.params.H - 1)
         return self._engine.column_tops(cols, start)
 
     @property

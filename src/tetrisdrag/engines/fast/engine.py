@@ -64,6 +64,7 @@ class FastEngine:
                      np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
         self.relax_id = 0
         self.cluster = np.zeros(n, np.int32)
+        self.tagged = np.zeros(n, np.int32)  # where a step tags, until it is sure to stand
         self.n_cluster = 0
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
@@ -93,14 +94,14 @@ class FastEngine:
         yc, D = self.yc, self.p.D
         z = self.h_s - (yc + D)
         n = K.tag(self.owner, self.dim, self.W, self.H, self.xc, yc, self.new_off,
-                  PUSH[0], PUSH[1], k, self.cluster)
-        top = K.lift_top(self.dim, self.cluster, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
+                  PUSH[0], PUSH[1], k, self.tagged)
+        top = K.lift_top(self.dim, self.tagged, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
         if top >= self.H:
-            self.dim[self.cluster[:n], K.STAMP] = -1  # the refused step leaves no trace
+            self.dim[self.tagged[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)
+        self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
         K.lift(self.owner, self.dim, self.rows, self.W, self.H, self.xc, yc,
                self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
-        self.n_cluster = n
         self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
         moves, sweeps = self.relax(max_sweeps)
         return yc, z, n, moves, sweeps, self.yc - D > self.h_s

@@ -1,0 +1,463 @@
+"""The fast engine against the reference engine, step by step, on generated cases.
+
+The reference engine (:mod:`tetrisdrag.engines.reference`) is MODEL.md read
+literally; the fast one (:mod:`tetrisdrag.engines.fast`) is event-driven
+numba code.  MODEL.md fixes every random draw, so the two must agree on
+everything, always: the deposited bed, settling, every step's record, the
+lifted cluster, the moved dimers, the configuration (with the same dimer ids),
+the occupancy grid and the generator's state.  A ``LatticeOverflow`` must come
+at the same step, with the same ``needed_H``, and change nothing.
+
+The second half starts both engines from random unphysical configurations
+(loose packings, long rows of movable dimers, the object anywhere), and checks
+the fast engine's kernels and bookkeeping (first move, candidate set, tagging,
+column tops, row bits, sort, shuffle) against the brute-force oracles of
+``tests/naive.py``.
+"""
+
+from __future__ import annotations
+
+import inspect
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+from tetrisdrag.engines import engine_class
+from tetrisdrag.engines.fast import kernels as K
+from tetrisdrag.model import FREE, OBJECT, PUSH, LatticeOverflow, Params, default_H, \
+    diamond_offsets, object_edges
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import naive  # noqa: E402  (tests/naive.py)
+
+ENGINES = ("fast", "reference")
+
+
+# -- running both engines in lockstep ----------------------------------------------
+
+def snapshot(e) -> dict:
+    """Everything observable about an engine's state."""
+    x, y, s = e.configuration()
+    return {"x": np.asarray(x, dtype=np.int64), "y": np.asarray(y, dtype=np.int64),
+            "s": np.asarray(s, dtype=np.int64), "yc": int(e.yc), "xc": int(e.xc),
+            "h_s": float(e.h_s),
+            "last_cluster": np.sort(np.asarray(e.last_cluster, dtype=np.int64)),
+            "last_moved": np.sort(np.asarray(e.last_moved, dtype=np.int64)),
+            "occupancy": np.asarray(e.occupancy()), "rng": e.rng.bit_generator.state}
+
+
+def assert_same(a: dict, b: dict, where: str):
+    """``a`` and ``b`` (snapshots) agree on every field; the message says where not."""
+    assert a.keys() == b.keys()
+    for key in a:
+        va, vb = a[key], b[key]
+        if isinstance(va, np.ndarray):
+            same = va.shape == vb.shape and np.array_equal(va, vb)
+        else:
+            same = va == vb and type(va) is type(vb)
+        assert same, f"{where}: {key} differs:\n  fast      {va!r}\n  reference {vb!r}"
+
+
+def lockstep(p: Params) -> dict:
+    """Run both engines side by side on ``p``, comparing after every phase.
+
+    Returns a summary (for tests that want to know what happened).
+    """
+    engines = {}
+    for name in ENGINES:
+        engines[name] = engine_class(name)(p, np.random.default_rng(p.seed))
+    fast, ref = engines["fast"], engines["reference"]
+    assert_same(snapshot(fast), snapshot(ref), "after deposition")
+
+    sf, sr = fast.settle(), ref.settle()
+    assert tuple(map(int, sf)) == tuple(map(int, sr)), f"settle (moves, sweeps): {sf} vs {sr}"
+    assert type(fast.h_s) is float and fast.h_s == ref.h_s
+    after_settle = snapshot(fast)
+    assert_same(after_settle, snapshot(ref), "after settling")
+    assert len(after_settle["x"]) == len(snapshot(ref)["x"])  # n_dimers
+
+    summary = {"n_steps": 0, "overflow": None, "finished": False,
+               "n_dimers": len(after_settle["x"])}
+    k = 0
+    while p.steps is None or k < p.steps:
+        before = {name: snapshot(e) for name, e in engines.items()}
+        out, err = {}, {}
+        for name, e in engines.items():
+            try:
+                out[name] = e.step(k, p.max_sweeps)
+            except LatticeOverflow as exc:
+                err[name] = exc
+        assert err.keys() == set() or err.keys() == set(ENGINES), \
+            f"step {k}: only {sorted(err)} raised LatticeOverflow"
+        if err:
+            ef, er = err["fast"], err["reference"]
+            assert (ef.k, ef.H, ef.needed_H) == (er.k, er.H, er.needed_H) == \
+                (k, p.H, er.needed_H), f"step {k}: overflow {vars(ef)} vs {vars(er)}"
+            assert er.needed_H > p.H
+            for name, e in engines.items():
+                assert_same(snapshot(e), before[name], f"{name} after refused step {k}")
+            summary["overflow"] = (k, er.needed_H)
+            break
+        rf, rr = out["fast"], out["reference"]
+        # (yc, z, F, moves, sweeps, finished): equal values *and* kinds (z a float).
+        assert [type(v) is float for v in rf] == [type(v) is float for v in rr]
+        assert tuple(rf) == tuple(rr), f"step {k}: fast {rf} vs reference {rr}"
+        assert_same(snapshot(fast), snapshot(ref), f"after step {k}")
+        k += 1
+        summary["n_steps"] = k
+        if rr[-1]:
+            summary["finished"] = True
+            break
+    assert fast.rng.bit_generator.state == ref.rng.bit_generator.state
+    return summary
+
+
+# -- generated cases ------------------------------------------------------------------
+
+P_RIGHT = st.one_of(st.sampled_from([0.0, 1.0, 0.5]), st.floats(0.0, 1.0))
+
+
+@st.composite
+def small_params(draw):
+    D = draw(st.integers(1, 6))
+    W = 2 * draw(st.integers(max(4, D + 2), 32))            # even, 8..64, >= 2D + 4
+    H0 = draw(st.integers(2 * D + 2, 40))
+    H_min, H_def = H0 + 2 * D + 2, default_H(H0, D)
+    # Small H provokes LatticeOverflow often enough to test it.
+    H = draw(st.one_of(st.integers(H_min, min(H_min + 3, H_def)), st.integers(H_min, H_def),
+                       st.just(H_def)))
+    return Params(W=W, H0=H0, D=D, H=H, p_right=draw(P_RIGHT),
+                  max_sweeps=draw(st.sampled_from([None, 1, 2, 3])),
+                  seed=draw(st.integers(0, 2**32)),
+                  steps=draw(st.one_of(st.none(), st.integers(0, 15))))
+
+
+@pytest.fixture(autouse=True)
+def _quiet_wrap_warning():
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"W=\d+ < H0 \+ 4D")
+        yield
+
+
+@settings(max_examples=2300, deadline=None, derandomize=False, print_blob=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(small_params())
+@example(Params(W=16, H0=8, D=1, seed=1, p_right=0.0))                 # all lean left
+@example(Params(W=16, H0=8, D=1, seed=1, p_right=1.0))                 # all lean right
+@example(Params(W=12, H0=20, D=4, seed=5))                             # W = 2D + 4
+@example(Params(W=16, H0=14, D=6, seed=7, max_sweeps=1))               # W = 2D + 4, cap 1
+@example(Params(W=32, H0=20, D=2, seed=3, max_sweeps=1, p_right=1.0))  # cap 1
+@example(Params(W=64, H0=40, D=4, seed=1, steps=0))                    # no step at all
+@example(Params(W=32, H0=20, D=2, seed=1, steps=3, max_sweeps=2))
+@example(Params(W=16, H0=8, D=1, H=12, seed=1))                        # overflow at step 1
+@example(Params(W=32, H0=20, D=2, H=26, seed=1))                       # overflow at step 5
+@example(Params(W=8, H0=4, D=1, H=8, seed=2**32, p_right=0.0))         # smallest everything
+def test_engines_agree_step_by_step(p):
+    lockstep(p)
+
+
+def test_lockstep_sees_overflow_and_end():
+    """The harness sees both endings; the numbers are those of the shared vectors
+    W16_H12_H0-8_D1_seed1_p0.5_minH (overflow at k=1, row 12 of 0..11) and
+    W16_H28_H0-8_D1_seed1_p0.5 (5 steps)."""
+    s = lockstep(Params(W=16, H0=8, D=1, H=12, seed=1))
+    assert s["overflow"] == (1, 13) and not s["finished"]
+    s = lockstep(Params(W=16, H0=8, D=1, seed=1))
+    assert s["finished"] and s["overflow"] is None and s["n_steps"] == 5
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_refused_step_keeps_last_cluster(engine):
+    """A step refused by LatticeOverflow changes nothing, ``last_cluster`` included.
+
+    Minimal case: W=16, H=12, H0=8, D=1, seed=1 overflows at step 1.
+    """
+    p = Params(W=16, H0=8, D=1, H=12, seed=1)
+    e = engine_class(engine)(p, np.random.default_rng(p.seed))
+    e.settle()
+    e.step(0)
+    before = snapshot(e)
+    with pytest.raises(LatticeOverflow):
+        e.step(1)
+    assert_same(snapshot(e), before, f"{engine} after the refused step")
+
+
+@settings(max_examples=80, deadline=None, print_blob=True)
+@given(small_params(), st.integers(0, 6), st.data())
+def test_cheap_reads_agree(p, n_steps, data):
+    """``positions``, ``occupancy(window)`` and ``column_tops`` (the observers' reads):
+    the same on both engines, and as brute force says, after a few steps."""
+    engines = [engine_class(name)(p, np.random.default_rng(p.seed)) for name in ENGINES]
+    for e in engines:
+        e.settle()
+        for k in range(n_steps):
+            try:
+                e.step(k, p.max_sweeps)
+            except LatticeOverflow:
+                break
+    fast, ref = engines
+    x, y, s = ref.configuration()
+    n = len(x)
+    ids = np.array(data.draw(st.lists(st.integers(0, n - 1), max_size=20)), dtype=np.int64)
+    for a, b, want in zip(fast.positions(ids), ref.positions(ids), (x, y, s)):
+        assert np.array_equal(np.asarray(a), np.asarray(want)[ids])
+        assert np.array_equal(np.asarray(b), np.asarray(want)[ids])
+    x0 = data.draw(st.integers(-p.W, p.W - 1))
+    x1 = data.draw(st.integers(x0 + 1, x0 + p.W))
+    y0 = data.draw(st.integers(0, p.H - 1))
+    y1 = data.draw(st.integers(y0 + 1, p.H))
+    win = (x0, x1, y0, y1)
+    full = ref.occupancy()
+    want = full[y0:y1][:, np.arange(x0, x1) % p.W]
+    assert np.array_equal(fast.occupancy(win), want), f"window {win}"
+    assert np.array_equal(ref.occupancy(win), want), f"window {win}"
+    assert np.array_equal(fast.occupancy(), full)
+    cols = data.draw(st.lists(st.integers(0, p.W - 1), min_size=1, max_size=12))
+    start = data.draw(st.lists(st.integers(-1, p.H - 1), min_size=len(cols),
+                               max_size=len(cols)))
+    occ = naive.occupancy(x, y, s, p.W, naive.diamond_sites(ref.xc, ref.yc, p.D, p.W))
+    expect = [naive.column_top_below(occ, c, t) for c, t in zip(cols, start)]
+    assert np.asarray(fast.column_tops(cols, start)).tolist() == expect
+    assert np.asarray(ref.column_tops(cols, start)).tolist() == expect
+
+
+@pytest.mark.parametrize("W,H0,D,seed,max_sweeps",
+                         [(96, 40, 6, 11, None), (96, 40, 6, 12, 2), (80, 48, 3, 13, None)])
+def test_engines_agree_on_a_larger_bed(W, H0, D, seed, max_sweeps):
+    """Beyond what the generated cases can afford: a wide bed, a full withdrawal."""
+    s = lockstep(Params(W=W, H0=H0, D=D, seed=seed, max_sweeps=max_sweeps, p_right=0.45))
+    assert s["finished"] and s["n_steps"] >= H0 // 2
+
+
+# -- unphysical configurations: both engines, and the kernels against brute force ----------
+
+@st.composite
+def packings(draw, max_half_W=20, max_H=30, start=False):
+    """A random unphysical configuration (lots of movable dimers) and the object.
+
+    With ``start`` the object is at its start position (``yc = D``), else anywhere
+    on its lattice (``yc - D`` even, so that its bottom vertex is a site).
+    """
+    D = draw(st.integers(1, 4))
+    W = 2 * draw(st.integers(max(4, D + 2), max_half_W))
+    H = draw(st.integers(4 * D + 4, max(4 * D + 4, max_H)))
+    yc = D if start else D + 2 * draw(st.integers(0, (H - 2 * D - 1) // 2))
+    obj = naive.diamond_sites(naive.start_xc(W), yc, D, W)
+    x, y, s = naive.random_packing(W, H, obj, draw(st.integers(0, W * H)),
+                                   draw(st.integers(0, 2**32)))
+    return W, H, D, yc, obj, x, y, s
+
+
+def loaded(engine, W, H, D, yc, x, y, s, seed=0):
+    """An engine holding the configuration ``x, y, s`` with the object at ``yc``."""
+    p = Params(W=W, H0=2 * D + 2, D=D, H=H, seed=seed)
+    e = engine_class(engine)(p, np.random.default_rng(seed), deposit=False)
+    e.load(np.array(x, np.int32), np.array(y, np.int32), np.array(s, np.int32), yc, 0.0)
+    return e
+
+
+def internal(e):
+    """The fast engine's own ``x, y, s`` arrays, in its internal dimer numbering
+    (which is what ``owner`` and the candidate set speak)."""
+    if hasattr(e, "dim"):  # one record per dimer
+        return e.dim[:, K.X], e.dim[:, K.Y], e.dim[:, K.S]
+    return e.dx, e.dy, e.ds
+
+
+def candidate_set(e):
+    """``(flag, next, prev, head, count, rowbits, total)`` of the fast engine's set of
+    dimers to look at, whatever the engine's layout."""
+    if hasattr(e, "dim"):
+        return (e.dim[:, K.CFLAG], e.dim[:, K.CNEXT], e.dim[:, K.CPREV]) + tuple(e.rows)
+    return e.cs if hasattr(e, "cs") else e.mv
+
+
+def assert_candidates_cover_movable(e, object_sites):
+    """Every movable dimer is in the fast engine's set, and the set's lists are sound.
+
+    The set (flags, per-row doubly linked lists, counts, row bits, total) may hold
+    more than the movable dimers, never fewer: a relaxation only looks at it.
+    """
+    x, y, s = internal(e)
+    occ = naive.occupancy(x, y, s, e.W, object_sites)  # also: nothing covered twice
+    y = np.asarray(y)
+    movable = np.array(naive.movable(occ, x, y, s, e.W), dtype=bool)
+    flag, nxt, prv, head, count, rowbits, total = candidate_set(e)
+    flag = flag.astype(bool)
+    missing = np.flatnonzero(movable & ~flag)
+    assert len(missing) == 0, f"movable dimers {missing.tolist()} are not candidates"
+    assert int(total[0]) == int(flag.sum())
+    for row in range(e.H):
+        members, d, prev = [], int(head[row]), -1
+        while d >= 0:
+            assert int(prv[d]) == prev, f"row {row}: broken back link at dimer {d}"
+            members.append(d)
+            assert len(members) <= len(x), f"row {row}: the list loops"
+            prev, d = d, int(nxt[d])
+        expect = np.flatnonzero(flag & (y == row)).tolist()
+        assert sorted(members) == expect, f"row {row}: list {members}, flagged {expect}"
+        assert int(count[row]) == len(expect)
+        bit = (int(rowbits[row >> 6]) >> (row & 63)) & 1
+        assert bit == (len(expect) > 0), f"row {row}: row bit {bit}"
+
+
+@settings(max_examples=60, deadline=None, print_blob=True)
+@given(packings(max_half_W=32, max_H=20, start=True), st.integers(0, 2**32),
+       st.sampled_from([None, 1, 2]))
+def test_engines_agree_on_unphysical_configurations(case, seed, cap):
+    """From a random loose packing (many movable dimers, long rows): sweep by sweep,
+    then a few steps, both engines agree; the fast one's candidates stay sound."""
+    W, H, D, yc, obj, x, y, s = case
+    fast, ref = (loaded(name, W, H, D, yc, x, y, s, seed) for name in ENGINES)
+    for sweep in range(60):
+        mf, mr = fast.relax(1), ref.relax(1)
+        assert tuple(map(int, mf)) == tuple(map(int, mr)), f"sweep {sweep}: {mf} vs {mr}"
+        assert_same(snapshot(fast), snapshot(ref), f"after sweep {sweep}")
+        assert_candidates_cover_movable(fast, obj)
+        if mf[0] == 0:
+            break
+    for k in range(3):
+        out = []
+        for e in (fast, ref):
+            try:
+                out.append(e.step(k, cap))
+            except LatticeOverflow as exc:
+                out.append(("overflow", exc.k, exc.needed_H))
+        assert out[0] == out[1], f"step {k}: {out[0]} vs {out[1]}"
+        if out[0][0] == "overflow":
+            break
+        assert_same(snapshot(fast), snapshot(ref), f"after step {k}")
+        assert_candidates_cover_movable(fast, naive.diamond_sites(fast.xc, fast.yc, D, W))
+
+
+@pytest.mark.parametrize("W,s", [(64, 1), (128, -1), (100, 1)])
+def test_engines_agree_on_a_long_movable_row(W, s):
+    """A full row of dimers over empty rows: more movable dimers in one row (W/2)
+    than the generated beds ever hold, so every branch of the row sort runs."""
+    H, D = 14, 1
+    x = list(range(1, W, 2))  # row 9 (odd): the odd columns, all of them
+    y = [9] * len(x)
+    ss = [s] * len(x)
+    fast, ref = (loaded(name, W, H, D, D, x, y, ss, seed=W) for name in ENGINES)
+    for sweep in range(20):
+        mf, mr = fast.relax(1), ref.relax(1)
+        assert tuple(map(int, mf)) == tuple(map(int, mr)), f"sweep {sweep}: {mf} vs {mr}"
+        assert_same(snapshot(fast), snapshot(ref), f"after sweep {sweep}")
+        if mf[0] == 0:
+            break
+    assert sweep > 1
+
+
+@settings(max_examples=150, deadline=None, print_blob=True)
+@given(packings())
+def test_first_move_and_candidates_match_brute_force(case):
+    W, H, D, yc, obj, x, y, s = case
+    occ = naive.occupancy(x, y, s, W, obj)
+    grid = kernel_site_map(K.first_move, occ, x, y, s, W, H)
+    for d in range(len(x)):
+        assert K.first_move(grid, x[d], y[d], s[d], W, W // 2) == \
+            naive.first_move(occ, x[d], y[d], s[d], W), f"dimer {(x[d], y[d], s[d])}"
+    e = loaded("fast", W, H, D, yc, x, y, s)
+    assert_candidates_cover_movable(e, obj)
+
+
+def kernel_site_map(kernel, occ, x, y, s, W, H):
+    """The site array ``kernel`` reads (its first argument), built from ``occ``.
+
+    Layouts known (kernels.py's docstring), by the argument's name: ``owner``,
+    int32 per site ``y * W/2 + x // 2`` holding an id, FREE or OBJECT; ``occ``,
+    one bit per site (1: covered) in uint64 words; ``cell``, uint8 per site:
+    EMPTY, LOWER_L / LOWER_R (a dimer's lower site by leaning), COVERED.
+    """
+    W2 = W // 2
+    owner = np.full(H * W2, FREE, np.int32)
+    for (sx, sy), o in occ.items():
+        owner[sy * W2 + sx // 2] = OBJECT if o == naive.OBJ else o
+    first = next(iter(inspect.signature(kernel.py_func).parameters))
+    if first == "owner":
+        return owner
+    if first == "occ":
+        bits = np.zeros((H * W2 + 63) // 64, np.uint64)
+        for i in np.flatnonzero(owner != FREE):
+            bits[i >> 6] |= np.uint64(1) << np.uint64(i & 63)
+        return bits
+    if first == "cell":
+        cell = np.where(owner == FREE, K.EMPTY, K.COVERED).astype(np.uint8)
+        for a, b, c in zip(x, y, s):
+            cell[b * W2 + a // 2] = K.LOWER_R if c > 0 else K.LOWER_L
+        return cell
+    pytest.fail(f"{kernel.__name__} reads sites as {first!r}, a layout this test does not "
+                f"know: update kernel_site_map")
+
+
+@settings(max_examples=150, deadline=None, print_blob=True)
+@given(packings(), st.sampled_from([1, None]))
+def test_tag_matches_brute_force(case, cap):
+    """Tagging from the object anywhere in a random packing: the force and the lifted
+    cluster of a step are brute force's, on both engines (2 spare rows: no overflow)."""
+    W, H, D, yc, obj, x, y, s = case
+    want = naive.tag(naive.occupancy(x, y, s, W, obj), x, y, s, obj, W)
+    for name in ENGINES:
+        e = loaded(name, W, H + 2, D, yc, x, y, s)
+        F = e.step(0, cap)[2]
+        assert F == len(want), name
+        assert np.asarray(e.last_cluster).tolist() == want, name
+
+
+@settings(max_examples=100, deadline=None, print_blob=True)
+@given(packings())
+def test_settled_surface_height_matches_brute_force(case):
+    """``h_s`` after settling a random packing: S / W from brute-force column tops."""
+    W, H, D, yc, obj, x, y, s = case
+    for name in ENGINES:
+        e = loaded(name, W, H, D, yc, x, y, s)
+        e.settle()
+        cx, cy, cs = e.configuration()
+        want = sum(naive.column_tops(cx, cy, cs, W)) / W
+        assert type(e.h_s) is float and e.h_s == want, name
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(0, 200), max_size=300).filter(lambda r: len(set(r)) == len(r)),
+       st.integers(1, 320))
+def test_next_row_matches_brute_force(rows, start):
+    H = 320
+    bits = np.zeros((H + 63) // 64, np.uint64)
+    for r in rows:
+        bits[r >> 6] |= np.uint64(1) << np.uint64(r & 63)
+    want = min((r for r in rows if r >= start), default=-1)
+    assert K.next_row(bits, start, H) == (want if start < H else -1)
+    assert K.next_row(bits, 0, H) == min(rows, default=-1)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(-2**31, 2**31 - 1), max_size=120))
+def test_sort_matches_numpy(values):
+    """Both branches: insertion sort (n <= 24) and heapsort."""
+    a = np.array(values + [7, 7], dtype=np.int32)
+    n = len(values)
+    K._sort(a, n)
+    assert a[:n].tolist() == sorted(values)
+    assert a[n:].tolist() == [7, 7]  # nothing beyond n is touched
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 17, 64])
+def test_shuffle_is_models_shuffle(n):
+    """The kernel's shuffle draws and swaps exactly as MODEL.md section 4 says."""
+    a = np.arange(n, dtype=np.int32)
+    r1, r2 = np.random.default_rng(n), np.random.default_rng(n)
+    K.shuffle(a, n, r1)
+    b = list(range(n))
+    naive.shuffle(b, r2)
+    assert a.tolist() == b
+    assert r1.bit_generator.state == r2.bit_generator.state
+
+
+def test_owner_values_are_the_models():
+    """The kernels' FREE / OBJECT are the model's (the occupancy grid relies on it)."""
+    assert (K.FREE, K.OBJECT) == (FREE, OBJECT)

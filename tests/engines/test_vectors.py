@@ -1,0 +1,265 @@
+"""Both engines reproduce the shared reference traces (``shared/vectors``).
+
+The vectors were made by an independent, literal implementation of MODEL.md.
+Each case is rebuilt here through the Python API and compared the way
+``shared/tools/conform.py`` compares a CLI's output: parsed JSON values, the
+required keys of MODEL.md section 10, line by line.  A sample of cases also
+goes through the ``tetrisdrag trace`` command in a subprocess.
+
+The fast engine runs every case; the reference engine the cases that took
+the independent implementation at most ``REF_MAX_SECONDS``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import shlex
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tetrisdrag.model import InvalidParameters, LatticeOverflow, Params, WrapWarning, \
+    diamond_offsets
+from tetrisdrag.simulation import Simulation
+from tetrisdrag.trace import config_sha256 as package_sha256
+
+REPO = Path(__file__).resolve().parents[2]
+VECTORS = (REPO / ".." / "shared" / "vectors").resolve()
+CONFORM = (REPO / ".." / "shared" / "tools" / "conform.py").resolve()
+REF_MAX_SECONDS = 1.5
+
+#: Required keys per line kind (MODEL.md section 10; as in conform.py).
+REQUIRED = {
+    "settled": ("h_s", "n_dimers", "settle_moves", "settle_sweeps", "config_sha256"),
+    "step": ("k", "yc", "z", "F", "moves", "sweeps"),
+    "final": ("config_sha256", "n_steps"),
+    "error": ("error", "k"),
+}
+
+
+def _load_index():
+    path = VECTORS / "index.json"
+    if not path.is_file():
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+INDEX = _load_index()
+CASES = INDEX["cases"] if INDEX else []
+needs_vectors = pytest.mark.skipif(
+    INDEX is None, reason=f"shared vectors not found at {VECTORS} (the repo is expected to be "
+                          f"cloned next to shared/)")
+
+
+def _ids(cases):
+    return [c["name"] for c in cases]
+
+
+def _params(case) -> Params:
+    return Params(W=case["W"], H=case["H"], H0=case["H0"], D=case["D"], seed=case["seed"],
+                  p_right=case["p_right"], max_sweeps=case["max_sweeps"], steps=case["steps"])
+
+
+def _expected(case) -> list[dict]:
+    with open(VECTORS / case["file"]) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def sha256_of(x, y, s) -> str:
+    """MODEL.md section 10's hash, written out independently of tetrisdrag.trace."""
+    rows = sorted(zip(np.asarray(y).tolist(), np.asarray(x).tolist(), np.asarray(s).tolist()))
+    text = "".join(f"{xx} {yy} {ss}\n" for yy, xx, ss in rows)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _json(obj: dict) -> dict:
+    """Through JSON and back: values as a parser sees them (as conform.py does)."""
+    return json.loads(json.dumps(obj))
+
+
+def api_trace(case, engine: str) -> list[dict]:
+    """The trace of ``case``, built from the Python API."""
+    params = _params(case)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WrapWarning)
+        sim = Simulation(params, engine=engine)
+    s = sim.settle()
+    st = sim.state
+    sha = sha256_of(st.x, st.y, st.s)
+    assert package_sha256(st.x, st.y, st.s) == sha, "tetrisdrag.trace.config_sha256 disagrees"
+    lines = [{"kind": "settled", "h_s": s.h_s, "n_dimers": s.n_dimers,
+              "settle_moves": s.settle_moves, "settle_sweeps": s.settle_sweeps,
+              "config_sha256": sha}]
+    try:
+        while not sim.finished:
+            r = sim.step()
+            lines.append({"kind": "step", "k": r.k, "yc": r.yc, "z": r.z, "F": r.F,
+                          "moves": r.moves, "sweeps": r.sweeps})
+    except LatticeOverflow as e:
+        lines.append({"kind": "error", "error": "LatticeOverflow", "k": e.k, "message": str(e)})
+        return [_json(line) for line in lines]
+    st = sim.state
+    lines.append({"kind": "final", "config_sha256": sha256_of(st.x, st.y, st.s),
+                  "n_steps": sim.k})
+    return [_json(line) for line in lines]
+
+
+def compare(expected, got):
+    """None if the traces agree, else a description (the rule of conform.py)."""
+    for i, want in enumerate(expected):
+        if i >= len(got):
+            return f"trace ends after {len(got)} lines; expected line {i + 1}: {want}"
+        have, kind = got[i], want.get("kind")
+        if have.get("kind") != kind:
+            return f"line {i + 1}: kind {have.get('kind')!r}, expected {kind!r}"
+        for key in REQUIRED.get(kind, ()):
+            if key not in have:
+                return f"line {i + 1} ({kind}): missing key {key!r}"
+            if have[key] != want[key]:
+                return f"line {i + 1} ({kind}): {key} = {have[key]!r}, expected {want[key]!r}"
+    if len(got) > len(expected):
+        return f"{len(got) - len(expected)} extra lines: {got[len(expected)]}"
+    return None
+
+
+VALID = [c for c in CASES if c["exit_code"] != 2]
+INVALID = [c for c in CASES if c["exit_code"] == 2]
+REF_CASES = [c for c in VALID if c["runtime_s"] <= REF_MAX_SECONDS]
+
+
+# -- the index itself ----------------------------------------------------------------
+
+@needs_vectors
+def test_index_is_usable():
+    """Guard against an empty or truncated index (which would make every test pass)."""
+    assert len(CASES) >= 50
+    assert {c["exit_code"] for c in CASES} == {0, 2, 3}
+    assert len(REF_CASES) >= 40
+    for c in CASES:
+        assert (VECTORS / c["file"]).is_file() or c["exit_code"] == 2, c["name"]
+
+
+@needs_vectors
+def test_rng_matches_index():
+    """The generator of MODEL.md section 4 gives the index's first doubles."""
+    chk = INDEX["rng_check"]
+    rng = np.random.default_rng(chk["seed"])
+    assert [rng.random() for _ in chk["first_doubles"]] == chk["first_doubles"]
+
+
+@needs_vectors
+@pytest.mark.parametrize("case", VALID, ids=_ids(VALID))
+def test_geometry_and_wrap_warning_match_index(case):
+    """xc, the object's site count and the W < H0 + 4D warning, as the index records."""
+    p = _params(case)
+    assert p.xc == case["xc"]
+    assert len(diamond_offsets(p.D)) == case["n_object_sites"]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        p.warn_if_wrapping()
+    assert any(issubclass(w.category, WrapWarning) for w in caught) == case["wrap_warning"]
+
+
+# -- the Python API ----------------------------------------------------------------
+
+@needs_vectors
+@pytest.mark.parametrize("case", INVALID, ids=_ids(INVALID))
+def test_invalid_cases_raise(case):
+    with pytest.raises(InvalidParameters):
+        _params(case)
+
+
+@needs_vectors
+@pytest.mark.parametrize("case", VALID, ids=_ids(VALID))
+def test_fast_engine_reproduces_vector(case):
+    expected = _expected(case)
+    got = api_trace(case, "fast")
+    assert compare(expected, got) is None, compare(expected, got)
+    if case["exit_code"] == 3:
+        assert got[-1]["kind"] == "error" and got[-1]["k"] == expected[-1]["k"]
+
+
+@needs_vectors
+@pytest.mark.parametrize("case", REF_CASES, ids=_ids(REF_CASES))
+def test_reference_engine_reproduces_vector(case):
+    expected = _expected(case)
+    got = api_trace(case, "reference")
+    assert compare(expected, got) is None, compare(expected, got)
+
+
+@needs_vectors
+@pytest.mark.parametrize("engine", ["fast", "reference"])
+def test_overflow_cases_raise_at_expected_step(engine):
+    """exit_code 3: LatticeOverflow at the expected k; the steps before it stand."""
+    cases = [c for c in VALID if c["exit_code"] == 3]
+    assert cases
+    for case in cases:
+        want = _expected(case)
+        k_err = want[-1]["k"]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", WrapWarning)
+            sim = Simulation(_params(case), engine=engine)
+        sim.settle()
+        for _ in range(k_err):
+            sim.step()
+        with pytest.raises(LatticeOverflow) as info:
+            sim.step()
+        assert info.value.k == k_err
+        assert info.value.H == case["H"]
+        assert info.value.needed_H > case["H"]
+        assert sim.k == k_err  # the refused step left no record
+
+
+# -- the command line ----------------------------------------------------------------
+
+def _cli_cmd() -> str | None:
+    """How to call ``tetrisdrag``: the console script beside this Python, else ``-c``."""
+    if importlib.util.find_spec("tetrisdrag.cli") is None:
+        return None
+    script = Path(sys.executable).parent / "tetrisdrag"
+    if script.is_file():
+        return shlex.quote(str(script))
+    return shlex.join([sys.executable, "-c",
+                       "import sys; from tetrisdrag.cli import main; sys.exit(main())"])
+
+
+def _cli_sample():
+    """About six cases: plain, capped sweeps, steps, p_right endpoints, overflow, invalid."""
+    wanted = ["W16_H28_H0-8_D1_seed1_p0.5", "W32_H44_H0-20_D2_seed1_p0.3_ms2",
+              "W64_H72_H0-40_D4_seed1_p0.5_steps5", "W32_H44_H0-20_D2_seed1_p1.0",
+              "W32_H26_H0-20_D2_seed1_p0.5_minH", "W16_H40_H0-8_D4_seed1_p0.5",
+              "W128_H108_H0-60_D8_seed2_p0.3_ms3"]
+    by_name = {c["name"]: c for c in CASES}
+    return [by_name[n] for n in wanted if n in by_name]
+
+
+CLI_SAMPLE = _cli_sample()
+
+
+def _conform():
+    spec = importlib.util.spec_from_file_location("conform", CONFORM)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@needs_vectors
+@pytest.mark.skipif(not CONFORM.is_file(), reason=f"{CONFORM} not found")
+@pytest.mark.parametrize("engine", ["fast", "reference"])
+@pytest.mark.parametrize("case", CLI_SAMPLE, ids=_ids(CLI_SAMPLE))
+def test_cli_trace_reproduces_vector(case, engine):
+    cmd = _cli_cmd()
+    if cmd is None:
+        pytest.skip("tetrisdrag.cli does not exist yet")
+    if engine == "reference" and case["runtime_s"] > REF_MAX_SECONDS:
+        pytest.skip("too slow for the reference engine")
+    problem = _conform().check_case(f"{cmd} trace --engine {engine}", str(VECTORS), case,
+                                    timeout=120)
+    assert problem is None, problem
