@@ -15,7 +15,7 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -49,22 +49,29 @@ class StepRecord:
     sweeps: int
 
 
-@dataclass
 class StepRecords:
-    """Per-step records as growing lists, read as NumPy arrays."""
+    """Per-step records, one growing column per field, read as NumPy arrays.
 
-    _rows: list = field(default_factory=list)
+    ``records.F`` (and ``k, yc, z, moves, sweeps``) is an array over the steps
+    so far; ``records[i]`` is step ``i``'s :class:`StepRecord`.
+    """
+
+    def __init__(self):
+        self._columns = {name: [] for name in RECORD_FIELDS}
 
     def append(self, r: StepRecord):
-        self._rows.append(r)
+        for name in RECORD_FIELDS:
+            self._columns[name].append(getattr(r, name))
 
     def __len__(self):
-        return len(self._rows)
+        return len(self._columns["k"])
+
+    def __getitem__(self, i) -> StepRecord:
+        return StepRecord(*(self._columns[name][i] for name in RECORD_FIELDS))
 
     def __getattr__(self, name):
         if name in RECORD_FIELDS:
-            dtype = np.float64 if name == "z" else np.int64
-            return np.array([getattr(r, name) for r in self._rows], dtype=dtype)
+            return np.array(self._columns[name], dtype=np.float64 if name == "z" else np.int64)
         raise AttributeError(name)
 
     def as_arrays(self) -> dict[str, np.ndarray]:
@@ -73,9 +80,10 @@ class StepRecords:
 
     @classmethod
     def from_arrays(cls, arrays: dict) -> "StepRecords":
-        n = len(arrays["k"])
-        rows = [StepRecord(*(arrays[f][i].item() for f in RECORD_FIELDS)) for i in range(n)]
-        return cls(rows)
+        out = cls()
+        for name in RECORD_FIELDS:
+            out._columns[name] = [v.item() for v in np.asarray(arrays[name])]
+        return out
 
 
 @dataclass(frozen=True)
