@@ -130,6 +130,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--only", metavar="a,b,...", help="run only these workloads")
     bench.add_argument("--quick", action="store_true", help="small workloads (a smoke test)")
     bench.set_defaults(func=cmd_bench)
+
+    # These modules import UserError from here, so they are imported last.
+    from .figures_cli import add_figures_parser
+    add_figures_parser(sub)
     return top
 
 

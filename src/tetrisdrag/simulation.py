@@ -249,6 +249,8 @@ class Simulation:
     def attach(self, observer):
         """Call ``observer.update(sim, record)`` after every step; returns it."""
         self.observers.append(observer)
+        if getattr(observer, "needs_lifted_positions", False):
+            self._engine.record_lifted = True
         if hasattr(observer, "start"):
             observer.start(self)
         return observer
@@ -278,6 +280,14 @@ class Simulation:
     @property
     def object_center(self) -> tuple[int, int]:
         return int(self._engine.xc), int(self._engine.yc)
+
+    def lifted_positions(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``x, y, s`` of :attr:`last_cluster` (same order) as lifted, before the relaxation.
+
+        Available once an observer that declares ``needs_lifted_positions``
+        is attached (keeping them costs a copy of the cluster every step).
+        """
+        return self._engine.lifted_positions()
 
     def positions(self, ids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``x, y, s`` of the dimers ``ids`` now."""

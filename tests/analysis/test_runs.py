@@ -10,7 +10,7 @@ def test_from_dataset_keeps_attrs_and_extras(make_runs):
     run = as_runs(ds)[0]
     assert run.D == 3 and run.h_s == ds.attrs["h_s"] and run.W == ds.attrs["W"]
     np.testing.assert_array_equal(run.F, ds["F"].values)
-    assert set(run.extras) == {"k", "surface_y"}
+    assert set(run.extras) == {"surface_y"}  # records (k, yc, ...) are not extras
 
 
 def test_default_h_s_is_start_depth_plus_2D():
@@ -37,3 +37,21 @@ def test_by_size_sorted():
     runs = [Run(z=[1.0], F=[0], D=D) for D in (4, 1, 4)]
     assert {D: len(g) for D, g in by_size(runs).items()} == {1: 1, 4: 2}
     assert list(by_size(runs)) == [1, 4]
+
+
+def test_from_results_file_surface_before_each_move(tmp_path):
+    """A real file's surface becomes the surface above the object before each move."""
+    from tetrisdrag.io import read_results
+    from tetrisdrag.model import Params
+    from tetrisdrag.runner import RunSpec, run_to_file
+
+    p = Params(W=48, H0=30, D=3, seed=2)
+    run_to_file(RunSpec(p, surface=True, tracers=(2, 2), snapshot_every=4), tmp_path / "r.nc")
+    ds = read_results(tmp_path / "r.nc")
+    run = as_runs(ds)[0]
+    cols = (p.xc + np.arange(-3, 4)) % p.W
+    assert run.extras["surface_y"][0] == ds.surface_y0.values[cols].mean()
+    np.testing.assert_array_equal(run.extras["surface_y"][1:], ds.surface_above_object[:-1])
+    assert "snapshot_x" not in run.extras and "tracer_x0" in run.extras
+    (kept,) = select(run, z_min_D=2.0, floor_D=2.0)  # extras of other shapes do not break it
+    assert len(kept.extras["surface_y"]) == len(kept.z)

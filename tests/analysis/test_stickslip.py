@@ -14,7 +14,9 @@ def stick_slip_run(seed, with_void=True):
     F = F * (1 + 0.03 * rng.normal(size=len(z)))
     F[np.array(SLIPS) + 1] *= 0.4
     void = np.full(len(z), 5.0)
-    void[np.array(SLIPS) + 1] = 0.0           # the void fills as the force drops
+    # wake_void[k] is measured after step k's relaxation: the relaxation that
+    # makes F drop from step k to k + 1 is step k's, and fills the void then.
+    void[np.array(SLIPS)] = 0.0
     void[rng.choice(len(z), 10)] = 1.0        # and shrinks at random other steps
     extras = {"wake_void": void} if with_void else {}
     return Run(z=z, F=np.round(F).astype(np.int64), D=4, extras=extras)
@@ -40,7 +42,7 @@ def test_void_collapse_selects_the_planted_slips():
     loose = SlipEvents(quantile=0.9).compute(runs)
     assert len(loose.k) > len(ev.k) and not loose.void_collapse.all()
     # Filtering keeps exactly the loose events at which the void shrank.
-    shrank = [runs[i].extras["wake_void"][k + 1] < runs[i].extras["wake_void"][k]
+    shrank = [k > 0 and runs[i].extras["wake_void"][k] < runs[i].extras["wake_void"][k - 1]
               for i, k in zip(loose.run, loose.k)]
     assert set(zip(ev.run, ev.k)) == set(zip(loose.run[shrank], loose.k[shrank]))
     np.testing.assert_array_equal(loose.void_collapse, shrank)

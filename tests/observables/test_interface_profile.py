@@ -1,5 +1,7 @@
 """InterfaceProfile against a brute-force reading of the occupancy grid."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -9,14 +11,24 @@ from tetrisdrag.simulation import Simulation
 
 
 class BruteForce:
-    """Per step, the lowest row of each column (offset r from xc) covered by a lifted dimer."""
+    """Per step, the lowest row of each column (offset r from xc) covered by a lifted dimer,
+    where the lift put it: its position before the step, 2 rows up (MODEL.md 7.4)."""
 
     def __init__(self):
         self.rows = []
 
+    def start(self, sim):
+        sim.settle()
+        self.before = sim.state
+
     def update(self, sim, record):
         st = sim.state
-        grid, lifted = st.occupancy(), set(st.last_cluster.tolist())
+        ids = st.last_cluster
+        lifted_state = dataclasses.replace(
+            st, x=self.before.x[ids], y=self.before.y[ids] + 2, s=self.before.s[ids],
+            last_cluster=np.arange(len(ids)))
+        self.before = st
+        grid, lifted = lifted_state.occupancy(), set(range(len(ids)))
         row = []
         for r in range(-(st.W // 2 - 1), st.W // 2):
             column = grid[:, (st.xc + r) % st.W]
@@ -34,9 +46,9 @@ class BruteForce:
 ])
 def test_matches_brute_force(params):
     sim = Simulation(params, engine="reference")
+    brute = sim.attach(BruteForce())
     full = sim.attach(InterfaceProfile())
     narrow = sim.attach(InterfaceProfile(half_width=3))
-    brute = sim.attach(BruteForce())
     sim.run()
     expected = np.array(brute.rows)
     ds = full.to_dataset()
@@ -76,3 +88,14 @@ def test_half_width_must_not_wrap():
     sim = Simulation(Params(W=32, H0=20, D=2, seed=1), engine="reference")
     with pytest.raises(ValueError, match="at most W // 2 - 1 = 15"):
         sim.attach(InterfaceProfile(half_width=16))
+
+
+@pytest.mark.filterwarnings("ignore::tetrisdrag.model.WrapWarning")
+def test_engines_agree():
+    out = []
+    for engine in ("fast", "reference"):
+        sim = Simulation(Params(W=40, H0=24, D=3, seed=4, max_sweeps=2), engine=engine)
+        prof = sim.attach(InterfaceProfile())
+        sim.run()
+        out.append(prof.to_dataset().interface_y.values)
+    np.testing.assert_array_equal(*out)

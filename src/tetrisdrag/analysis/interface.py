@@ -156,16 +156,21 @@ class InterfaceProfile:
             ok = ((self.r >= r_min) & (self.r <= r_max) & (self.fraction[j] >= min_fraction)
                   & np.isfinite(self.se[j]) & (self.se[j] > 0))
             r, zi, se = self.r[ok], self.z_I[j, ok], self.se[j, ok]
+            nan3 = np.full((3, 3), np.nan)
+            failed = PoweroidFit(d, np.nan, np.nan, np.nan, np.nan, (np.nan, np.nan), nan3,
+                                 (np.nan, np.nan))
             if len(r) < 4:
-                nan3 = np.full((3, 3), np.nan)
-                fits.append(PoweroidFit(d, np.nan, np.nan, np.nan, np.nan, (np.nan, np.nan), nan3,
-                                        (np.nan, np.nan)))
+                fits.append(failed)
                 continue
             slope = max((zi[0] - zi[-1]) / (r[-1] - r[0]), 1e-3)
-            p, cov = optimize.curve_fit(
-                lambda r, z0, A, alpha: z0 - A * r**alpha, r, zi,
-                p0=(zi[0] + slope * r[0], slope, 1.0), sigma=se, absolute_sigma=True,
-                bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]))
+            try:
+                p, cov = optimize.curve_fit(
+                    lambda r, z0, A, alpha: z0 - A * r**alpha, r, zi,
+                    p0=(zi[0] + slope * r[0], slope, 1.0), sigma=se, absolute_sigma=True,
+                    bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]))
+            except RuntimeError:  # no convergence at this depth: report it as NaN
+                fits.append(failed)
+                continue
             s = float(np.sqrt(cov[2, 2]))
             fits.append(PoweroidFit(d, *map(float, p), s, (p[2] - zq * s, p[2] + zq * s), cov,
                                     (float(r[0]), float(r[-1]))))

@@ -30,6 +30,8 @@ FLOOR_D = 2.0
 
 # Extras that are not indexed by step; every other extra is, along axis 0.
 _STATIC = ("r", "tracer_x0", "tracer_y0")
+# Per-step variables of a results file that are records, not extras.
+_RECORDS = ("k", "yc", "moves", "sweeps")
 
 
 @dataclass(frozen=True)
@@ -50,10 +52,12 @@ class Run:
     H0, W, seed : int, optional
         Fill rows, lattice width, seed.
     extras : dict of str to ndarray, optional
-        Other per-run arrays by name: ``surface_y``, ``interface_y``, ``r``,
-        ``tracer_x``, ``tracer_y``, ``tracer_x0``, ``tracer_y0``,
-        ``wake_void``. All but ``r``, ``tracer_x0`` and ``tracer_y0`` are
-        per step, with the step as their first axis.
+        Other per-run arrays by name: ``surface_y`` (per step, the mean
+        surface height over the object's columns *before* the step's move;
+        see :meth:`from_dataset`), ``interface_y``, ``r``, ``tracer_x``,
+        ``tracer_y``, ``tracer_x0``, ``tracer_y0``, ``wake_void``. All but
+        ``r``, ``tracer_x0`` and ``tracer_y0`` are per step, with the step as
+        their first axis.
     """
 
     z: np.ndarray
@@ -77,10 +81,26 @@ class Run:
 
     @classmethod
     def from_dataset(cls, ds) -> "Run":
-        """Build a run from an :class:`xarray.Dataset` as written by the simulator."""
-        extras = {name: ds[name].values for name in ds.data_vars if name not in _CORE}
-        if "r" in ds.variables:
-            extras["r"] = ds["r"].values
+        """Build a run from an :class:`xarray.Dataset` as written by the simulator.
+
+        Extras are the per-step variables (first dimension ``step``) and the
+        tracers' starting positions.  The file's ``surface_above_object``
+        (after each step) becomes ``surface_y``, the surface above the object
+        *before* each step's move: step 0's is the settled surface over the
+        object's starting columns.
+        """
+        extras = {name: ds[name].values for name in ds.data_vars
+                  if name not in _CORE + _RECORDS and ds[name].dims[:1] == ("step",)}
+        for name in _STATIC:
+            if name in ds.variables:
+                extras[name] = ds[name].values
+        if "surface_above_object" in extras and "surface_y0" in ds.variables:
+            a = ds.attrs
+            D, W = int(a["D"]), int(a["W"])
+            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
+            after = extras.pop("surface_above_object")
+            extras["surface_columns"] = extras.pop("surface_y")
+            extras["surface_y"] = np.concatenate([[start], after[:-1]])
         a = ds.attrs
         return cls(
             z=ds["z"].values, F=ds["F"].values, D=int(a["D"]),

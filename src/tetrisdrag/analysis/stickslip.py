@@ -34,9 +34,11 @@ class SlipEvents:
     window : int, default 9
         Steps in the centred window of the local mean (shorter at the ends).
     require_void_collapse : bool, default False
-        Keep only drops at which the wake void shrinks, i.e. the per-step
-        extra ``wake_void`` (void size, or a flag) decreases from step ``k``
-        to ``k + 1``; runs without ``wake_void`` then raise ``KeyError``.
+        Keep only drops at which the wake void shrinks: the per-step extra
+        ``wake_void`` (void size after each step's relaxation) is smaller
+        after step ``k`` than after step ``k - 1``, i.e. the relaxation
+        between the lifts ``k`` and ``k + 1`` collapsed it; runs without
+        ``wake_void`` then raise ``KeyError``.
 
     Attributes
     ----------
@@ -60,7 +62,7 @@ class SlipEvents:
         self.require_void_collapse = require_void_collapse
 
     def _local_mean(self, F):
-        kernel = np.ones(self.window)
+        kernel = np.ones(min(self.window, len(F)))  # "same" needs it no longer than F
         return np.convolve(F, kernel, "same") / np.convolve(np.ones(len(F)), kernel, "same")
 
     def compute(self, runs) -> "SlipEvents":
@@ -81,8 +83,11 @@ class SlipEvents:
         for i, (run, (drop, rel)) in enumerate(zip(runs, per_run)):
             hit = (drop > 0) & (rel > self.threshold)
             if have_void:
+                # wake_void[k] is measured after step k's relaxation, so the
+                # relaxation between lifts k and k+1 shrinks it iff
+                # void[k] < void[k-1] (unknown for k = 0).
                 void = np.asarray(run.extras["wake_void"], float)
-                collapse = void[1:] < void[:-1]
+                collapse = np.concatenate([[False], void[1:-1] < void[:-2]])
                 if self.require_void_collapse:
                     hit &= collapse
                 cols["void_collapse"].append(collapse[hit])

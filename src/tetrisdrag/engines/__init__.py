@@ -16,7 +16,8 @@ bit for bit on either:
 ``occupancy(window=None) -> int32 grid``
     what covers each site, from the engine's own bookkeeping; ``window =
     (x0, x1, y0, y1)`` (columns periodic) for a part of it, at its cost;
-``positions(ids) -> (x, y, s)``, ``column_tops(cols, start)``
+``positions(ids) -> (x, y, s)``, ``column_tops(cols, start)``,
+``lifted_positions()`` (if ``record_lifted`` is set on a fast engine)
     cheap reads for observers: a step must not cost the lattice's area.
 """
 

@@ -39,6 +39,7 @@ class ReferenceEngine:
         self.dimers: list[list[int]] = []  # dimer id -> [x, y, s]
         self.h_s = 0.0
         self.last_cluster: list[int] = []
+        self._lifted: list[list[int]] = []  # the cluster's positions right after the lift
         self.last_moved: list[int] = []
         for site in self.object_sites():
             self.occ[site] = OBJECT
@@ -181,6 +182,7 @@ class ReferenceEngine:
         cluster = self.tag()
         self.lift(k, cluster)
         self.last_cluster = cluster
+        self._lifted = [list(self.dimers[d]) for d in cluster]
         moves, sweeps = self.relax(max_sweeps)
         finished = self.yc - self.p.D > self.h_s
         return yc, z, len(cluster), moves, sweeps, finished
@@ -191,6 +193,11 @@ class ReferenceEngine:
         """Dimer arrays ``x, y, s`` (int32, indexed by dimer id)."""
         a = np.array(self.dimers, dtype=np.int32).reshape(-1, 3)
         return a[:, 0].copy(), a[:, 1].copy(), a[:, 2].copy()
+
+    def lifted_positions(self):
+        """``x, y, s`` of ``last_cluster`` (same order) right after the lift, before relaxing."""
+        a = np.array(self._lifted, dtype=np.int32).reshape(-1, 3)
+        return a[:, 0], a[:, 1], a[:, 2]
 
     def positions(self, ids):
         """``x, y, s`` of the dimers ``ids``."""

@@ -17,8 +17,9 @@ class InterfaceProfile:
     (periodic distance), ``interface_y[step, r]`` is the lowest row ``y`` of a
     site covered, in that column, by a dimer of ``state.last_cluster``: a
     dimer's lower site counts at its row ``y``, its upper site at ``y + 1``.
-    Positions are those after the step's relaxation; -1 where no lifted
-    dimer covers the column.
+    Positions are those right after the lift, before the relaxation (during
+    which lifted dimers beside the object can slide into its wake, which is
+    not the interface); -1 where no lifted dimer covers the column.
 
     Parameters
     ----------
@@ -45,12 +46,14 @@ class InterfaceProfile:
         self.dtype = position_dtype(W, sim.params.H)
         self._rows = []
 
+    needs_lifted_positions = True
+
     def update(self, sim, record):
-        x, y, s = sim.positions(sim.last_cluster)
+        x, y, s = sim.lifted_positions()
         self._rows.append(self._profile(x, y, s, sim.object_center[0]))
 
     def profile(self, state) -> np.ndarray:
-        """``interface_y`` of a state: ``2R + 1`` rows, -1 where none."""
+        """The profile of ``state.last_cluster`` where those dimers are in ``state``."""
         ids = state.last_cluster
         return self._profile(state.x[ids], state.y[ids], state.s[ids], state.xc)
 
@@ -72,7 +75,7 @@ class InterfaceProfile:
         return xr.Dataset(
             {"interface_y": (("step", "r"), data, {
                 "long_name": "lowest row covered by a lifted dimer in column xc + r, "
-                             "after the step",
+                             "right after the step's lift",
                 "units": "lattice rows",
                 "comment": "-1: no lifted dimer covers that column"})},
             coords={"r": ("r", r, {"long_name": "column offset from the object's axis xc "

@@ -35,6 +35,8 @@ class FastEngine:
         self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
+        self.record_lifted = False  # keep lifted_positions(): costs a copy of the cluster
+        self._lifted = np.zeros((0, 3), np.int32)
         cap = params.H0 * (W // 2) if deposit else 0  # a lower site each, in rows < H0
         x, y, s = (np.zeros(cap, np.int32) for _ in range(3))
         n = K.deposit(self.owner, W, params.H0, params.p_right, rng, x, y, s) if deposit else 0
@@ -102,6 +104,8 @@ class FastEngine:
         self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
         K.lift(self.owner, self.dim, self.rows, self.W, self.H, self.xc, yc,
                self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
+        if self.record_lifted:
+            self._lifted = self.dim[self.cluster[:n]][:, [K.X, K.Y, K.S]]
         self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
         moves, sweeps = self.relax(max_sweeps)
         return yc, z, n, moves, sweeps, self.yc - D > self.h_s
@@ -109,6 +113,11 @@ class FastEngine:
     @property
     def last_cluster(self):
         return np.sort(self.ext[self.cluster[:self.n_cluster]])
+
+    def lifted_positions(self):
+        """``x, y, s`` of ``last_cluster`` (same order) right after the lift, before relaxing."""
+        rec = self._lifted[np.argsort(self.ext[self.cluster[:self.n_cluster]])]
+        return rec[:, 0], rec[:, 1], rec[:, 2]
 
     @property
     def last_moved(self):
