@@ -65,7 +65,8 @@ def test_as_runs_keeps_per_step_extras_and_survives_select(datasets):
     from tetrisdrag.analysis import select
     runs = fg.as_runs(datasets)
     assert {"interface_y", "r", "tracer_x", "tracer_x0", "wake_void",
-            "surface_above_object"} <= set(runs[0].extras)
+            "surface_y"} <= set(runs[0].extras)
+    assert runs[0].extras["surface_y"].ndim == 1  # the surface above the object, per step
     assert "surface_y0" not in runs[0].extras and "tracer_id" not in runs[0].extras
     out = select(runs, 2.0, 2.0)  # indexes every extra but the static ones by step
     assert all(len(r.z) == len(r.extras["wake_void"]) for r in out)

@@ -80,12 +80,6 @@ FIGURES = ("fig2_snapshots", "fig3_force_collapse", "fig3_collapse_effective",
 
 RESULTS_SUFFIXES = (".nc", ".h5")
 
-# Run extras that are not per step but must survive the conversion to a Run;
-# every other variable without a leading "step" dimension is left out (see
-# _to_run).
-_KEEP_STATIC = ("tracer_x0", "tracer_y0")
-
-
 class NoResultsError(TetrisError, ValueError):
     """No readable results file where :func:`make_figures` was pointed."""
 
@@ -138,22 +132,13 @@ def _plain_log_ticks(axis):
 
 
 def _to_run(data) -> Run:
-    """A :class:`Run` from a Dataset, a path or a Run.
-
-    Only the variables on the ``step`` dimension (and ``r``, ``tracer_x0``,
-    ``tracer_y0``) are kept: :meth:`Run.from_dataset` takes every variable as
-    an extra and :meth:`Run.masked` then indexes ``surface_y0(x)``,
-    ``tracer_id(tracer)``, ``dimer_s(dimer)`` and the snapshots by step,
-    which raises IndexError in :func:`~tetrisdrag.analysis.select`.
-    """
+    """A :class:`Run` from a Dataset, a path or a Run."""
     if isinstance(data, Run):
         return data
     if isinstance(data, (str, Path)):
         from ..io import read_results
         data = read_results(data)
-    keep = [v for v in data.data_vars
-            if data[v].dims[:1] == ("step",) or v in _KEEP_STATIC]
-    return Run.from_dataset(data[keep])
+    return Run.from_dataset(data)
 
 
 def as_runs(data) -> list[Run]:
