@@ -104,14 +104,19 @@ def machine() -> str:
             f"numba {numba.__version__}")
 
 
-def run_benchmarks(repeats: int = 3, only=None, quick: bool = False, out=sys.stdout):
-    """Print the table; return ``{name: (median Timing, all Timings)}``."""
+def run_benchmarks(repeats: int = 3, only=None, quick: bool = False, out=sys.stdout,
+                   startup: bool = True):
+    """Print the table; return ``{name: (median Timing, all Timings)}``.
+
+    ``startup`` also times a first run in fresh processes (compiling, then cached).
+    """
     chosen = [w for w in (QUICK if quick else WORKLOADS) if only is None or w.name in only]
     say = lambda s="": print(s, file=out, flush=True)  # noqa: E731
     say(f"machine: {machine()}")
-    cold, warm = startup_times()
-    say(f"first run in a new process (W=16): {cold:.2f} s compiling, {warm:.2f} s from "
-        f"numba's cache")
+    if startup:
+        cold, warm = startup_times()
+        say(f"first run in a new process (W=16): {cold:.2f} s compiling, {warm:.2f} s from "
+            f"numba's cache")
     say(f"medians over {repeats} repeats; steps timed apart from deposit + settle")
     say(f"{'':6} {'W':>5} {'H0':>5} {'D':>3} {'H':>5} {'engine':>9} {'build s':>8} "
         f"{'steps s':>8} {'steps':>6} {'steps/s':>8} {'processed':>10} {'Mdimer/s':>8} "
