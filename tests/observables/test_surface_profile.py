@@ -51,3 +51,25 @@ def test_heave_rises_above_the_initial_surface():
     sim.run()
     heave = surface.to_dataset().surface_y.values.max(axis=1) - sim.h_s
     assert heave.max() > 5  # lifted material bulges above the bed
+
+
+def test_checkpoint_resume_continues_the_profile(tmp_path):
+    from tetrisdrag.checkpoint import load_checkpoint, save_checkpoint
+    from tetrisdrag.observables import WakeVoid
+
+    def fresh():
+        sim = Simulation(Params(W=48, H0=30, D=3, seed=3))
+        sim.settle()
+        return sim, sim.attach(SurfaceProfile()), sim.attach(WakeVoid())
+
+    sim, surface, wake = fresh()
+    sim.run()
+    sim2, _, _ = fresh()
+    for _ in range(4):
+        sim2.step()
+    save_checkpoint(sim2, tmp_path / "c.h5")
+    sim3 = load_checkpoint(tmp_path / "c.h5")
+    sim3.run()
+    surface3, wake3 = sim3.observers
+    assert surface3.to_dataset().equals(surface.to_dataset())
+    assert wake3.to_dataset().equals(wake.to_dataset())

@@ -173,28 +173,22 @@ def immersion_depth(ds) -> np.ndarray:
 def run_from_dataset(ds) -> Run:
     """A :class:`Run` with the extras as the analysis modules expect them.
 
-    Works around :meth:`Run.from_dataset`, which takes every variable as an
-    extra: ``surface_y`` there is the 2-D profile *after* each step, while
-    :class:`MeanForce` (``depth="immersion"``) wants the 1-D surface above
-    the object *before* it (:func:`surface_before`), and the static
-    ``tracer_id``, ``surface_y0`` would be indexed by step in
-    :meth:`Run.masked`. Here ``extras`` holds ``surface_y`` (before, 1-D),
-    ``interface_y``, ``r``, ``tracer_x, tracer_y, tracer_x0, tracer_y0``,
-    ``wake_void, wake_depth`` when recorded.
+    :meth:`Run.from_dataset` now keeps only per-step extras (and ``r``,
+    ``tracer_x0``, ``tracer_y0``) and turns ``surface_above_object`` into
+    ``surface_y``, the surface above the object *before* each move, as
+    :class:`MeanForce` (``depth="immersion"``) wants; this checks that it
+    did (an older version kept the 2-D after-step profile under that name
+    and indexed static variables by step) and rebuilds the extras if not.
     """
-    extras = {}
-    for name in ("interface_y", "tracer_x", "tracer_y", "wake_void", "wake_depth",
-                 "tracer_x0", "tracer_y0"):
-        if name in ds.variables:
-            extras[name] = np.asarray(ds[name].values)
-    if "interface_y" in extras and "r" in ds.variables:
-        extras["r"] = np.asarray(ds["r"].values)
+    run = Run.from_dataset(ds)
+    sy = run.extras.get("surface_y")
+    static = [k for k in ("tracer_id", "surface_y0", "dimer_s") if k in run.extras]
+    if (sy is None or np.ndim(sy) == 1) and not static:
+        return run
+    extras = {k: v for k, v in run.extras.items() if k not in static and k != "surface_y"}
     if "surface_above_object" in ds.variables and "surface_y0" in ds.variables:
         extras["surface_y"] = surface_before(ds)
-    h_s = _attr(ds, "h_s")
-    return Run(z=np.asarray(ds["z"].values, float), F=np.asarray(ds["F"].values),
-               D=int(_attr(ds, "D")), h_s=None if h_s is None else float(h_s),
-               H0=_attr(ds, "H0"), W=_attr(ds, "W"), seed=_attr(ds, "seed"), extras=extras)
+    return Run(run.z, run.F, run.D, run.h_s, run.H0, run.W, run.seed, extras)
 
 
 def _family_key(ds):
@@ -804,6 +798,13 @@ def _interface(groups, trusted, n_boot, seed, lam, notes):
             continue
         prof = InterfaceProfile(depths, tolerance=3.0).compute(runs)
         fits = prof.fit()
+        # Sensitivity to the first fitted column (the object's corner bends the profile).
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                alt = [f.alpha for f in prof.fit(r_min=D + 4)]
+            except (RuntimeError, ValueError):
+                alt = [np.nan] * len(depths)
         boot = []
         for _ in range(n_boot):
             pick = [runs[i] for i in rng.integers(len(runs), size=len(runs))]
@@ -822,6 +823,7 @@ def _interface(groups, trusted, n_boot, seed, lam, notes):
             se = float(np.std(col, ddof=1)) if len(col) >= 10 else np.nan
             e = {"depth": f.depth, "depth_D": f.depth / D, "alpha": f.alpha,
                  "alpha_ci": ci, "alpha_se": se, "alpha_ci_fit": list(f.alpha_ci),
+                 "alpha_r_min_D_plus_4": alt[j],
                  "z0": f.z0, "A": f.A, "r_range": list(f.r_range), "n_runs": len(runs)}
             ncol = int(f.r_range[1] - f.r_range[0] + 1) if np.isfinite(f.r_range[0]) else 0
             e["n_columns"] = ncol
@@ -1039,6 +1041,18 @@ def _tracers(primary, n_boot, seed):
             a = a[np.isfinite(a)]
             return list(np.percentile(a, [2.5, 97.5])) if len(a) >= 10 else [np.nan, np.nan]
 
+        # Width of the zone: where mean |d| falls to half its value near the track.
+        centers = 0.5 * (edges[:-1] + edges[1:])
+        prof_abs = np.array(prof["mean_abs"], float)
+        half, zone = 0.5 * res["near"][0], np.nan
+        for i in range(1, len(centers)):
+            if np.isfinite(prof_abs[i]) and prof_abs[i] < half:
+                a, b = prof_abs[i - 1], prof_abs[i]
+                zone = centers[i - 1] + (centers[i] - centers[i - 1]) * (a - half) / (a - b) \
+                    if np.isfinite(a) and a > b else centers[i]
+                break
+        depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
+        wedge = (D + float(np.mean(depth0[depth0 >= 0])) / 3) / D
         field_ = DisplacementField(cell=(max(2.0, float(D)), 16.0)).compute(g)
         out[str(D)] = {
             "n_runs": len(g), "n_tracers": int(len(x)),
@@ -1047,6 +1061,8 @@ def _tracers(primary, n_boot, seed):
             "zones": {k: {"mean_abs": v[0], "mean_dy": v[1], "count": v[2]}
                       for k, v in res.items()},
             "ratio_near_far": ratio, "ratio_ci": ci(boot_ratio),
+            "zone_half_width_D": zone, "zone_half_width": zone * D,
+            "wedge_half_width_D": wedge,
             "mean_dy_ci": {k: ci(boot_dy[:, j])
                            for j, k in enumerate(("axis", "near", "flank", "far"))},
             "field": {"x_edges": field_.x_edges, "y_edges": field_.y_edges,
@@ -1055,7 +1071,10 @@ def _tracers(primary, n_boot, seed):
     out["definition"] = ("displacement after the last step of tracers with y0 >= 2D, binned "
                          "by initial distance |x0| from the axis in units of D; ratio = mean "
                          "|displacement| for |x0| < 2D over that for |x0| >= 6D (floored at "
-                         "1 / number of far tracers); intervals: "
+                         "1 / number of far tracers); zone_half_width: |x0| where the mean "
+                         "|displacement| falls to half its value for |x0| < 2D; "
+                         "wedge_half_width: D + z/3 at the tracers' mean initial depth; "
+                         "intervals: "
                          "bootstrap over runs")
     return out
 
@@ -1206,6 +1225,8 @@ def claims(res: AnalysisResults) -> list[Claim]:
         meas = "; ".join(
             f"D={int(round(f['depth'] / f['depth_D']))} z/D={_fmt(f['depth_D'], 0)}: "
             f"alpha = {_fmt(_f(f['alpha']), 2)}"
+            + (f" [{_fmt(_f(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
+               if f.get("alpha_r_min_D_plus_4") is not None else "")
             + (f" (1+1/alpha = {_fmt(_f(f['consistency']['lambda_pred']), 2)} vs lambda "
                f"{_fmt(_f(f['consistency']['lambda']), 2)}: "
                f"{'consistent' if f['consistency']['consistent'] else 'inconsistent'})"
@@ -1247,8 +1268,10 @@ def claims(res: AnalysisResults) -> list[Claim]:
     # 5. stick-slip
     st = r.get("stickslip")
     rule = (f"slips: drops F_k - F_(k+1) above the {int(100 * 0.9)} % quantile of |dF| / local "
-            f"mean; supported if >= {MIN_SLIPS} slips and the fraction coinciding with a "
-            f"collapse of the wake void exceeds the base rate of void collapses over all steps "
+            f"mean; a slip k coincides with a wake-void collapse if the void (measured after "
+            f"each relaxation) shrinks in step k or k+1; supported if >= {MIN_SLIPS} slips and "
+            f"the fraction coinciding exceeds the base rate of that two-step window over all "
+            f"steps "
             f"(one-sided binomial test, p < 0.05); not supported if >= {MIN_SLIPS} slips and "
             f"p >= 0.05; inconclusive otherwise")
     if not st:
@@ -1280,8 +1303,10 @@ def claims(res: AnalysisResults) -> list[Claim]:
             f"if mean |d| for |x0| < 2D exceeds that for |x0| >= 6D by more than "
             f"{CONVECTIVE_RATIO:g}x (lower bound of the 95 % bootstrap interval over runs) and "
             f"the mean dy near the axis (|x0| < 2D) is > 0 while that at the flanks "
-            f"(2D <= |x0| < 6D) is < 0, both intervals excluding 0; not supported if the "
-            f"ratio's upper bound is below {CONVECTIVE_RATIO:g}; inconclusive otherwise")
+            f"(2D <= |x0| < 6D) is < 0, both intervals excluding 0, and the zone stays inside "
+            f"the lifted wedge (the |x0| where mean |d| halves is below the wedge half-width "
+            f"D + z/3 at the tracers' mean depth); not supported if the ratio's upper bound is "
+            f"below {CONVECTIVE_RATIO:g}; inconclusive otherwise")
     per = {D: e for D, e in (tr or {}).items() if D != "definition"}
     if not per:
         out.append(Claim("convective", "convective zone near the track",
@@ -1294,18 +1319,22 @@ def claims(res: AnalysisResults) -> list[Claim]:
             near_ci = [_f(v) for v in e["mean_dy_ci"]["near"]]
             flank_ci = [_f(v) for v in e["mean_dy_ci"]["flank"]]
             pattern = near_ci[0] > 0 and flank_ci[1] < 0
-            if rci[0] > CONVECTIVE_RATIO and pattern:
+            confined = _f(e.get("zone_half_width_D")) < _f(e.get("wedge_half_width_D"))
+            if rci[0] > CONVECTIVE_RATIO and pattern and confined:
                 verdicts.append("supported")
             elif rci[1] < CONVECTIVE_RATIO:
                 verdicts.append("not supported")
             else:
                 verdicts.append("inconclusive")
             z = e["zones"]
-            meas.append(f"D={D}: |d| near/far = {_fmt(_f(e['ratio_near_far']), 2)} "
+            meas.append(f"D={D} ({verdicts[-1]}): |d| near/far = "
+                        f"{_fmt(_f(e['ratio_near_far']), 2)} "
                         f"({_fmt(_f(z['near']['mean_abs']), 2)} vs "
                         f"{_fmt(_f(z['far']['mean_abs']), 2)}); mean dy near "
                         f"{_fmt(_f(z['near']['mean_dy']), 2)}, flank "
-                        f"{_fmt(_f(z['flank']['mean_dy']), 2)}")
+                        f"{_fmt(_f(z['flank']['mean_dy']), 2)}; zone half-width "
+                        f"{_fmt(_f(e.get('zone_half_width_D')), 1)} D vs wedge "
+                        f"{_fmt(_f(e.get('wedge_half_width_D')), 1)} D")
             ints.append(f"D={D}: ratio {_ci(e['ratio_ci'], 2)}, dy near {_ci(near_ci, 2)}, "
                         f"flank {_ci(flank_ci, 2)}")
         verdict = verdicts[0] if len(set(verdicts)) == 1 else "inconclusive"

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from scipy import ndimage
 
 from ._rows import position_dtype, stack
 
@@ -14,8 +13,9 @@ class SurfaceProfile:
 
     This is the column height that defines ``h_s`` (MODEL.md section 5), kept
     up to date after every step; ``surface_y - h_s`` is the heave.  Only the
-    columns that lifted or moved dimers can have touched are rescanned, from
-    a bound on how high they can now be, so a step costs about its activity.
+    columns that lifted or moved dimers left or entered are rescanned, from a
+    bound on how high they can now be, so a step costs about its activity
+    (the observer keeps every dimer's position to know where they were).
 
     Also records ``surface_above_object``: the mean height of the columns the
     object spans, which gives a second depth measure, the immersion depth
@@ -25,28 +25,41 @@ class SurfaceProfile:
     def start(self, sim):
         sim.settle()
         p = sim.params
-        self.W, self.D = p.W, p.D
+        self.W, self.D, self.H = p.W, p.D, p.H
         self.dtype = position_dtype(p.W, p.H)
-        cols = np.arange(p.W)
-        self.tops = sim.column_tops(cols, np.full(p.W, p.H - 1))
+        self.tops = sim.column_tops(np.arange(p.W), np.full(p.W, p.H - 1))
         self.tops0 = self.tops.astype(self.dtype)
+        st = sim.state
+        self.pos = np.stack([st.x, st.y, st.s]).astype(np.int64)  # kept up to date below
         self._rows, self._above = [], []
 
     def update(self, sim, record):
-        x, y, s = sim.positions(np.union1d(sim.last_cluster, sim.last_moved))
-        # A dimer moves at most once a sweep, one column at most, and always
-        # down; lifted ones rise 2 rows.  So its old columns are within
-        # `reach` of its new ones, and no column rose above `roof`.
-        reach = record.sweeps + 1
-        shifts = np.arange(-reach, reach + 1)
-        cols = np.unique((np.concatenate([x, x + s])[:, None] + shifts).ravel() % self.W)
-        if len(cols):
-            roof = ndimage.maximum_filter1d(self.tops, 2 * reach + 1, mode="wrap")[cols] + 2
-            self.tops[cols] = sim.column_tops(cols, np.minimum(roof - 1, sim.params.H - 1))
+        ids = np.union1d(sim.last_cluster, sim.last_moved)
+        old = self.pos[:, ids]
+        new = np.stack(sim.positions(ids)).astype(np.int64)
+        self.pos[:, ids] = new
+        self._rescan(sim, old, new)
         self._rows.append(self.tops.astype(self.dtype))
         xc, _ = sim.object_center
         span = (xc + np.arange(-self.D, self.D + 1)) % self.W
         self._above.append(float(self.tops[span].mean()))
+
+    def _rescan(self, sim, old, new):
+        """Recompute the heights of the columns the step's dimers left or entered.
+
+        Only those dimers changed, so a column's highest covered row is now at
+        most its old one or the highest site they now cover in it, whichever
+        is higher; scanning down from there stops at the new height.
+        """
+        cols_new = np.concatenate([new[0], (new[0] + new[2]) % self.W])
+        rows_new = np.concatenate([new[1], new[1] + 1])
+        cols = np.unique(np.concatenate([cols_new, old[0], (old[0] + old[2]) % self.W]))
+        if not len(cols):
+            return
+        start = self.tops.copy()
+        start -= 1
+        np.maximum.at(start, cols_new, rows_new)
+        self.tops[cols] = sim.column_tops(cols, np.minimum(start[cols], self.H - 1))
 
     def to_dataset(self) -> xr.Dataset:
         x = np.arange(self.W, dtype=np.int32)
@@ -63,13 +76,14 @@ class SurfaceProfile:
             coords={"x": ("x", x, {"long_name": "column", "units": "lattice columns"})})
 
     def state_dict(self) -> dict:
-        return {"tops": self.tops, "tops0": self.tops0,
+        return {"tops": self.tops, "tops0": self.tops0, "pos": self.pos,
                 "rows": stack(self._rows, self.W, self.dtype),
                 "above": np.array(self._above, dtype=np.float64)}
 
     def load_state_dict(self, d: dict):
         """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         self.tops = np.asarray(d["tops"], dtype=np.int64)
+        self.pos = np.asarray(d["pos"], dtype=np.int64)
         self.tops0 = np.asarray(d["tops0"], dtype=self.dtype)
         self._rows = list(np.asarray(d["rows"], dtype=self.dtype))
         self._above = [float(v) for v in d["above"]]

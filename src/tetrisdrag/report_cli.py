@@ -1,0 +1,116 @@
+"""The ``tetrisdrag analyze`` and ``tetrisdrag reproduce`` subcommands.
+
+Wired into :func:`tetrisdrag.cli.build_parser` by :func:`add_analyze_parser`
+and :func:`add_reproduce_parser`. User errors raise
+:class:`tetrisdrag.cli.UserError` (one line on stderr, exit 2).
+
+Examples
+--------
+.. code-block:: console
+
+    $ tetrisdrag analyze results/ -o analysis.json
+    $ tetrisdrag reproduce --quick -o report/
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .cli import UserError
+
+
+def add_analyze_parser(subparsers):
+    """Add ``analyze`` to the ``tetrisdrag`` subcommands."""
+    p = subparsers.add_parser(
+        "analyze", help="analyze an ensemble: collapse, exponents, interface, fluctuations, ...",
+        description="Analyze the results files under RESULTS_DIR (a sweep's directory, or a "
+                    "directory of sweeps or results files): print a table of the measured "
+                    "values and the verdicts on the paper's claims, and write every number as "
+                    "JSON.")
+    p.add_argument("results", metavar="RESULTS_DIR", help="directory of results (or one file)")
+    p.add_argument("-o", "--output", metavar="JSON", default="analysis.json",
+                   help="where to write the numbers (default analysis.json; written atomically)")
+    p.add_argument("--n-boot", dest="n_boot", type=int, default=200, metavar="N",
+                   help="bootstrap resamples for the intervals (default 200)")
+    p.add_argument("--n-boot-exponents", dest="n_boot_exponents", type=int, default=50,
+                   metavar="N", help="resamples for the collapse exponents (a, b), the slow "
+                                     "part (default 50)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the bootstraps (default 0)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no table, no progress")
+    p.set_defaults(func=cmd_analyze)
+    return p
+
+
+def cmd_analyze(args) -> int:
+    from .analysis.report import analyze, format_table, load_results
+    from .io import ResultsFileError
+    src = Path(args.results)
+    if not src.exists():
+        raise UserError(f"{src}: no such directory; give a sweep's output directory (e.g. the "
+                        f"-o of tetrisdrag sweep)")
+    if args.n_boot < 2 or args.n_boot_exponents < 2:
+        raise UserError("--n-boot and --n-boot-exponents must be >= 2")
+    out = Path(args.output)
+    if out.suffix.lower() != ".json":
+        raise UserError(f"-o {out}: the output must end in .json")
+    if not out.parent.is_dir():
+        raise UserError(f"-o {out}: the directory {out.parent} does not exist; create it first")
+    try:
+        datasets = load_results(src)
+    except ResultsFileError as e:
+        raise UserError(str(e)) from None
+    if not datasets:
+        raise UserError(f"{src}: no tetrisdrag results files (*.nc, *.h5) found")
+    progress = None if args.quiet else (lambda s: print(f"analyze: {s}", file=sys.stderr,
+                                                        flush=True))
+    try:
+        res = analyze(datasets, n_boot=args.n_boot, n_boot_exponents=args.n_boot_exponents,
+                      seed=args.seed, progress=progress)
+    except ValueError as e:
+        raise UserError(f"{src}: {e}") from None
+    res.to_json(out)
+    if not args.quiet:
+        print(format_table(res))
+    print(f"wrote {out}", file=sys.stderr if args.quiet else sys.stdout)
+    return 0
+
+
+def add_reproduce_parser(subparsers):
+    """Add ``reproduce`` to the ``tetrisdrag`` subcommands."""
+    from .reproduce import PRESETS
+    p = subparsers.add_parser(
+        "reproduce", help="sweep, analyze and draw: report.md with the paper's claims",
+        description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
+                    "them, draw the figures and write OUT/report.md with the claims table, "
+                    "parameters, seeds, runtime and versions. Without --quick: the full "
+                    "ensemble (about an hour on 2 cores; the quick report states the estimate).")
+    p.add_argument("--quick", action="store_true",
+                   help="the quick ensemble (under 10 minutes on 2 cores)")
+    p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
+    p.add_argument("-o", "--output", metavar="OUT", default="report",
+                   help="the report's directory (default report/)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes (default: the number of cores)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress")
+    p.set_defaults(func=cmd_reproduce)
+    return p
+
+
+def cmd_reproduce(args) -> int:
+    from .reproduce import ReproduceError, reproduce
+    if args.quick and args.preset and args.preset != "quick":
+        raise UserError(f"--quick and --preset {args.preset} contradict each other; give one")
+    preset = args.preset or ("quick" if args.quick else "full")
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers must be >= 1, got {args.workers}")
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UserError(f"-o {out}: exists and is not a directory; give a directory")
+    try:
+        path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet)
+    except ReproduceError as e:
+        raise UserError(str(e)) from None
+    print(f"wrote {path}")
+    return 0

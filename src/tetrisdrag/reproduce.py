@@ -1,0 +1,546 @@
+"""Reproduce the paper's claims: sweep -> analyze -> figures -> ``report.md``.
+
+:func:`reproduce` runs the ensembles of a :class:`Preset` as sweeps under
+``OUT/runs/`` (one sweep directory each: ``force`` -- every size at one fill
+height, no extras; ``history`` -- a second fill height; ``extras`` -- a few
+more seeds with the interface, tracers, surface and wake recorded), analyses
+them with :func:`tetrisdrag.analysis.report.analyze`, draws the figures with
+:func:`tetrisdrag.plot.figures.make_figures` and writes ``OUT/report.md``
+(figures beside it, linked relatively), ``OUT/analysis.json`` and
+``OUT/claims.json``. Every run is fixed by its parameters and seed; a
+second call with the same preset resumes the sweeps (finished runs are kept)
+and redoes the analysis.
+
+Presets: ``quick`` (minutes on two cores), ``full`` (sized to reach
+``z/D >= 100`` at the smallest D in a history-checked window, with
+intervals narrow enough to decide the claims), and ``tiny`` (seconds, for
+the tests).
+
+>>> reproduce("report", preset="quick", workers=2)      # doctest: +SKIP
+PosixPath('report/report.md')
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import importlib.metadata
+import json
+import logging
+import os
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Preset:
+    """What :func:`reproduce` runs and how hard it bootstraps.
+
+    Attributes
+    ----------
+    W, H0 : int
+        Width and (primary) fill height of every run.
+    sizes : tuple of int
+        Object sizes of the ``force`` sweep; seeds ``0 .. seeds - 1``.
+    history_H0, history_sizes, history_seeds : int, tuple, int
+        The ``history`` sweep: the same W at a second fill height.
+    extras_sizes, extras_seeds, extras_seed0 : tuple, int, int
+        The ``extras`` sweep (interface, tracers, surface, wake), seeds
+        ``extras_seed0 ..``: distinct from the force sweep's, so they add runs.
+    tracers : (nx, ny)
+        Tracer grid of the extras runs.
+    n_boot, n_boot_exponents : int
+        Bootstrap resamples of the analysis (see ``analyze``).
+    formats : tuple of str
+        Figure formats (the report embeds the PNGs).
+    """
+
+    name: str
+    W: int
+    H0: int
+    sizes: tuple
+    seeds: int
+    history_H0: int | None
+    history_sizes: tuple
+    history_seeds: int
+    extras_sizes: tuple
+    extras_seeds: int
+    extras_seed0: int = 10_000
+    tracers: tuple = (128, 24)
+    n_boot: int = 200
+    n_boot_exponents: int = 50
+    formats: tuple = ("png",)
+
+    def sweeps(self):
+        """``[(name, base, grid, seeds, options)]`` of the preset's sweeps."""
+        out = [("force", {"W": self.W, "H0": self.H0}, {"D": list(self.sizes)},
+                f"0:{self.seeds}", {})]
+        if self.history_H0 and self.history_sizes and self.history_seeds:
+            out.append(("history", {"W": self.W, "H0": self.history_H0},
+                        {"D": list(self.history_sizes)}, f"0:{self.history_seeds}", {}))
+        if self.extras_sizes and self.extras_seeds:
+            out.append(("extras", {"W": self.W, "H0": self.H0}, {"D": list(self.extras_sizes)},
+                        f"{self.extras_seed0}:{self.extras_seed0 + self.extras_seeds}",
+                        {"interface": True, "tracers": tuple(self.tracers), "surface": True,
+                         "wake": True}))
+        return out
+
+    def n_runs(self) -> dict:
+        """Runs per sweep and size: ``{(sweep, D): n}``."""
+        out = {}
+        for name, base, grid, seeds, _ in self.sweeps():
+            a, b = (int(v) for v in seeds.split(":"))
+            for D in grid["D"]:
+                out[(name, D)] = b - a
+        return out
+
+
+PRESETS = {
+    # Every claim at a glance, in under 10 minutes on 2 cores (measured: see the report).
+    "quick": Preset("quick", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=40,
+                    history_H0=800, history_sizes=(2, 4), history_seeds=24,
+                    extras_sizes=(4, 16), extras_seeds=6, n_boot=200, n_boot_exponents=20),
+    # z/D >= 100 at D = 2 inside the history-checked window (H0 = 420 vs 800 agree there),
+    # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
+    # at every size, and 32 seeds with extras at D = 4 and 16.
+    "full": Preset("full", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=200,
+                   history_H0=800, history_sizes=(2, 4, 8, 16, 32), history_seeds=100,
+                   extras_sizes=(4, 16), extras_seeds=32, n_boot=500, n_boot_exponents=100,
+                   formats=("png", "pdf")),
+    # For the tests: seconds.
+    "tiny": Preset("tiny", W=64, H0=40, sizes=(2, 4), seeds=3, history_H0=56,
+                   history_sizes=(2,), history_seeds=3, extras_sizes=(2, 4), extras_seeds=3,
+                   tracers=(16, 6), n_boot=20, n_boot_exponents=3),
+}
+
+
+class ReproduceError(ValueError):
+    """A bad preset or output directory."""
+
+
+# -- sweeps ----------------------------------------------------------------------------
+
+def run_sweeps(preset: Preset, runs_dir, workers: int = 2, progress: bool = True) -> dict:
+    """Run (or resume) the preset's sweeps; ``{name: {"wall_s", "ran", "index"}}``."""
+    from .sweep import Sweep
+    runs_dir = Path(runs_dir)
+    out = {}
+    for name, base, grid, seeds, options in preset.sweeps():
+        sweep = Sweep(base, grid, seeds, runs_dir / name, **options)
+        t0 = time.perf_counter()
+        result = sweep.run(workers=workers, progress=progress)
+        wall = time.perf_counter() - t0
+        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index}
+        log.info("sweep %s: %d runs ran in %.1f s", name, result.ran, wall)
+    return out
+
+
+# -- runtime estimate ------------------------------------------------------------------
+
+def estimate_runtime(sweeps: dict, preset: Preset, target: Preset, workers: int,
+                     analysis_s: float, n_files: int) -> dict:
+    """Estimate ``target``'s wall time from the per-run times measured for ``preset``.
+
+    Per (sweep, D): the mean ``wall_time_s`` of the finished runs in the
+    index. A (sweep, D) not measured is scaled from the same sweep's nearest
+    size by the force sweep's ratio of the two sizes' times. The sweeps' wall
+    time is the sum of run times over ``workers``, times the overhead
+    measured here (wall over ideal, at least 1). Analysis scales with the
+    number of files.
+    """
+    times, ideal, wall = {}, 0.0, 0.0
+    for name, s in sweeps.items():
+        idx = s["index"]
+        done = idx[idx.status == "done"]
+        for D, g in done.groupby("D"):
+            times[(name, int(D))] = float(g.wall_time_s.mean())
+        if s["ran"]:
+            ideal += float(done.wall_time_s.sum()) / workers
+            wall += s["wall_s"]
+    overhead = max(1.0, wall / ideal) if ideal > 0 else 1.2
+    force = {D: t for (n, D), t in times.items() if n == "force"}
+
+    def per_run(name, D):
+        if (name, D) in times:
+            return times[(name, D)], "measured"
+        same = {d: t for (n, d), t in times.items() if n == name}
+        if same and force:
+            near = min(same, key=lambda d: abs(np.log(d / D)))
+            if D in force and near in force:
+                return same[near] * force[D] / force[near], f"scaled from D={near}"
+            return same[near], f"taken from D={near}"
+        if force:
+            near = min(force, key=lambda d: abs(np.log(d / D)))
+            return force[near], f"force sweep's D={near}"
+        return float("nan"), "no measurement"
+
+    rows, total = [], 0.0
+    for (name, D), n in sorted(target.n_runs().items()):
+        t, how = per_run(name, D)
+        if name == "history" and preset.history_H0 != target.history_H0:
+            how += " (other H0: unreliable)"
+        rows.append({"sweep": name, "D": D, "runs": n, "s_per_run": t, "how": how})
+        total += n * t
+    sweeps_s = total / workers * overhead
+    ana = analysis_s * max(1.0, target_files(target) / max(n_files, 1))
+    return {"rows": rows, "overhead": overhead, "workers": workers, "sweeps_s": sweeps_s,
+            "analysis_s": ana, "total_s": sweeps_s + ana,
+            "method": "mean measured wall time per run and (sweep, D), times runs, over "
+                      "workers, times the measured pool overhead; analysis and figures "
+                      "scaled by the number of files (the load dominates)"}
+
+
+def target_files(p: Preset) -> int:
+    return sum(p.n_runs().values())
+
+
+# -- figures of our own ----------------------------------------------------------------
+
+def _history_figure(res, out_dir, formats):
+    """``<F>(z)`` from each fill height, and their z-scores, per size with a second H0."""
+    from matplotlib.figure import Figure
+    hist = res.history
+    if not hist:
+        return []
+    paths = []
+    n = len(hist)
+    fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
+    axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
+    for j, (D, entry) in enumerate(sorted(hist.items(), key=lambda t: int(t[0]))):
+        ax, ax2 = axes[0, j], axes[1, j]
+        for h, c in entry["curves"].items():
+            z, m, se = (np.array(c[k], dtype=float) for k in ("z", "mean", "se"))
+            ax.plot(z, m, lw=1.2, label=f"H0 = {h}")
+            ax.fill_between(z, m - se, m + se, alpha=0.3)
+        for h, cmp in entry["comparisons"].items():
+            z, t = np.array(cmp["z"], float), np.array(cmp["t"], float)
+            ax2.plot(z, t, lw=1.0, label=f"{entry['H0'][0]} vs {h}")
+            if cmp["window"]:
+                for a in (ax, ax2):
+                    a.axvspan(*cmp["window"], color="0.85", zorder=0)
+        ax2.axhline(2, color="0.4", lw=0.8, ls="--")
+        ax2.axhline(-2, color="0.4", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xscale("log")
+        ax.set_title(f"D = {D}: <F>(z) from two fill heights (grey: agree)")
+        ax.set_ylabel("<F>")
+        ax.legend(frameon=False, fontsize=8)
+        ax2.set_xlabel("z")
+        ax2.set_ylabel("t = diff / se")
+    for fmt in formats:
+        path = Path(out_dir) / f"history.{fmt}"
+        from .io import atomic_write
+        with atomic_write(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=150)
+        paths.append(path)
+    return paths
+
+
+def _depth_figure(res, out_dir, formats):
+    """``<F>`` against the immersion depth and ``z``, and the heave, per size with surface data."""
+    from matplotlib.figure import Figure
+    im, hv = res.immersion, res.heave
+    if not im or not hv:
+        return []
+    fig = Figure(figsize=(9.6, 3.8), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2)
+    for D, c in sorted(im["curves"].items(), key=lambda t: int(t[0])):
+        cz = im["curves_z"][D]
+        line, = ax.plot(np.array(cz["z"], float), np.array(cz["mean"], float), lw=1.2,
+                        label=f"D={D}, vs z")
+        ax.plot(np.array(c["z"], float), np.array(c["mean"], float), lw=1.2, ls="--",
+                color=line.get_color(), label=f"D={D}, vs immersion depth")
+        h = hv[D]
+        ax2.plot(np.array(h["z"], float), np.array(h["max_heave"], float), lw=1.2,
+                 color=line.get_color(), label=f"D={D}: max(surface_y) - h_s")
+        ax2.plot(np.array(h["z"], float), np.array(h["heave_above_object"], float), lw=1.0,
+                 ls=":", color=line.get_color(), label=f"D={D}: above the object")
+        ax2.axhline(h["baseline"], lw=0.6, color=line.get_color(), alpha=0.5)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("depth")
+    ax.set_ylabel("<F>")
+    ax.set_title("force vs z and vs immersion depth")
+    ax.legend(frameon=False, fontsize=7)
+    ax2.set_xlabel("depth of the object's top after the step")
+    ax2.set_ylabel("heave (rows)")
+    ax2.set_title("surface heave (thin: roughness of the settled bed)")
+    ax2.legend(frameon=False, fontsize=7)
+    paths = []
+    from .io import atomic_write
+    for fmt in formats:
+        path = Path(out_dir) / f"depth_heave.{fmt}"
+        with atomic_write(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=150)
+        paths.append(path)
+    return paths
+
+
+# -- report ----------------------------------------------------------------------------
+
+VERSIONS = ("tetrisdrag", "numpy", "scipy", "numba", "xarray", "h5py", "h5netcdf", "pandas",
+            "matplotlib")
+
+
+def versions() -> dict:
+    out = {"python": platform.python_version(), "platform": platform.platform()}
+    for name in VERSIONS:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+FIGURE_CAPTIONS = {
+    "fig2_snapshots": "Fig. 2 analogue: the lifted cluster, the relaxation, the next lift",
+    "fig3_force_collapse": "Fig. 3 analogue: <F>(z) per size and F/D^2 vs z/D",
+    "fig3_collapse_effective": "collapse in the effective size D + d0",
+    "fig4_fluctuations": "Fig. 4 analogue: dF/F between consecutive steps of one run",
+    "fig5_stick_slip": "Fig. 5 analogue: force and wake void around the largest slip",
+    "fig6_tracer_tracks": "Fig. 6 analogue: tracer tracks around the object's path",
+    "lambda_eff": "local exponent dln<F>/dln z vs z/D, bootstrap bands",
+    "interface": "interface z_I(r) with poweroid fits",
+    "residual_acf": "autocorrelation of the force residuals, 95 % white-noise band",
+    "displacement_field": "mean tracer displacement over initial positions",
+    "history": "<F>(z) from two fill heights and their difference in standard errors",
+    "depth_heave": "force vs the depth below the current surface, and the surface heave",
+}
+
+
+def _md_escape(s: str) -> str:
+    return str(s).replace("|", "\\|").replace("\n", " ")
+
+
+def _hms(s: float) -> str:
+    if not np.isfinite(s):
+        return "n/a"
+    s = int(round(s))
+    return f"{s // 3600}h {s % 3600 // 60:02d}m {s % 60:02d}s" if s >= 3600 else \
+        f"{s // 60}m {s % 60:02d}s"
+
+
+def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, estimate=None,
+                  sweeps=None, out_dir=None) -> str:
+    """The Markdown of ``report.md``."""
+    from .analysis.report import EXPERIMENT_REF, LAMBDA_EXPERIMENT, format_table
+    out_dir = Path(out_dir) if out_dir else None
+    r = res.to_dict()
+    L = [f"# Tetris model for granular drag: the paper's claims, reproduced ({preset.name})", ""]
+    L.append(f"Generated {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} "
+             f"by `tetrisdrag reproduce{' --quick' if preset.name == 'quick' else ''}`; "
+             f"total wall time {_hms(timings.get('total_s', float('nan')))} on "
+             f"{timings.get('workers', '?')} worker(s). Data: `runs/` (one sweep directory "
+             f"each; rerunning resumes them); numbers: `analysis.json`, `claims.json`.")
+    L.append("")
+    L.append("## Claims")
+    L.append("")
+    L.append("| claim | paper | measured | interval | verdict |")
+    L.append("|---|---|---|---|---|")
+    for c in claim_rows:
+        L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.paper)} | {_md_escape(c.measured)} | "
+                 f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |")
+    L.append("")
+    L.append("### How each verdict is decided")
+    L.append("")
+    for c in claim_rows:
+        L.append(f"- **{c.claim}**: {c.rule}.")
+    L.append("")
+    L.append(f"The experiment's exponent, lambda ~ {LAMBDA_EXPERIMENT}, is the one the paper "
+             f"quotes from {EXPERIMENT_REF} (a horizontal bar of width D withdrawn from a "
+             f"bed of glass beads); it is shown for comparison, not tested.")
+    L.append("")
+    L.append("Depth windows: the surface layer z < 2D is left out of every fit. The start at "
+             "the floor is cut where the curves from two fill heights stop agreeing (the "
+             "history window, for the sizes that have a second fill height), otherwise 2D "
+             "above the floor (z > h_s - 4D), flagged as not checked for history.")
+    L.append("")
+    # figures
+    L.append("## Figures")
+    L.append("")
+    if not figures:
+        L.append("No figures were written (see the notes).")
+    for p in figures:
+        p = Path(p)
+        if p.suffix != ".png":
+            continue
+        rel = os.path.relpath(p, out_dir) if out_dir else p.name
+        cap = FIGURE_CAPTIONS.get(p.stem, p.stem)
+        L.append(f"![{cap}]({rel})")
+        L.append("")
+        L.append(f"*{cap}* (`{rel}`)")
+        L.append("")
+    # parameters
+    L.append("## Parameters and seeds")
+    L.append("")
+    L.append("| sweep | W | H0 | D | seeds | recorded |")
+    L.append("|---|---|---|---|---|---|")
+    for name, base, grid, seeds, options in preset.sweeps():
+        rec = ", ".join(f"{k}={v}" if not isinstance(v, bool) else k
+                        for k, v in options.items()) or "per-step records only"
+        L.append(f"| {name} (`runs/{name}/`) | {base['W']} | {base['H0']} | "
+                 f"{', '.join(map(str, grid['D']))} | {seeds} (half-open) | {rec} |")
+    L.append("")
+    L.append("All runs: p_right = 0.5, full relaxation (max_sweeps none), the default lattice "
+             "height H = H0 + 4D + 16 + H0//4, the fast engine. Each run is redone alone by "
+             "`tetrisdrag run --W W --H0 H0 --D D --seed S`.")
+    L.append(f"Analysis: {preset.n_boot} bootstrap resamples of runs for the intervals, "
+             f"{preset.n_boot_exponents} for the collapse exponents (a, b); bootstrap seed 0.")
+    L.append("")
+    # runtime
+    L.append("## Runtime")
+    L.append("")
+    L.append("| phase | wall time |")
+    L.append("|---|---|")
+    for name, s in (sweeps or {}).items():
+        L.append(f"| sweep {name} ({s['ran']} runs run now) | {_hms(s['wall_s'])} |")
+    for k in ("load_s", "analysis_s", "figures_s", "total_s"):
+        if k in timings:
+            L.append(f"| {k[:-2]} | {_hms(timings[k])} |")
+    L.append("")
+    if sweeps:
+        L.append("Mean wall time per run (from each sweep's `index.csv`):")
+        L.append("")
+        L.append("| sweep | D | runs | s per run |")
+        L.append("|---|---|---|---|")
+        for name, s in sweeps.items():
+            idx = s["index"]
+            done = idx[idx.status == "done"]
+            for D, g in done.groupby("D"):
+                L.append(f"| {name} | {int(D)} | {len(g)} | {g.wall_time_s.mean():.2f} |")
+        L.append("")
+    if estimate:
+        L.append(f"Estimated wall time of the `{estimate['target']}` preset on "
+                 f"{estimate['workers']} worker(s): **{_hms(estimate['total_s'])}** "
+                 f"(sweeps {_hms(estimate['sweeps_s'])}, analysis and figures "
+                 f"{_hms(estimate['analysis_s'])}; {estimate['method']}; measured pool "
+                 f"overhead x{estimate['overhead']:.2f}).")
+        L.append("")
+        L.append("| sweep | D | runs | s per run | basis |")
+        L.append("|---|---|---|---|---|")
+        for row in estimate["rows"]:
+            L.append(f"| {row['sweep']} | {row['D']} | {row['runs']} | "
+                     f"{row['s_per_run']:.2f} | {row['how']} |")
+        L.append("")
+    # versions
+    L.append("## Versions")
+    L.append("")
+    L.append(", ".join(f"{k} {v}" for k, v in versions().items()))
+    L.append("")
+    # details
+    L.append("## The numbers")
+    L.append("")
+    L.append("```")
+    L.append(format_table(res))
+    L.append("```")
+    L.append("")
+    if r.get("notes") or timings.get("notes"):
+        L.append("## Notes")
+        L.append("")
+        for n in list(r.get("notes") or []) + list(timings.get("notes") or []):
+            L.append(f"- {n}")
+        L.append("")
+    return "\n".join(L)
+
+
+# -- the pipeline ----------------------------------------------------------------------
+
+def reproduce(out_dir, preset="quick", workers: int | None = None, progress: bool = True,
+              estimate_for: str | None = "full") -> Path:
+    """Sweep, analyze, draw and write ``out_dir/report.md``; returns its path.
+
+    Parameters
+    ----------
+    out_dir : path
+        Created if needed; the runs go to ``out_dir/runs/``.
+    preset : str or Preset
+        ``"quick"``, ``"full"``, ``"tiny"`` or a :class:`Preset`.
+    workers : int, optional
+        Worker processes (default: the number of cores).
+    progress : bool
+        Progress bars and phase messages on stderr.
+    estimate_for : str, optional
+        A preset whose wall time to estimate from this run's per-run times
+        (skipped when it is the preset being run).
+    """
+    from .analysis.report import analyze, claims, load_results
+    from .io import atomic_write
+    if isinstance(preset, str):
+        if preset not in PRESETS:
+            raise ReproduceError(f"unknown preset {preset!r}; choose one of {', '.join(PRESETS)}")
+        preset = PRESETS[preset]
+    workers = workers or os.cpu_count() or 1
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ReproduceError(f"{out}: exists and is not a directory; give a directory for the "
+                             f"report")
+    out.mkdir(parents=True, exist_ok=True)
+    say = (lambda s: print(f"reproduce: {s}", flush=True, file=__import__("sys").stderr)) \
+        if progress else (lambda s: None)
+    notes = []
+    t_all = time.perf_counter()
+
+    say(f"preset {preset.name}: sweeps into {out / 'runs'}")
+    sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress)
+    t0 = time.perf_counter()
+    say("loading the runs")
+    datasets = load_results(out / "runs")
+    t_load = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    say(f"analyzing {len(datasets)} runs")
+    res = analyze(datasets, n_boot=preset.n_boot, n_boot_exponents=preset.n_boot_exponents,
+                  seed=0, progress=(lambda s: say(f"  {s}")) if progress else None)
+    rows = claims(res)
+    res.to_json(out / "analysis.json")
+    with atomic_write(out / "claims.json") as tmp:
+        tmp.write_text(json.dumps([dataclasses.asdict(c) for c in rows], indent=1) + "\n")
+    t_ana = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    say("figures")
+    figures = []
+    try:
+        from .plot.figures import make_figures
+        primary = [ds for ds in datasets
+                   if int(np.asarray(ds.attrs["H0"]).item()) == res.ensemble["primary_H0"]
+                   and int(np.asarray(ds.attrs["W"]).item()) == res.ensemble["family"]["W"]]
+        logging.getLogger("tetrisdrag.plot.figures").setLevel(logging.ERROR)
+        figures += make_figures(primary, out, formats=preset.formats, n_boot=preset.n_boot)
+    except Exception as e:  # the figures are a bonus; the report must still appear
+        notes.append(f"make_figures failed: {type(e).__name__}: {e}")
+        log.warning("make_figures failed: %s", e)
+    for extra in (_history_figure, _depth_figure):
+        try:
+            figures += extra(res, out, preset.formats)
+        except Exception as e:
+            notes.append(f"{extra.__name__} failed: {type(e).__name__}: {e}")
+    t_fig = time.perf_counter() - t0
+
+    total = time.perf_counter() - t_all
+    timings = {"load_s": t_load, "analysis_s": t_ana, "figures_s": t_fig, "total_s": total,
+               "workers": workers, "notes": notes}
+    estimate = None
+    if estimate_for and estimate_for != preset.name and estimate_for in PRESETS:
+        estimate = estimate_runtime(sweeps, preset, PRESETS[estimate_for], workers,
+                                    t_load + t_ana + t_fig, len(datasets))
+        estimate["target"] = estimate_for
+    text = render_report(res, rows, preset=preset, figures=figures, timings=timings,
+                         estimate=estimate, sweeps=sweeps, out_dir=out)
+    with atomic_write(out / "report.md") as tmp:
+        tmp.write_text(text + "\n")
+    meta = {"preset": dataclasses.asdict(preset), "timings": timings,
+            "sweeps": {k: {"wall_s": v["wall_s"], "ran": v["ran"]} for k, v in sweeps.items()},
+            "estimate": estimate, "versions": versions(),
+            "figures": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out) else str(p)
+                        for p in figures]}
+    with atomic_write(out / "reproduce.json") as tmp:
+        tmp.write_text(json.dumps(meta, indent=1, default=str) + "\n")
+    say(f"wrote {out / 'report.md'} in {_hms(total)}")
+    return out / "report.md"

@@ -1,0 +1,177 @@
+"""The ``tetrisdrag sweep`` subcommand: an ensemble over parameters and seeds.
+
+Wired into :func:`tetrisdrag.cli.build_parser` by :func:`add_sweep_parser`.
+Exit status: 0; 1 if a run raised (a bug: see index.csv); 2 for a user
+error; 3 if a run hit a LatticeOverflow; 130 when interrupted (Ctrl-C or
+SIGTERM), after which the same command resumes.
+
+Examples
+--------
+.. code-block:: console
+
+    $ tetrisdrag sweep --W 1024 --H0 400 --D 4 8 16 32 --seeds 0:100 -o results/
+    $ tetrisdrag sweep -o results/ --resume            # the same sweep, from results/sweep.toml
+    $ tetrisdrag sweep --config sweep.toml --seeds 100:200 --scheduler tcp://head:8786
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import sys
+from pathlib import Path
+
+from .cli import EXIT_BUG, EXIT_OVERFLOW, RUN_DEFAULTS, UserError, _int_or_none, _tracer_grid
+from .engines import ENGINE_NAMES
+
+#: Options whose command-line value, when given, overrides the config's.
+FLAG_KEYS = ("W", "H", "H0", "D", "p_right", "max_sweeps", "seeds", "steps", "engine", "check",
+             "interface", "tracers", "snapshot_every", "surface", "wake", "output")
+EXIT_INTERRUPTED = 130
+
+
+def add_sweep_parser(subparsers):
+    """Add ``sweep`` to the ``tetrisdrag`` subcommands (``subparsers`` of build_parser)."""
+    p = subparsers.add_parser(
+        "sweep", help="an ensemble: every combination of values and seeds, in parallel",
+        description="Run every combination of the given parameter values with every seed, in "
+                    "parallel: one results file per run, plus index.csv and sweep.toml in the "
+                    "output directory.  Rerunning the same command skips finished runs.")
+    g = p.add_argument_group("model parameters (one or more values each; MODEL.md section 3)")
+    g.add_argument("--W", type=int, nargs="+",
+                   help="lattice widths, even (default %d)" % RUN_DEFAULTS["W"])
+    g.add_argument("--H", type=int, nargs="+",
+                   help="lattice heights (default: H0 + 4D + 16 + H0//4)")
+    g.add_argument("--H0", type=int, nargs="+", help="fill rows (default %d)" % RUN_DEFAULTS["H0"])
+    g.add_argument("--D", type=int, nargs="+", help="object sizes (default %d)" % RUN_DEFAULTS["D"])
+    g.add_argument("--p-right", dest="p_right", type=float, nargs="+", help="default 0.5")
+    g.add_argument("--max-sweeps", dest="max_sweeps", type=_int_or_none, nargs="+",
+                   help="sweep caps per step's relaxation, integers or 'none' (default none)")
+    g.add_argument("--seeds", nargs="+", metavar="SEEDS",
+                   help="A:B (seeds A..B-1), integers, or both, e.g. 0:100 or 0 1 5 (default 0)")
+    r = p.add_argument_group("run options")
+    r.add_argument("--steps", type=_int_or_none, help="stop each run after this many steps")
+    r.add_argument("--engine", choices=ENGINE_NAMES, help="default fast")
+    r.add_argument("--check", action="store_true", default=None,
+                   help="verify MODEL.md section 9's invariants after every step (slow)")
+    r.add_argument("--interface", action="store_true", default=None,
+                   help="record the lifted cluster's interface profile every step")
+    r.add_argument("--tracers", type=_tracer_grid, metavar="NXxNY",
+                   help="record tracks of dimers picked on an NX by NY grid")
+    r.add_argument("--surface", action="store_true", default=None,
+                   help="record every column's height every step (the heave)")
+    r.add_argument("--wake", action="store_true", default=None,
+                   help="record the void in the object's wake every step")
+    r.add_argument("--snapshot-every", dest="snapshot_every", type=int, metavar="N",
+                   help="store the full configuration every N steps")
+    p.add_argument("--config", metavar="TOML", help="the sweep from a [sweep] table; command-line "
+                   "values override it")
+    p.add_argument("--resume", action="store_true",
+                   help="the sweep recorded in OUT/sweep.toml (command-line values override it)")
+    p.add_argument("-o", "--output", metavar="OUT", help="the sweep's directory (created)")
+    w = p.add_mutually_exclusive_group()
+    w.add_argument("--workers", type=int, metavar="N",
+                   help="local worker processes (default: the number of cores)")
+    w.add_argument("--dask-workers", dest="dask_workers", type=int, metavar="N",
+                   help="start a local dask.distributed cluster of N single-threaded workers")
+    w.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on an existing dask.distributed cluster, e.g. tcp://head:8786; its "
+                        "workers must see OUT at the same path")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    p.set_defaults(func=cmd_sweep)
+    return p
+
+
+def _options(args) -> dict:
+    from .sweep import SWEEP_TOML, read_sweep_config
+    if args.config and args.resume:
+        raise UserError("give --config or --resume, not both")
+    config = {}
+    if args.resume:
+        if not args.output:
+            raise UserError("--resume needs -o OUT, the directory of the sweep to continue")
+        recorded = Path(args.output) / SWEEP_TOML
+        if not recorded.is_file():
+            raise UserError(f"--resume: {recorded} does not exist; start the sweep with its "
+                            f"parameters (or --config) first")
+        config = read_sweep_config(recorded)
+    elif args.config:
+        config = read_sweep_config(args.config)
+    opts = {**config, **{k: getattr(args, k) for k in FLAG_KEYS if getattr(args, k) is not None}}
+    for key in ("W", "H0", "D"):
+        opts.setdefault(key, RUN_DEFAULTS[key])
+    opts.setdefault("seeds", [RUN_DEFAULTS["seed"]])
+    if not opts.get("output"):
+        raise UserError("give the sweep's directory: -o OUT (or output = \"...\" in the config)")
+    out = Path(opts["output"])
+    if out.exists() and not out.is_dir():
+        raise UserError(f"-o {out}: not a directory; give a directory for the sweep's files")
+    return opts
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _cluster(args):
+    """A dask Client if asked for one (closing what it started), else None."""
+    if not (args.scheduler or args.dask_workers):
+        yield None
+        return
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise UserError("--scheduler and --dask-workers need dask.distributed: "
+                        "pip install 'tetrisdrag[dask]'") from None
+    with contextlib.ExitStack() as stack:
+        if args.scheduler:
+            try:
+                client = stack.enter_context(Client(args.scheduler))
+            except (OSError, TimeoutError) as e:
+                raise UserError(f"--scheduler {args.scheduler}: cannot connect ({e}); is the "
+                                f"scheduler running there?") from None
+        else:
+            if args.dask_workers < 1:
+                raise UserError(f"--dask-workers must be >= 1, got {args.dask_workers}")
+            cluster = stack.enter_context(LocalCluster(
+                n_workers=args.dask_workers, threads_per_worker=1, processes=True,
+                host="127.0.0.1", dashboard_address=None))
+            client = stack.enter_context(Client(cluster))
+        yield client
+
+
+def cmd_sweep(args) -> int:
+    """Run the sweep ``args`` describes (see :func:`add_sweep_parser`)."""
+    from .sweep import INDEX, Sweep, SweepInterrupted
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers must be >= 1, got {args.workers}")
+    opts = _options(args)
+    sweep = Sweep.from_config(opts)
+    # SIGTERM (a batch system's kill) cancels the sweep cleanly, like Ctrl-C.
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    try:
+        with _cluster(args) as client:
+            result = sweep.run(workers=args.workers, client=client, progress=not args.quiet)
+    except SweepInterrupted as e:
+        print(f"tetrisdrag sweep: {e}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    index, out = result.index, sweep.out_dir
+    failed = index[index.status == "failed"]
+    overflowed = index[(index.status == "done") & index.error.notna()]
+    done = int((index.status == "done").sum())
+    print(f"{done}/{len(index)} runs in {out} ({result.ran} run now); index: {out / INDEX}",
+          file=sys.stderr if args.quiet else sys.stdout)
+    if len(failed):
+        first = failed.iloc[0]
+        print(f"tetrisdrag sweep: {len(failed)} runs failed, e.g. {first.file}: {first.error} "
+              f"(a bug: please report it; rerun the same command to retry)", file=sys.stderr)
+        return EXIT_BUG
+    if len(overflowed):
+        print(f"tetrisdrag sweep: {len(overflowed)} runs hit a LatticeOverflow (their steps before "
+              f"it are in their files; see the error column of {out / INDEX}); rerun those with "
+              f"a larger --H", file=sys.stderr)
+        return EXIT_OVERFLOW
+    return 0
