@@ -134,6 +134,8 @@ def build_parser() -> argparse.ArgumentParser:
     # These modules import UserError from here, so they are imported last.
     from .figures_cli import add_figures_parser
     from .report_cli import add_analyze_parser, add_reproduce_parser
+    from .sweep_cli import add_sweep_parser
+    add_sweep_parser(sub)
     add_figures_parser(sub)
     add_analyze_parser(sub)
     add_reproduce_parser(sub)
