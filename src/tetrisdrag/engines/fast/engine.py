@@ -32,6 +32,7 @@ class FastEngine:
         self.xc, self.yc = params.xc, params.yc0
         self.obj_off = diamond_offsets(params.D)
         self.freed_off, self.new_off = object_edges(self.obj_off, PUSH)
+        self.obj_top = int(self.obj_off[:, 1].max())
         self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
@@ -95,9 +96,9 @@ class FastEngine:
     def step(self, k, max_sweeps=None):
         yc, D = self.yc, self.p.D
         z = self.h_s - (yc + D)
-        n = K.tag(self.owner, self.dim, self.W, self.H, self.xc, yc, self.new_off,
-                  PUSH[0], PUSH[1], k, self.tagged)
-        top = K.lift_top(self.dim, self.tagged, n, yc, int(self.obj_off[:, 1].max()), PUSH[1])
+        n, top = K.tag(self.owner, self.dim, self.W, self.H, self.xc, yc, self.new_off,
+                       PUSH[0], PUSH[1], k, self.tagged)
+        top = max(top, yc + self.obj_top + PUSH[1])
         if top >= self.H:
             self.dim[self.tagged[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)

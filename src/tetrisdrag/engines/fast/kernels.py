@@ -351,17 +351,19 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
             d = _take_row(y, rows)
             while d >= 0:  # M: the row's movable dimers, by ascending x
                 dim[d, CFLAG] = 0
-                if move_of(owner, dim, d, W, W2) != NO_MOVE:
-                    buf[m] = dim[d, X]
+                code = move_of(owner, dim, d, W, W2)
+                if code != NO_MOVE:
+                    buf[m] = dim[d, X] << 2 | code  # x orders the keys: x are distinct
                     m += 1
                 d = dim[d, CNEXT]
             _sort(buf, m)
             for i in range(m):
-                buf[i] = owner[y * W2 + (buf[i] >> 1)] >> 2
+                buf[i] = (owner[y * W2 + (buf[i] >> 3)] >> 2) << 2 | (buf[i] & 3)
             shuffle(buf, m, rng)
             for i in range(m):
-                d = buf[i]
-                code = move_of(owner, dim, d, W, W2)
+                d = buf[i] >> 2
+                # Until the row's first move, nothing has changed since the walk.
+                code = buf[i] & 3 if i == 0 else move_of(owner, dim, d, W, W2)
                 if code != NO_MOVE:
                     apply_move(d, code, owner, dim, rows, W, W2, H)
                     applied += 1
@@ -381,10 +383,11 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
 
 @nogc
 def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
-    """Tag the lifted cluster into ``cluster``; return its size.
+    """Tag the lifted cluster into ``cluster``; return its size and its top.
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
-    follows ``site + push`` from every tagged dimer (``dim[d, STAMP] == stamp_id``).
+    follows ``site + push`` from every tagged dimer (``dim[d, STAMP] ==
+    stamp_id``).  The top is the highest row a lifted dimer would reach.
     """
     W2 = W // 2
     n = 0
@@ -397,9 +400,12 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
                 cluster[n] = o
                 n += 1
     head = 0
+    top = -1
     while head < n:
         d = cluster[head]
         head += 1
+        if dim[d, Y] + 1 + push_y > top:
+            top = dim[d, Y] + 1 + push_y
         for k in range(2):
             ty = dim[d, Y] + k + push_y
             if ty < H:
@@ -408,18 +414,7 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
                     dim[o, STAMP] = stamp_id
                     cluster[n] = o
                     n += 1
-    return n
-
-
-@nogc
-def lift_top(dim, cluster, n, yc, obj_top, push_y):
-    """The highest row anything would reach after the lift (``obj_top``: highest offset)."""
-    top = yc + obj_top + push_y
-    for i in range(n):
-        t = dim[cluster[i], Y] + 1 + push_y
-        if t > top:
-            top = t
-    return top
+    return n, top
 
 
 @nogc
@@ -444,11 +439,10 @@ def lift(owner, dim, rows, W, H, xc, yc, freed_off, new_off, push_x, push_y, clu
         _set_dimer(dim[d, X], dim[d, Y], dim[d, S], d, owner, W, W2)
     for i in range(new_off.shape[0]):
         owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
-    for i in range(n):
-        add_if_movable(cluster[i], owner, dim, rows, W, W2)
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
         d = cluster[i]
+        add_if_movable(d, owner, dim, rows, W, W2)
         for k in range(2):
             x, y = dim[d, X] + k * dim[d, S] - push_x, dim[d, Y] + k - push_y
             if owner[site(x, y, W, W2)] == FREE:
