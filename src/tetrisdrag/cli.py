@@ -129,6 +129,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeats", type=int, default=3, help="repeats per workload (median)")
     bench.add_argument("--only", metavar="a,b,...", help="run only these workloads")
     bench.add_argument("--quick", action="store_true", help="small workloads (a smoke test)")
+    bench.add_argument("--sweep", action="store_true",
+                       help="instead: ensemble throughput of a sweep with 1 and 2 workers")
     bench.set_defaults(func=cmd_bench)
 
     # These modules import UserError from here, so they are imported last.
@@ -363,7 +365,11 @@ def cmd_bench(args) -> int:
     only = args.only.split(",") if args.only else None
     if args.repeats < 1:
         raise UserError(f"--repeats must be >= 1, got {args.repeats}")
-    run_benchmarks(repeats=args.repeats, only=only, quick=args.quick)
+    if args.sweep:
+        from .bench_sweep import run_sweep_benchmark
+        run_sweep_benchmark(repeats=args.repeats)
+    else:
+        run_benchmarks(repeats=args.repeats, only=only, quick=args.quick)
     return 0
 
 
