@@ -102,6 +102,19 @@ def _check(path: Path, where: str, key: str, value):
                           f"({type(value).__name__}); write e.g. {key} = {example}")
 
 
+def read_toml(path, what: str = "config file") -> dict:
+    """The TOML document at ``path``; ConfigError (one line) if unreadable or not TOML."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read the {what} ({e.strerror}); "
+                          f"check the path") from e
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{path}: not valid TOML: {e}; fix the syntax there") from e
+
+
 def load_config(path) -> dict:
     """Read and check a run config.
 
@@ -117,15 +130,7 @@ def load_config(path) -> dict:
         One line naming the file, the key and the fix.
     """
     path = Path(path)
-    try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
-    except OSError as e:
-        raise ConfigError(f"{path}: cannot read the config file ({e.strerror}); "
-                          f"check the path") from e
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}; fix the syntax there") from e
-
+    doc = read_toml(path)
     config = {}
     for key, value in doc.items():
         if key in OTHER_TABLES:

@@ -46,7 +46,7 @@ def check(state, grid=None, n_dimers=None, uncapped=True, F=None, newly_free=Non
     newly_free : bool, optional
         Whether the object's newly occupied sites were all free before that step.
     """
-    W, H = state.W, state.H
+    W = state.W
     if n_dimers is not None and state.n_dimers != n_dimers:
         raise InvariantViolation(DIMER_COUNT, f"{state.n_dimers} dimers, {n_dimers} after deposition")
     _check_sites(state)

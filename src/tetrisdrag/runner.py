@@ -12,7 +12,7 @@ from pathlib import Path
 
 from . import observables
 from .io import write_results
-from .model import LatticeOverflow
+from .model import LatticeOverflow, Params
 from .simulation import Simulation
 
 

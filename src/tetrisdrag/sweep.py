@@ -47,7 +47,6 @@ import re
 import signal
 import threading
 import time
-import tomllib
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -56,7 +55,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
-from .config import KEYS, ConfigError, _closest
+from .config import KEYS, ConfigError, _closest, read_toml
 from .engines import ENGINE_NAMES
 from .io import REQUIRED_ATTRS, atomic_write, params_from_results, read_results
 from .model import InvalidParameters, Params, TetrisError, WrapWarning
@@ -553,14 +552,7 @@ def read_sweep_config(path) -> dict:
         One line naming the file, the key and the fix.
     """
     path = Path(path)
-    try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
-    except OSError as e:
-        raise ConfigError(f"{path}: cannot read the sweep config ({e.strerror}); "
-                          f"check the path") from e
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}; fix the syntax there") from e
+    doc = read_toml(path, "sweep config")
     outside = [k for k in doc if k != "sweep"]
     if outside:
         raise ConfigError(f"{path}: {outside[0]!r} is outside the [sweep] table; a sweep config "

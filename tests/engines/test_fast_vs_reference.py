@@ -29,8 +29,7 @@ from hypothesis import strategies as st
 
 from tetrisdrag.engines import engine_class
 from tetrisdrag.engines.fast import kernels as K
-from tetrisdrag.model import FREE, OBJECT, PUSH, LatticeOverflow, Params, default_H, \
-    diamond_offsets, object_edges
+from tetrisdrag.model import FREE, OBJECT, LatticeOverflow, Params, default_H
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import naive  # noqa: E402  (tests/naive.py)

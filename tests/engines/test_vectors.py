@@ -16,7 +16,6 @@ import hashlib
 import importlib.util
 import json
 import shlex
-import subprocess
 import sys
 import warnings
 from pathlib import Path
