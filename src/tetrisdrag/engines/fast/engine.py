@@ -63,6 +63,7 @@ class FastEngine:
         self.dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
         self.dim[:, K.X], self.dim[:, K.Y], self.dim[:, K.S] = x, y, s
         self.dim[:, K.CFLAG] = 0
+        self.flat = self.dim.reshape(-1)  # what the kernels index: d * N_FIELDS + field
         self.rows = (np.full(H, -1, np.int32), np.zeros(H, np.int32),
                      np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
         self.relax_id = 0
@@ -72,7 +73,7 @@ class FastEngine:
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.add_movable(n, self.owner, self.dim, self.rows, self.W)
+        K.add_movable(n, self.owner, self.flat, self.rows, self.W)
 
     @property
     def n(self) -> int:
@@ -82,13 +83,13 @@ class FastEngine:
 
     def settle(self):
         moves, sweeps = self.relax(None)
-        self.h_s = int(K.column_tops(self.dim, self.W).sum()) / self.W
+        self.h_s = int(K.column_tops(self.flat, self.W).sum()) / self.W
         return moves, sweeps
 
     def relax(self, max_sweeps):
         self.relax_id += 1
         moves, sweeps, self.n_moved = K.relax(
-            self.owner, self.dim, self.rows, self.W, self.H,
+            self.owner, self.flat, self.rows, self.W, self.H,
             0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self.relax_id,
             self.moved)
         return moves, sweeps
@@ -96,14 +97,14 @@ class FastEngine:
     def step(self, k, max_sweeps=None):
         yc, D = self.yc, self.p.D
         z = self.h_s - (yc + D)
-        n, top = K.tag(self.owner, self.dim, self.W, self.H, self.xc, yc, self.new_off,
+        n, top = K.tag(self.owner, self.flat, self.W, self.H, self.xc, yc, self.new_off,
                        PUSH[0], PUSH[1], k, self.tagged)
         top = max(top, yc + self.obj_top + PUSH[1])
         if top >= self.H:
             self.dim[self.tagged[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)
         self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
-        K.lift(self.owner, self.dim, self.rows, self.W, self.H, self.xc, yc,
+        K.lift(self.owner, self.flat, self.rows, self.W, self.H, self.xc, yc,
                self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
         if self.record_lifted:
             self._lifted = self.dim[self.cluster[:n]][:, [K.X, K.Y, K.S]]

@@ -7,12 +7,12 @@ Layout (shared by every kernel):
   ``FREE``, ``OBJECT``, or for a dimer ``d`` covering the site
   ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`).  Which site of which
   leaning a site is, is then known without reading the dimer's record.
-- ``dim``: one int32 record of 8 fields per dimer, ``dim[d, X]`` etc.: its
+- ``dim``: one int32 record of 8 fields per dimer, ``dim[d * N_FIELDS + X]`` etc.: its
   lower site and leaning, and the engine's bookkeeping.  One record is half a
   cache line: what a step does to a dimer costs one memory access.
 - the candidates: a superset of the movable dimers, bucketed by row.
-  ``dim[d, CFLAG]`` is 1 iff ``d`` is one; each row's candidates form a doubly
-  linked list (``chead[row]``, ``dim[d, CNEXT]``, ``dim[d, CPREV]``), and
+  ``dim[d * N_FIELDS + CFLAG]`` is 1 iff ``d`` is one; each row's candidates form a doubly
+  linked list (``chead[row]``, ``dim[d * N_FIELDS + CNEXT]``, ``dim[d * N_FIELDS + CPREV]``), and
   ``rows = (chead, ccount, rowbits, ctot)`` holds the heads, the counts per
   row, a bit per row that has any, and the total.  A dimer can only become
   movable when one of the sites it needs becomes free or when it moves
@@ -86,7 +86,7 @@ def cover(d, upper, s):
 
 @leaf
 def move_of(owner, dim, d, W, W2):
-    return first_move(owner, dim[d, X], dim[d, Y], dim[d, S], W, W2)
+    return first_move(owner, dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], W, W2)
 
 
 # -- random numbers (MODEL.md section 4) --------------------------------------
@@ -105,14 +105,14 @@ def shuffle(a, n, rng):
 @leaf
 def add_candidate(d, row, dim, rows):
     chead, ccount, rowbits, ctot = rows
-    if dim[d, CFLAG]:
+    if dim[d * N_FIELDS + CFLAG]:
         return
-    dim[d, CFLAG] = 1
+    dim[d * N_FIELDS + CFLAG] = 1
     head = chead[row]
-    dim[d, CPREV] = -1
-    dim[d, CNEXT] = head
+    dim[d * N_FIELDS + CPREV] = -1
+    dim[d * N_FIELDS + CNEXT] = head
     if head >= 0:
-        dim[head, CPREV] = d
+        dim[head * N_FIELDS + CPREV] = d
     chead[row] = d
     ccount[row] += 1
     if ccount[row] == 1:
@@ -123,14 +123,14 @@ def add_candidate(d, row, dim, rows):
 @leaf
 def remove_candidate(d, row, dim, rows):
     chead, ccount, rowbits, ctot = rows
-    dim[d, CFLAG] = 0
-    p, n = dim[d, CPREV], dim[d, CNEXT]
+    dim[d * N_FIELDS + CFLAG] = 0
+    p, n = dim[d * N_FIELDS + CPREV], dim[d * N_FIELDS + CNEXT]
     if p >= 0:
-        dim[p, CNEXT] = n
+        dim[p * N_FIELDS + CNEXT] = n
     else:
         chead[row] = n
     if n >= 0:
-        dim[n, CPREV] = p
+        dim[n * N_FIELDS + CPREV] = p
     ccount[row] -= 1
     if ccount[row] == 0:
         rowbits[row >> 6] &= ~(U1 << np.uint64(row & 63))
@@ -154,8 +154,8 @@ def _take_row(row, rows):
 def add_if_movable(d, owner, dim, rows, W, W2):
     """Add ``d`` if it can move now; if it cannot, only a site it needs becoming
     free (or its own move) can change that, and either adds it again."""
-    if not dim[d, CFLAG] and move_of(owner, dim, d, W, W2) != NO_MOVE:
-        add_candidate(d, dim[d, Y], dim, rows)
+    if not dim[d * N_FIELDS + CFLAG] and move_of(owner, dim, d, W, W2) != NO_MOVE:
+        add_candidate(d, dim[d * N_FIELDS + Y], dim, rows)
 
 
 # The dimers that need site (a, b) have their lower site at (a + NEED_DX[i],
@@ -242,11 +242,11 @@ def deposit(owner, W, H0, p_right, rng, dx, dy, ds):
 def column_tops(dim, W):
     """Per column, 1 + the highest row covered by a dimer (0 if none)."""
     top = np.zeros(W, np.int64)
-    for d in range(dim.shape[0]):
-        x, y = dim[d, X], dim[d, Y]
+    for d in range(dim.shape[0] // N_FIELDS):
+        x, y = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y]
         if y + 1 > top[x]:
             top[x] = y + 1
-        xu = wrap(x + dim[d, S], W)
+        xu = wrap(x + dim[d * N_FIELDS + S], W)
         if y + 2 > top[xu]:
             top[xu] = y + 2
     return top
@@ -280,8 +280,8 @@ def _set_dimer(x, y, s, d, owner, W, W2):
 @nogc
 def apply_move(d, code, owner, dim, rows, W, W2, H):
     """Move dimer ``d`` by its first allowed move ``code``."""
-    x, y, s = dim[d, X], dim[d, Y], dim[d, S]
-    if dim[d, CFLAG]:  # re-added to its row by an earlier move of this row: it leaves
+    x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
+    if dim[d * N_FIELDS + CFLAG]:  # re-added to its row by an earlier move of this row: it leaves
         remove_candidate(d, y, dim, rows)
     _set_dimer(x, y, s, FREE, owner, W, W2)
     if code == DROP:
@@ -290,7 +290,7 @@ def apply_move(d, code, owner, dim, rows, W, W2, H):
         nx, ny = wrap(x - s, W), y - 1
     else:
         nx, ny = wrap(x + s, W), y - 1
-    dim[d, X], dim[d, Y] = nx, ny
+    dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
     _set_dimer(nx, ny, s, d, owner, W, W2)
     freed(x + s, y + 1, owner, dim, rows, W, W2, H)
     if code != ALONG:  # sliding along, the old lower site becomes the new upper one
@@ -336,7 +336,7 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
     """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
     Returns ``(moves, sweeps, n_moved)``; ``moved[:n_moved]`` lists the dimers
-    moved at least once, each once (``dim[d, MARK] == mark_id`` marks them).
+    moved at least once, each once (``dim[d * N_FIELDS + MARK] == mark_id`` marks them).
     """
     W2 = W // 2
     rowbits, ctot = rows[2], rows[3]
@@ -350,12 +350,12 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
             m = 0
             d = _take_row(y, rows)
             while d >= 0:  # M: the row's movable dimers, by ascending x
-                dim[d, CFLAG] = 0
+                dim[d * N_FIELDS + CFLAG] = 0
                 code = move_of(owner, dim, d, W, W2)
                 if code != NO_MOVE:
-                    buf[m] = dim[d, X] << 2 | code  # x orders the keys: x are distinct
+                    buf[m] = dim[d * N_FIELDS + X] << 2 | code  # x orders the keys: x are distinct
                     m += 1
-                d = dim[d, CNEXT]
+                d = dim[d * N_FIELDS + CNEXT]
             _sort(buf, m)
             for i in range(m):
                 buf[i] = (owner[y * W2 + (buf[i] >> 3)] >> 2) << 2 | (buf[i] & 3)
@@ -367,8 +367,8 @@ def relax(owner, dim, rows, W, H, max_sweeps, rng, buf, mark_id, moved):
                 if code != NO_MOVE:
                     apply_move(d, code, owner, dim, rows, W, W2, H)
                     applied += 1
-                    if dim[d, MARK] != mark_id:
-                        dim[d, MARK] = mark_id
+                    if dim[d * N_FIELDS + MARK] != mark_id:
+                        dim[d * N_FIELDS + MARK] = mark_id
                         moved[n_moved] = d
                         n_moved += 1
             y = next_row(rowbits, y + 1, H)
@@ -386,7 +386,7 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
     """Tag the lifted cluster into ``cluster``; return its size and its top.
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
-    follows ``site + push`` from every tagged dimer (``dim[d, STAMP] ==
+    follows ``site + push`` from every tagged dimer (``dim[d * N_FIELDS + STAMP] ==
     stamp_id``).  The top is the highest row a lifted dimer would reach.
     """
     W2 = W // 2
@@ -395,8 +395,8 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
         y = yc + new_off[i, 1]
         if y < H:
             o = owner[site(xc + new_off[i, 0], y, W, W2)] >> 2
-            if o >= 0 and dim[o, STAMP] != stamp_id:
-                dim[o, STAMP] = stamp_id
+            if o >= 0 and dim[o * N_FIELDS + STAMP] != stamp_id:
+                dim[o * N_FIELDS + STAMP] = stamp_id
                 cluster[n] = o
                 n += 1
     head = 0
@@ -404,14 +404,14 @@ def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, stamp_id, cluster):
     while head < n:
         d = cluster[head]
         head += 1
-        if dim[d, Y] + 1 + push_y > top:
-            top = dim[d, Y] + 1 + push_y
+        if dim[d * N_FIELDS + Y] + 1 + push_y > top:
+            top = dim[d * N_FIELDS + Y] + 1 + push_y
         for k in range(2):
-            ty = dim[d, Y] + k + push_y
+            ty = dim[d * N_FIELDS + Y] + k + push_y
             if ty < H:
-                o = owner[site(dim[d, X] + k * dim[d, S] + push_x, ty, W, W2)] >> 2
-                if o >= 0 and dim[o, STAMP] != stamp_id:
-                    dim[o, STAMP] = stamp_id
+                o = owner[site(dim[d * N_FIELDS + X] + k * dim[d * N_FIELDS + S] + push_x, ty, W, W2)] >> 2
+                if o >= 0 and dim[o * N_FIELDS + STAMP] != stamp_id:
+                    dim[o * N_FIELDS + STAMP] = stamp_id
                     cluster[n] = o
                     n += 1
     return n, top
@@ -427,16 +427,16 @@ def lift(owner, dim, rows, W, H, xc, yc, freed_off, new_off, push_x, push_y, clu
     W2 = W // 2
     for i in range(n):  # their rows change: leave the candidate lists first
         d = cluster[i]
-        if dim[d, CFLAG]:
-            remove_candidate(d, dim[d, Y], dim, rows)
-        _set_dimer(dim[d, X], dim[d, Y], dim[d, S], FREE, owner, W, W2)
+        if dim[d * N_FIELDS + CFLAG]:
+            remove_candidate(d, dim[d * N_FIELDS + Y], dim, rows)
+        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], FREE, owner, W, W2)
     for i in range(freed_off.shape[0]):
         owner[site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)] = FREE
     for i in range(n):
         d = cluster[i]
-        dim[d, X] = wrap(dim[d, X] + push_x, W)
-        dim[d, Y] += push_y
-        _set_dimer(dim[d, X], dim[d, Y], dim[d, S], d, owner, W, W2)
+        dim[d * N_FIELDS + X] = wrap(dim[d * N_FIELDS + X] + push_x, W)
+        dim[d * N_FIELDS + Y] += push_y
+        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d, owner, W, W2)
     for i in range(new_off.shape[0]):
         owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
     # Only sites left behind can free anyone; most are covered again at once.
@@ -444,7 +444,7 @@ def lift(owner, dim, rows, W, H, xc, yc, freed_off, new_off, push_x, push_y, clu
         d = cluster[i]
         add_if_movable(d, owner, dim, rows, W, W2)
         for k in range(2):
-            x, y = dim[d, X] + k * dim[d, S] - push_x, dim[d, Y] + k - push_y
+            x, y = dim[d * N_FIELDS + X] + k * dim[d * N_FIELDS + S] - push_x, dim[d * N_FIELDS + Y] + k - push_y
             if owner[site(x, y, W, W2)] == FREE:
                 freed(x, y, owner, dim, rows, W, W2, H)
     for i in range(freed_off.shape[0]):
