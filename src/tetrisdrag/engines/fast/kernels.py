@@ -7,12 +7,13 @@ Layout (shared by every kernel):
   ``FREE``, ``OBJECT``, or for a dimer ``d`` covering the site
   ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`).  Which site of which
   leaning a site is, is then known without reading the dimer's record.
-- ``dim``: one int32 record of 8 fields per dimer, ``dim[d * N_FIELDS + X]`` etc.: its
-  lower site and leaning, and the engine's bookkeeping.  One record is half a
-  cache line: what a step does to a dimer costs one memory access.
-- the candidates: a superset of the movable dimers, bucketed by row.
-  ``dim[d * N_FIELDS + CFLAG]`` is 1 iff ``d`` is one; each row's candidates form a doubly
-  linked list (``chead[row]``, ``dim[d * N_FIELDS + CNEXT]``, ``dim[d * N_FIELDS + CPREV]``), and
+- ``dim``: one int32 record of ``N_FIELDS`` fields per dimer, flat: field ``F``
+  of dimer ``d`` is ``dim[d * N_FIELDS + F]``: its lower site and leaning, and
+  the engine's bookkeeping.  One record is half a cache line: what a step
+  does to a dimer costs one memory access.
+- the candidates: a superset of the movable dimers, bucketed by row.  Field
+  CFLAG is 1 iff ``d`` is one; each row's candidates form a doubly linked
+  list (``chead[row]``, fields CNEXT and CPREV), and
   ``rows = (chead, ccount, rowbits, ctot)`` holds the heads, the counts per
   row, a bit per row that has any, and the total.  A dimer can only become
   movable when one of the sites it needs becomes free or when it moves
@@ -56,7 +57,9 @@ def wrap(x, W):
 
 @leaf
 def site(x, y, W, W2):
-    return y * W2 + (wrap(x, W) >> 1)
+    """The index of site ``(x, y)``, unsigned: numba then skips the check for
+    negative indices on every access (callers never pass ``y < 0``)."""
+    return np.uintp(y * W2 + (wrap(x, W) >> 1))
 
 
 @leaf
