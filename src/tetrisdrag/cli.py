@@ -74,6 +74,20 @@ def _add_params(p, *, engine=True):
                    help="continue the run saved in a checkpoint (its parameters are used)")
 
 
+def add_extras(p):
+    """The flags of the optional per-step extras (``run`` and ``sweep``)."""
+    p.add_argument("--interface", action="store_true", default=None,
+                   help="record the lifted cluster's interface profile every step")
+    p.add_argument("--tracers", type=_tracer_grid, metavar="NXxNY",
+                   help="record tracks of dimers picked on an NX by NY grid")
+    p.add_argument("--surface", action="store_true", default=None,
+                   help="record the free-surface height of every column every step (heave)")
+    p.add_argument("--wake", action="store_true", default=None,
+                   help="record the void in the object's wake every step (stick-slip)")
+    p.add_argument("--snapshot-every", dest="snapshot_every", type=int, metavar="N",
+                   help="store the full configuration every N steps")
+
+
 def build_parser() -> argparse.ArgumentParser:
     top = _Parser(prog="tetrisdrag", description="Simulate the Tetris model for granular drag.")
     sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -90,16 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--png", metavar="FILE", help="picture of the final bed (default: beside "
                      "the results file)")
     run.add_argument("--no-png", dest="no_png", action="store_true", help="draw no picture")
-    run.add_argument("--interface", action="store_true", default=None,
-                     help="record the lifted cluster's interface profile every step")
-    run.add_argument("--tracers", type=_tracer_grid, metavar="NXxNY",
-                     help="record tracks of dimers picked on an NX by NY grid")
-    run.add_argument("--surface", action="store_true", default=None,
-                     help="record the free-surface height of every column every step (heave)")
-    run.add_argument("--wake", action="store_true", default=None,
-                     help="record the void in the object's wake every step (stick-slip)")
-    run.add_argument("--snapshot-every", dest="snapshot_every", type=int, metavar="N",
-                     help="store the full configuration every N steps")
+    add_extras(run)
     run.add_argument("-q", "--quiet", action="store_true", default=None,
                      help="no progress bar, no summary")
     run.set_defaults(func=cmd_run)

@@ -21,7 +21,7 @@ import signal
 import sys
 from pathlib import Path
 
-from .cli import EXIT_BUG, EXIT_OVERFLOW, RUN_DEFAULTS, UserError, _int_or_none, _tracer_grid
+from .cli import EXIT_BUG, EXIT_OVERFLOW, RUN_DEFAULTS, UserError, _int_or_none, add_extras
 from .engines import ENGINE_NAMES
 
 #: Options whose command-line value, when given, overrides the config's.
@@ -54,16 +54,7 @@ def add_sweep_parser(subparsers):
     r.add_argument("--engine", choices=ENGINE_NAMES, help="default fast")
     r.add_argument("--check", action="store_true", default=None,
                    help="verify MODEL.md section 9's invariants after every step (slow)")
-    r.add_argument("--interface", action="store_true", default=None,
-                   help="record the lifted cluster's interface profile every step")
-    r.add_argument("--tracers", type=_tracer_grid, metavar="NXxNY",
-                   help="record tracks of dimers picked on an NX by NY grid")
-    r.add_argument("--surface", action="store_true", default=None,
-                   help="record every column's height every step (the heave)")
-    r.add_argument("--wake", action="store_true", default=None,
-                   help="record the void in the object's wake every step")
-    r.add_argument("--snapshot-every", dest="snapshot_every", type=int, metavar="N",
-                   help="store the full configuration every N steps")
+    add_extras(r)
     p.add_argument("--config", metavar="TOML", help="the sweep from a [sweep] table; command-line "
                    "values override it")
     p.add_argument("--resume", action="store_true",
