@@ -205,10 +205,11 @@ def target_files(p: Preset) -> int:
 def _history_figure(res, out_dir, formats):
     """``<F>(z)`` from each fill height, and their z-scores, per size with a second H0."""
     from matplotlib.figure import Figure
+
+    from .plot.figures import save_figure
     hist = res.history
     if not hist:
         return []
-    paths = []
     n = len(hist)
     fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
     axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
@@ -233,18 +234,14 @@ def _history_figure(res, out_dir, formats):
         ax.legend(frameon=False, fontsize=8)
         ax2.set_xlabel("z")
         ax2.set_ylabel("t = diff / se")
-    for fmt in formats:
-        path = Path(out_dir) / f"history.{fmt}"
-        from .io import atomic_write
-        with atomic_write(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150)
-        paths.append(path)
-    return paths
+    return save_figure(fig, Path(out_dir) / "history", formats)
 
 
 def _depth_figure(res, out_dir, formats):
     """``<F>`` against the immersion depth and ``z``, and the heave, per size with surface data."""
     from matplotlib.figure import Figure
+
+    from .plot.figures import save_figure
     im, hv = res.immersion, res.heave
     if not im or not hv:
         return []
@@ -272,14 +269,7 @@ def _depth_figure(res, out_dir, formats):
     ax2.set_ylabel("heave (rows)")
     ax2.set_title("surface heave (thin: roughness of the settled bed)")
     ax2.legend(frameon=False, fontsize=7)
-    paths = []
-    from .io import atomic_write
-    for fmt in formats:
-        path = Path(out_dir) / f"depth_heave.{fmt}"
-        with atomic_write(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=150)
-        paths.append(path)
-    return paths
+    return save_figure(fig, Path(out_dir) / "depth_heave", formats)
 
 
 # -- report ----------------------------------------------------------------------------

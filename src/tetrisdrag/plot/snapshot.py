@@ -17,8 +17,6 @@ Examples
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -176,16 +174,10 @@ def save_snapshot(state, path, *, dpi=150, **kw):
     # A bare Figure, not pyplot: nothing to close, nothing left in pyplot's registry.
     ax = _new_axes(Figure, window)
     draw_bed(state, ax, crop=window, **kw)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            ax.figure.savefig(f, format=path.suffix.lstrip(".").lower() or "png", dpi=dpi,
-                              bbox_inches="tight")
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; a picture is for everyone
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    from ..io import atomic_write
+    with atomic_write(path) as tmp:
+        ax.figure.savefig(tmp, format=path.suffix.lstrip(".").lower() or "png", dpi=dpi,
+                          bbox_inches="tight")
 
 
 class _BarCollection(LineCollection):
