@@ -18,11 +18,15 @@ def nogc(fn):
 
     Every array passed to a compiled call is otherwise increfed and decrefed
     (atomic operations), which costs more than the small helpers' work: the
-    engine ran 3x slower with it.
+    engine ran 3x slower with it.  LLVM inlines the small helpers by itself.
     """
     return njit(_nrt=False, **JIT_OPTIONS)(fn)
 
 
-def leaf(fn):
-    """Like :func:`nogc`, and inlined by numba into every caller (tiny, hot helpers)."""
+def inline_once(fn):
+    """Like :func:`nogc`, and inlined by numba where it is called: for the hot
+    helpers LLVM finds too big to inline (the relaxation's move and what it
+    frees: 16% of workload c).  Sparingly: numba re-types every inlined copy,
+    and inlining every helper everywhere took 85 s to compile cold.
+    """
     return njit(_nrt=False, inline="always", **JIT_OPTIONS)(fn)

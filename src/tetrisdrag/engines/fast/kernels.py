@@ -28,7 +28,7 @@ Semantics are MODEL.md's to the last random draw; see
 
 import numpy as np
 
-from ._numba import kernel, leaf, nogc
+from ._numba import inline_once, kernel, nogc
 
 FREE = -1
 OBJECT = -2
@@ -45,7 +45,7 @@ N_FIELDS = 8
 
 # -- sites -------------------------------------------------------------------
 
-@leaf
+@nogc
 def wrap(x, W):
     """``x mod W`` for ``-W <= x < 2W`` (offsets here are small)."""
     if x < 0:
@@ -55,20 +55,20 @@ def wrap(x, W):
     return x
 
 
-@leaf
+@nogc
 def site(x, y, W, W2):
     """The index of site ``(x, y)``, unsigned: numba then skips the check for
     negative indices on every access (callers never pass ``y < 0``)."""
     return np.uintp(y * W2 + (wrap(x, W) >> 1))
 
 
-@leaf
+@nogc
 def is_free(owner, x, y, W, W2):
     """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
     return y >= 0 and owner[site(x, y, W, W2)] == FREE
 
 
-@leaf
+@nogc
 def first_move(owner, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
     diag = is_free(owner, x + s, y - 1, W, W2)  # needed by drop and by slide across
@@ -81,13 +81,13 @@ def first_move(owner, x, y, s, W, W2):
     return NO_MOVE
 
 
-@leaf
+@nogc
 def cover(d, upper, s):
     """The ``owner`` value of a site covered by dimer ``d`` (its upper site or not)."""
     return (d << 2) | (upper << 1) | (1 if s > 0 else 0)
 
 
-@leaf
+@nogc
 def move_of(owner, dim, d, W, W2):
     return first_move(owner, dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], W, W2)
 
@@ -105,7 +105,7 @@ def shuffle(a, n, rng):
 
 # -- the candidates ----------------------------------------------------------------
 
-@leaf
+@nogc
 def add_candidate(d, row, dim, rows):
     chead, ccount, rowbits, ctot = rows
     if dim[d * N_FIELDS + CFLAG]:
@@ -123,7 +123,7 @@ def add_candidate(d, row, dim, rows):
     ctot[0] += 1
 
 
-@leaf
+@nogc
 def remove_candidate(d, row, dim, rows):
     chead, ccount, rowbits, ctot = rows
     dim[d * N_FIELDS + CFLAG] = 0
@@ -140,7 +140,7 @@ def remove_candidate(d, row, dim, rows):
     ctot[0] -= 1
 
 
-@leaf
+@nogc
 def _take_row(row, rows):
     """Empty ``row``'s list; return its old head: the caller walks it with CNEXT
     and clears each CFLAG."""
@@ -153,7 +153,7 @@ def _take_row(row, rows):
     return head
 
 
-@leaf
+@nogc
 def add_if_movable(d, owner, dim, rows, W, W2):
     """Add ``d`` if it can move now; if it cannot, only a site it needs becoming
     free (or its own move) can change that, and either adds it again."""
@@ -161,31 +161,35 @@ def add_if_movable(d, owner, dim, rows, W, W2):
         add_candidate(d, dim[d * N_FIELDS + Y], dim, rows)
 
 
-# The dimers that need site (a, b) have their lower site at (a + NEED_DX[i],
-# b + NEED_DY[i]) and, where NEED_S[i] is not 0, that leaning (see freed).
-NEED_DX = (0, -1, 1, -2, 2)
-NEED_DY = (2, 1, 1, 0, 0)
-NEED_S = (0, 0, 0, 1, -1)
+@inline_once
+def _wake(x, y, need_s, owner, dim, rows, W, W2, H):
+    """Add the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
+    unless that is 0), should it be able to move now."""
+    if y < H:
+        x = wrap(x, W)
+        o = owner[site(x, y, W, W2)]
+        if o >= 0 and o & 2 == 0:  # a dimer's lower site
+            s = 1 if o & 1 else -1
+            if (need_s == 0 or s == need_s) and first_move(owner, x, y, s, W, W2) != NO_MOVE:
+                add_candidate(o >> 2, y, dim, rows)
 
 
-@nogc
-def freed(a, b, owner, dim, rows, W, W2, H):
+def _freed(a, b, owner, dim, rows, W, W2, H):
     """Site ``(a, b)`` became free: every dimer that needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
     ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.
     """
-    for i in range(5):
-        y = b + NEED_DY[i]
-        if y < H:
-            x = wrap(a + NEED_DX[i], W)
-            o = owner[site(x, y, W, W2)]
-            if o >= 0 and o & 2 == 0:  # a dimer's lower site
-                s = 1 if o & 1 else -1
-                if (NEED_S[i] == 0 or s == NEED_S[i]) and \
-                        first_move(owner, x, y, s, W, W2) != NO_MOVE:
-                    add_candidate(o >> 2, y, dim, rows)
+    _wake(a, b + 2, 0, owner, dim, rows, W, W2, H)
+    _wake(a - 1, b + 1, 0, owner, dim, rows, W, W2, H)
+    _wake(a + 1, b + 1, 0, owner, dim, rows, W, W2, H)
+    _wake(a - 2, b, 1, owner, dim, rows, W, W2, H)
+    _wake(a + 2, b, -1, owner, dim, rows, W, W2, H)
+
+
+freed = nogc(_freed)
+freed_inline = inline_once(_freed)  # for apply_move, the hot path
 
 
 @nogc
@@ -273,14 +277,14 @@ def column_tops_from(owner, W, cols, start):
 
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
-@leaf
+@nogc
 def _set_dimer(x, y, s, d, owner, W, W2):
     """Cover dimer ``d``'s sites, or free them if ``d`` is FREE."""
     owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
     owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
 
 
-@nogc
+@inline_once
 def apply_move(d, code, owner, dim, rows, W, W2, H):
     """Move dimer ``d`` by its first allowed move ``code``."""
     x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
@@ -295,9 +299,9 @@ def apply_move(d, code, owner, dim, rows, W, W2, H):
         nx, ny = wrap(x + s, W), y - 1
     dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
     _set_dimer(nx, ny, s, d, owner, W, W2)
-    freed(x + s, y + 1, owner, dim, rows, W, W2, H)
-    if code != ALONG:  # sliding along, the old lower site becomes the new upper one
-        freed(x, y, owner, dim, rows, W, W2, H)
+    # Sliding along, the old lower site becomes the new upper one.
+    for j in range(1 if code == ALONG else 2):
+        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, owner, dim, rows, W, W2, H)
     add_if_movable(d, owner, dim, rows, W, W2)
 
 
