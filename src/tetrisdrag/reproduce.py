@@ -50,6 +50,10 @@ class Preset:
         Object sizes of the ``force`` sweep; seeds ``0 .. seeds - 1``.
     history_H0, history_sizes, history_seeds : int, tuple, int
         The ``history`` sweep: the same W at a second fill height.
+    deep_H0, deep_sizes, deep_seeds : int, tuple, int
+        The ``deep`` sweep: a third, taller fill height (interface recorded),
+        checked against ``history_H0``: where the two agree the force is
+        history-free much deeper, at large ``z / D``.
     extras_sizes, extras_seeds, extras_seed0 : tuple, int, int
         The ``extras`` sweep (interface, tracers, surface, wake), seeds
         ``extras_seed0 ..``: distinct from the force sweep's, so they add runs.
@@ -72,6 +76,9 @@ class Preset:
     extras_sizes: tuple
     extras_seeds: int
     extras_seed0: int = 10_000
+    deep_H0: int | None = None
+    deep_sizes: tuple = ()
+    deep_seeds: int = 0
     tracers: tuple = (128, 24)
     n_boot: int = 200
     n_boot_exponents: int = 50
@@ -84,6 +91,9 @@ class Preset:
         if self.history_H0 and self.history_sizes and self.history_seeds:
             out.append(("history", {"W": self.W, "H0": self.history_H0},
                         {"D": list(self.history_sizes)}, f"0:{self.history_seeds}", {}))
+        if self.deep_H0 and self.deep_sizes and self.deep_seeds:
+            out.append(("deep", {"W": self.W, "H0": self.deep_H0}, {"D": list(self.deep_sizes)},
+                        f"0:{self.deep_seeds}", {"interface": True}))
         if self.extras_sizes and self.extras_seeds:
             out.append(("extras", {"W": self.W, "H0": self.H0}, {"D": list(self.extras_sizes)},
                         f"{self.extras_seed0}:{self.extras_seed0 + self.extras_seeds}",
@@ -106,13 +116,14 @@ PRESETS = {
     "quick": Preset("quick", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=40,
                     history_H0=800, history_sizes=(2, 4), history_seeds=24,
                     extras_sizes=(4, 16), extras_seeds=6, n_boot=200, n_boot_exponents=20),
-    # z/D >= 100 at D = 2 inside the history-checked window (H0 = 420 vs 800 agree there),
     # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
-    # at every size, and 32 seeds with extras at D = 4 and 16.
-    "full": Preset("full", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=200,
+    # at every size, a third for D = 2 (z/D >= 100 inside the window where H0 = 800 and
+    # 1600 agree; W = 2048 holds its wedge), and 64 seeds with extras at D = 4 and 16.
+    "full": Preset("full", W=2048, H0=420, sizes=(2, 4, 8, 16, 32), seeds=200,
                    history_H0=800, history_sizes=(2, 4, 8, 16, 32), history_seeds=100,
-                   extras_sizes=(4, 16), extras_seeds=32, n_boot=500, n_boot_exponents=100,
-                   formats=("png", "pdf")),
+                   deep_H0=1600, deep_sizes=(2,), deep_seeds=64,
+                   extras_sizes=(4, 16), extras_seeds=64, tracers=(512, 24),
+                   n_boot=500, n_boot_exponents=100, formats=("png", "pdf")),
     # For the tests: seconds.
     "tiny": Preset("tiny", W=64, H0=40, sizes=(2, 4), seeds=3, history_H0=56,
                    history_sizes=(2,), history_seeds=3, extras_sizes=(2, 4), extras_seeds=3,

@@ -172,7 +172,9 @@ def test_lambda_rule(result, ci, checked, prev, verdict):
 @pytest.mark.parametrize("cis, verdict", [
     ([(0.9, 1.1), (0.85, 1.15)], "supported"),
     ([(0.9, 1.1), (1.3, 1.6)], "not supported"),
-    ([(0.9, 1.1), (0.7, 1.1)], "inconclusive"),
+    ([(0.9, 1.1), (0.7, 1.1)], "inconclusive"),     # resolving, and straddles 0.8
+    ([(0.9, 1.1), (0.5, 1.7)], "supported"),        # too wide to resolve alpha: not counted
+    ([(0.5, 1.7)], "inconclusive"),                 # no depth resolves alpha
 ])
 def test_alpha_rule(result, cis, verdict):
     res, _ = result

@@ -59,7 +59,7 @@ from .tracers import DisplacementField, tracks
 #: Depth windows of the windowed power-law fits, in units of D (edges).
 WINDOW_EDGES_D = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0)
 #: Depths (z/D) of the interface profiles.
-INTERFACE_DEPTHS_D = (10.0, 20.0, 50.0, 100.0)
+INTERFACE_DEPTHS_D = (10.0, 20.0, 50.0, 100.0, 200.0)
 #: Fewest columns a poweroid fit needs to count in the verdict.
 MIN_INTERFACE_COLUMNS = 8
 #: Depths (z/D) at which lambda_eff, F/D^2 and the heave are tabulated.
@@ -505,7 +505,7 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
     trusted = dict(default_window)
     checked = {D: False for D in sizes}
     history = {}
-    other_h0 = {}
+    other_h0, runs_of = {}, {}
     for h, dss in by_h0.items():
         if h == primary_H0:
             continue
@@ -519,8 +519,13 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
         entry = {"H0": [primary_H0] + sorted(per_h), "bin_width": hist_bw,
                  "curves": {str(primary_H0): _curve_dict(base)}, "comparisons": {}}
         windows = []
+        # Each fill height is checked against the next taller one: the primary's
+        # window comes from that comparison alone (a much taller start parts from
+        # it near the surface, where its heave piles up, and would say little).
+        neighbour = min((h for h in per_h if h > primary_H0), default=max(per_h))
         for h in sorted(per_h):
             runs_h = [run_from_dataset(ds) for ds in per_h[h]]
+            runs_of.setdefault(D, {})[h] = runs_h
             ch = MeanForce(hist_bw).compute(runs_h).curves[D]
             entry["curves"][str(h)] = _curve_dict(ch)
             if len(runs_h) < 2 or len(groups[D]) < 2:
@@ -533,9 +538,8 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
             if lo is not None and hi > lo:
                 cmp["fits"] = {str(primary_H0): _fit_window(groups[D], (lo, hi), n_boot, seed),
                                str(h): _fit_window(runs_h, (lo, hi), n_boot, seed)}
-                windows.append((lo, hi))
-            else:
-                windows.append(None)
+            if h == neighbour:
+                windows.append((lo, hi) if lo is not None and hi > lo else None)
             cmp["points"] = {}
             for zq in (20.0, 100.0, 200.0, 300.0):
                 cmp["points"][str(zq)] = {str(primary_H0): list(_at(zq, base.z, base.mean,
@@ -549,6 +553,13 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
             hi = min(w[1] for w in windows) if ok else None
             trusted[D] = (lo, hi) if ok and hi > lo else None
         history[str(D)] = entry
+    deep = _deep_windows(runs_of, primary_H0, hist_bw, z_min_D, floor_D, notes)
+    if deep:
+        history = history or {}
+        for D, e in deep.items():
+            history.setdefault(str(D), {})["deep"] = {k: v for k, v in e.items() if k != "runs"}
+    ensemble["deep_window"] = {str(D): {"H0": e["H0"], "z": list(e["window"])}
+                               for D, e in deep.items()}
     ensemble["window"] = {str(D): {"z": None if trusted[D] is None else list(trusted[D]),
                                    "history_checked": checked[D],
                                    "default_z": list(default_window[D])} for D in sizes}
@@ -620,7 +631,7 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
             lam["whole_window"][str(D)] = dict(whole, window_z_D=[trusted[D][0] / D,
                                                                   trusted[D][1] / D],
                                                history_checked=checked[D])
-    lam["asymptotic"] = _asymptotic(groups, trusted, checked, n_boot, seed)
+    lam["asymptotic"] = _asymptotic(groups, trusted, checked, deep, n_boot, seed)
     try:
         tt_runs = [r.masked(_window_mask(r, trusted[r.D])) for r in primary
                    if trusted[r.D] is not None and len(groups[r.D]) >= 2]
@@ -675,6 +686,14 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
     # -- interface
     say("interface")
     interface = _interface(groups, trusted, n_boot, seed, lam, notes)
+    deep_itf = _interface({D: e["runs"] for D, e in deep.items()},
+                          {D: e["window"] for D, e in deep.items()}, n_boot, seed, lam, [])
+    for D, e in (deep_itf or {}).items():
+        e["H0"] = deep[int(D)]["H0"][1]
+        for f in e["fits"]:
+            f["H0"] = e["H0"]
+        interface = interface or {}
+        interface.setdefault(D, e)
 
     # -- fluctuations
     say("fluctuations")
@@ -763,27 +782,58 @@ def _local_at(x, le, D, q, inside):
             "trusted": bool(inside[i])}
 
 
-def _asymptotic(groups, trusted, checked, n_boot, seed):
+def _asymptotic(groups, trusted, checked, deep, n_boot, seed):
     """The exponent in the deepest trusted factor of 2 in z, preferring checked windows.
 
-    The size with the largest trusted ``z_max / D`` is used (history-checked
-    sizes first); the window is ``[z_max / 2, z_max]``, and the factor of 2
+    The size and fill height with the largest trusted ``z_max / D`` is used
+    (history-checked windows first, the deep windows of :func:`_deep_windows`
+    among them); the window is ``[z_max / 2, z_max]``, and the factor of 2
     below it is fitted too, to see whether the exponent still changes.
     """
-    cands = [(checked[D], trusted[D][1] / D, D) for D, g in groups.items()
+    cands = [(checked[D], trusted[D][1] / D, D, g, trusted[D], None)
+             for D, g in groups.items()
              if trusted[D] is not None and len(g) >= 2 and trusted[D][1] > 2 * trusted[D][0]]
+    cands += [(True, e["window"][1] / D, D, e["runs"], e["window"], e["H0"][1])
+              for D, e in deep.items() if e["window"][1] > 2 * e["window"][0]]
     if not cands:
         return None
-    chk, _, D = max(cands)
-    lo, hi = trusted[D]
-    top = _fit_window(groups[D], (max(lo, hi / 2), hi), n_boot, seed)
-    below = _fit_window(groups[D], (max(lo, hi / 4), hi / 2), n_boot, seed) \
+    chk, _, D, runs, (lo, hi), h0 = max(cands, key=lambda c: c[:3])
+    top = _fit_window(runs, (max(lo, hi / 2), hi), n_boot, seed)
+    below = _fit_window(runs, (max(lo, hi / 4), hi / 2), n_boot, seed) \
         if hi / 2 > 1.5 * lo else None
     if top is None:
         return None
-    return {"D": D, "history_checked": chk, "window_z": top["window_z"],
+    return {"D": D, "H0": h0 if h0 is not None else int(runs[0].H0), "history_checked": chk,
+            "window_z": top["window_z"],
             "window_z_D": [w / D for w in top["window_z"]], "lambda": top["lambda"],
             "ci": top["ci"], "n_runs": top["n_runs"], "previous": below}
+
+
+def _deep_windows(runs_of, primary_H0, bin_width, z_min_D, floor_D, notes):
+    """Per size with two fill heights above the primary: where the two tallest agree.
+
+    Returns ``{D: {"H0": (lower, taller), "window": (lo, hi), "runs": taller's runs,
+    "comparison": ...}}``; inside the window the force no longer depends on
+    where the run started, so the taller runs are history-free there.
+    """
+    out = {}
+    for D, per_h in sorted(runs_of.items()):
+        hs = [h for h in sorted(per_h) if h > primary_H0 and len(per_h[h]) >= 2]
+        if len(hs) < 2:
+            continue
+        ha, hb = hs[-2], hs[-1]
+        ca, cb = (MeanForce(bin_width).compute(per_h[h]).curves[D] for h in (ha, hb))
+        cmp = history_window(ca, cb, z_lo=z_min_D * D)
+        if cmp["window"] is None:
+            notes.append(f"D={D}: H0 = {ha} and {hb} agree nowhere; no deep window")
+            continue
+        lo = max(z_min_D * D, cmp["window"][0])
+        hi = min(cmp["window"][1], max(r.h_s for r in per_h[ha]) - (2 + floor_D) * D)
+        if hi > lo:
+            out[D] = {"H0": [ha, hb], "window": (lo, hi), "runs": per_h[hb],
+                      "comparison": {"z": cmp["z"], "t": cmp["t"],
+                                     "stretches": cmp["stretches"]}}
+    return out
 
 
 def _interface(groups, trusted, n_boot, seed, lam, notes):
@@ -981,9 +1031,21 @@ def _heave(prim_ds, bin_width):
     return out
 
 
-#: Zones of initial distance |x0| from the axis, in units of D.
-TRACER_ZONES_D = {"axis": (0.0, 1.0), "near": (0.0, 2.0), "flank": (2.0, 6.0),
-                  "far": (6.0, np.inf)}
+def tracer_zones(wedge_D):
+    """Zones of initial distance |x0| from the axis, in units of D, for a lifted
+    wedge of half-width ``wedge_D`` (in D) at the tracers' depth.
+
+    The convection the wedge drives scales with the wedge, not with D (for
+    D = 4 it is 18 D wide): near the track is the inner third of the wedge
+    (at least 2 D), the flanks are the rest of it (to at least 6 D), far is
+    beyond twice its half-width.
+    """
+    near = max(2.0, wedge_D / 3)
+    flank = max(6.0, wedge_D)
+    return {"axis": (0.0, 1.0), "near": (0.0, near), "flank": (near, flank),
+            "far": (max(flank, 2 * wedge_D), np.inf)}
+
+
 TRACER_BINS_D = (0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 64.0)
 
 
@@ -1012,12 +1074,16 @@ def _tracers(primary, n_boot, seed):
             prof["mean_abs"].append(float(d[m].mean()) if m.any() else np.nan)
             prof["mean_dy"].append(float(dy[m].mean()) if m.any() else np.nan)
 
+        depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
+        wedge = (D + float(np.mean(depth0[depth0 >= 0])) / 3) / D
+        zones_D = tracer_zones(wedge)
+
         def zones(parts):
             xx = np.concatenate([p[0] for p in parts])
             dd = np.concatenate([np.hypot(p[1], p[2]) for p in parts])
             yy = np.concatenate([p[2] for p in parts]).astype(float)
             res = {}
-            for name, (lo, hi) in TRACER_ZONES_D.items():
+            for name, (lo, hi) in zones_D.items():
                 m = (xx >= lo) & (xx < hi)
                 res[name] = (dd[m].mean() if m.any() else np.nan,
                              yy[m].mean() if m.any() else np.nan, int(m.sum()))
@@ -1051,13 +1117,11 @@ def _tracers(primary, n_boot, seed):
                 zone = centers[i - 1] + (centers[i] - centers[i - 1]) * (a - half) / (a - b) \
                     if np.isfinite(a) and a > b else centers[i]
                 break
-        depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
-        wedge = (D + float(np.mean(depth0[depth0 >= 0])) / 3) / D
         field_ = DisplacementField(cell=(max(2.0, float(D)), 16.0)).compute(g)
         out[str(D)] = {
             "n_runs": len(g), "n_tracers": int(len(x)),
             "profile": prof,
-            "zones_D": {k: list(v) for k, v in TRACER_ZONES_D.items()},
+            "zones_D": {k: list(v) for k, v in zones_D.items()},
             "zones": {k: {"mean_abs": v[0], "mean_dy": v[1], "count": v[2]}
                       for k, v in res.items()},
             "ratio_near_far": ratio, "ratio_ci": ci(boot_ratio),
@@ -1069,10 +1133,12 @@ def _tracers(primary, n_boot, seed):
                       "dx": field_.dx, "dy": field_.dy, "count": field_.count},
         }
     out["definition"] = ("displacement after the last step of tracers with y0 >= 2D, binned "
-                         "by initial distance |x0| from the axis in units of D; ratio = mean "
-                         "|displacement| for |x0| < 2D over that for |x0| >= 6D (floored at "
+                         "by initial distance |x0| from the axis in units of D; zones (see "
+                         "zones_D) scale with the wedge half-width w: near |x0| < max(2D, w/3), "
+                         "flank up to max(6D, w), far beyond max(6D, 2w); ratio = mean "
+                         "|displacement| near over far (floored at "
                          "1 / number of far tracers); zone_half_width: |x0| where the mean "
-                         "|displacement| falls to half its value for |x0| < 2D; "
+                         "|displacement| falls to half its value near the track; "
                          "wedge_half_width: D + z/3 at the tracers' mean initial depth; "
                          "intervals: "
                          "bootstrap over runs")
@@ -1157,8 +1223,8 @@ def claims(res: AnalysisResults) -> list[Claim]:
     lam = r.get("lambda_") or {}
     asy = lam.get("asymptotic")
     lo_b, hi_b = LAMBDA_SLIGHTLY_ABOVE_2
-    rule = (f"lambda fitted in the deepest history-free factor of 2 in z of the size reaching "
-            f"the largest z/D (95 % bootstrap interval); supported if the interval lies in "
+    rule = (f"lambda fitted in the deepest history-free factor of 2 in z of the size (and "
+            f"fill height) reaching the largest z/D (95 % bootstrap interval); supported if the interval lies in "
             f"({lo_b:g}, {hi_b:g}]; not supported if it lies above {hi_b:g}, or below {lo_b:g} "
             f"while the exponent has stopped rising (the 95 % upper bound of its change from "
             f"the factor of 2 below is <= {FLAT_RISE:g}); inconclusive otherwise (interval "
@@ -1188,7 +1254,8 @@ def claims(res: AnalysisResults) -> list[Claim]:
             verdict = "not supported"
         else:
             verdict = "inconclusive"
-        meas = (f"lambda = {_fmt(_f(asy['lambda']))} at D = {asy['D']}, "
+        meas = (f"lambda = {_fmt(_f(asy['lambda']))} at D = {asy['D']}"
+                + (f", H0 = {asy['H0']}" if asy.get("H0") else "") + ", "
                 f"z/D in [{_fmt(asy['window_z_D'][0], 1)}, {_fmt(asy['window_z_D'][1], 1)}]"
                 + ("" if asy["history_checked"] else " (window not checked for history)"))
         if prev is not None:
@@ -1208,22 +1275,26 @@ def claims(res: AnalysisResults) -> list[Claim]:
     rule = (f"poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth "
             f"(columns r > D lifted in >= 90 % of the steps; depths with fewer than "
             f"{MIN_INTERFACE_COLUMNS} such columns are shown but not used); "
-            f"95 % bootstrap interval over runs; supported if every depth's interval lies in "
-            f"[{lo_a:g}, {hi_a:g}]; not supported if some depth's interval lies outside it; "
-            f"inconclusive otherwise")
+            f"95 % bootstrap interval over runs; a depth resolves alpha if its interval is no "
+            f"wider than [{lo_a:g}, {hi_a:g}]; supported if every resolving depth's interval "
+            f"lies in [{lo_a:g}, {hi_a:g}]; not supported if some resolving depth's interval "
+            f"lies outside it; inconclusive otherwise (or if no depth resolves alpha)")
     fits = [f for D, e in (itf or {}).items() for f in e["fits"] if f.get("usable")]
     if not fits:
         out.append(Claim("alpha", "near-linear interface (alpha near 1)",
                          "interface almost linear, alpha ~ 1 (Fig. 2)", "n/a", "n/a",
                          "inconclusive", rule))
     else:
-        inside = [lo_a <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi_a for f in fits]
-        outside = [f["alpha_ci"][1] < lo_a or f["alpha_ci"][0] > hi_a for f in fits]
-        verdict = ("supported" if all(inside) else "not supported" if any(outside)
-                   else "inconclusive")
+        res = [f for f in fits if f["alpha_ci"][1] - f["alpha_ci"][0] <= hi_a - lo_a + 1e-9]
+        inside = [lo_a <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi_a for f in res]
+        outside = [f["alpha_ci"][1] < lo_a or f["alpha_ci"][0] > hi_a for f in res]
+        verdict = ("inconclusive" if not res else "not supported" if any(outside)
+                   else "supported" if all(inside) else "inconclusive")
         Ds = sorted({int(D) for D in itf})
         meas = "; ".join(
-            f"D={int(round(f['depth'] / f['depth_D']))} z/D={_fmt(f['depth_D'], 0)}: "
+            f"D={int(round(f['depth'] / f['depth_D']))}"
+            + (f" H0={f['H0']}" if f.get("H0") else "")
+            + f" z/D={_fmt(f['depth_D'], 0)}: "
             f"alpha = {_fmt(_f(f['alpha']), 2)}"
             + (f" [{_fmt(_f(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
                if f.get("alpha_r_min_D_plus_4") is not None else "")
@@ -1299,11 +1370,14 @@ def claims(res: AnalysisResults) -> list[Claim]:
 
     # 6. convective zone
     tr = r.get("tracers")
-    rule = (f"final displacement of tracers vs initial distance |x0| from the axis; supported "
-            f"if mean |d| for |x0| < 2D exceeds that for |x0| >= 6D by more than "
+    rule = (f"final displacement of tracers vs initial distance |x0| from the axis, in zones "
+            f"that scale with the lifted wedge's half-width w = D + z/3 at the tracers' mean "
+            f"depth: near |x0| < max(2D, w/3), flanks up to max(6D, w), far beyond "
+            f"max(6D, 2w); supported "
+            f"if mean |d| near exceeds that far by more than "
             f"{CONVECTIVE_RATIO:g}x (lower bound of the 95 % bootstrap interval over runs) and "
-            f"the mean dy near the axis (|x0| < 2D) is > 0 while that at the flanks "
-            f"(2D <= |x0| < 6D) is < 0, both intervals excluding 0, and the zone stays inside "
+            f"the mean dy near the axis is > 0 while that at the flanks "
+            f"is < 0, both intervals excluding 0, and the zone stays inside "
             f"the lifted wedge (the |x0| where mean |d| halves is below the wedge half-width "
             f"D + z/3 at the tracers' mean depth); not supported if the ratio's upper bound is "
             f"below {CONVECTIVE_RATIO:g}; inconclusive otherwise")
