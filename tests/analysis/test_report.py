@@ -10,7 +10,7 @@ from tetrisdrag.analysis import MeanForce, select
 from tetrisdrag.analysis.force import ForceCurve
 from tetrisdrag.analysis.report import (AnalysisResults, analyze, claims, format_table,
                                         history_window, immersion_depth, load_results, plain,
-                                        run_from_dataset, surface_before)
+                                        run_from_dataset, surface_before, tracer_zones)
 from tetrisdrag.cli import UserError, _Parser
 from tetrisdrag.io import read_results
 from tetrisdrag.model import Params
@@ -105,6 +105,42 @@ def test_conversion_of_the_extras(ensemble):
     assert len(sel.z) < n and sel.extras["tracer_x"].shape[0] == len(sel.z)
     c = MeanForce(bin_width=2.0, depth="immersion").compute([run, run]).curves[4]
     assert c.z.min() == pytest.approx(imm.min(), abs=2)
+
+
+def test_deep_window_from_the_two_tallest_fill_heights(tmp_path):
+    """Three fill heights of one size: the primary is checked against the next taller
+    one only, and the two tallest give the deep window, fitted in the tallest runs."""
+    for H0, seeds, extras in ((40, 4, False), (56, 3, False), (72, 3, True)):
+        for seed in range(seeds):
+            spec = RunSpec(Params(W=64, H0=H0, D=2, seed=seed), interface=extras)
+            run_to_file(spec, tmp_path / f"H0{H0}_s{seed}.nc")
+    res = analyze(load_results(tmp_path), n_boot=20, n_boot_exponents=3)
+    assert res.ensemble["primary_H0"] == 40
+    comps = res.history["2"]["comparisons"]
+    assert set(comps) == {"56", "72"}
+    # The primary's window is its comparison with H0 = 56 (clipped to the default window).
+    w56, trusted = comps["56"]["window"], res.ensemble["window"]["2"]["z"]
+    assert trusted[0] >= w56[0] - 1e-9 and trusted[1] <= w56[1] + 1e-9
+    deep = res.ensemble["deep_window"]
+    assert deep["2"]["H0"] == [56, 72] and res.history["2"]["deep"]["H0"] == [56, 72]
+    lo, hi = deep["2"]["z"]
+    assert 4 - 1e-9 <= lo < hi <= 56
+    # Here the deep window reaches deepest in z/D, so lambda's is fitted there.
+    asy = res.lambda_["asymptotic"]
+    assert hi > trusted[1] and asy["H0"] == 72
+    assert lo - 1e-9 <= asy["window_z"][0] < asy["window_z"][1] <= hi + 1e-9
+    itf = res.interface["2"]   # only the H0 = 72 runs recorded the interface
+    assert itf["H0"] == 72 and itf["fits"] and all(f["H0"] == 72 for f in itf["fits"])
+    json.dumps(res.to_dict(), allow_nan=False)
+
+
+def test_tracer_zones_scale_with_the_wedge():
+    small = tracer_zones(3.0)     # a wedge narrower than 6 D: the zones of D
+    assert small["near"] == (0.0, 2.0) and small["flank"] == (2.0, 6.0)
+    assert small["far"] == (6.0, np.inf)
+    wide = tracer_zones(18.0)     # a small object's wide wedge
+    assert wide["near"] == (0.0, 6.0) and wide["flank"] == (6.0, 18.0)
+    assert wide["far"] == (36.0, np.inf)
 
 
 def test_history_window_finds_where_curves_part():
