@@ -2,8 +2,8 @@
 
 :func:`reproduce` runs the ensembles of a :class:`Preset` as sweeps under
 ``OUT/runs/`` (one sweep directory each: ``force`` -- every size at one fill
-height, no extras; ``history`` -- a second fill height; ``extras`` -- a few
-more seeds with the interface, tracers, surface and wake recorded), analyses
+height, no extras; ``history`` -- a second fill height; ``deep`` -- a third,
+taller one for the smallest size; ``extras`` -- more seeds with the interface, tracers, surface and wake recorded), analyses
 them with :func:`tetrisdrag.analysis.report.analyze`, draws the figures with
 :func:`tetrisdrag.plot.figures.make_figures` and writes ``OUT/report.md``
 (figures beside it, linked relatively), ``OUT/analysis.json`` and
@@ -359,8 +359,12 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     L.append("")
     L.append("Depth windows: the surface layer z < 2D is left out of every fit. The start at "
              "the floor is cut where the curves from two fill heights stop agreeing (the "
-             "history window, for the sizes that have a second fill height), otherwise 2D "
-             "above the floor (z > h_s - 4D), flagged as not checked for history.")
+             "history window: the primary fill height against the next taller one, for the "
+             "sizes that have one), otherwise 2D above the floor (z > h_s - 4D), flagged as "
+             "not checked for history. Where a size has two taller fill heights (the `deep` "
+             "sweep), the window where those two agree is history-free too, reaching much "
+             "deeper; the exponent lambda and the interface are also fitted there, in the "
+             "tallest runs.")
     L.append("")
     # figures
     L.append("## Figures")
