@@ -1,5 +1,6 @@
 """reproduce: sweeps -> analysis -> figures -> report.md, end to end on the tiny preset."""
 
+import dataclasses
 import json
 import re
 import shutil
@@ -128,6 +129,16 @@ def test_estimate_runtime_arithmetic():
     total = 10 * 2.0 + 10 * 4.0 + 5 * 10.0 + 5 * 20.0
     assert est["sweeps_s"] == pytest.approx(total / 2)
     assert est["analysis_s"] == pytest.approx(3.0 * 30 / 5)
+    # A sweep at a fill height not measured: the time at the nearest size and fill
+    # height measured, times the H0 ratio cubed.
+    deep = dataclasses.replace(big, deep_H0=80, deep_sizes=(4,), deep_seeds=3)
+    est = rp.estimate_runtime(sweeps, small, deep, workers=2, analysis_s=3.0, n_files=5)
+    row = next(r for r in est["rows"] if r["sweep"] == "deep")
+    assert row["s_per_run"] == pytest.approx(4.0 * 8) and "rough" in row["how"]  # 40 -> 80
+    taller = dataclasses.replace(big, history_H0=112)
+    est = rp.estimate_runtime(sweeps, small, taller, workers=2, analysis_s=3.0, n_files=5)
+    rows = {(r["sweep"], r["D"]): r for r in est["rows"]}
+    assert rows[("history", 2)]["s_per_run"] == pytest.approx(10.0 * 8)  # 56 -> 112
 
 
 def test_presets_reach_the_depths_they_promise():
@@ -139,6 +150,8 @@ def test_presets_reach_the_depths_they_promise():
         assert 4 in p.history_sizes and p.history_H0 > p.H0
         assert p.W >= p.history_H0 + 4 * max(p.history_sizes)    # no wrap-around warning
         assert {4, 16} <= set(p.extras_sizes)
+    assert full.W >= full.deep_H0 + 4 * max(full.deep_sizes)
+    assert full.deep_H0 > full.history_H0 and min(full.sizes) in full.deep_sizes
     assert full.seeds >= 5 * quick.seeds // 2 and set(full.history_sizes) == set(full.sizes)
 
 
