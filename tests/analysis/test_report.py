@@ -205,6 +205,23 @@ def test_lambda_rule(result, ci, checked, prev, verdict):
     assert row.verdict == verdict
 
 
+@pytest.mark.parametrize("deep, verdict", [(False, "not supported"), (True, "supported")])
+def test_lambda_rule_when_the_tallest_fill_heights_disagree(result, deep, verdict):
+    """If the two tallest starts of a size agree at no depth, <F> is no function of z
+    alone: not supported, unless the exponent comes from a deep window that agrees."""
+    res, _ = result
+    lam = _lambda_section(res, (2.05, 2.15))
+    lam["asymptotic"]["deep"] = deep
+    lam["history_dependent"] = {"2": {"H0": [800, 1600], "fraction_agree": 0.1, "windowed": [
+        {"window_z_D": [100, 200], "lambda": 2.0, "ci": [1.9, 2.1]}]}}
+    row = next(c for c in claims(_with(res, lambda_=lam)) if c.key == "lambda")
+    assert row.verdict == verdict
+    assert ("H0 = 800 and 1600 differ at every depth" in row.measured) == (not deep)
+    lam["asymptotic"] = None
+    row = next(c for c in claims(_with(res, lambda_=lam)) if c.key == "lambda")
+    assert row.verdict == "not supported" and "z/D 100-200: 2.00 [1.90, 2.10]" in row.measured
+
+
 @pytest.mark.parametrize("cis, verdict", [
     ([(0.9, 1.1), (0.85, 1.15)], "supported"),
     ([(0.9, 1.1), (1.3, 1.6)], "not supported"),

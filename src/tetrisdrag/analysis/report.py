@@ -57,9 +57,9 @@ from .stickslip import SlipEvents
 from .tracers import DisplacementField, tracks
 
 #: Depth windows of the windowed power-law fits, in units of D (edges).
-WINDOW_EDGES_D = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0)
+WINDOW_EDGES_D = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 400.0, 800.0)
 #: Depths (z/D) of the interface profiles.
-INTERFACE_DEPTHS_D = (10.0, 20.0, 50.0, 100.0, 200.0)
+INTERFACE_DEPTHS_D = (10.0, 20.0, 50.0, 100.0, 200.0, 400.0)
 #: Fewest columns a poweroid fit needs to count in the verdict.
 MIN_INTERFACE_COLUMNS = 8
 #: Depths (z/D) at which lambda_eff, F/D^2 and the heave are tabulated.
@@ -553,10 +553,11 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
             hi = min(w[1] for w in windows) if ok else None
             trusted[D] = (lo, hi) if ok and hi > lo else None
         history[str(D)] = entry
-    deep = _deep_windows(runs_of, primary_H0, hist_bw, z_min_D, floor_D, notes)
-    if deep:
+    compared = _deep_windows(runs_of, primary_H0, hist_bw, z_min_D, floor_D, notes)
+    deep = {D: e for D, e in compared.items() if e["window"] is not None}
+    if compared:
         history = history or {}
-        for D, e in deep.items():
+        for D, e in compared.items():
             history.setdefault(str(D), {})["deep"] = {k: v for k, v in e.items() if k != "runs"}
     ensemble["deep_window"] = {str(D): {"H0": e["H0"], "z": list(e["window"])}
                                for D, e in deep.items()}
@@ -632,6 +633,12 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
                                                                   trusted[D][1] / D],
                                                history_checked=checked[D])
     lam["asymptotic"] = _asymptotic(groups, trusted, checked, deep, n_boot, seed)
+    # Sizes whose two tallest fill heights agree at no depth: <F>(z) depends on the
+    # start everywhere; the tallest runs' exponents show how much.
+    lam["history_dependent"] = {
+        str(D): {"H0": e["H0"], "fraction_agree": e["comparison"]["fraction_agree"],
+                 "windowed": _windowed_fits(e["runs"], e["default_window"], D, n_boot, seed)}
+        for D, e in compared.items() if e["window"] is None}
     try:
         tt_runs = [r.masked(_window_mask(r, trusted[r.D])) for r in primary
                    if trusted[r.D] is not None and len(groups[r.D]) >= 2]
@@ -686,12 +693,15 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
     # -- interface
     say("interface")
     interface = _interface(groups, trusted, n_boot, seed, lam, notes)
-    deep_itf = _interface({D: e["runs"] for D, e in deep.items()},
-                          {D: e["window"] for D, e in deep.items()}, n_boot, seed, lam, [])
+    # The tallest runs' interface: its shape is a property of each step's cluster, so
+    # where no deep window exists it is fitted in the default window, flagged.
+    deep_itf = _interface({D: e["runs"] for D, e in compared.items()},
+                          {D: e["window"] or e["default_window"] for D, e in compared.items()},
+                          n_boot, seed, lam, [])
     for D, e in (deep_itf or {}).items():
-        e["H0"] = deep[int(D)]["H0"][1]
+        e["H0"] = compared[int(D)]["H0"][1]
         for f in e["fits"]:
-            f["H0"] = e["H0"]
+            f["H0"], f["history_free"] = e["H0"], compared[int(D)]["window"] is not None
         interface = interface or {}
         interface.setdefault(D, e)
 
@@ -803,7 +813,8 @@ def _asymptotic(groups, trusted, checked, deep, n_boot, seed):
         if hi / 2 > 1.5 * lo else None
     if top is None:
         return None
-    return {"D": D, "H0": h0 if h0 is not None else int(runs[0].H0), "history_checked": chk,
+    return {"D": D, "H0": h0 if h0 is not None else int(runs[0].H0), "deep": h0 is not None,
+            "history_checked": chk,
             "window_z": top["window_z"],
             "window_z_D": [w / D for w in top["window_z"]], "lambda": top["lambda"],
             "ci": top["ci"], "n_runs": top["n_runs"], "previous": below}
@@ -812,9 +823,10 @@ def _asymptotic(groups, trusted, checked, deep, n_boot, seed):
 def _deep_windows(runs_of, primary_H0, bin_width, z_min_D, floor_D, notes):
     """Per size with two fill heights above the primary: where the two tallest agree.
 
-    Returns ``{D: {"H0": (lower, taller), "window": (lo, hi), "runs": taller's runs,
-    "comparison": ...}}``; inside the window the force no longer depends on
-    where the run started, so the taller runs are history-free there.
+    Returns ``{D: {"H0": (lower, taller), "window": (lo, hi) or None, "runs": taller's
+    runs, "default_window": ..., "comparison": ...}}``; inside the window the
+    force no longer depends on where the run started, so the taller runs are
+    history-free there. No window: the two agree at no depth.
     """
     out = {}
     for D, per_h in sorted(runs_of.items()):
@@ -824,15 +836,18 @@ def _deep_windows(runs_of, primary_H0, bin_width, z_min_D, floor_D, notes):
         ha, hb = hs[-2], hs[-1]
         ca, cb = (MeanForce(bin_width).compute(per_h[h]).curves[D] for h in (ha, hb))
         cmp = history_window(ca, cb, z_lo=z_min_D * D)
+        window = None
         if cmp["window"] is None:
             notes.append(f"D={D}: H0 = {ha} and {hb} agree nowhere; no deep window")
-            continue
-        lo = max(z_min_D * D, cmp["window"][0])
-        hi = min(cmp["window"][1], max(r.h_s for r in per_h[ha]) - (2 + floor_D) * D)
-        if hi > lo:
-            out[D] = {"H0": [ha, hb], "window": (lo, hi), "runs": per_h[hb],
-                      "comparison": {"z": cmp["z"], "t": cmp["t"],
-                                     "stretches": cmp["stretches"]}}
+        else:
+            lo = max(z_min_D * D, cmp["window"][0])
+            hi = min(cmp["window"][1], max(r.h_s for r in per_h[ha]) - (2 + floor_D) * D)
+            window = (lo, hi) if hi > lo else None
+        out[D] = {"H0": [ha, hb], "window": window, "runs": per_h[hb],
+                  "default_window": (z_min_D * D,
+                                     max(r.h_s for r in per_h[hb]) - (2 + floor_D) * D),
+                  "comparison": {"z": cmp["z"], "t": cmp["t"], "stretches": cmp["stretches"],
+                                 "fraction_agree": cmp["fraction_agree"]}}
     return out
 
 
@@ -1229,12 +1244,11 @@ def claims(res: AnalysisResults) -> list[Claim]:
             f"while the exponent has stopped rising (the 95 % upper bound of its change from "
             f"the factor of 2 below is <= {FLAT_RISE:g}); inconclusive otherwise (interval "
             f"straddles a bound, or below 2 and possibly still rising), or if no window was "
-            f"checked for history")
-    if not asy:
-        out.append(Claim("lambda", "lambda slightly above 2 (asymptotically)",
-                         "force varies minutely faster than quadratically", "n/a", "n/a",
-                         "inconclusive", rule))
-    else:
+            f"checked for history; not supported, whatever the above, if the two tallest fill "
+            f"heights of a size agree at no depth (then <F> is not a function of z alone at "
+            f"that scale, and has no asymptotic exponent in z)")
+    meas, interval, verdict = "n/a", "n/a", "inconclusive"
+    if asy:
         ci = [_f(v) for v in asy["ci"]]
         prev = asy.get("previous")
         rise = None
@@ -1265,14 +1279,29 @@ def claims(res: AnalysisResults) -> list[Claim]:
         if tt:
             meas += (f"; two-term c1 D z + c2 z^2: c1 = {_fmt(_f(tt['c1']))}, "
                      f"c2 = {_fmt(_f(tt['c2']), 4)} (chi^2/dof {_fmt(_f(tt['chi2_red']), 1)})")
-        out.append(Claim("lambda", "lambda slightly above 2 (asymptotically)",
-                         "F ~ z^lambda, lambda ~ 2, minutely faster than quadratic", meas,
-                         _ci(asy["ci"]) + " (95 %)", verdict, rule))
+        interval = _ci(asy["ci"]) + " (95 %)"
+    dep = lam.get("history_dependent") or {}
+    if dep and not (asy and asy.get("deep")):
+        verdict, parts = "not supported", []
+        for D, e in sorted(dep.items(), key=lambda t: int(t[0])):
+            ws = "; ".join(f"z/D {_fmt(w['window_z_D'][0], 0)}-{_fmt(w['window_z_D'][1], 0)}: "
+                           f"{_fmt(_f(w['lambda']), 2)} {_ci(w['ci'], 2)}" for w in e["windowed"])
+            parts.append(f"D = {D}: <F>(z) from H0 = {e['H0'][0]} and {e['H0'][1]} differ at "
+                         f"every depth (within errors in "
+                         f"{_fmt(100 * _f(e['fraction_agree']), 0)} % of the bins, never in 3 "
+                         f"consecutive ones); lambda at H0 = {e['H0'][1]} by window: {ws}")
+        meas = "; ".join(parts) + ("" if not asy else f". History-free window: {meas}")
+        interval = "per window above (95 %)" if not asy else interval + "; per window above"
+    out.append(Claim("lambda", "lambda slightly above 2 (asymptotically)",
+                     "F ~ z^lambda, lambda ~ 2, minutely faster than quadratic", meas,
+                     interval, verdict, rule))
 
     # 3. alpha near 1
     itf = r.get("interface")
     lo_a, hi_a = ALPHA_NEAR_1
     rule = (f"poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth "
+            f"(in the primary runs' history windows, and in the runs of a size's tallest fill "
+            f"height, flagged where no window is history-free there) "
             f"(columns r > D lifted in >= 90 % of the steps; depths with fewer than "
             f"{MIN_INTERFACE_COLUMNS} such columns are shown but not used); "
             f"95 % bootstrap interval over runs; a depth resolves alpha if its interval is no "
@@ -1294,6 +1323,7 @@ def claims(res: AnalysisResults) -> list[Claim]:
         meas = "; ".join(
             f"D={int(round(f['depth'] / f['depth_D']))}"
             + (f" H0={f['H0']}" if f.get("H0") else "")
+            + (" (history-dependent)" if f.get("history_free") is False else "")
             + f" z/D={_fmt(f['depth_D'], 0)}: "
             f"alpha = {_fmt(_f(f['alpha']), 2)}"
             + (f" [{_fmt(_f(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
