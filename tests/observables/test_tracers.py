@@ -36,9 +36,9 @@ def test_positions_are_those_of_the_ids():
     assert (ds.tracer_y.values != ds.tracer_y0.values).any(), "nothing moved: a weak test"
 
 
-def test_on_grid_picks_the_nearest_dimers():
+@pytest.mark.parametrize("nx, ny", [(5, 4), (16, 6), (64, 12)])
+def test_on_grid_picks_the_nearest_dimers(nx, ny):
     sim = Simulation(PARAMS, engine="reference")
-    nx, ny = 5, 4
     ids = Tracers.on_grid(sim, nx, ny)
     st, W = sim.state, PARAMS.W
     expected = []

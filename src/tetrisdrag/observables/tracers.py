@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+from scipy.spatial import cKDTree
 
 from ._rows import position_dtype, stack
 
@@ -42,12 +43,18 @@ class Tracers:
         sim.settle()
         st, W = sim.state, sim.params.W
         cx, cy = st.x + st.s / 2, st.y + 0.5
-        ids = []
-        for gy in (np.arange(ny) + 0.5) * sim.h_s / ny:
-            for gx in (np.arange(nx) + 0.5) * W / nx:
-                dx = (cx - gx + W / 2) % W - W / 2
-                ids.append(int(np.argmin(dx * dx + (cy - gy) ** 2)))
-        return np.array(list(dict.fromkeys(ids)), dtype=np.int64)
+        gx, gy = np.meshgrid((np.arange(nx) + 0.5) * W / nx, (np.arange(ny) + 0.5) * sim.h_s / ny)
+        gx, gy = gx.ravel(), gy.ravel()
+        # A periodic k-d tree finds candidates; the exact distances below pick among
+        # them, ties going to the lowest id (the centres lie on a half-integer grid).
+        k = min(8, len(cx))
+        tree = cKDTree(np.column_stack([cx % W, cy]), boxsize=[W, 4.0 * sim.params.H + 4])
+        _, cand = tree.query(np.column_stack([gx, gy]), k=k)
+        cand = np.sort(cand.reshape(len(gx), k), axis=1)
+        dx = (cx[cand] - gx[:, None] + W / 2) % W - W / 2
+        d2 = dx * dx + (cy[cand] - gy[:, None]) ** 2
+        ids = cand[np.arange(len(gx)), np.argmin(d2, axis=1)]
+        return np.array(list(dict.fromkeys(ids.tolist())), dtype=np.int64)
 
     def start(self, sim):
         sim.settle()
