@@ -234,23 +234,37 @@ def _history_figure(res, out_dir, formats):
     n = len(hist)
     fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
     axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
+    windows = (res.ensemble or {}).get("window", {})
     for j, (D, entry) in enumerate(sorted(hist.items(), key=lambda t: int(t[0]))):
         ax, ax2 = axes[0, j], axes[1, j]
-        for h, c in entry["curves"].items():
+        lowest = np.inf
+        for h, c in entry.get("curves", {}).items():
             z, m, se = (np.array(c[k], dtype=float) for k in ("z", "mean", "se"))
             ax.plot(z, m, lw=1.2, label=f"H0 = {h}")
-            ax.fill_between(z, m - se, m + se, alpha=0.3)
-        for h, cmp in entry["comparisons"].items():
-            z, t = np.array(cmp["z"], float), np.array(cmp["t"], float)
-            ax2.plot(z, t, lw=1.0, label=f"{entry['H0'][0]} vs {h}")
-            if cmp["window"]:
+            ax.fill_between(z, np.maximum(m - se, m / 2), m + se, alpha=0.3)
+            lowest = min(lowest, np.nanmin(np.where((m > 0) & (z >= 2 * int(D)), m, np.inf)))
+        for h, cmp in entry.get("comparisons", {}).items():
+            ax2.plot(np.array(cmp["z"], float), np.array(cmp["t"], float), lw=1.0,
+                     label=f"{entry['H0'][0]} vs {h}")
+        deep = entry.get("deep")
+        if deep:
+            ax2.plot(np.array(deep["comparison"]["z"], float),
+                     np.array(deep["comparison"]["t"], float), lw=1.0,
+                     label=f"{deep['H0'][0]} vs {deep['H0'][1]}")
+        trusted = (windows.get(D) or {}).get("z")
+        for w, color in ((trusted, "0.85"), (deep and deep["window"], "#cfe8cf")):
+            if w:
                 for a in (ax, ax2):
-                    a.axvspan(*cmp["window"], color="0.85", zorder=0)
+                    a.axvspan(*w, color=color, zorder=0)
         ax2.axhline(2, color="0.4", lw=0.8, ls="--")
         ax2.axhline(-2, color="0.4", lw=0.8, ls="--")
         ax.set_yscale("log")
         ax.set_xscale("log")
-        ax.set_title(f"D = {D}: <F>(z) from two fill heights (grey: agree)")
+        if np.isfinite(lowest):
+            ax.set_ylim(bottom=lowest / 2)
+        ax2.legend(frameon=False, fontsize=7)
+        ax.set_title(f"D = {D}: <F>(z) by fill height\n(grey: history window; green: deep "
+                     f"window)", fontsize=9)
         ax.set_ylabel("<F>")
         ax.legend(frameon=False, fontsize=8)
         ax2.set_xlabel("z")
