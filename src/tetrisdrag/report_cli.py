@@ -85,7 +85,7 @@ def add_reproduce_parser(subparsers):
         description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
                     "them, draw the figures and write OUT/report.md with the claims table, "
                     "parameters, seeds, runtime and versions. Without --quick: the full "
-                    "ensemble (about an hour on 2 cores; the quick report states the estimate).")
+                    "ensemble (31 minutes on 2 cores here; the quick report states the estimate).")
     p.add_argument("--quick", action="store_true",
                    help="the quick ensemble (under 10 minutes on 2 cores)")
     p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
