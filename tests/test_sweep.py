@@ -237,21 +237,24 @@ def test_kill_9_then_resume_gives_the_uninterrupted_results(reference, tmp_path)
 
 
 def test_ctrl_c_cancels_cleanly(tmp_path):
-    out = tmp_path / "out"
+    out, total = tmp_path / "out", 2000
+    # Enough runs (about 10 s of them) that the sweep cannot finish before the
+    # signal is handled: once, on CI, a 500-run sweep of tiny beds did.
     p = subprocess.Popen([sys.executable, "-c", CLI, "sweep", "--W", "32", "--H0", "20",
-                          "--D", "2", "--seeds", "0:500", "-o", str(out), "--workers", "2"],
+                          "--D", "2", "--seeds", f"0:{total}", "-o", str(out), "--workers", "2"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True)
     wait_for_files(out, 3)
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
-    assert p.returncode == 130, err
+    stdout, err = p.communicate(timeout=30)
+    assert p.returncode == 130, (stdout, err)
     n = len(list(out.glob("W*.nc")))
+    assert n < total
     assert err.strip().splitlines()[-1] == (
-        f"tetrisdrag sweep: interrupted: {n} runs finished, {500 - n} not started; "
+        f"tetrisdrag sweep: interrupted: {n} runs finished, {total - n} not started; "
         f"rerun the same command to resume")
     index = pd.read_csv(out / "index.csv")
-    assert (index.status == "done").sum() == n and (index.status == "pending").sum() == 500 - n
+    assert (index.status == "done").sum() == n and (index.status == "pending").sum() == total - n
     wait_until_gone(p.pid)
 
 
