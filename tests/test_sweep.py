@@ -237,13 +237,14 @@ def test_kill_9_then_resume_gives_the_uninterrupted_results(reference, tmp_path)
 
 
 def test_ctrl_c_cancels_cleanly(tmp_path):
-    out, total = tmp_path / "out", 2000
-    # Enough runs (about 10 s of them) that the sweep cannot finish before the
-    # signal is handled: once, on CI, a 500-run sweep of tiny beds did.
+    out, total = tmp_path / "out", 500
+    # A test run started in the background (``cmd &`` in a script) ignores SIGINT, and
+    # Python keeps it ignored: give the sweep the default disposition, as a terminal would.
     p = subprocess.Popen([sys.executable, "-c", CLI, "sweep", "--W", "32", "--H0", "20",
                           "--D", "2", "--seeds", f"0:{total}", "-o", str(out), "--workers", "2"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         start_new_session=True)
+                         start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     wait_for_files(out, 3)
     p.send_signal(signal.SIGINT)
     stdout, err = p.communicate(timeout=30)
