@@ -500,8 +500,7 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
 
     # -- history and the trusted windows
     say("history")
-    default_window = {D: (z_min_D * D, max(r.h_s for r in g) - (2 + floor_D) * D)
-                      for D, g in groups.items()}
+    default_window = {D: _default_window(g, D, z_min_D, floor_D) for D, g in groups.items()}
     trusted = dict(default_window)
     checked = {D: False for D in sizes}
     history = {}
@@ -525,8 +524,8 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
         neighbour = min((h for h in per_h if h > primary_H0), default=max(per_h))
         for h in sorted(per_h):
             runs_h = [run_from_dataset(ds) for ds in per_h[h]]
-            runs_of.setdefault(D, {})[h] = runs_h
             ch = MeanForce(hist_bw).compute(runs_h).curves[D]
+            runs_of.setdefault(D, {})[h] = (runs_h, ch)
             entry["curves"][str(h)] = _curve_dict(ch)
             if len(runs_h) < 2 or len(groups[D]) < 2:
                 continue
@@ -553,12 +552,10 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
             hi = min(w[1] for w in windows) if ok else None
             trusted[D] = (lo, hi) if ok and hi > lo else None
         history[str(D)] = entry
-    compared = _deep_windows(runs_of, primary_H0, hist_bw, z_min_D, floor_D, notes)
+    compared = _deep_windows(runs_of, primary_H0, z_min_D, floor_D, notes)
     deep = {D: e for D, e in compared.items() if e["window"] is not None}
-    if compared:
-        history = history or {}
-        for D, e in compared.items():
-            history.setdefault(str(D), {})["deep"] = {k: v for k, v in e.items() if k != "runs"}
+    for D, e in compared.items():
+        history[str(D)]["deep"] = {k: v for k, v in e.items() if k != "runs"}
     ensemble["deep_window"] = {str(D): {"H0": e["H0"], "z": list(e["window"])}
                                for D, e in deep.items()}
     ensemble["window"] = {str(D): {"z": None if trusted[D] is None else list(trusted[D]),
@@ -702,8 +699,9 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
         e["H0"] = compared[int(D)]["H0"][1]
         for f in e["fits"]:
             f["H0"], f["history_free"] = e["H0"], compared[int(D)]["window"] is not None
-        interface = interface or {}
-        interface.setdefault(D, e)
+    if deep_itf:  # a primary profile wins for a size with both; sizes in order
+        interface = {**deep_itf, **(interface or {})}
+        interface = {D: interface[D] for D in sorted(interface, key=int)}
 
     # -- fluctuations
     say("fluctuations")
@@ -820,32 +818,37 @@ def _asymptotic(groups, trusted, checked, deep, n_boot, seed):
             "ci": top["ci"], "n_runs": top["n_runs"], "previous": below}
 
 
-def _deep_windows(runs_of, primary_H0, bin_width, z_min_D, floor_D, notes):
+def _default_window(runs, D, z_min_D, floor_D):
+    """Depths fitted without a history check: below the surface layer, ``floor_D`` D
+    above the floor (see :func:`~tetrisdrag.analysis.runs.select`)."""
+    return z_min_D * D, max(r.h_s for r in runs) - (2 + floor_D) * D
+
+
+def _deep_windows(runs_of, primary_H0, z_min_D, floor_D, notes):
     """Per size with two fill heights above the primary: where the two tallest agree.
 
-    Returns ``{D: {"H0": (lower, taller), "window": (lo, hi) or None, "runs": taller's
-    runs, "default_window": ..., "comparison": ...}}``; inside the window the
+    ``runs_of[D][H0]`` is ``(runs, <F>(z) curve)``. Returns ``{D: {"H0": (lower,
+    taller), "window": (lo, hi) or None, "runs": taller's runs, "default_window":
+    ..., "comparison": ...}}``; inside the window the
     force no longer depends on where the run started, so the taller runs are
     history-free there. No window: the two agree at no depth.
     """
     out = {}
     for D, per_h in sorted(runs_of.items()):
-        hs = [h for h in sorted(per_h) if h > primary_H0 and len(per_h[h]) >= 2]
+        hs = [h for h in sorted(per_h) if h > primary_H0 and len(per_h[h][0]) >= 2]
         if len(hs) < 2:
             continue
-        ha, hb = hs[-2], hs[-1]
-        ca, cb = (MeanForce(bin_width).compute(per_h[h]).curves[D] for h in (ha, hb))
+        (ha, (runs_a, ca)), (hb, (runs_b, cb)) = ((h, per_h[h]) for h in hs[-2:])
         cmp = history_window(ca, cb, z_lo=z_min_D * D)
         window = None
         if cmp["window"] is None:
             notes.append(f"D={D}: H0 = {ha} and {hb} agree nowhere; no deep window")
         else:
             lo = max(z_min_D * D, cmp["window"][0])
-            hi = min(cmp["window"][1], max(r.h_s for r in per_h[ha]) - (2 + floor_D) * D)
+            hi = min(cmp["window"][1], _default_window(runs_a, D, z_min_D, floor_D)[1])
             window = (lo, hi) if hi > lo else None
-        out[D] = {"H0": [ha, hb], "window": window, "runs": per_h[hb],
-                  "default_window": (z_min_D * D,
-                                     max(r.h_s for r in per_h[hb]) - (2 + floor_D) * D),
+        out[D] = {"H0": [ha, hb], "window": window, "runs": runs_b,
+                  "default_window": _default_window(runs_b, D, z_min_D, floor_D),
                   "comparison": {"z": cmp["z"], "t": cmp["t"], "stretches": cmp["stretches"],
                                  "fraction_agree": cmp["fraction_agree"]}}
     return out

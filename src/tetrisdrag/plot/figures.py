@@ -152,6 +152,19 @@ def _with(runs, *names) -> list[Run]:
     return [r for r in runs if all(n in r.extras for n in names)]
 
 
+def _one_size(runs, D, names, missing):
+    """``(D, runs)``: those of size ``D`` (default: the largest) recording every extra
+    in ``names``; ``missing`` is the error when no run records them."""
+    runs = _with(as_runs(runs), *names)
+    if not runs:
+        raise KeyError(missing)
+    groups = by_size(runs)
+    D = max(groups) if D is None else D
+    if D not in groups:
+        raise ValueError(f"no runs of size D = {D} with {names[0]} (sizes: {list(groups)})")
+    return D, groups[D]
+
+
 def _band(ax, x, y, lo, hi, color, label=None, marker=None, zorder=2):
     """A line with a shaded band ``lo..hi`` (NaN-safe)."""
     line, = ax.plot(x, y, color=color, lw=STYLE["lw"], label=label, marker=marker,
@@ -799,15 +812,9 @@ def interface_plot(runs, depths=None, ax=None, *, D: int | None = None, toleranc
     Axes
         ``ax.fits`` holds the :class:`~tetrisdrag.analysis.PoweroidFit` list.
     """
-    runs = _with(as_runs(runs), "interface_y")
-    if not runs:
-        raise KeyError("interface_plot needs runs with the extra 'interface_y' "
-                       "(RunSpec(interface=True))")
-    groups = by_size(runs)
-    D = max(groups) if D is None else D
-    if D not in groups:
-        raise ValueError(f"no runs of size D = {D} with interface_y (sizes: {list(groups)})")
-    group = groups[D]
+    D, group = _one_size(runs, D, ("interface_y",),
+                         "interface_plot needs runs with the extra 'interface_y' "
+                         "(RunSpec(interface=True))")
     depths = default_depths(group) if depths is None else np.asarray(depths, float)
     prof = InterfaceProfile(depths, tolerance).compute(group)
     r_min = D + 1 if r_min is None else r_min
@@ -949,15 +956,9 @@ def displacement_field_plot(runs, ax=None, *, D: int | None = None, cell=None, s
     Axes
         ``ax.field`` holds the :class:`~tetrisdrag.analysis.DisplacementField`.
     """
-    runs = _with(as_runs(runs), "tracer_x", "tracer_x0")
-    if not runs:
-        raise KeyError("displacement_field_plot needs the tracer extras "
-                       "(RunSpec(tracers=(nx, ny)))")
-    groups = by_size(runs)
-    D = max(groups) if D is None else D
-    if D not in groups:
-        raise ValueError(f"no runs of size D = {D} with tracers (sizes: {list(groups)})")
-    group = groups[D]
+    D, group = _one_size(runs, D, ("tracer_x", "tracer_x0"),
+                         "displacement_field_plot needs the tracer extras "
+                         "(RunSpec(tracers=(nx, ny)))")
     parts = [tracks(r) for r in group]
     x0 = np.concatenate([t.x0 for t in parts]).astype(float)
     y0 = np.concatenate([t.y0 for t in parts]).astype(float)

@@ -299,7 +299,8 @@ def apply_move(d, code, owner, dim, rows, W, W2, H):
         nx, ny = wrap(x + s, W), y - 1
     dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
     _set_dimer(nx, ny, s, d, owner, W, W2)
-    # Sliding along, the old lower site becomes the new upper one.
+    # The freed sites: the old upper one, and the old lower one unless sliding along
+    # made it the new upper one.  A loop, so that numba inlines one copy of freed.
     for j in range(1 if code == ALONG else 2):
         freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, owner, dim, rows, W, W2, H)
     add_if_movable(d, owner, dim, rows, W, W2)
