@@ -699,9 +699,9 @@ def analyze(datasets, *, n_boot=200, n_boot_exponents=50, seed=0, bin_width=2.0,
         e["H0"] = compared[int(D)]["H0"][1]
         for f in e["fits"]:
             f["H0"], f["history_free"] = e["H0"], compared[int(D)]["window"] is not None
-    if deep_itf:  # a primary profile wins for a size with both; sizes in order
-        interface = {**deep_itf, **(interface or {})}
-        interface = {D: interface[D] for D in sorted(interface, key=int)}
+    if deep_itf:  # after the primary profiles, which win for a size with both
+        interface = interface or {}
+        interface.update({D: e for D, e in deep_itf.items() if D not in interface})
 
     # -- fluctuations
     say("fluctuations")
