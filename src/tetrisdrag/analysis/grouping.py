@@ -1,5 +1,7 @@
 """Runs grouped by a parameter that the depth window does not see: cap, shape, drive.
 
+:class:`ForceByGroup` compares the groups' ``<F>`` at depths and exponents.
+
 :class:`~tetrisdrag.analysis.runs.Run` keeps the parameters every
 analysis needs (``D, H0, W, seed, h_s``); the ensembles of the paper's
 proposed extensions differ in another one, read here from each results
@@ -22,9 +24,14 @@ array([3, 1])
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 
-from .runs import Run
+import numpy as np
+
+from .exponents import windowed_power_law
+from .force import BinnedRuns
+from .runs import FLOOR_D, Z_MIN_D, Run, select
 
 #: Attribute values that mean "none" (no cap), as the results files write it.
 NONE_VALUES = (-1,)
@@ -70,3 +77,86 @@ def runs_by_attr(datasets, attr: str, default=None) -> dict:
             run = replace(run, extras={**run.extras, "sweeps": ds["sweeps"].values})
         groups.setdefault(_label(ds.attrs.get(attr, default)), []).append(run)
     return dict(sorted(groups.items(), key=lambda kv: _order(kv[0])))
+
+
+def percentile_interval(samples, ci: float) -> np.ndarray:
+    """``(2, ...)`` percentile interval over axis 0, NaN where every sample is NaN."""
+    q = 50 * (1 - ci)
+    with warnings.catch_warnings():  # depths outside a group's window are NaN in every sample
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.stack([np.nanpercentile(samples, q, axis=0),
+                         np.nanpercentile(samples, 100 - q, axis=0)])
+
+
+class ForceByGroup:
+    """``<F>`` at depths and the exponent ``lambda`` of each group of one size.
+
+    Parameters
+    ----------
+    at_D : sequence of float, default (10, 20, 40)
+        Depths ``z / D`` at which ``<F>`` is read.
+    n_boot : int, default 200
+        Resamples of runs, per group.
+    ci : float, default 0.95
+    seed : int, default 0
+    z_min_D, floor_D : float, default 2.0, 2.0
+        Depth window of each run (:func:`~tetrisdrag.analysis.runs.select`);
+        the exponent is fitted over all of it.
+    bin_width : float, default 2.0
+
+    Attributes
+    ----------
+    labels : list
+    D : int
+    force, force_ci : ndarray, shape (n_groups, n_at), (2, n_groups, n_at)
+    exponent, exponent_ci, prefactor : ndarray, shape (n_groups,), (2, n_groups), (n_groups,)
+        ``<F> = prefactor z^exponent`` fitted in log-log.
+    windows : list of tuple
+        The fitted depth window of each group.
+    runs : list of list of Run
+        Each group's runs inside the window.
+    """
+
+    def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
+                 floor_D=FLOOR_D, bin_width=2.0):
+        self.at_D = np.asarray(at_D, float)
+        self.n_boot, self.ci, self.seed = n_boot, ci, seed
+        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
+
+    def compute(self, groups: dict) -> "ForceByGroup":
+        """``groups``: ``{label: runs}`` (e.g. :func:`runs_by_attr`), one size; returns self."""
+        sizes = {r.D for runs in groups.values() for r in runs}
+        if len(sizes) != 1:
+            raise ValueError(f"compare groups at one size, got D = {sorted(sizes)}")
+        self.D = sizes.pop()
+        self.labels = list(groups)
+        self.runs = [[r for r in select(groups[g], self.z_min_D, self.floor_D) if len(r.z)]
+                     for g in self.labels]
+        parts = [self._one(runs, i) for i, runs in enumerate(self.runs)]
+        self.force = np.array([p[0] for p in parts])
+        self.force_ci = np.stack([p[1] for p in parts], axis=1)
+        fits = [p[2] for p in parts]
+        self.exponent = np.array([f.lambda_ for f in fits])
+        self.exponent_ci = np.array([f.ci for f in fits]).T
+        self.prefactor = np.array([f.prefactor for f in fits])
+        self.windows = [f.window for f in fits]
+        return self
+
+    def _one(self, runs, i):
+        if not runs:
+            raise ValueError(f"group {self.labels[i]!r} has no step in the depth window")
+        b = BinnedRuns([r.z for r in runs], [r.F for r in runs], self.bin_width)
+        v = self.at_D * self.D
+
+        def at(rows):
+            c = b.curve(rows)
+            ok = np.isfinite(c.mean)
+            return np.interp(v, c.z[ok], c.mean[ok], left=np.nan, right=np.nan)
+
+        rng = np.random.default_rng(self.seed + i)
+        n = len(runs)
+        boot = np.array([at(rng.integers(n, size=n)) for _ in range(self.n_boot)])
+        window = (self.z_min_D * self.D, max(r.z.max() for r in runs))
+        fit = windowed_power_law([r.z for r in runs], [r.F for r in runs], window,
+                                 self.bin_width, self.n_boot, self.ci, self.seed)
+        return at(None), percentile_interval(boot, self.ci), fit

@@ -31,11 +31,10 @@ Examples
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
 from .force import BinnedRuns
+from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
 
 VARIABLES = ("z", "travelled", "immersion")
@@ -63,14 +62,6 @@ def by_start(runs: list[Run]) -> dict[int, list[Run]]:
             raise ValueError("a run without H0 cannot be grouped by start depth")
         groups.setdefault(int(r.H0), []).append(r)
     return dict(sorted(groups.items()))
-
-
-def _percentiles(samples, ci):
-    q = 50 * (1 - ci)
-    with warnings.catch_warnings():  # depths outside a start's window are NaN throughout
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.stack([np.nanpercentile(samples, q, axis=0),
-                         np.nanpercentile(samples, 100 - q, axis=0)])
 
 
 def _curve_at(b: BinnedRuns, rows, v):
@@ -172,7 +163,7 @@ class StartDependence:
                 for _ in range(self.n_boot)]
         for i, name in enumerate(("value", "ratio", "slope", "mismatch")):
             getattr(self, name)[D] = full[i]
-            getattr(self, name + "_ci")[D] = _percentiles(np.array([b[i] for b in boot]), self.ci)
+            getattr(self, name + "_ci")[D] = percentile_interval(np.array([b[i] for b in boot]), self.ci)
 
 
 def _slopes(log_z0, val):

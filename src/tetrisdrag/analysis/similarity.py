@@ -30,12 +30,11 @@ True
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 from scipy import optimize
 
 from .force import BinnedRuns
+from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
 
 
@@ -127,11 +126,7 @@ class SizeSpread:
                          for _ in range(self.n_boot)])
 
     def _interval(self, samples):
-        q = 50 * (1 - self.ci)
-        with warnings.catch_warnings():  # a depth outside a size's window is NaN in every sample
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return np.stack([np.nanpercentile(samples, q, axis=0),
-                             np.nanpercentile(samples, 100 - q, axis=0)])
+        return percentile_interval(samples, self.ci)
 
     def _derived(self, y, samples):
         def parts(v):

@@ -32,21 +32,10 @@ Examples
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
-from .exponents import windowed_power_law
-from .force import BinnedRuns
-from .runs import FLOOR_D, Z_MIN_D, select
-
-
-def _percentiles(samples, ci):
-    q = 50 * (1 - ci)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.stack([np.nanpercentile(samples, q, axis=0),
-                         np.nanpercentile(samples, 100 - q, axis=0)])
+from .grouping import ForceByGroup, percentile_interval
+from .runs import FLOOR_D, Z_MIN_D
 
 
 def _run_means(runs, key, reduce):
@@ -105,55 +94,42 @@ class CapResponse:
 
     def compute(self, groups: dict) -> "CapResponse":
         """``groups``: ``{cap: runs}`` of one size (``None`` for no cap); returns self."""
-        sizes = {r.D for runs in groups.values() for r in runs}
-        if len(sizes) != 1:
-            raise ValueError(f"compare caps at one size, got D = {sorted(sizes)}")
-        self.D = sizes.pop()
-        self.caps = sorted(groups, key=lambda c: np.inf if c is None else c)
-        rows = [self._one([r for r in select(groups[c], self.z_min_D, self.floor_D)
-                           if len(r.z)], i) for i, c in enumerate(self.caps)]
+        ordered = {c: groups[c] for c in sorted(groups, key=lambda c: np.inf if c is None else c)}
+        fg = ForceByGroup(self.at_D, self.n_boot, self.ci, self.seed, self.z_min_D,
+                          self.floor_D, self.bin_width).compute(ordered)
+        self.D, self.caps = fg.D, fg.labels
+        self.force, self.force_ci = fg.force, fg.force_ci
+        self.exponent, self.exponent_ci = fg.exponent, fg.exponent_ci
+        rows = [self._bed(runs, cap, i) for i, (cap, runs) in enumerate(zip(fg.labels, fg.runs))]
         for name in rows[0]:
             setattr(self, name, np.array([row[name] for row in rows]))
-        for name in ("force_ci", "exponent_ci", "wake_void_ci", "heave_ci"):
+        for name in ("wake_void_ci", "heave_ci"):
             setattr(self, name, np.moveaxis(getattr(self, name), 0, 1))
         self.speed = np.array([0.0 if c is None else 1.0 / c for c in self.caps])
-        base = self.caps.index(None) if None in self.caps else None
-        if base is None:
+        if None in self.caps:
+            base = self.force[self.caps.index(None)]
+            self.relative_force, self.relative_force_ci = self.force / base, self.force_ci / base
+        else:
             self.relative_force = np.full_like(self.force, np.nan)
             self.relative_force_ci = np.full_like(self.force_ci, np.nan)
-        else:
-            self.relative_force = self.force / self.force[base]
-            self.relative_force_ci = self.force_ci / self.force[base]
         return self
 
-    def _one(self, runs, i):
-        b = BinnedRuns([r.z for r in runs], [r.F for r in runs], self.bin_width)
-        v = self.at_D * self.D
+    def _bed(self, runs, cap, i):
+        """The wake, heave and relaxation lengths of one cap's runs (inside the window)."""
         rng = np.random.default_rng(self.seed + i)
-        n = len(runs)
-        idx = [rng.integers(n, size=n) for _ in range(self.n_boot)]
-
-        def at(rows):
-            c = b.curve(rows)
-            ok = np.isfinite(c.mean)
-            return np.interp(v, c.z[ok], c.mean[ok], left=np.nan, right=np.nan)
-
-        window = (self.z_min_D * self.D, max(r.z.max() for r in runs))
-        fit = windowed_power_law([r.z for r in runs], [r.F for r in runs], window,
-                                 self.bin_width, self.n_boot, self.ci, self.seed)
+        idx = [rng.integers(len(runs), size=len(runs)) for _ in range(self.n_boot)]
         void = _run_means(runs, "wake_void", np.mean)
         heave = np.array([_heave(r) for r in runs])
         sweeps = np.concatenate([np.asarray(r.extras.get("sweeps", []), float) for r in runs])
-        cap = self.caps[i]
+        have = len(sweeps) > 0
         return {
-            "force": at(None), "force_ci": _percentiles(np.array([at(r) for r in idx]), self.ci),
-            "exponent": fit.lambda_, "exponent_ci": np.array(fit.ci),
             "wake_void": np.mean(void),
-            "wake_void_ci": _percentiles(np.array([np.mean(void[r]) for r in idx]), self.ci),
+            "wake_void_ci": percentile_interval(np.array([np.mean(void[r]) for r in idx]),
+                                                self.ci),
             "heave": np.mean(heave),
-            "heave_ci": _percentiles(np.array([np.mean(heave[r]) for r in idx]), self.ci),
-            "capped_fraction": (np.nan if not len(sweeps) else
+            "heave_ci": percentile_interval(np.array([np.mean(heave[r]) for r in idx]), self.ci),
+            "capped_fraction": (np.nan if not have else
                                 0.0 if cap is None else float(np.mean(sweeps >= cap))),
-            "sweeps_median": float(np.median(sweeps)) if len(sweeps) else np.nan,
-            "sweeps_p90": float(np.percentile(sweeps, 90)) if len(sweeps) else np.nan,
+            "sweeps_median": float(np.median(sweeps)) if have else np.nan,
+            "sweeps_p90": float(np.percentile(sweeps, 90)) if have else np.nan,
         }
