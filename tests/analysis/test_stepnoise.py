@@ -45,7 +45,7 @@ def test_pooled_acf_matches_direct_computation():
 
 
 def test_white_step_noise_on_a_trend_gives_minus_half_then_zero():
-    acf = RelativeChangeACF(max_lag=6, n_boot=50, detrend_bin=8.0).compute(runs_of(1))
+    acf = RelativeChangeACF(max_lag=6, n_boot=50, detrend=True).compute(runs_of(1))
     np.testing.assert_allclose(acf.acf, white_difference_acf(6), atol=0.05)
     assert np.all(acf.ci_low <= acf.acf) and np.all(acf.acf <= acf.ci_high)
     assert np.all(acf.ci_high - acf.ci_low < 0.1)
@@ -60,7 +60,7 @@ def test_detrending_removes_the_depth_dependent_mean():
     # Shallow runs: dF/F's mean -1.8 * 2 / z varies strongly over the window.
     runs = runs_of(3, n_steps=40, noise=0.02, D=2)
     plain = RelativeChangeACF(max_lag=4, n_boot=10).compute(runs)
-    detr = RelativeChangeACF(max_lag=4, n_boot=10, detrend_bin=4.0).compute(runs)
+    detr = RelativeChangeACF(max_lag=4, n_boot=10, detrend=True).compute(runs)
     assert plain.acf[2] > 0.2
     np.testing.assert_allclose(detr.acf, white_difference_acf(4), atol=0.1)
 

@@ -38,6 +38,10 @@ from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
 
 
+#: The cost of a ``d0`` that moves a depth outside a size's window.
+_OUTSIDE = 1e12
+
+
 def start_depths_D(runs) -> dict[int, float]:
     """Mean start depth ``z0 / D`` (``z0`` the first step's depth) of each size."""
     return {D: float(np.mean([r.z[0] / D for r in g if len(r.z)]))
@@ -141,19 +145,20 @@ class SizeSpread:
         """The ``d0`` minimising the summed squared spread over the depths; sets ``d0``.
 
         A grid over ``bounds`` (default ``(0.5 - min(D), max(D))``), then a
-        bounded search around the grid's best point: the cost is infinite
-        where some ``q (D + d0)`` leaves a size's window. Recomputes every
+        bounded search around the grid's best point: the cost is a large
+        penalty where some ``q (D + d0)`` leaves a size's window. Recomputes every
         attribute at that ``d0``.
         """
         lo, hi = bounds or (0.5 - min(self.sizes), float(max(self.sizes)))
 
         def cost(d0):
             s = _cv(self._values(d0))
-            return np.inf if np.any(np.isnan(s)) else float(np.sum(s**2))
+            # A finite penalty: the bounded search computes with the cost, inf breaks it.
+            return _OUTSIDE if np.any(np.isnan(s)) else float(np.sum(s**2))
 
         grid = np.linspace(lo, hi, n_grid)
         costs = np.array([cost(d) for d in grid])
-        if not np.any(np.isfinite(costs)):
+        if np.all(costs == _OUTSIDE):
             raise ValueError("no d0 in the bounds keeps every depth inside every size's window")
         i = int(np.argmin(costs))
         near = (grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)])

@@ -34,7 +34,7 @@ Examples
 >>> plain = RelativeChangeACF(max_lag=5).compute(runs)
 >>> bool(np.all(plain.acf[1:] > 0.1))      # the trend of dF/F's mean correlates every lag
 True
->>> acf = RelativeChangeACF(max_lag=5, detrend_bin=4.0).compute(runs)
+>>> acf = RelativeChangeACF(max_lag=5, detrend=True).compute(runs)
 >>> bool(abs(acf.acf[0] + 0.5) < 0.05), bool(np.all(np.abs(acf.acf[1:]) < 0.05))
 (True, True)
 """
@@ -47,6 +47,7 @@ import numpy as np
 from scipy import optimize
 
 from .fluctuations import ResidualAutocorrelation, relative_changes
+from .force import MeanForce
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
 
 
@@ -120,11 +121,12 @@ class RelativeChangeACF:
         Resamples of runs for the percentile intervals.
     ci : float, default 0.95
     seed : int, default 0
-    detrend_bin : float, optional
-        If given, each size's mean ``dF/F`` in depth bins of this many rows
-        is removed first. ``dF/F`` has a mean that depends on depth (about
-        ``-2 lambda / z`` for ``F ~ z^lambda``); removing one pooled mean
-        leaves that trend in, and it correlates every lag.
+    detrend : bool, default False
+        Subtract from each ``dF/F`` the relative change of the size's
+        ensemble mean between the same two depths, ``(<F>(z_{k+1}) -
+        <F>(z_k)) / <F>(z_k)``. ``dF/F`` has a mean that depends on depth
+        (about ``-2 lambda / z`` for ``F ~ z^lambda``); removing one pooled
+        mean leaves that trend in, and it correlates every lag.
 
     Attributes
     ----------
@@ -142,21 +144,26 @@ class RelativeChangeACF:
     """
 
     def __init__(self, max_lag=10, z_min_D=Z_MIN_D, floor_D=FLOOR_D, n_boot=200, ci=0.95,
-                 seed=0, detrend_bin=None):
+                 seed=0, detrend=False):
         if max_lag < 1:
             raise ValueError("max_lag must be >= 1")
         self.max_lag, self.z_min_D, self.floor_D = max_lag, z_min_D, floor_D
         self.n_boot, self.ci, self.seed = n_boot, ci, seed
-        self.detrend_bin = detrend_bin
+        self.detrend = detrend
 
     def compute(self, runs) -> "RelativeChangeACF":
         """The pooled autocorrelation and its intervals; returns self."""
         series = []
         for group in by_size(select(runs, self.z_min_D, self.floor_D)).values():
-            pairs = [relative_changes(r.z, r.F) for r in group if len(r.z) > 1]
-            if pairs and self.detrend_bin is not None:
-                pairs = _detrended(pairs, self.detrend_bin)
-            series += [d for _, d in pairs]
+            group = [r for r in group if len(r.z) > 1]
+            trend = _mean_curve(group) if self.detrend and len(group) > 1 else None
+            for r in group:
+                d = relative_changes(r.z, r.F)[1]
+                if trend is not None:
+                    m = trend(r.z)
+                    with np.errstate(invalid="ignore", divide="ignore"):
+                        d = d - np.diff(m) / m[:-1]
+                series.append(d)
         if not series:
             raise ValueError("no run has two steps in the depth window")
         pool = _Pool.of(series, self.max_lag)
@@ -170,17 +177,10 @@ class RelativeChangeACF:
         return self
 
 
-def _detrended(pairs, bin_width):
-    """``(z, d)`` pairs with the mean of ``d`` in each depth bin (over all pairs) removed."""
-    idx = [np.floor(z / bin_width).astype(np.int64) for z, _ in pairs]
-    lo = min(i.min() for i in idx)
-    allv = np.concatenate([d for _, d in pairs])
-    alli = np.concatenate(idx) - lo
-    ok = ~np.isnan(allv)
-    n = np.bincount(alli[ok], minlength=alli.max() + 1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.bincount(alli[ok], weights=allv[ok], minlength=alli.max() + 1) / n
-    return [(z, d - mean[i - lo]) for (z, d), i in zip(pairs, idx)]
+def _mean_curve(runs):
+    """``<F>`` of ``runs`` as a function of depth (NaN outside the binned range)."""
+    c = MeanForce(2.0).compute(runs).curves[runs[0].D]
+    return lambda z: np.interp(z, c.z, c.mean, left=np.nan, right=np.nan)
 
 
 def moving_average(x: np.ndarray, width: int) -> np.ndarray:

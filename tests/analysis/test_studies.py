@@ -1,0 +1,83 @@
+"""The study sections on synthetic results files: each finds its ensemble and returns plain values."""
+
+import doctest
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from tetrisdrag.analysis import (designs, geometry, grouping, history, similarity, speed,
+                                 stepnoise, studies)
+from tetrisdrag.analysis.report import plain
+
+CFG = studies.StudyConfig(n_boot=20)
+
+
+@pytest.mark.parametrize("module", [designs, geometry, grouping, history, similarity, speed,
+                                    stepnoise])
+def test_examples(module):
+    assert doctest.testmod(module).failed == 0
+
+
+def law(z, D):
+    return 0.5 * np.maximum(z, 0) ** 2
+
+
+def test_step_changes(make_runs):
+    out = studies.step_changes(make_runs((2, 4), 10, lambda z, D: 10 * law(z, D)), CFG)
+    assert len(out["acf"]) == CFG.dff_max_lag and out["n_runs"] == 20
+    assert set(out["per_size"]) == {"2", "4"} and set(out["decomposition"]) == {"2", "4"}
+    # Poisson noise on a smooth trend, dF/F's mean trend removed: -1/2 at lag 1, 0 beyond.
+    det = np.asarray(out["detrended"]["acf"])
+    np.testing.assert_allclose(det, stepnoise.white_difference_acf(len(det)), atol=0.1)
+    json.dumps(plain(out))
+
+
+def test_similar_collapse_finds_the_design(make_runs):
+    assert studies.similar_collapse(make_runs((2, 4, 8), 4, law, H0=200), CFG) is None
+    runs = []
+    for D in (2, 4, 8):
+        runs += make_runs((D,), 6, law, H0=50 * D, seed=D)
+    out = studies.similar_collapse(runs, CFG)
+    assert out["H0_over_D"] == 50 and out["sizes"] == [2, 4, 8]
+    assert out["z_D"] == (5.0, 10.0, 20.0, 40.0)
+    assert np.all(np.asarray(out["spread"]) < 0.1)
+    json.dumps(plain(out))
+
+
+def test_history_study(make_runs):
+    runs = []
+    for H0 in (100, 200):
+        runs += make_runs((2,), 5, law, H0=H0, seed=H0)
+    out = studies.history_study(runs, CFG)
+    assert set(out["variables"]) == {"z", "travelled", "immersion"}
+    assert out["variables"]["immersion"] is None        # no surface recorded
+    assert out["variables"]["z"]["2"]["H0"] == [100, 200]
+    assert set(out["scaling"]) == set()                  # one size per start depth
+    json.dumps(plain(out))
+
+
+def test_speed_angle_shape_need_their_series(make_runs):
+    runs = make_runs((4,), 3, law, H0=160)
+    assert studies.speed_study(runs, CFG) is None
+    assert studies.angle_study(runs, CFG) is None and studies.shape_study(runs, CFG) is None
+    capped = [ds.assign_attrs(max_sweeps=2) for ds in make_runs((4,), 3, law, H0=160, seed=1)]
+    out = studies.speed_study(runs + capped, CFG)
+    assert out["caps"] == [2, -1] and out["n_runs"] == 6
+    json.dumps(plain(out))
+
+
+def test_angle_and_shape_sections(make_runs):
+    runs = make_runs((4,), 3, law, H0=160)
+    for ds in runs:
+        ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
+    slanted = [xr.Dataset({"z": ("step", ds["z"].values[::2] + 0.0), "F": ("step", ds["F"].values[::2]),
+                           "xc": ("step", 100 + np.arange(len(ds["z"].values[::2])))},
+                          attrs={**ds.attrs, "drive": "1:1"}) for ds in runs]
+    out = studies.angle_study(runs + slanted, CFG)
+    assert out["drives"] == ["0:1", "1:1"] and out["mirror"] == {}
+    disks = [ds.assign_attrs(shape="disk") for ds in runs]
+    out = studies.shape_study(runs + disks, CFG)
+    assert out["shapes"] == ["diamond", "disk"] and out["nearest"] in out["shapes"]
+    json.dumps(plain(out))
