@@ -1,0 +1,241 @@
+"""Figures of the studies of issue 8, drawn from their analysis sections.
+
+Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
+(as computed, or read back from ``analysis.json``) and an optional ``ax``
+(a sequence of axes for the multi-panel ones), and returns what it drew on.
+
+==========================  ==========================================================
+:func:`step_changes_plot`   ACF of ``dF/F`` (paper's Fig. 4 quantity) and the decomposition
+:func:`similar_collapse_plot` ``F/D^2`` across sizes at fixed ``z/D``, ``H0 = c D``
+:func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
+:func:`speed_plot`          force, exponent, wake void and heave against the cap
+:func:`angle_plot`          force per row risen and exponent against the drive's angle
+:func:`shape_plot`          exponent and prefactor per shape, against the experiment's
+==========================  ==========================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+import matplotlib as mpl
+
+from .figures import STYLE, size_colors
+from .figures import _styled as styled
+
+
+def _arr(x):
+    return np.array([np.nan if v is None else v for v in np.ravel(x)], float).reshape(
+        np.shape(x)) if x is not None else None
+
+
+def _panels(axes, n, width=None):
+    if axes is not None:
+        return list(axes)
+    w, h = STYLE["figsize"]
+    fig = Figure(figsize=(width or w * n * 0.85, h), layout="constrained")
+    return list(np.atleast_1d(fig.subplots(1, n)))
+
+
+def _errorbar(ax, x, y, ci, **kw):
+    y, ci = _arr(y), _arr(ci)
+    err = np.abs(np.stack([y - ci[0], ci[1] - y]))
+    return ax.errorbar(x, y, yerr=err, capsize=2, ms=STYLE["ms"] + 1, **kw)
+
+
+def _depth_colors(n):
+    cmap = mpl.colormaps[STYLE["cmap"]]
+    lo, hi = STYLE["cmap_range"]
+    return [cmap(t) for t in np.linspace(lo, hi, max(n, 1))]
+
+
+@styled
+def step_changes_plot(sec: dict, axes=None, *, tolerance: float = 0.1):
+    """Left: ACF of ``dF/F`` with intervals, the white-noise-on-a-trend reference and the
+    claim's tolerance; right: each size's residual ACF (slow part) and noise ACF."""
+    ax1, ax2 = _panels(axes, 2)
+    lags = np.asarray(sec["lags"])
+    ref = np.asarray(sec["reference"])
+    ax1.axhspan(-tolerance, tolerance, color="0.9", lw=0, label=f"$\\pm${tolerance:g}")
+    ax1.plot(lags, ref, "k--", lw=0.8, label="white step noise on a smooth trend")
+    _errorbar(ax1, lags, sec["acf"], sec["ci"], fmt="o-", color="k",
+              label=f"$\\Delta F/F$, pooled ({sec['n_runs']} runs)")
+    det = sec["detrended"]
+    _errorbar(ax1, lags + 0.15, det["acf"], det["ci"], fmt="s:", color="0.45",
+              label=r"minus the mean's own change")
+    band = _arr(sec["band"])
+    ax1.fill_between(lags, -band, band, color="tab:blue", alpha=0.3, lw=0,
+                     label="95 % white-noise band")
+    ax1.axhline(0, color="k", lw=0.5)
+    ax1.set_xlabel("lag (steps)")
+    ax1.set_ylabel(r"autocorrelation of $\Delta F/F$")
+    ax1.legend(loc="lower right")
+    dec = sec["decomposition"]
+    colors = size_colors([int(D) for D in dec])
+    for D, d in dec.items():
+        r = _arr(d["residual_acf"])
+        c = colors[int(D)]
+        xi = d["xi_steps"]
+        xi = None if xi is None or not np.isfinite(xi) else xi
+        slow = (f"slow {100 * d['slow_fraction']:.0f} %, $\\xi$ = {xi:.0f} steps "
+                f"({d['xi_z_D']:.1f} D)" if xi is not None else "no slow part")
+        ax2.plot(np.arange(1, len(r) + 1), r, color=c, label=f"D={D}: {slow}")
+        if xi is not None:
+            ll = np.arange(1, len(r) + 1)
+            ax2.plot(ll, d["slow_fraction"] * np.exp(-ll / xi), color=c, lw=0.6,
+                     ls="--")
+        n = _arr(d["noise_acf"])
+        ax2.plot(np.arange(1, len(n) + 1), n, color=c, marker=".", lw=0.6)
+    first = next(iter(dec.values()), None)
+    if first is not None:
+        w = _arr(first["noise_white"])
+        ax2.plot(np.arange(1, len(w) + 1), w, "k:", lw=1, label="white noise after the filter")
+    ax2.axhline(0, color="k", lw=0.5)
+    ax2.set_xlabel("lag (steps)")
+    ax2.set_ylabel("ACF: residual F - <F>(z) (lines), noise (dots)")
+    ax2.legend(loc="upper right", fontsize=6)
+    return [ax1, ax2]
+
+
+@styled
+def similar_collapse_plot(sec: dict, axes=None):
+    """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; right: the relative spread."""
+    ax1, ax2 = _panels(axes, 2)
+    sizes = np.asarray(sec["sizes"])
+    value, ci = _arr(sec["value"]), _arr(sec["value_ci"])
+    colors = _depth_colors(len(sec["z_D"]))
+    for i, q in enumerate(sec["z_D"]):
+        _errorbar(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i], label=f"z/D = {q:g}")
+    ax1.set_xscale("log", base=2)
+    ax1.set_yscale("log")
+    ax1.set_xlabel("object size D")
+    ax1.set_ylabel(r"$\langle F\rangle / D^2$ at fixed $z/D$")
+    ax1.set_title(f"H0 = {sec['H0_over_D']} D (same start depth in units of D)")
+    ax1.legend()
+    q = np.asarray(sec["z_D"])
+    _errorbar(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
+    eff = sec.get("effective")
+    if eff:
+        _errorbar(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
+                  label=f"D + d0, d0 = {eff['d0']:.2f}")
+    ax2.set_xscale("log")
+    ax2.set_xlabel("z/D")
+    ax2.set_ylabel("relative spread across sizes (std / mean)")
+    ax2.set_ylim(bottom=0)
+    ax2.legend()
+    return [ax1, ax2]
+
+
+@styled
+def history_study_plot(sec: dict, axes=None):
+    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; right: the mismatch
+    between consecutive starts' curves in each depth variable."""
+    ax1, ax2 = _panels(axes, 2)
+    z = sec["variables"]["z"] or {}
+    colors = size_colors([int(D) for D in z])
+    markers = "osd^v"
+    for D, e in z.items():
+        value, ci = _arr(e["value"]), _arr(e["value_ci"])
+        for i, q in enumerate(sec["at_D"]):
+            ok = np.isfinite(value[i])
+            if ok.sum() >= 2:
+                _errorbar(ax1, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
+                          fmt=markers[i % len(markers)] + "-", color=colors[int(D)],
+                          label=f"D={D}, z/D={q:g}")
+    ax1.set_xscale("log")
+    ax1.set_yscale("log")
+    ax1.set_xlabel("start depth $z_0/D$")
+    ax1.set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
+    ax1.legend(fontsize=6, ncol=2)
+    names = [v for v in sec["variables"] if sec["variables"][v]]
+    width = 0.8 / max(len(names), 1)
+    for j, var in enumerate(names):
+        xs, ys, cis = [], [], []
+        for D, e in sec["variables"][var].items():
+            for k, m in enumerate(e["mismatch"]):
+                xs.append(f"D={D}\n{e['H0'][k]}-{e['H0'][k + 1]}")
+                ys.append(m)
+                cis.append(np.asarray(e["mismatch_ci"])[:, k])
+        if xs:
+            pos = np.arange(len(xs)) + (j - (len(names) - 1) / 2) * width
+            cis = _arr(np.array(cis, dtype=object).T.tolist())
+            _errorbar(ax2, pos, ys, cis, fmt="o", label=var)
+            ax2.set_xticks(np.arange(len(xs)), xs, fontsize=6)
+    ax2.set_ylabel("rms relative difference of consecutive starts")
+    ax2.set_xlabel("size, fill heights compared")
+    ax2.set_ylim(bottom=0)
+    ax2.legend(title="depth variable")
+    return [ax1, ax2]
+
+
+def _cap_axis(ax, caps):
+    pos = np.arange(len(caps))
+    ax.set_xticks(pos, ["none" if c == -1 else str(c) for c in caps])
+    ax.set_xlabel("max_sweeps (cap on the sweeps of each step's relaxation)")
+    return pos
+
+
+@styled
+def speed_plot(sec: dict, axes=None):
+    """Force relative to the uncapped drive, exponent, and the bed's response, against the cap."""
+    ax1, ax2, ax3 = _panels(axes, 3)
+    caps = sec["caps"]
+    pos = _cap_axis(ax1, caps)
+    rel, rci = _arr(sec["relative_force"]), _arr(sec["relative_force_ci"])
+    colors = _depth_colors(len(sec["at_D"]))
+    for i, q in enumerate(sec["at_D"]):
+        _errorbar(ax1, pos + 0.05 * i, rel[:, i], rci[:, :, i], fmt="o-", color=colors[i],
+                  label=f"z/D = {q:g}")
+    ax1.axhline(1, color="k", lw=0.5)
+    ax1.set_ylabel(r"$\langle F\rangle$ / uncapped")
+    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
+    ax1.legend()
+    _cap_axis(ax2, caps)
+    _errorbar(ax2, pos, sec["exponent"], sec["exponent_ci"], fmt="o-", color="k")
+    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle \sim z^\lambda$")
+    _cap_axis(ax3, caps)
+    _errorbar(ax3, pos, sec["wake_void"], sec["wake_void_ci"], fmt="o-", color="tab:red",
+              label="wake void (sites)")
+    _errorbar(ax3, pos, sec["heave"], sec["heave_ci"], fmt="s-", color="tab:blue",
+              label="highest heave (rows)")
+    ax3.plot(pos, 100 * _arr(sec["capped_fraction"]), "k:", label="steps cut short (%)")
+    ax3.set_ylim(bottom=0)
+    ax3.legend()
+    return [ax1, ax2, ax3]
+
+
+@styled
+def angle_plot(sec: dict, axes=None):
+    """Force per row risen (relative to straight up) and exponent against the drive's angle."""
+    ax1, ax2 = _panels(axes, 2)
+    ang = np.asarray(sec["angle"])
+    _errorbar(ax1, ang, sec["per_row"], sec["per_row_ci"], fmt="o", color="k")
+    for a, d, y in zip(ang, sec["drives"], _arr(sec["per_row"])):
+        ax1.annotate(d, (a, y), textcoords="offset points", xytext=(3, 3), fontsize=6)
+    ax1.set_xlabel("drive angle above the horizontal (degrees)")
+    ax1.set_ylabel("force per row of vertical progress")
+    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
+    _errorbar(ax2, ang, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
+    ax2.set_xlabel("drive angle above the horizontal (degrees)")
+    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle(z)$")
+    return [ax1, ax2]
+
+
+@styled
+def shape_plot(sec: dict, ax=None):
+    """Exponent of each shape with its interval, beside the experiment's."""
+    ax = _panels(None if ax is None else [ax], 1)[0]
+    x = np.arange(len(sec["shapes"]))
+    _errorbar(ax, x, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
+    for xi, p in zip(x, sec["prefactor"]):
+        ax.annotate(f"c = {p:.3g}", (xi, 0), xycoords=("data", "axes fraction"),
+                    xytext=(0, 4), textcoords="offset points", ha="center", fontsize=6)
+    ax.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
+               label=f"experiment, {sec['target']:g}")
+    ax.set_xticks(x, sec["shapes"])
+    ax.set_xlim(-0.5, len(x) - 0.5)
+    ax.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
+    ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
+    ax.legend()
+    return ax

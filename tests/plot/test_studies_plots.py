@@ -1,0 +1,85 @@
+"""The study figures draw what their sections hold."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from tetrisdrag.analysis import studies
+from tetrisdrag.analysis.report import plain
+from tetrisdrag.plot import studies as ps
+
+CFG = studies.StudyConfig(n_boot=10)
+
+
+def law(z, D):
+    return 5 * np.maximum(z, 0) ** 2
+
+
+@pytest.fixture
+def make_runs():
+    """``make_runs(sizes, n, law, H0, seed)``: results-like Datasets with Poisson forces."""
+    def make(sizes, n, mean_F, H0, seed=0):
+        rng = np.random.default_rng(seed)
+        out = []
+        for D in sizes:
+            for i in range(n):
+                h_s = H0 - rng.uniform(0, 2)
+                z = h_s - 2 * D - 2.0 * np.arange(int(h_s // 2) - D)
+                out.append(xr.Dataset({"z": ("step", z), "F": ("step", rng.poisson(mean_F(z, D)))},
+                                      attrs={"W": 8 * D + 8, "H0": H0, "D": D, "seed": i,
+                                             "h_s": h_s, "p_right": 0.5}))
+        return out
+    return make
+
+
+def as_json(sec):
+    return json.loads(json.dumps(plain(sec)))
+
+
+@pytest.fixture
+def similar(make_runs):
+    runs = []
+    for D in (2, 4, 8):
+        runs += make_runs((D,), 5, law, H0=50 * D, seed=D)
+    return runs
+
+
+def test_step_changes_plot(make_runs):
+    sec = as_json(studies.step_changes(make_runs((2, 4), 5, law, H0=80), CFG))
+    ax1, ax2 = ps.step_changes_plot(sec)
+    assert len(ax1.containers) == 2                       # plain and detrended, with intervals
+    labels = [t.get_text() for t in ax2.get_legend().get_texts()]
+    assert sum(t.startswith("D=") for t in labels) == 2
+
+
+def test_similar_collapse_plot(similar):
+    sec = as_json(studies.similar_collapse(similar, CFG))
+    ax1, ax2 = ps.similar_collapse_plot(sec)
+    assert len(ax1.containers) == len(sec["z_D"])
+    np.testing.assert_allclose(ax1.containers[0].lines[0].get_xdata(), [2, 4, 8])
+
+
+def test_history_study_plot(make_runs):
+    runs = make_runs((2,), 4, law, H0=100) + make_runs((2,), 4, law, H0=200, seed=1)
+    sec = as_json(studies.history_study(runs, CFG))
+    ax1, ax2 = ps.history_study_plot(sec)
+    assert [t.get_text() for t in ax2.get_legend().get_texts()] == ["z", "travelled"]
+
+
+def test_speed_angle_shape_plots(make_runs):
+    base = make_runs((4,), 3, law, H0=160)
+    capped = [ds.assign_attrs(max_sweeps=2) for ds in make_runs((4,), 3, law, H0=160, seed=1)]
+    axes = ps.speed_plot(as_json(studies.speed_study(base + capped, CFG)))
+    assert [t.get_text() for t in axes[0].get_xticklabels()] == ["2", "none"]
+    for ds in base:
+        ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
+    disks = [ds.assign_attrs(shape="disk") for ds in base]
+    ax = ps.shape_plot(as_json(studies.shape_study(base + disks, CFG)))
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["diamond", "disk"]
+    mirrored = [ds.assign_attrs(drive="0:2") for ds in make_runs((4,), 3, law, H0=160, seed=2)]
+    for ds in mirrored:
+        ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
+    ax1, _ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
+    assert len(ax1.texts) == 2
