@@ -26,6 +26,7 @@ def test_similar_design_prefers_most_sizes_and_ignores_other_settings():
     runs += [ds(D, 420) for D in (2, 4, 6, 12)]           # 210, 105, 70, 35: one size each
     runs += [ds(D, 25 * D, max_sweeps=4) for D in (2, 4, 8, 16)]  # capped: not the paper's
     runs += [ds(2, 100)]                                   # a duplicate of seed 0
+    runs += [ds(16, 800, W=2048)]                          # another width
     c, got = similar_design(runs)
     assert c == 50 and len(got) == 9
     assert similar_design(runs[:3])[0] is None

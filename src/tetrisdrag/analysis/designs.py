@@ -68,7 +68,7 @@ def _dedup(dss, keys=("H0", "D", "seed", "W")) -> list:
 
 
 def similar_design(datasets, min_sizes: int = 3):
-    """The runs with ``H0 = c D`` for the ``c`` shared by the most sizes (then runs).
+    """The runs with ``H0 = c D`` for the ``c`` shared by the most sizes (then runs), one ``W``.
 
     Returns
     -------
@@ -80,16 +80,16 @@ def similar_design(datasets, min_sizes: int = 3):
     for ds in _dedup([d for d in finished(datasets) if _plain(d)]):
         H0, D = int(value(ds, "H0")), int(value(ds, "D"))
         if H0 % D == 0:
-            groups.setdefault((H0 // D, value(ds, "p_right")), []).append(ds)
+            groups.setdefault((H0 // D, value(ds, "W"), value(ds, "p_right")), []).append(ds)
 
     def rank(item):
-        (c, _), dss = item
+        (c, _, _), dss = item
         return len({value(d, "D") for d in dss}), len(dss), -c
 
     ok = [item for item in groups.items() if rank(item)[0] >= min_sizes]
     if not ok:
         return None, []
-    (c, _), dss = max(ok, key=rank)
+    (c, _, _), dss = max(ok, key=rank)
     return c, dss
 
 
