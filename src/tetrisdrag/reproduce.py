@@ -63,6 +63,10 @@ class Preset:
         Bootstrap resamples of the analysis (see ``analyze``).
     formats : tuple of str
         Figure formats (the report embeds the PNGs).
+    studies : tuple
+        The sweeps of the studies beyond the paper's figures (issue 8), in the
+        form of :meth:`sweeps`; build them with :func:`similar_sweeps` and
+        :func:`study_sweep`.
     """
 
     name: str
@@ -83,6 +87,7 @@ class Preset:
     n_boot: int = 200
     n_boot_exponents: int = 50
     formats: tuple = ("png",)
+    studies: tuple = ()
 
     def sweeps(self):
         """``[(name, base, grid, seeds, options)]`` of the preset's sweeps."""
@@ -99,23 +104,59 @@ class Preset:
                         f"{self.extras_seed0}:{self.extras_seed0 + self.extras_seeds}",
                         {"interface": True, "tracers": tuple(self.tracers), "surface": True,
                          "wake": True}))
-        return out
+        return out + list(self.studies)
 
     def n_runs(self) -> dict:
-        """Runs per sweep and size: ``{(sweep, D): n}``."""
+        """Runs per sweep and size: ``{(sweep, D): n}`` (every value of the other axes)."""
         out = {}
         for name, base, grid, seeds, _ in self.sweeps():
             a, b = (int(v) for v in seeds.split(":"))
+            others = int(np.prod([len(v) for k, v in grid.items() if k != "D"]))
             for D in grid["D"]:
-                out[(name, D)] = b - a
+                out[(name, D)] = (b - a) * others
         return out
 
+
+def similar_sweeps(c: int, W: int, sizes, seeds: int) -> tuple:
+    """The design ``H0 = c D``: one sweep per size (``similar-D{D}``), seeds ``0..seeds-1``.
+
+    Every size starts at the same depth in units of D, so sizes compare at
+    one ``z0 / D``. The seeds are the force sweep's: where a size's ``c D`` is
+    another sweep's fill height, the runs are the same ones.
+    """
+    return tuple((f"similar-D{D}", {"W": W, "H0": c * D}, {"D": [D]}, f"0:{seeds}", {})
+                 for D in sizes)
+
+
+def study_sweep(name: str, W: int, H0: int, D: int, seeds: int, seed0: int = 0, grid=None,
+                **options) -> tuple:
+    """One study's sweep of one ``(W, H0, D)`` over ``grid`` (e.g. ``{"max_sweeps": [...]}``)."""
+    return (name, {"W": W, "H0": H0}, {"D": [D], **(grid or {})},
+            f"{seed0}:{seed0 + seeds}", options)
+
+
+def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) -> tuple:
+    """Runs of one size from several fill heights with the surface recorded (``starts-H0-*``).
+
+    With the extras sweep's runs at the primary fill height they give the
+    force against the immersion depth below the heaved surface, per start.
+    """
+    return tuple(study_sweep(f"starts-H0-{H0}", W, H0, D, seeds, seed0, surface=True)
+                 for H0 in fill_heights)
+
+
+#: The caps of the speed study: a sweep per step up to no cap at all.
+CAPS = (1, 2, 4, 8, 16, 64, "none")
 
 PRESETS = {
     # Every claim at a glance, in under 10 minutes on 2 cores (measured: see the report).
     "quick": Preset("quick", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=40,
                     history_H0=800, history_sizes=(2, 4), history_seeds=24,
-                    extras_sizes=(4, 16), extras_seeds=6, n_boot=200, n_boot_exponents=20),
+                    extras_sizes=(4, 16), extras_seeds=6, n_boot=200, n_boot_exponents=20,
+                    studies=similar_sweeps(50, 1024, (2, 4, 8, 16), 40)
+                    + start_sweeps(1024, (200, 800), 4, 8)
+                    + (study_sweep("speed", 512, 200, 4, 12, grid={"max_sweeps": list(CAPS)},
+                                   surface=True, wake=True),)),
     # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
     # at every size, a third for D = 2 (z/D >= 100 inside the window where H0 = 800 and
     # 1600 agree; W = 2048 holds its wedge), and 64 seeds with extras at D = 4 and 16.
@@ -123,11 +164,18 @@ PRESETS = {
                    history_H0=800, history_sizes=(2, 4, 8, 16, 32), history_seeds=100,
                    deep_H0=1600, deep_sizes=(2,), deep_seeds=64,
                    extras_sizes=(4, 16), extras_seeds=64, tracers=(512, 24),
-                   n_boot=500, n_boot_exponents=100, formats=("png", "pdf")),
+                   n_boot=500, n_boot_exponents=100, formats=("png", "pdf"),
+                   studies=similar_sweeps(50, 2048, (2, 4, 8, 16, 32), 64)
+                   + start_sweeps(2048, (200, 800, 1600), 4, 16)
+                   + (study_sweep("speed", 1024, 400, 4, 32, grid={"max_sweeps": list(CAPS)},
+                                  surface=True, wake=True),)),
     # For the tests: seconds.
     "tiny": Preset("tiny", W=64, H0=40, sizes=(2, 4), seeds=3, history_H0=56,
                    history_sizes=(2,), history_seeds=3, extras_sizes=(2, 4), extras_seeds=3,
-                   tracers=(16, 6), n_boot=20, n_boot_exponents=3),
+                   tracers=(16, 6), n_boot=20, n_boot_exponents=3,
+                   studies=similar_sweeps(12, 64, (1, 2, 3), 3)
+                   + (study_sweep("speed", 64, 40, 2, 3, grid={"max_sweeps": [1, "none"]},
+                                  surface=True, wake=True),)),
 }
 
 

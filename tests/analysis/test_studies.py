@@ -38,7 +38,7 @@ def test_similar_collapse_finds_the_design(make_runs):
     assert studies.similar_collapse(make_runs((2, 4, 8), 4, law, H0=200), CFG) is None
     runs = []
     for D in (2, 4, 8):
-        runs += make_runs((D,), 6, law, H0=50 * D, seed=D)
+        runs += make_runs((D,), 6, law, H0=50 * D, seed=D, W=512)
     out = studies.similar_collapse(runs, CFG)
     assert out["H0_over_D"] == 50 and out["sizes"] == [2, 4, 8]
     assert out["z_D"] == (5.0, 10.0, 20.0, 40.0)

@@ -28,7 +28,7 @@ def make_runs():
                 h_s = H0 - rng.uniform(0, 2)
                 z = h_s - 2 * D - 2.0 * np.arange(int(h_s // 2) - D)
                 out.append(xr.Dataset({"z": ("step", z), "F": ("step", rng.poisson(mean_F(z, D)))},
-                                      attrs={"W": 8 * D + 8, "H0": H0, "D": D, "seed": i,
+                                      attrs={"W": 512, "H0": H0, "D": D, "seed": i,
                                              "h_s": h_s, "p_right": 0.5}))
         return out
     return make

@@ -40,8 +40,10 @@ class StudyConfig:
     similar_z_D : tuple of float
         Depths ``z/D`` of the similar-design collapse (those beyond a size's
         window are dropped).
-    at_D : tuple of float
+    study_at_D : tuple of float
         Depths ``z/D`` of the history, speed and geometry comparisons.
+    experiment_lambda : float
+        The experiment's withdrawal exponent the shapes are compared with.
     """
 
     n_boot: int = 200
@@ -54,7 +56,8 @@ class StudyConfig:
     noise_lags: int = 10
     noise_smooth: int = 9
     similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
-    at_D: tuple = (10.0, 20.0, 40.0)
+    study_at_D: tuple = (10.0, 20.0, 40.0)
+    experiment_lambda: float = 1.6
 
 
 def _acf_dict(a: RelativeChangeACF) -> dict:
@@ -138,10 +141,10 @@ def history_study(datasets, cfg: StudyConfig) -> dict | None:
     if not series:
         return None
     runs = [Run.from_dataset(ds) for dss in series.values() for ds in dss]
-    out = {"at_D": cfg.at_D, "variables": {}}
+    out = {"at_D": cfg.study_at_D, "variables": {}}
     for var in VARIABLES:
         use = [r for r in runs if var != "immersion" or "surface_y" in r.extras]
-        sd = StartDependence(var, cfg.at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+        sd = StartDependence(var, cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
                              floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(use)
         out["variables"][var] = _start_dict(sd) or None
     scaling = {}
@@ -164,13 +167,13 @@ def speed_study(datasets, cfg: StudyConfig) -> dict | None:
     dss = cap_series(datasets)
     if not dss:
         return None
-    cr = CapResponse(cfg.at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+    cr = CapResponse(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
                      floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
         runs_by_attr(dss, "max_sweeps"))
     out = _fields(cr, ("D", "speed", "force", "force_ci", "relative_force", "relative_force_ci",
                        "exponent", "exponent_ci", "wake_void", "wake_void_ci", "heave",
                        "heave_ci", "capped_fraction", "sweeps_median", "sweeps_p90"))
-    out.update(caps=[-1 if c is None else c for c in cr.caps], at_D=cfg.at_D,
+    out.update(caps=[-1 if c is None else c for c in cr.caps], at_D=cfg.study_at_D,
                H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
     return out
 
@@ -180,12 +183,12 @@ def angle_study(datasets, cfg: StudyConfig) -> dict | None:
     dss = drive_series(datasets)
     if not dss:
         return None
-    dc = DriveComparison(cfg.at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+    dc = DriveComparison(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
                          floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
         runs_by_attr(dss, "drive", "0:1"))
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
-    out.update(at_D=cfg.at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
     return out
 
 
@@ -194,10 +197,10 @@ def shape_study(datasets, cfg: StudyConfig) -> dict | None:
     dss = shape_series(datasets)
     if not dss:
         return None
-    sc = ShapeComparison(at_D=cfg.at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+    sc = ShapeComparison(cfg.experiment_lambda, at_D=cfg.study_at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
                          floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
         runs_by_attr(dss, "shape", "diamond"))
     out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
                        "prefactor", "distance", "nearest", "separated", "target"))
-    out.update(at_D=cfg.at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
     return out

@@ -1,0 +1,64 @@
+"""The drive's angle (the paper's proposed extension): a comparison, with a symmetry check."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._format import fmt, fmt_ci, num
+from .base import Claim, Decision, Verdict
+
+
+@dataclass(frozen=True)
+class AngleThresholds:
+    """``mirror_tolerance``: how far mirrored drives' forces may differ and still agree."""
+
+    mirror_tolerance: float = 0.05
+
+
+RULE = """
+one size and fill height driven along a:b (angle atan2(b, a) above the horizontal): <F>(z), the
+exponent lambda over the window, and the force per row of vertical progress (sum F / sum dy)
+relative to straight up, with 95 % bootstrap intervals over runs; a comparison, with a symmetry
+check: mirrored drives a:b and -a:b agree if the intervals of their force ratio at z/D = {at}
+all reach into 1 +- {t.mirror_tolerance:g}
+"""
+
+
+class AngleClaim(Claim):
+    """Drives at several angles compared (see the rule)."""
+
+    key = "angle"
+    statement = "motion at an angle above the horizontal"
+    paper = "motion at any angle, but only above the horizontal (future work)"
+    Thresholds = AngleThresholds
+
+    def rule(self, cfg):
+        return " ".join(RULE.split()).format(at=", ".join(f"{q:g}" for q in cfg.study_at_D),
+                                             t=self.thresholds)
+
+    def decide(self, res, cfg):
+        a = res.get("angle")
+        if not a:
+            return Decision(Verdict.INCONCLUSIVE)
+        tol = self.thresholds.mirror_tolerance
+        parts = [f"{d} ({fmt(num(ang), 0)} deg): lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, "
+                 f"F per row {fmt(num(rel), 2)} x straight up"
+                 for d, ang, lam, ci, rel in zip(a["drives"], a["angle"], a["exponent"],
+                                                 np.array(a["exponent_ci"], dtype=object).T,
+                                                 a["relative_per_row"])]
+        agree = []
+        for d, m in a["mirror"].items():
+            lo, hi = (np.array([np.nan if v is None else v for v in side], float)
+                      for side in m["force_ratio_ci"])
+            ok = np.isfinite(lo) & np.isfinite(hi)
+            agree.append(bool(np.all((lo[ok] <= 1 + tol) & (hi[ok] >= 1 - tol))))
+        detail = ("" if not agree else ": mirrored drives agree" if all(agree)
+                  else ": mirrored drives differ (a symmetry is broken)")
+        numbers = {k: a[k] for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
+                                     "per_row_ci", "relative_per_row", "path_slope", "mirror",
+                                     "D", "H0")}
+        numbers["mirror_agree"] = agree
+        return Decision(Verdict.COMPARISON, f"D={a['D']}, H0={a['H0']}: " + "; ".join(parts),
+                        "95 % bootstrap over runs", numbers, detail)
