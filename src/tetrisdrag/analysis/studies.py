@@ -67,7 +67,7 @@ def _acf_dict(a: RelativeChangeACF) -> dict:
 
 def step_changes(primary, cfg: StudyConfig) -> dict | None:
     """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition."""
-    runs = [r for r in as_runs(primary)]
+    runs = as_runs(primary)
     if len(runs) < 2:
         return None
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
@@ -76,11 +76,11 @@ def step_changes(primary, cfg: StudyConfig) -> dict | None:
     out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled),
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
            "per_size": {}, "decomposition": {}}
-    for D, group in by_size(runs).items():
-        if len(group) >= 2:
-            out["per_size"][str(D)] = _acf_dict(RelativeChangeACF(**kw).compute(group))
+    ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
+    for D, group in ensembles.items():
+        out["per_size"][str(D)] = _acf_dict(RelativeChangeACF(**kw).compute(group))
     fd = ForceDecomposition(cfg.slow_lags, cfg.noise_lags, cfg.noise_smooth, cfg.z_min_D,
-                            cfg.floor_D).compute([g for g in runs if len(by_size(runs)[g.D]) >= 2])
+                            cfg.floor_D).compute([r for g in ensembles.values() for r in g])
     for D, s in fd.sizes.items():
         out["decomposition"][str(D)] = {
             "residual_acf": s.residual_acf, "slow_fraction": s.slow_fraction,
