@@ -44,7 +44,8 @@ def add_analyze_parser(subparsers):
 
 
 def cmd_analyze(args) -> int:
-    from .analysis.report import analyze, format_table, load_results
+    from .analysis.report import analyze, format_table
+    from .analysis.selection import load_results
     from .io import ResultsFileError
     src = Path(args.results)
     if not src.exists():

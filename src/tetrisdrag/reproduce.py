@@ -354,7 +354,9 @@ def _hms(s: float) -> str:
 def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, estimate=None,
                   sweeps=None, out_dir=None) -> str:
     """The Markdown of ``report.md``."""
-    from .analysis.report import EXPERIMENT_REF, LAMBDA_EXPERIMENT, format_table
+    from .analysis.claims.experiment import ExperimentThresholds
+    from .analysis.report import format_table
+    experiment = ExperimentThresholds()
     out_dir = Path(out_dir) if out_dir else None
     r = res.to_dict()
     L = [f"# Tetris model for granular drag: the paper's claims, reproduced ({preset.name})", ""]
@@ -377,9 +379,9 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     for c in claim_rows:
         L.append(f"- **{c.claim}**: {c.rule}.")
     L.append("")
-    L.append(f"The experiment's exponent, lambda ~ {LAMBDA_EXPERIMENT}, is the one the paper "
-             f"quotes from {EXPERIMENT_REF} (a horizontal bar of width D withdrawn from a "
-             f"bed of glass beads); it is shown for comparison, not tested.")
+    L.append(f"The experiment's exponent, lambda ~ {experiment.lambda_:g}, is the one the "
+             f"paper quotes from {experiment.reference} (a horizontal bar of width D "
+             f"withdrawn from a bed of glass beads); it is shown for comparison, not tested.")
     L.append("")
     L.append("Depth windows: the surface layer z < 2D is left out of every fit. The start at "
              "the floor is cut where the curves from two fill heights stop agreeing (the "
@@ -498,7 +500,8 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
         A preset whose wall time to estimate from this run's per-run times
         (skipped when it is the preset being run).
     """
-    from .analysis.report import analyze, claims, load_results
+    from .analysis.report import analyze, claims
+    from .analysis.selection import load_results, select_runs
     from .io import atomic_write
     if isinstance(preset, str):
         if preset not in PRESETS:
@@ -537,9 +540,7 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     figures = []
     try:
         from .plot.figures import make_figures
-        primary = [ds for ds in datasets
-                   if int(np.asarray(ds.attrs["H0"]).item()) == res.ensemble["primary_H0"]
-                   and int(np.asarray(ds.attrs["W"]).item()) == res.ensemble["family"]["W"]]
+        primary = select_runs(datasets).primary
         logging.getLogger("tetrisdrag.plot.figures").setLevel(logging.ERROR)
         figures += make_figures(primary, out, formats=preset.formats, n_boot=preset.n_boot)
     except Exception as e:  # the figures are a bonus; the report must still appear

@@ -8,9 +8,11 @@ import pytest
 
 from tetrisdrag.analysis import MeanForce, select
 from tetrisdrag.analysis.force import ForceCurve
-from tetrisdrag.analysis.report import (AnalysisResults, analyze, claims, format_table,
-                                        history_window, immersion_depth, load_results, plain,
-                                        run_from_dataset, surface_before, tracer_zones)
+from tetrisdrag.analysis.report import AnalysisResults, analyze, claims, format_table, plain
+from tetrisdrag.analysis.runs import Run
+from tetrisdrag.analysis.sections.tracers import tracer_zones
+from tetrisdrag.analysis.selection import load_results
+from tetrisdrag.analysis.windows import history_window
 from tetrisdrag.cli import UserError, _Parser
 from tetrisdrag.io import read_results
 from tetrisdrag.model import Params
@@ -86,20 +88,18 @@ def test_analyze_gives_finite_numbers_and_json(result, tmp_path):
 def test_conversion_of_the_extras(ensemble):
     d, _ = ensemble
     ds = read_results(d / "H040_D4_s1.nc")
-    run = run_from_dataset(ds)
+    run = Run.from_dataset(ds)
     n = ds.sizes["step"]
     D, h_s = 4, float(ds.attrs["h_s"])
     # The surface before step k is the one recorded after step k-1, over |x - xc| <= D.
-    sb = surface_before(ds)
+    sb = run.extras["surface_y"]
     assert sb.shape == (n,)
     assert sb[1:] == pytest.approx(ds.surface_above_object.values[:-1])
     cols = (int(ds.attrs["xc0"]) + np.arange(-D, D + 1)) % 64
     assert sb[0] == pytest.approx(ds.surface_y0.values[cols].mean())
-    imm = immersion_depth(ds)
+    imm = run.z + sb - h_s
     assert imm == pytest.approx(sb - (ds.yc.values + D))
-    assert imm == pytest.approx(ds.z.values + sb - h_s)
     # The analysis modules take the converted run: windows, immersion depth.
-    assert run.extras["surface_y"] == pytest.approx(sb)
     assert "tracer_id" not in run.extras and "surface_y0" not in run.extras
     sel = select([run], 2.0, 2.0)[0]
     assert len(sel.z) < n and sel.extras["tracer_x"].shape[0] == len(sel.z)

@@ -123,3 +123,83 @@ class SlipEvents:
         edges = np.geomspace(s.min(), s.max() * (1 + 1e-9), n_bins + 1)
         density, _ = np.histogram(s, edges, density=True)
         return edges, density
+
+
+class WakeSlips:
+    """The slips of runs that record ``wake_void``, each run cut to its size's window.
+
+    The one event set of the stick-slip claim and of Fig. 5.
+
+    Parameters
+    ----------
+    quantile, window : float, int
+        As in :class:`SlipEvents`.
+
+    Attributes
+    ----------
+    runs : list of Run
+        The whole runs used (with ``wake_void``, a window, and at least
+        ``window`` steps in it).
+    keeps : list of ndarray of bool
+        Each run's steps inside its window.
+    inside : list of Run
+        The runs cut to their windows.
+    events : SlipEvents or None
+        The slips of ``inside`` (``events.k`` indexes the cut runs); None
+        if no run is left.
+    n_candidates : int
+        Runs with ``wake_void`` and a window.
+    n_short : int
+        Of those, the runs left out for having fewer than ``window`` steps in
+        the window.
+    """
+
+    def __init__(self, quantile=0.9, window=9):
+        self.quantile, self.window = quantile, window
+
+    def compute(self, runs, windows) -> "WakeSlips":
+        """Slips of ``runs`` inside ``windows[D]`` (``(z_lo, z_hi)`` or None); returns self.
+
+        ``events`` is None when no run is left.
+        """
+        runs = [r for r in as_runs(runs) if "wake_void" in r.extras and windows[r.D] is not None]
+        self.n_candidates = len(runs)
+        keeps = [(r.z >= windows[r.D][0]) & (r.z <= windows[r.D][1]) for r in runs]
+        # SlipEvents' local mean (np.convolve "same") is longer than a run shorter than its
+        # window, which breaks it: only runs of at least `window` steps go in.
+        long = [k.sum() >= self.window for k in keeps]
+        self.n_short = len(runs) - sum(long)
+        self.runs = [r for r, ok in zip(runs, long) if ok]
+        self.keeps = [k for k, ok in zip(keeps, long) if ok]
+        self.inside = [r.masked(k) for r, k in zip(self.runs, self.keeps)]
+        self.events = SlipEvents(quantile=self.quantile, window=self.window).compute(
+            self.inside) if self.inside else None
+        return self
+
+    def coincidence(self) -> dict:
+        """How often a slip coincides with a collapse of the wake void, against chance.
+
+        Alignment: F_k is tagged on the configuration left by step k-1, F_{k+1} on
+        the one left by step k; the wake void is recorded after each step. A slip
+        k (drop F_k -> F_{k+1}) coincides with a void collapse if the void shrinks
+        in step k or in step k+1 (void[k] < void[k-1] or void[k+1] < void[k]); the
+        base rate is the fraction of all steps k with the same two-step window.
+        Slips at either end of a run (no neighbour) are not tested.
+        """
+        ev = self.events
+        n = dict.fromkeys(("hits", "base_hits", "base_n", "hits_k", "hits_next", "tested"), 0)
+        for i, r in enumerate(self.inside):
+            v = np.asarray(r.extras["wake_void"], float)
+            shrink = np.concatenate([[False], v[1:] < v[:-1], [False]])  # shrink[k]: in step k
+            either = (shrink[:-1] | shrink[1:])[1:len(v) - 1]  # k = 1 .. n - 2
+            n["base_hits"] += int(either.sum())
+            n["base_n"] += len(either)
+            ks = ev.k[ev.run == i]
+            ks = ks[(ks >= 1) & (ks <= len(v) - 2)]
+            n["tested"] += len(ks)
+            n["hits"] += int(either[ks - 1].sum())
+            n["hits_k"] += int(shrink[ks].sum())
+            n["hits_next"] += int(shrink[ks + 1].sum())
+        n["base_rate"] = n["base_hits"] / n["base_n"] if n["base_n"] else np.nan
+        n["fraction"] = n["hits"] / n["tested"] if n["tested"] else np.nan
+        return n

@@ -1,0 +1,71 @@
+"""Claim: the interface is near-linear, alpha near 1 (the paper's Fig. 2)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .._format import fmt, fmt_ci, num
+from .base import Claim, Decision, Verdict
+
+
+@dataclass(frozen=True)
+class AlphaThresholds:
+    """``band``: "alpha near 1"; an interval no wider than it resolves alpha."""
+
+    band: tuple = (0.8, 1.2)
+
+
+def _fit_text(f):
+    c = f.get("consistency")
+    return (f"D={int(round(f['depth'] / f['depth_D']))}"
+            + (f" H0={f['H0']}" if f.get("H0") else "")
+            + (" (history-dependent)" if f.get("history_free") is False else "")
+            + f" z/D={fmt(f['depth_D'], 0)}: alpha = {fmt(num(f['alpha']), 2)}"
+            + (f" [{fmt(num(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
+               if f.get("alpha_r_min_D_plus_4") is not None else "")
+            + (f" (1+1/alpha = {fmt(num(c['lambda_pred']), 2)} vs lambda "
+               f"{fmt(num(c['lambda']), 2)}: {'consistent' if c['consistent'] else 'inconsistent'})"
+               if c else ""))
+
+
+class AlphaClaim(Claim):
+    """Tested on the poweroid fits that have enough columns."""
+
+    key = "alpha"
+    statement = "near-linear interface (alpha near 1)"
+    paper = "interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha"
+    Thresholds = AlphaThresholds
+
+    def rule(self, cfg):
+        lo, hi = self.thresholds.band
+        return (f"poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth "
+                f"(in the primary runs' history windows, and in the runs of a size's tallest "
+                f"fill height, flagged where no window is history-free there) "
+                f"(columns r > D lifted in >= 90 % of the steps; depths with fewer than "
+                f"{cfg.min_interface_columns} such columns are shown but not used); "
+                f"95 % bootstrap interval over runs; a depth resolves alpha if its interval is "
+                f"no wider than [{lo:g}, {hi:g}]; supported if every resolving depth's interval "
+                f"lies in [{lo:g}, {hi:g}]; not supported if some resolving depth's interval "
+                f"lies outside it; inconclusive otherwise (or if no depth resolves alpha)")
+
+    def decide(self, res, cfg):
+        lo, hi = self.thresholds.band
+        itf = res.get("interface") or {}
+        fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]
+        if not fits:
+            return Decision(Verdict.INCONCLUSIVE)
+        resolving = [f for f in fits if f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9]
+        inside = [lo <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi for f in resolving]
+        outside = [f["alpha_ci"][1] < lo or f["alpha_ci"][0] > hi for f in resolving]
+        verdict = (Verdict.INCONCLUSIVE if not resolving else Verdict.NOT_SUPPORTED
+                   if any(outside) else Verdict.SUPPORTED if all(inside)
+                   else Verdict.INCONCLUSIVE)
+        Ds = sorted({int(D) for D in itf})
+        meas = "; ".join(_fit_text(f) for f in fits) + f" (D = {', '.join(map(str, Ds))})"
+        interval = "; ".join(f"{fmt_ci(f['alpha_ci'], 2)}" for f in fits) + " (95 %)"
+        numbers = {"fits": [{"D": int(round(f["depth"] / f["depth_D"])), "H0": f.get("H0"),
+                             "depth_D": f["depth_D"], "alpha": f["alpha"],
+                             "alpha_ci": f["alpha_ci"],
+                             "resolves": f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9}
+                            for f in fits]}
+        return Decision(verdict, meas, interval, numbers)

@@ -1,0 +1,51 @@
+"""The experiment's withdrawal exponent, beside the model's: a comparison, not a test."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .._format import fmt, fmt_ci, num
+from .base import Claim, Decision, Verdict
+
+
+@dataclass(frozen=True)
+class ExperimentThresholds:
+    """The experiment's exponent as the paper quotes it, and where from."""
+
+    lambda_: float = 1.6
+    reference: str = "Hill, Yeung & Koehler, EPL 72, 137 (2005)"
+
+
+class ExperimentClaim(Claim):
+    """lambda over each size's whole trusted window against the experiment's."""
+
+    key = "experiment"
+    statement = "experiment's withdrawal exponent (for comparison)"
+    Thresholds = ExperimentThresholds
+
+    @property
+    def paper(self):
+        return f"lambda ~ {self.thresholds.lambda_:g} ({self.thresholds.reference})"
+
+    def rule(self, cfg):
+        return (f"lambda fitted over each size's whole trusted window, compared with "
+                f"{self.thresholds.lambda_:g}: steeper/shallower if the interval excludes "
+                f"{self.thresholds.lambda_:g}")
+
+    def decide(self, res, cfg):
+        x = self.thresholds.lambda_
+        whole = (res.get("lambda_") or {}).get("whole_window") or {}
+        ordered = sorted(whole.items(), key=lambda t: int(t[0]))
+        parts = [f"D={D}: {fmt(num(w['lambda']))} {fmt_ci(w['ci'])} (z/D "
+                 f"{fmt(w['window_z_D'][0], 1)}-{fmt(w['window_z_D'][1], 1)}"
+                 f"{'' if w['history_checked'] else ', history not checked'})"
+                 for D, w in ordered]
+        above = [num(w["ci"][0]) > x for w in whole.values()]
+        below = [num(w["ci"][1]) < x for w in whole.values()]
+        comp = ("n/a" if not whole else "model steeper than the experiment" if all(above)
+                else "model shallower than the experiment" if all(below)
+                else f"mixed: some sizes consistent with {x:g} or on either side")
+        numbers = {"lambda_experiment": x,
+                   "sizes": {D: {"lambda": w["lambda"], "ci": w["ci"]} for D, w in ordered}}
+        return Decision(Verdict.COMPARISON, "; ".join(parts) or "n/a", "95 % bootstrap",
+                        numbers, f": {comp}")

@@ -1,0 +1,71 @@
+"""Claim: the wake jams and slips when the jam resolves (the paper's Fig. 5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._format import fmt, fmt_ci, num
+from .base import Claim, Decision, Verdict
+
+
+@dataclass(frozen=True)
+class StickSlipThresholds:
+    """``min_slips``: fewest tested slips for a verdict; ``level`` of the binomial test."""
+
+    min_slips: int = 20
+    level: float = 0.05
+
+
+def wilson(k, n, z=1.96):
+    """The Wilson score interval of ``k`` successes in ``n`` (95 % by default)."""
+    if not n:
+        return np.nan, np.nan
+    p = min(max(k / n, 0.0), 1.0)
+    den = 1 + z**2 / n
+    c = (p + z**2 / (2 * n)) / den
+    h = z * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2)) / den
+    return c - h, c + h
+
+
+class StickSlipClaim(Claim):
+    """Tested on whether slips coincide with wake-void collapses more than chance."""
+
+    key = "stickslip"
+    statement = "stick-slip in the wake"
+    paper = "jams in the wake, slips when they resolve (Fig. 5)"
+    Thresholds = StickSlipThresholds
+
+    def rule(self, cfg):
+        m, level = self.thresholds.min_slips, self.thresholds.level
+        return (f"slips: drops F_k - F_(k+1) above the {100 * cfg.slip_quantile:g} % quantile "
+                f"of |dF| / local mean; a slip k coincides with a wake-void collapse if the "
+                f"void (measured after each relaxation) shrinks in step k or k+1; supported if "
+                f">= {m} slips and the fraction coinciding exceeds the base rate of that "
+                f"two-step window over all steps (one-sided binomial test, p < {level:g}); "
+                f"not supported if >= {m} slips and p >= {level:g}; inconclusive otherwise")
+
+    def decide(self, res, cfg):
+        st = res.get("stickslip")
+        if not st:
+            return Decision(Verdict.INCONCLUSIVE)
+        n, p = st["n_events_tested"], num(st["p_value"])
+        if n < self.thresholds.min_slips:
+            verdict = Verdict.INCONCLUSIVE
+        else:
+            verdict = Verdict.SUPPORTED if p < self.thresholds.level else Verdict.NOT_SUPPORTED
+        frac, base = num(st["fraction_coincide"]), num(st["base_rate_void_collapse"])
+        meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends); "
+                f"{st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a wake-void "
+                f"collapse vs base rate {fmt(100 * base, 1)} %, p = {fmt(p, 2)}")
+        rel = st.get("relative_size")
+        if rel:
+            meas += (f"; drop / local mean: median {fmt(num(rel['median']))}, "
+                     f"max {fmt(num(rel['max']))}")
+        lo, hi = wilson(st["coincide_void_collapse"], n)
+        numbers = {"n_events": st["n_events"], "n_events_tested": n,
+                   "coincide": st["coincide_void_collapse"], "fraction": frac,
+                   "fraction_ci": [lo, hi], "base_rate": base, "p_value": p,
+                   "quantile": st["quantile"]}
+        return Decision(verdict, meas, f"fraction {fmt_ci([lo, hi])} (95 % Wilson)", numbers)

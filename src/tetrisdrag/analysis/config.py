@@ -1,0 +1,95 @@
+"""Every setting and threshold of :func:`~tetrisdrag.analysis.report.analyze`, in one place.
+
+The claims' own thresholds (the bands a verdict tests) live with each claim
+in :mod:`tetrisdrag.analysis.claims`; where a claim's rule depends on how the
+analysis was run (the slip quantile, the lags), the rule is rendered from
+the :class:`AnalysisConfig` recorded in the results.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from .runs import FLOOR_D, Z_MIN_D
+
+#: Pooled chi^2 per point below which F/D^2 vs z/D counts as collapsed.
+COLLAPSE_CHI2 = 2.0
+
+
+@dataclass(frozen=True)
+class AnalysisConfig:
+    """The settings of one analysis.
+
+    Attributes
+    ----------
+    n_boot : int
+        Bootstrap resamples of runs for the intervals (power laws, bands,
+        interface exponents, d0, the tracer measure).
+    n_boot_exponents : int
+        Resamples for the collapse exponents ``(a, b)`` (a Nelder-Mead fit
+        each: the slow part).
+    seed : int
+        Seed of every bootstrap.
+    bin_width : float
+        Depth bin width of ``<F>(z)`` (2 = one step).
+    lambda_bin_width : float
+        Bin width for ``lambda_eff`` (finite differences want less noise).
+    z_min_D, floor_D : float
+        Surface layer and floor cut, in units of D.
+    max_lag : int
+        Lags of the residual autocorrelation.
+    slip_quantile : float
+        Quantile of relative force changes a slip must exceed.
+    slip_window : int
+        Steps of the local mean a slip is measured against.
+    history_bin_width : float
+        Least bin width of the curves compared across fill heights.
+    heave_bin_width : float
+        Least bin width of the heave curves.
+    history_threshold : float
+        ``|t|`` beyond which two curves differ in a bin.
+    history_run_length : int
+        Consecutive differing bins that part two curves.
+    history_points : tuple of float
+        Depths ``z`` at which the history comparison is tabulated.
+    window_edges_D : tuple of float
+        Edges (z/D) of the windowed power-law fits.
+    interface_depths_D : tuple of float
+        Depths (z/D) of the interface profiles.
+    min_interface_columns : int
+        Fewest columns a poweroid fit needs to count in a verdict.
+    table_depths_D : tuple of float
+        Depths (z/D) at which lambda_eff, F/D^2 and the heave are tabulated.
+    collapse_chi2 : float
+        Collapse quality that sets the size it holds from.
+    """
+
+    n_boot: int = 200
+    n_boot_exponents: int = 50
+    seed: int = 0
+    bin_width: float = 2.0
+    lambda_bin_width: float = 8.0
+    z_min_D: float = Z_MIN_D
+    floor_D: float = FLOOR_D
+    max_lag: int = 20
+    slip_quantile: float = 0.9
+    slip_window: int = 9
+    history_bin_width: float = 4.0
+    heave_bin_width: float = 4.0
+    history_threshold: float = 2.0
+    history_run_length: int = 2
+    history_points: tuple = (20.0, 100.0, 200.0, 300.0)
+    window_edges_D: tuple = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 400.0, 800.0)
+    interface_depths_D: tuple = (10.0, 20.0, 50.0, 100.0, 200.0, 400.0)
+    min_interface_columns: int = 8
+    table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
+    collapse_chi2: float = COLLAPSE_CHI2
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "AnalysisConfig":
+        """The config recorded in a results dict (defaults for what it lacks)."""
+        names = {f.name: f for f in dataclasses.fields(cls)}
+        kept = {k: tuple(v) if isinstance(names[k].default, tuple) else v
+                for k, v in (d or {}).items() if k in names}
+        return cls(**kept)

@@ -1,0 +1,130 @@
+"""The exponent section: ``lambda_eff(z/D)``, windowed power laws, the asymptotic estimate."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..exponents import LocalExponent, fit_two_term, windowed_power_law
+from ..windows import in_windows
+from .context import fit_window
+
+
+def windowed_fits(runs, trusted, D, cfg) -> list:
+    """Windowed power laws in the z/D windows of ``cfg.window_edges_D`` clipped to ``trusted``."""
+    out = []
+    zs, Fs = [r.z for r in runs], [r.F for r in runs]
+    edges = cfg.window_edges_D
+    for lo_D, hi_D in zip(edges[:-1], edges[1:]):
+        lo, hi = max(lo_D * D, trusted[0]), min(hi_D * D, trusted[1])
+        # Keep a window only if most of it (in log z) survives the clipping.
+        if hi <= lo or np.log(hi / lo) < 0.6 * np.log(hi_D / lo_D):
+            continue
+        try:
+            fit = windowed_power_law(zs, Fs, (lo, hi), n_boot=cfg.n_boot, seed=cfg.seed)
+        except ValueError:
+            continue
+        if fit.n_points < 4:
+            continue
+        out.append({"D": D, "window_z": [lo, hi], "window_z_D": [lo / D, hi / D],
+                    "nominal_z_D": [lo_D, hi_D], "lambda": fit.lambda_, "ci": list(fit.ci),
+                    "prefactor": fit.prefactor, "n_points": fit.n_points, "n_runs": fit.n_runs})
+    return out
+
+
+def _local_at(x, le, D, q, inside):
+    if len(x) == 0:
+        return None
+    i = int(np.argmin(np.abs(x - q)))
+    if abs(x[i] - q) > max(0.1 * q, 1.0):
+        return None
+    return {"z_D": float(x[i]), "lambda_eff": float(le.lambda_eff[D][i]),
+            "lower": float(le.lower[D][i]), "upper": float(le.upper[D][i]),
+            "trusted": bool(inside[i])}
+
+
+def _local(ctx) -> dict:
+    cfg, trusted = ctx.cfg, ctx.trusted
+    le = LocalExponent(bin_width=cfg.lambda_bin_width, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
+                       n_boot=cfg.n_boot, seed=cfg.seed)
+    le.compute([r for g in ctx.groups.values() if len(g) >= 2 for r in g])
+    out = {}
+    for D, x in le.x.items():
+        inside = np.ones(len(x), bool) if trusted[D] is None else \
+            (x * D >= trusted[D][0]) & (x * D <= trusted[D][1])
+        out[str(D)] = {"z_D": x, "lambda_eff": le.lambda_eff[D], "lower": le.lower[D],
+                       "upper": le.upper[D], "trusted": inside,
+                       "at": {str(q): _local_at(x, le, D, q, inside) for q in cfg.table_depths_D}}
+    return out
+
+
+def _asymptotic(ctx):
+    """The exponent in the deepest trusted factor of 2 in z, preferring checked windows.
+
+    The size and fill height with the largest trusted ``z_max / D`` is used
+    (history-checked windows first, the deep windows among them); the window
+    is ``[z_max / 2, z_max]``, and the factor of 2 below it is fitted too, to
+    see whether the exponent still changes.
+    """
+    trusted, n_boot, seed = ctx.trusted, ctx.cfg.n_boot, ctx.cfg.seed
+    cands = [(ctx.checked[D], trusted[D][1] / D, D, g, trusted[D], None)
+             for D, g in ctx.groups.items()
+             if trusted[D] is not None and len(g) >= 2 and trusted[D][1] > 2 * trusted[D][0]]
+    cands += [(True, e["window"][1] / D, D, e["runs"], e["window"], e["H0"][1])
+              for D, e in ctx.deep.items() if e["window"][1] > 2 * e["window"][0]]
+    if not cands:
+        return None
+    chk, _, D, runs, (lo, hi), h0 = max(cands, key=lambda c: c[:3])
+    top = fit_window(runs, (max(lo, hi / 2), hi), n_boot, seed)
+    below = fit_window(runs, (max(lo, hi / 4), hi / 2), n_boot, seed) \
+        if hi / 2 > 1.5 * lo else None
+    if top is None:
+        return None
+    return {"D": D, "H0": h0 if h0 is not None else int(runs[0].H0), "deep": h0 is not None,
+            "history_checked": chk, "window_z": top["window_z"],
+            "window_z_D": [w / D for w in top["window_z"]], "lambda": top["lambda"],
+            "ci": top["ci"], "n_runs": top["n_runs"], "previous": below}
+
+
+def _two_term(ctx):
+    cfg = ctx.cfg
+    runs = in_windows([r for r in ctx.primary if len(ctx.groups[r.D]) >= 2], ctx.trusted)
+    try:
+        tt = fit_two_term(runs, bin_width=cfg.bin_width, z_min_D=0.0, floor_D=None)
+    except (ValueError, np.linalg.LinAlgError) as e:
+        ctx.notes.append(f"two-term fit failed: {e}")
+        return None
+    se = np.sqrt(np.diag(tt.cov))
+    return {"c1": tt.c1, "c2": tt.c2, "c1_se": se[0], "c2_se": se[1],
+            "chi2_red": tt.chi2_red, "n_points": tt.n_points,
+            "window": "the trusted window of each size",
+            "lambda_eff_at": {str(q): 1 + tt.c2 * q / (tt.c1 + tt.c2 * q)
+                              for q in cfg.table_depths_D}}
+
+
+def lambda_(ctx) -> dict:
+    """Every estimate of the withdrawal exponent lambda."""
+    cfg, trusted, checked = ctx.cfg, ctx.trusted, ctx.checked
+    lam = {"local": _local(ctx), "windowed": [], "whole_window": {}}
+    for D, g in ctx.groups.items():
+        if len(g) < 2 or trusted[D] is None:
+            continue
+        lam["windowed"] += [dict(w, history_checked=checked[D])
+                            for w in windowed_fits(g, trusted[D], D, cfg)]
+        whole = fit_window(g, trusted[D], cfg.n_boot, cfg.seed)
+        if whole is not None:
+            lam["whole_window"][str(D)] = dict(whole, window_z_D=[trusted[D][0] / D,
+                                                                  trusted[D][1] / D],
+                                               history_checked=checked[D])
+    lam["asymptotic"] = _asymptotic(ctx)
+    # Sizes whose two tallest fill heights agree at no depth: <F>(z) depends on the
+    # start everywhere; the tallest runs' exponents show how much.
+    lam["history_dependent"] = {
+        str(D): {"H0": e["H0"], "fraction_agree": e["comparison"]["fraction_agree"],
+                 "windowed": windowed_fits(e["runs"], e["default_window"], D, cfg)}
+        for D, e in ctx.compared.items() if e["window"] is None}
+    lam["two_term"] = _two_term(ctx)
+    lam["exclusions"] = (f"surface layer z < {cfg.z_min_D:g} D left out; where a second H0 "
+                         f"exists, only the history window (where the two <F>(z) agree) is "
+                         f"kept, which cuts the start at the floor; elsewhere z > h_s - "
+                         f"{2 + cfg.floor_D:g} D is cut")
+    return lam

@@ -1,0 +1,115 @@
+"""The force sections: ``<F>(z)``, ``<F>`` against the immersion depth, the heave."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..exponents import windowed_power_law
+from ..force import BinnedRuns, MeanForce
+from ..selection import attr
+from .context import curve_dict, value_at
+
+
+def force(ctx) -> dict:
+    """``<F>(z)`` per size, and ``F/D^2`` at the table's depths; sets ``ctx.curves``."""
+    cfg = ctx.cfg
+    ctx.curves = MeanForce(cfg.bin_width).compute(ctx.primary).curves
+    out = {"bin_width": cfg.bin_width, "curves": {}, "F_over_D2": {}}
+    for D, c in ctx.curves.items():
+        out["curves"][str(D)] = curve_dict(c)
+        out["F_over_D2"][str(D)] = {
+            str(x): list(value_at(x * D, c.z, c.mean / D**2, (c.se / D**2) ** 2))
+            for x in cfg.table_depths_D}
+    return out
+
+
+def _offset(runs_D, D, depths_D):
+    """Immersion minus z: how much deeper the object is below the heaved surface."""
+    dz = np.concatenate([r.extras["surface_y"] - r.h_s for r in runs_D])
+    zz = np.concatenate([r.z for r in runs_D])
+    return {str(q): float(np.mean(dz[np.abs(zz - q * D) <= 2]))
+            if np.any(np.abs(zz - q * D) <= 2) else None for q in depths_D}
+
+
+def _immersion_fit(runs_D, window, cfg):
+    di = [r.z + r.extras["surface_y"] - r.h_s for r in runs_D]
+    F = [r.F for r in runs_D]
+    try:
+        fi = windowed_power_law(di, F, window, n_boot=cfg.n_boot, seed=cfg.seed)
+        fz = windowed_power_law([r.z for r in runs_D], F, window, n_boot=cfg.n_boot,
+                                seed=cfg.seed)
+    except ValueError:
+        return None
+    return {"window": list(window), "lambda_immersion": fi.lambda_, "ci_immersion": list(fi.ci),
+            "lambda_z": fz.lambda_, "ci_z": list(fz.ci), "n_runs": len(runs_D)}
+
+
+def immersion(ctx) -> dict | None:
+    """``<F>`` against the depth below the current (heaved) surface, beside ``<F>(z)``."""
+    cfg = ctx.cfg
+    with_surf = [r for r in ctx.primary if "surface_y" in r.extras]
+    if not with_surf:
+        return None
+    out = {"curves": {}, "fits": {}, "offset": {}, "curves_z": {}}
+    mfi = MeanForce(cfg.bin_width, depth="immersion").compute(with_surf)
+    mfz = MeanForce(cfg.bin_width).compute(with_surf)
+    for D, c in mfi.curves.items():
+        out["curves"][str(D)] = curve_dict(c)
+        runs_D = [r for r in with_surf if r.D == D]
+        out["offset"][str(D)] = _offset(runs_D, D, cfg.table_depths_D)
+        if len(runs_D) >= 2 and ctx.trusted[D] is not None:
+            fit = _immersion_fit(runs_D, ctx.trusted[D], cfg)
+            if fit is not None:
+                out["fits"][str(D)] = fit
+        out["curves_z"][str(D)] = curve_dict(mfz.curves[D])
+    return out
+
+
+HEAVE_DEFINITION = ("max_heave: max over columns of surface_y - h_s after each step, "
+                    "against the depth of the object's top after the step (z - 2), mean "
+                    "over runs; baseline: the same for the settled bed (its roughness); "
+                    "max_rise: max over columns of surface_y - surface_y0; "
+                    "heave_above_object: surface_above_object - h_s")
+
+
+def _heave_of(dss, D, bin_width, depths_D):
+    zs, hs, ha, hr, base = [], [], [], [], []
+    for ds in dss:
+        h_s = float(attr(ds, "h_s"))
+        s = np.asarray(ds["surface_y"].values, float)
+        s0 = np.asarray(ds["surface_y0"].values, float)
+        # After step k the object's top is at depth z_k - 2.
+        zs.append(np.asarray(ds["z"].values, float) - 2.0)
+        hs.append(s.max(axis=1) - h_s)
+        hr.append((s - s0).max(axis=1))
+        ha.append(np.asarray(ds["surface_above_object"].values, float) - h_s)
+        base.append(s0.max() - h_s)
+    b_max = BinnedRuns(zs, hs, bin_width).curve()
+    b_rel = BinnedRuns(zs, hr, bin_width).curve()
+    b_above = BinnedRuns(zs, ha, bin_width).curve()
+    keep = b_max.z >= 0
+    return {"z": b_max.z[keep], "max_heave": b_max.mean[keep], "max_heave_se": b_max.se[keep],
+            "max_rise": b_rel.mean[keep], "max_rise_se": b_rel.se[keep],
+            "heave_above_object": b_above.mean[keep],
+            "heave_above_object_se": b_above.se[keep], "n_runs": len(dss),
+            "baseline": float(np.mean(base)),
+            "peak": float(np.nanmax(b_max.mean)),
+            "z_at_peak": float(b_max.z[int(np.nanargmax(b_max.mean))]),
+            "at": {str(q): list(value_at(q * D, b_max.z, b_max.mean, b_max.se**2))
+                   for q in depths_D}}
+
+
+def heave(ctx) -> dict | None:
+    """The surface heave per size, from the primary runs that record ``surface_y``."""
+    runs = [ds for ds in ctx.selection.primary
+            if "surface_y" in ds.variables and ds["surface_y"].ndim == 2]
+    if not runs:
+        return None
+    groups = {}
+    for ds in runs:
+        groups.setdefault(int(attr(ds, "D")), []).append(ds)
+    bw = max(ctx.cfg.heave_bin_width, ctx.cfg.bin_width)
+    out = {str(D): _heave_of(dss, D, bw, ctx.cfg.table_depths_D)
+           for D, dss in sorted(groups.items())}
+    out["definition"] = HEAVE_DEFINITION
+    return out
