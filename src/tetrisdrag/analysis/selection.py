@@ -46,11 +46,9 @@ def load_results(path) -> list:
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
-    out = []
-    listed = (path / "index.csv").is_file()
-    if listed:
-        from ..sweep import load_sweep
-        out += load_sweep(path)
+    out = _sweep_runs(path)
+    listed = out is not None
+    out = out or []
     for child in sorted(path.iterdir()):
         if child.name.startswith("."):
             continue
@@ -62,6 +60,19 @@ def load_results(path) -> list:
             except ResultsFileError as e:
                 warnings.warn(f"ignored {child}: {e}")
     return out
+
+
+def _sweep_runs(path):
+    """The finished runs listed in ``path/index.csv``; None if there is no sweep index."""
+    from ..sweep import load_sweep
+    if not (path / "index.csv").is_file():
+        return None
+    try:
+        return load_sweep(path)
+    except (AttributeError, KeyError, ValueError) as e:  # no file/status columns, or unparsable
+        warnings.warn(f"ignored {path / 'index.csv'}: not a sweep index ({e}); reading the "
+                      f"results files instead")
+        return None
 
 
 def as_datasets(data) -> list:

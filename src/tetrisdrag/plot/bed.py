@@ -1,0 +1,162 @@
+"""The paper's Fig. 2: the lifted cluster, its relaxation and the next lift."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from ..model import Params
+from .snapshot import COLORS, draw_bed
+from .style import styled
+
+
+def _common_crop(states, margin=6):
+    """One crop for all panels: centred on the object, holding every lifted cluster."""
+    st = states[0]
+    W, D, xc = st.W, st.D, st.xc
+    half = max(4 * D, 24)
+    for s in states:
+        if len(s.last_cluster):
+            dx = (s.x[s.last_cluster] - xc + W // 2) % W - W // 2
+            half = max(half, int(np.abs(dx).max()) + margin)
+    half = min(half, W // 2)
+    top = 0
+    for s in states:
+        dx = (s.x - xc + W // 2) % W - W // 2
+        inside = np.abs(dx) <= half
+        top = max(top, int(s.y[inside].max()) + 2 if inside.any() else 0, s.yc + D + 1)
+    return xc - half, xc - half + min(2 * half, W), 0, min(st.H, top + 3)
+
+
+def lifted_state(before, after):
+    """The bed right after the lift of a step, before its relaxation.
+
+    MODEL.md section 7 moves the object and exactly the tagged cluster ``C``
+    up by ``(0, 2)`` and changes nothing else before relaxing, so that bed
+    is ``before`` (the state after the previous step, or the settled bed)
+    with the dimers ``C = after.last_cluster`` and the object two rows up.
+
+    Parameters
+    ----------
+    before, after : State
+        ``sim.state`` just before and just after one step.
+
+    Returns
+    -------
+    State
+        With ``last_cluster = C`` and no ``last_moved``.
+    """
+    C = np.asarray(after.last_cluster, dtype=np.int64)
+    y = np.array(before.y, copy=True)
+    y[C] += 2
+    return dataclasses.replace(before, y=y, yc=before.yc + 2, last_cluster=C,
+                               last_moved=np.zeros(0, dtype=np.int64))
+
+
+@styled
+def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: str = "auto",
+                    exact: bool = True, panel_width: float = 3.3) -> Figure:
+    """The paper's Fig. 2: a lift, the relaxation after it, and the next lift.
+
+    (a) The bed right after the lift of step ``k``, its lifted cluster
+    green (the force ``F_k``), before the relaxation; (b) the bed after the
+    relaxation of step ``k``, the dimers it moved orange; (c) the bed right
+    after the lift of step ``k + 1``, its cluster green.
+
+    The engine exposes beds after whole steps only; the lifted beds of (a)
+    and (c) are rebuilt exactly from the bed before the step
+    (:func:`lifted_state`). With ``exact=False`` they are the beds after the
+    step instead, the lifted dimers shown where the relaxation left them.
+
+    Parameters
+    ----------
+    sim_or_params : Simulation or Params
+        A simulation at most ``at_step`` steps in (it is stepped on, to step
+        ``at_step + 1``), or parameters to start one.
+    at_step : int
+        ``k``; the run must have a step ``k + 1``.
+    engine : str
+        For a new simulation.
+    mode : {"auto", "vector", "raster"}
+        Passed to :func:`~tetrisdrag.plot.draw_bed`.
+    exact : bool
+        Rebuild the beds between lift and relaxation (default) or show the
+        beds after the steps.
+    panel_width : float
+        Inches per panel.
+
+    Returns
+    -------
+    Figure
+        With the attribute ``caption`` (str) saying what the panels show,
+        and ``states``, the three :class:`~tetrisdrag.simulation.State` drawn.
+    """
+    from ..simulation import Simulation
+    sim = Simulation(sim_or_params, engine=engine) if isinstance(sim_or_params, Params) \
+        else sim_or_params
+    sim.settle()
+    if at_step < 0:
+        raise ValueError(f"at_step must be >= 0, got {at_step}")
+    if sim.k > at_step:
+        raise ValueError(f"the simulation is already {sim.k} steps in, past the start of "
+                         f"step {at_step}")
+    while sim.k < at_step:
+        if sim.finished:
+            raise ValueError(f"the run ended after {sim.k} steps, before step {at_step + 1}")
+        sim.step()
+    if sim.finished:
+        raise ValueError(f"the run ended after {sim.k} steps, before step {at_step + 1}")
+    s0 = sim.state
+    rec_a = sim.step()
+    s1 = sim.state
+    if sim.finished:
+        raise ValueError(f"the run ends at step {at_step}; panel (c) needs step {at_step + 1}")
+    rec_c = sim.step()
+    s2 = sim.state
+    k = at_step
+    a, c = (lifted_state(s0, s1), lifted_state(s1, s2)) if exact else (s1, s2)
+    b = s1
+    crop = _common_crop([a, b, c])
+    x0, x1, y0, y1 = crop
+    fig = Figure(figsize=(3 * panel_width + 0.6, panel_width * (y1 - y0) / (x1 - x0) + 1.2),
+                 layout="constrained")
+    axes = fig.subplots(1, 3, sharex=True, sharey=True)
+    when = "lifted" if exact else "after the step"
+    draw_bed(a, axes[0], crop=crop, mode=mode, show_moved=False, legend=False,
+             title=f"(a) step {k} (z = {rec_a.z:.0f}), {when}: F = {rec_a.F}")
+    draw_bed(b, axes[1], crop=crop, mode=mode, show_lifted=False, legend=False,
+             title=f"(b) step {k}, relaxed: {len(s1.last_moved)} moved")
+    draw_bed(c, axes[2], crop=crop, mode=mode, show_moved=False, legend=False,
+             title=f"(c) step {k + 1} (z = {rec_c.z:.0f}), {when}: F = {rec_c.F}")
+    for ax in axes[1:]:
+        ax.set_ylabel("")
+    handles = [Patch(color=COLORS["object"], label="object"),
+               Line2D([], [], color=COLORS["lifted"], lw=4, label="lifted"),
+               Line2D([], [], color=COLORS["moved"], lw=4, label="moved in the relaxation"),
+               Line2D([], [], color=COLORS["left"], lw=4, label="left-leaning"),
+               Line2D([], [], color=COLORS["right"], lw=4, label="right-leaning")]
+    fig.legend(handles=handles, loc="outside lower center", ncol=5, frameon=False)
+    p = sim.params
+    head = (f"Lifting an object (black diamond, D = {p.D}) through a bed of dimers (red: "
+            f"left-leaning, blue: right-leaning; W = {p.W}, H0 = {p.H0}, seed {p.seed}); voids "
+            f"show as gaps (grey dots in small pictures). ")
+    if exact:
+        body = (f"(a) Step {k}: the object has moved up one lattice spacing and pushed the "
+                f"{rec_a.F} green dimers up with it (the force F = {rec_a.F}); bed before the "
+                f"relaxation. (b) After the relaxation of step {k}: orange, the "
+                f"{len(s1.last_moved)} dimers that moved. (c) Step {k + 1}: the cluster of "
+                f"{rec_c.F} dimers lifted next (green), before its relaxation.")
+    else:
+        body = (f"(a) After step {k}: green, the {rec_a.F} dimers lifted in that step (the "
+                f"force F), drawn at their positions after the step's relaxation (the bed "
+                f"between the lift and the relaxation is not shown). (b) The same bed: orange, "
+                f"the {len(s1.last_moved)} dimers moved in the relaxation of step {k}. (c) "
+                f"After step {k + 1}: green, the {rec_c.F} dimers lifted in it, also after "
+                f"its relaxation.")
+    fig.caption = head + body
+    fig.states = (a, b, c)
+    return fig

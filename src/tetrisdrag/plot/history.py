@@ -1,0 +1,89 @@
+"""The report's own figures, drawn from the analysis results: the history windows,
+the force against the immersion depth and the heave."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .style import save_figure
+
+
+def history_figure(res, out_dir, formats):
+    """``<F>(z)`` from each fill height, and their z-scores, per size with a second H0."""
+    hist = res.history
+    if not hist:
+        return []
+    n = len(hist)
+    fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
+    axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
+    windows = (res.ensemble or {}).get("window", {})
+    for j, (D, entry) in enumerate(sorted(hist.items(), key=lambda t: int(t[0]))):
+        ax, ax2 = axes[0, j], axes[1, j]
+        lowest = np.inf
+        for h, c in entry.get("curves", {}).items():
+            z, m, se = (np.array(c[k], dtype=float) for k in ("z", "mean", "se"))
+            ax.plot(z, m, lw=1.2, label=f"H0 = {h}")
+            ax.fill_between(z, np.maximum(m - se, m / 2), m + se, alpha=0.3)
+            lowest = min(lowest, np.nanmin(np.where((m > 0) & (z >= 2 * int(D)), m, np.inf)))
+        for h, cmp in entry.get("comparisons", {}).items():
+            ax2.plot(np.array(cmp["z"], float), np.array(cmp["t"], float), lw=1.0,
+                     label=f"{entry['H0'][0]} vs {h}")
+        deep = entry.get("deep")
+        if deep:
+            ax2.plot(np.array(deep["comparison"]["z"], float),
+                     np.array(deep["comparison"]["t"], float), lw=1.0,
+                     label=f"{deep['H0'][0]} vs {deep['H0'][1]}")
+        trusted = (windows.get(D) or {}).get("z")
+        for w, color in ((trusted, "0.85"), (deep and deep["window"], "#cfe8cf")):
+            if w:
+                for a in (ax, ax2):
+                    a.axvspan(*w, color=color, zorder=0)
+        ax2.axhline(2, color="0.4", lw=0.8, ls="--")
+        ax2.axhline(-2, color="0.4", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xscale("log")
+        if np.isfinite(lowest):
+            ax.set_ylim(bottom=lowest / 2)
+        ax2.legend(frameon=False, fontsize=7)
+        ax.set_title(f"D = {D}: <F>(z) by fill height\n(grey: history window; green: deep "
+                     f"window)", fontsize=9)
+        ax.set_ylabel("<F>")
+        ax.legend(frameon=False, fontsize=8)
+        ax2.set_xlabel("z")
+        ax2.set_ylabel("t = diff / se")
+    return save_figure(fig, Path(out_dir) / "history", formats)
+
+
+def depth_figure(res, out_dir, formats):
+    """``<F>`` against the immersion depth and ``z``, and the heave, per size with surface data."""
+    im, hv = res.immersion, res.heave
+    if not im or not hv:
+        return []
+    fig = Figure(figsize=(9.6, 3.8), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2)
+    for D, c in sorted(im["curves"].items(), key=lambda t: int(t[0])):
+        cz = im["curves_z"][D]
+        line, = ax.plot(np.array(cz["z"], float), np.array(cz["mean"], float), lw=1.2,
+                        label=f"D={D}, vs z")
+        ax.plot(np.array(c["z"], float), np.array(c["mean"], float), lw=1.2, ls="--",
+                color=line.get_color(), label=f"D={D}, vs immersion depth")
+        h = hv[D]
+        ax2.plot(np.array(h["z"], float), np.array(h["max_heave"], float), lw=1.2,
+                 color=line.get_color(), label=f"D={D}: max(surface_y) - h_s")
+        ax2.plot(np.array(h["z"], float), np.array(h["heave_above_object"], float), lw=1.0,
+                 ls=":", color=line.get_color(), label=f"D={D}: above the object")
+        ax2.axhline(h["baseline"], lw=0.6, color=line.get_color(), alpha=0.5)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("depth")
+    ax.set_ylabel("<F>")
+    ax.set_title("force vs z and vs immersion depth")
+    ax.legend(frameon=False, fontsize=7)
+    ax2.set_xlabel("depth of the object's top after the step")
+    ax2.set_ylabel("heave (rows)")
+    ax2.set_title("surface heave (thin: roughness of the settled bed)")
+    ax2.legend(frameon=False, fontsize=7)
+    return save_figure(fig, Path(out_dir) / "depth_heave", formats)

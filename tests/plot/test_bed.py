@@ -1,0 +1,76 @@
+"""Tests of tetrisdrag.plot.bed."""
+
+
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+sys.path.insert(0, str(Path(__file__).parent))  # tests/plot/plot_helpers.py
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.colors import to_rgba  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from plot_helpers import H0, W  # noqa: E402
+
+from tetrisdrag.model import Params  # noqa: E402
+from tetrisdrag.plot import COLORS  # noqa: E402
+from tetrisdrag.plot.bed import lifted_state, snapshot_panels  # noqa: E402
+from tetrisdrag.simulation import Simulation  # noqa: E402
+
+# -- Fig. 2 ---------------------------------------------------------------------------
+
+def _bars(ax):
+    from matplotlib.collections import LineCollection
+    lc = next(c for c in ax.collections if isinstance(c, LineCollection))
+    return [tuple(np.round(c, 3)) for c in lc.get_colors()]
+
+
+def test_lifted_state_is_the_bed_between_lift_and_relaxation():
+    sim = Simulation(Params(W=W, H0=H0, D=4, seed=3))
+    sim.settle()
+    for _ in range(5):
+        sim.step()
+    before = sim.state
+    sim.step()
+    after = sim.state
+    lifted = lifted_state(before, after)
+    grid = lifted.occupancy()  # raises or miscounts if two things cover a site
+    covered = np.sum(grid >= 0)
+    assert covered == 2 * lifted.n_dimers
+    assert np.sum(grid == -2) == (lifted.D + 1) ** 2
+    C = after.last_cluster
+    np.testing.assert_array_equal(lifted.y[C], before.y[C] + 2)
+    assert lifted.yc == after.yc and len(lifted.last_moved) == 0
+
+
+def test_snapshot_panels_three_panels_one_legend():
+    fig = snapshot_panels(Params(W=W, H0=H0, D=4, seed=1), 6, mode="vector")
+    assert isinstance(fig, Figure)
+    axes = fig.axes
+    assert len(axes) == 3 and all(ax.get_xlabel() for ax in axes)
+    assert len(fig.legends) == 1 and all(ax.get_legend() is None for ax in axes)
+    green, orange = tuple(np.round(to_rgba(COLORS["lifted"]), 3)), \
+        tuple(np.round(to_rgba(COLORS["moved"]), 3))
+    a, b, c = (_bars(ax) for ax in axes)
+    assert green in a and orange not in a
+    assert orange in b and green not in b
+    assert green in c and orange not in c
+    sa, sb, sc = fig.states
+    assert len(sa.last_cluster) > 0 and len(sb.last_moved) > 0
+    assert f"F = {len(sa.last_cluster)}" in axes[0].get_title()
+    assert "before the relaxation" in fig.caption
+
+
+def test_snapshot_panels_after_steps_and_errors():
+    p = Params(W=W, H0=H0, D=4, seed=1)
+    fig = snapshot_panels(p, 2, exact=False, mode="vector")
+    assert "after the step's relaxation" in fig.caption
+    sim = Simulation(p)
+    sim.run()
+    with pytest.raises(ValueError):
+        snapshot_panels(sim, 3)
+    with pytest.raises(ValueError, match="ends"):
+        snapshot_panels(p, sim.k - 1)
