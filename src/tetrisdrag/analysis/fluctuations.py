@@ -75,8 +75,7 @@ class ResidualAutocorrelation:
     --------
     >>> import numpy as np
     >>> from tetrisdrag.analysis import ResidualAutocorrelation, Run
-    >>> rng = np.random.default_rng(0)
-    >>> z = 100.5 - 2.0 * np.arange(45)
+    >>> z, rng = 100.5 - 2.0 * np.arange(45), np.random.default_rng(0)
     >>> runs = [Run(z=z, F=rng.poisson(z**2 / 10), D=2) for _ in range(30)]
     >>> uncorrelated, p = ResidualAutocorrelation(max_lag=10).compute(runs).verdict()
     >>> uncorrelated

@@ -181,6 +181,9 @@ class InterfaceProfile:
 class Consistency:
     """Comparison of a force exponent with ``1 + 1/alpha``.
 
+    The paper's relation between the withdrawal exponent and the interface's
+    shape, tested within the errors of both.
+
     Attributes
     ----------
     lambda_pred, lambda_pred_se : float

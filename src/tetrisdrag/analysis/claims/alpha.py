@@ -28,32 +28,32 @@ def _fit_text(f):
                if c else ""))
 
 
+RULE = """
+poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth (in the primary
+runs' history windows, and in the runs of a size's tallest fill height, flagged where no window
+is history-free there) (columns r > D lifted in >= 90 % of the steps; depths with fewer than
+{cfg.min_interface_columns} such columns are shown but not used); 95 % bootstrap interval over
+runs; a depth resolves alpha if its interval is no wider than [{t.band[0]:g}, {t.band[1]:g}];
+supported if every resolving depth's interval lies in [{t.band[0]:g}, {t.band[1]:g}]; not
+supported if some resolving depth's interval lies outside it; inconclusive otherwise (or if no
+depth resolves alpha)
+"""
+
+
 class AlphaClaim(Claim):
-    """Tested on the poweroid fits that have enough columns."""
+    """Tested on the poweroid fits that have enough columns; a fit whose interval is
+    wider than the band cannot resolve alpha and does not count."""
 
     key = "alpha"
     statement = "near-linear interface (alpha near 1)"
     paper = "interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha"
-    Thresholds = AlphaThresholds
+    section, template, Thresholds = "interface", RULE, AlphaThresholds
 
-    def rule(self, cfg):
-        lo, hi = self.thresholds.band
-        return (f"poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth "
-                f"(in the primary runs' history windows, and in the runs of a size's tallest "
-                f"fill height, flagged where no window is history-free there) "
-                f"(columns r > D lifted in >= 90 % of the steps; depths with fewer than "
-                f"{cfg.min_interface_columns} such columns are shown but not used); "
-                f"95 % bootstrap interval over runs; a depth resolves alpha if its interval is "
-                f"no wider than [{lo:g}, {hi:g}]; supported if every resolving depth's interval "
-                f"lies in [{lo:g}, {hi:g}]; not supported if some resolving depth's interval "
-                f"lies outside it; inconclusive otherwise (or if no depth resolves alpha)")
-
-    def decide(self, res, cfg):
-        lo, hi = self.thresholds.band
-        itf = res.get("interface") or {}
+    def decide(self, itf, res, cfg):
         fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]
         if not fits:
             return Decision(Verdict.INCONCLUSIVE)
+        lo, hi = self.thresholds.band
         resolving = [f for f in fits if f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9]
         inside = [lo <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi for f in resolving]
         outside = [f["alpha_ci"][1] < lo or f["alpha_ci"][0] > hi for f in resolving]

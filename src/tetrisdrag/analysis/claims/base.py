@@ -2,8 +2,9 @@
 
 A claim module defines a frozen dataclass of the thresholds its verdict
 tests and a :class:`Claim` subclass with ``key``, ``statement``, ``paper``,
-``rule()`` (the rule's text, rendered from the thresholds and the analysis
-config, so that the two cannot disagree) and ``decide()``; the registry in
+the results ``section`` it reads, the ``template`` of its rule (rendered
+from the thresholds and the analysis config, so that the text and the
+decision cannot disagree) and ``decide()``; the registry in
 :mod:`tetrisdrag.analysis.claims` lists the claims the report shows.
 """
 
@@ -68,6 +69,11 @@ class ClaimRow:
     numbers: dict
 
 
+def render(template: str, **values) -> str:
+    """A rule's text: ``template`` formatted with ``values``, on one line."""
+    return " ".join(template.format(**values).split())
+
+
 @dataclass(frozen=True)
 class NoThresholds:
     """For a claim whose rule uses only the analysis config."""
@@ -85,23 +91,36 @@ class Claim(ABC):
     key: ClassVar[str]
     statement: ClassVar[str]
     paper: ClassVar[str]
+    #: The results section ``decide`` reads (``AnalysisResults`` field name).
+    section: ClassVar[str]
+    #: The rule's text, formatted with ``t`` (the thresholds), ``cfg`` and :meth:`values`.
+    template: ClassVar[str]
     Thresholds: ClassVar[type] = NoThresholds
 
     def __init__(self, thresholds=None):
         self.thresholds = self.Thresholds() if thresholds is None else thresholds
 
-    @abstractmethod
+    def values(self, cfg: AnalysisConfig) -> dict:
+        """Numbers the rule's text needs besides the thresholds and the config."""
+        return {}
+
     def rule(self, cfg: AnalysisConfig) -> str:
         """How the verdict is decided, in words, with the numbers it uses."""
+        return render(self.template, t=self.thresholds, cfg=cfg, **self.values(cfg))
+
+    def missing(self) -> Decision:
+        """The decision when the results have no ``section``."""
+        return Decision(Verdict.INCONCLUSIVE)
 
     @abstractmethod
-    def decide(self, res: dict, cfg: AnalysisConfig) -> Decision:
-        """The verdict on the results ``res`` (``AnalysisResults.to_dict()``)."""
+    def decide(self, sec: dict, res: dict, cfg: AnalysisConfig) -> Decision:
+        """The verdict on the section ``sec`` of the results ``res`` (plain dicts)."""
 
     def row(self, res) -> ClaimRow:
         """The table row of this claim on ``res`` (AnalysisResults or its dict)."""
         r = res.to_dict() if isinstance(res, AnalysisResults) else res
         cfg = AnalysisConfig.from_dict(r.get("config"))
-        d = self.decide(r, cfg)
+        sec = r.get(self.section)
+        d = self.decide(sec, r, cfg) if sec else self.missing()
         return ClaimRow(self.key, self.statement, self.paper, d.measured, d.interval, d.text,
                         self.rule(cfg), plain(d.numbers))

@@ -6,6 +6,14 @@ from .._format import fmt, fmt_ci, num
 from .base import Claim, Decision, Verdict
 
 
+RULE = """
+supported if F/D^2 vs z/D collapses within the errors (pooled chi^2 per point <=
+{cfg.collapse_chi2:g}) for all sizes, or from some D on with >= 2 sizes left (the D it holds
+from is given); not supported if it holds for no such set, neither in D nor in the fitted
+effective size D + d0; inconclusive with fewer than 2 sizes
+"""
+
+
 class CollapseClaim(Claim):
     """Supported if the collapse holds for all sizes, or from some D on, in D or D + d0.
 
@@ -16,18 +24,9 @@ class CollapseClaim(Claim):
     key = "collapse"
     statement = "F/D^2 collapses as a function of z/D"
     paper = "data collapse, as in the experiment (Fig. 3)"
+    section, template = "collapse", RULE
 
-    def rule(self, cfg):
-        return (f"supported if F/D^2 vs z/D collapses within the errors (pooled chi^2 per "
-                f"point <= {cfg.collapse_chi2:g}) for all sizes, or from some D on with >= 2 "
-                f"sizes left (the D it holds from is given); not supported if it holds for no "
-                f"such set, neither in D nor in the fitted effective size D + d0; "
-                f"inconclusive with fewer than 2 sizes")
-
-    def decide(self, res, cfg):
-        c = res.get("collapse")
-        if not c:
-            return Decision(Verdict.INCONCLUSIVE)
+    def decide(self, c, res, cfg):
         q, on, eff, fit = num(c["quality"]), c["onset_D"], c["effective"], c["fit"]
         hf = c.get("history_free")
         numbers = {"quality": q, "spread": c["spread"], "onset_D": on, "d0": eff["d0"],

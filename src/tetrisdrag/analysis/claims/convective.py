@@ -25,27 +25,27 @@ def _size_text(D, e, verdict):
             f"{fmt(num(e.get('wedge_half_width_D')), 1)} D")
 
 
+RULE = """
+final displacement of tracers vs initial distance |x0| from the axis, in zones that scale with
+the lifted wedge's half-width w = D + z/3 at the tracers' mean depth: near |x0| < max(2D, w/3),
+flanks up to max(6D, w), far beyond max(6D, 2w); supported if mean |d| near exceeds that far by
+more than {t.ratio:g}x (lower bound of the 95 % bootstrap interval over runs) and the mean dy
+near the axis is > 0 while that at the flanks is < 0, both intervals excluding 0, and the zone
+stays inside the lifted wedge (the |x0| where mean |d| halves is below the wedge half-width D +
+z/3 at the tracers' mean depth); not supported if the ratio's upper bound is below {t.ratio:g};
+inconclusive otherwise; with several sizes, the verdict is theirs if they agree, else
+inconclusive
+"""
+
+
 class ConvectiveClaim(Claim):
-    """Tested per size on the tracers' displacement by zone; sizes must agree."""
+    """Tested per size on the tracers' displacement by zone (near against far, up near
+    the axis and down at the flanks, inside the wedge); the sizes must agree."""
 
     key = "convective"
     statement = "convective zone near the track"
     paper = "convective zone, not penetrating far from the track (Fig. 6)"
-    Thresholds = ConvectiveThresholds
-
-    def rule(self, cfg):
-        x = self.thresholds.ratio
-        return (f"final displacement of tracers vs initial distance |x0| from the axis, in "
-                f"zones that scale with the lifted wedge's half-width w = D + z/3 at the "
-                f"tracers' mean depth: near |x0| < max(2D, w/3), flanks up to max(6D, w), far "
-                f"beyond max(6D, 2w); supported if mean |d| near exceeds that far by more than "
-                f"{x:g}x (lower bound of the 95 % bootstrap interval over runs) and the mean dy "
-                f"near the axis is > 0 while that at the flanks is < 0, both intervals "
-                f"excluding 0, and the zone stays inside the lifted wedge (the |x0| where mean "
-                f"|d| halves is below the wedge half-width D + z/3 at the tracers' mean depth); "
-                f"not supported if the ratio's upper bound is below {x:g}; inconclusive "
-                f"otherwise; with several sizes, the verdict is theirs if they agree, else "
-                f"inconclusive")
+    section, template, Thresholds = "tracers", RULE, ConvectiveThresholds
 
     def _size(self, e):
         rci = [num(v) for v in e["ratio_ci"]]
@@ -59,8 +59,8 @@ class ConvectiveClaim(Claim):
             return Verdict.NOT_SUPPORTED, near_ci, flank_ci
         return Verdict.INCONCLUSIVE, near_ci, flank_ci
 
-    def decide(self, res, cfg):
-        per = {D: e for D, e in (res.get("tracers") or {}).items() if D != "definition"}
+    def decide(self, tr, res, cfg):
+        per = {D: e for D, e in tr.items() if D != "definition"}
         if not per:
             return Decision(Verdict.INCONCLUSIVE)
         verdicts, meas, ints, numbers = [], [], [], {}

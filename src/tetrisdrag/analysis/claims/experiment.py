@@ -16,25 +16,29 @@ class ExperimentThresholds:
     reference: str = "Hill, Yeung & Koehler, EPL 72, 137 (2005)"
 
 
+RULE = """
+lambda fitted over each size's whole trusted window, compared with {t.lambda_:g}:
+steeper/shallower if the interval excludes {t.lambda_:g}
+"""
+
+
 class ExperimentClaim(Claim):
     """lambda over each size's whole trusted window against the experiment's."""
 
     key = "experiment"
     statement = "experiment's withdrawal exponent (for comparison)"
-    Thresholds = ExperimentThresholds
+    section, template, Thresholds = "lambda_", RULE, ExperimentThresholds
 
     @property
     def paper(self):
         return f"lambda ~ {self.thresholds.lambda_:g} ({self.thresholds.reference})"
 
-    def rule(self, cfg):
-        return (f"lambda fitted over each size's whole trusted window, compared with "
-                f"{self.thresholds.lambda_:g}: steeper/shallower if the interval excludes "
-                f"{self.thresholds.lambda_:g}")
+    def missing(self):
+        return Decision(Verdict.COMPARISON, detail=": n/a")
 
-    def decide(self, res, cfg):
+    def decide(self, lam, res, cfg):
         x = self.thresholds.lambda_
-        whole = (res.get("lambda_") or {}).get("whole_window") or {}
+        whole = lam.get("whole_window") or {}
         ordered = sorted(whole.items(), key=lambda t: int(t[0]))
         parts = [f"D={D}: {fmt(num(w['lambda']))} {fmt_ci(w['ci'])} (z/D "
                  f"{fmt(w['window_z_D'][0], 1)}-{fmt(w['window_z_D'][1], 1)}"

@@ -6,24 +6,23 @@ from .._format import fmt, num
 from .base import Claim, Decision, Verdict
 
 
+RULE = """
+autocorrelation of the standardised residuals F - <F>(z) over lags 1-{cfg.max_lag} (fewer for
+short runs) against 95 % white-noise bands; one-sided binomial test of the number of lags
+outside (level 0.05); supported if the test passes and lag 1 is inside its band; not supported
+if the test fails; inconclusive if it passes with lag 1 outside
+"""
+
+
 class FluctuationsClaim(Claim):
     """Tested on the autocorrelation of the residuals ``F - <F>(z)``."""
 
     key = "fluctuations"
     statement = "uncorrelated force fluctuations"
     paper = "fluctuations seem entirely uncorrelated (Fig. 4)"
+    section, template = "fluctuations", RULE
 
-    def rule(self, cfg):
-        return (f"autocorrelation of the standardised residuals F - <F>(z) over lags "
-                f"1-{cfg.max_lag} (fewer for short runs) against 95 % white-noise bands; "
-                f"one-sided binomial test of the number of lags outside (level 0.05); "
-                f"supported if the test passes and lag 1 is inside its band; not supported if "
-                f"the test fails; inconclusive if it passes with lag 1 outside")
-
-    def decide(self, res, cfg):
-        fl = res.get("fluctuations")
-        if not fl:
-            return Decision(Verdict.INCONCLUSIVE)
+    def decide(self, fl, res, cfg):
         a1, b1 = num(fl["acf"][0]), num(fl["band"][0])
         if not fl["uncorrelated"]:
             verdict = Verdict.NOT_SUPPORTED

@@ -42,26 +42,26 @@ def _dependent_text(dep, asy, meas):
     return "; ".join(parts) + ("" if not asy else f". History-free window: {meas}")
 
 
+RULE = """
+lambda fitted in the deepest history-free factor of 2 in z of the size (and fill height)
+reaching the largest z/D (95 % bootstrap interval); supported if the interval lies in
+({t.band[0]:g}, {t.band[1]:g}]; not supported if it lies above {t.band[1]:g}, or below
+{t.band[0]:g} while the exponent has stopped rising (the 95 % upper bound of its change from the
+factor of 2 below is <= {t.flat_rise:g}); inconclusive otherwise (interval straddles a bound, or
+below 2 and possibly still rising), or if no window was checked for history; not supported,
+whatever the above, if the two tallest fill heights of a size agree at no depth (then <F> is not
+a function of z alone at that scale, and has no asymptotic exponent in z)
+"""
+
+
 class LambdaClaim(Claim):
-    """Tested on the exponent in the deepest history-free factor of 2 in z."""
+    """Tested on the exponent in the deepest history-free factor of 2 in z; a size whose
+    two tallest fill heights agree nowhere makes it not supported (no exponent in z alone)."""
 
     key = "lambda"
     statement = "lambda slightly above 2 (asymptotically)"
     paper = "F ~ z^lambda, lambda ~ 2, minutely faster than quadratic"
-    Thresholds = LambdaThresholds
-
-    def rule(self, cfg):
-        (lo, hi), flat = self.thresholds.band, self.thresholds.flat_rise
-        return (f"lambda fitted in the deepest history-free factor of 2 in z of the size (and "
-                f"fill height) reaching the largest z/D (95 % bootstrap interval); supported "
-                f"if the interval lies in ({lo:g}, {hi:g}]; not supported if it lies above "
-                f"{hi:g}, or below {lo:g} while the exponent has stopped rising (the 95 % "
-                f"upper bound of its change from the factor of 2 below is <= {flat:g}); "
-                f"inconclusive otherwise (interval straddles a bound, or below 2 and possibly "
-                f"still rising), or if no window was checked for history; not supported, "
-                f"whatever the above, if the two tallest fill heights of a size agree at no "
-                f"depth (then <F> is not a function of z alone at that scale, and has no "
-                f"asymptotic exponent in z)")
+    section, template, Thresholds = "lambda_", RULE, LambdaThresholds
 
     def _asymptotic(self, asy, lam):
         (lo, hi), flat_rise = self.thresholds.band, self.thresholds.flat_rise
@@ -94,8 +94,7 @@ class LambdaClaim(Claim):
                    "change_ci": rise}
         return verdict, meas, fmt_ci(asy["ci"]) + " (95 %)", numbers
 
-    def decide(self, res, cfg):
-        lam = res.get("lambda_") or {}
+    def decide(self, lam, res, cfg):
         asy = lam.get("asymptotic")
         verdict, meas, interval, numbers = Verdict.INCONCLUSIVE, "n/a", "n/a", {}
         if asy:

@@ -29,27 +29,27 @@ def wilson(k, n, z=1.96):
     return c - h, c + h
 
 
+RULE = """
+slips: drops F_k - F_(k+1) above the {quantile_pct:g} % quantile of |dF| / local mean; a slip k
+coincides with a wake-void collapse if the void (measured after each relaxation) shrinks in step
+k or k+1; supported if >= {t.min_slips} slips and the fraction coinciding exceeds the base rate
+of that two-step window over all steps (one-sided binomial test, p < {t.level:g}); not supported
+if >= {t.min_slips} slips and p >= {t.level:g}; inconclusive otherwise
+"""
+
+
 class StickSlipClaim(Claim):
     """Tested on whether slips coincide with wake-void collapses more than chance."""
 
     key = "stickslip"
     statement = "stick-slip in the wake"
     paper = "jams in the wake, slips when they resolve (Fig. 5)"
-    Thresholds = StickSlipThresholds
+    section, template, Thresholds = "stickslip", RULE, StickSlipThresholds
 
-    def rule(self, cfg):
-        m, level = self.thresholds.min_slips, self.thresholds.level
-        return (f"slips: drops F_k - F_(k+1) above the {100 * cfg.slip_quantile:g} % quantile "
-                f"of |dF| / local mean; a slip k coincides with a wake-void collapse if the "
-                f"void (measured after each relaxation) shrinks in step k or k+1; supported if "
-                f">= {m} slips and the fraction coinciding exceeds the base rate of that "
-                f"two-step window over all steps (one-sided binomial test, p < {level:g}); "
-                f"not supported if >= {m} slips and p >= {level:g}; inconclusive otherwise")
+    def values(self, cfg):
+        return {"quantile_pct": 100 * cfg.slip_quantile}
 
-    def decide(self, res, cfg):
-        st = res.get("stickslip")
-        if not st:
-            return Decision(Verdict.INCONCLUSIVE)
+    def decide(self, st, res, cfg):
         n, p = st["n_events_tested"], num(st["p_value"])
         if n < self.thresholds.min_slips:
             verdict = Verdict.INCONCLUSIVE
