@@ -1,7 +1,12 @@
 import numpy as np
 import pytest
 
-from tetrisdrag.analysis import Collapse, EffectiveSizeCollapse, ForceCurve, collapse_quality
+from tetrisdrag.analysis import (
+    Collapse,
+    EffectiveSizeCollapse,
+    ForceCurve,
+    collapse_quality,
+)
 
 
 def scaling(z, D, d0=0.0):

@@ -1,8 +1,12 @@
 import numpy as np
 import pytest
 
-from tetrisdrag.analysis import (LocalExponent, WindowedPowerLaw, fit_two_term,
-                                 windowed_power_law)
+from tetrisdrag.analysis import (
+    LocalExponent,
+    WindowedPowerLaw,
+    fit_two_term,
+    windowed_power_law,
+)
 
 C1, C2 = 3.0, 0.4
 

@@ -1,0 +1,90 @@
+"""The claim base, the registry and the rows."""
+
+import json
+from dataclasses import dataclass
+
+from tetrisdrag.analysis.claims import REGISTRY, Claim, Decision, Verdict, claims
+from tetrisdrag.analysis.claims.lambda_ import LambdaClaim, LambdaThresholds
+from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.report import format_table
+
+VERDICTS = {"supported", "not supported", "inconclusive"}
+CLAIM_KEYS = ["collapse", "lambda", "alpha", "fluctuations", "stickslip", "convective",
+              "experiment"]
+
+
+def test_claims_rows_and_table(result):
+    res, _ = result
+    rows = claims(res)
+    assert [c.key for c in rows] == CLAIM_KEYS == [c.key for c in REGISTRY]
+    for c in rows[:-1]:
+        assert c.verdict.split(" (")[0].split(" with")[0] in VERDICTS, c.verdict
+        assert c.rule and c.measured
+    assert "1.6" in rows[-1].paper and "Hill" in rows[-1].paper
+    assert rows[-1].verdict.startswith("comparison: ")
+    text = format_table(res)
+    assert "claims:" in text and "F/D^2 at z/D" in text
+    for c in rows:
+        assert c.claim in text
+
+
+def test_every_row_has_named_numbers_as_json(result):
+    res, _ = result
+    for c in claims(res):
+        assert c.numbers or c.measured == "n/a", c.key
+        json.dumps(c.numbers, allow_nan=False)
+
+
+def test_missing_sections_are_inconclusive(with_sections):
+    r = with_sections(interface=None, stickslip=None, tracers=None, fluctuations=None,
+                      collapse=None, lambda_=None)
+    v = {c.key: c.verdict for c in claims(r)}
+    assert set(v[k] for k in CLAIM_KEYS[:-1]) == {"inconclusive"}
+    assert v["experiment"] == "comparison: n/a"
+
+
+def test_verdict_values():
+    assert [v.value for v in Verdict] == ["supported", "partly supported", "not supported",
+                                         "inconclusive", "comparison"]
+
+
+def test_the_rule_and_the_decision_use_the_same_thresholds(with_sections, result):
+    """A wider band both reads in the rule and turns the verdict."""
+    res, _ = result
+    lam = res.to_dict()["lambda_"]
+    lam["asymptotic"] = {"D": 2, "history_checked": True, "window_z": [100, 200],
+                         "window_z_D": [50, 100], "lambda": 2.35, "ci": [2.3, 2.4],
+                         "n_runs": 40, "previous": None}
+    lam["history_dependent"] = {}
+    r = with_sections(lambda_=lam)
+    wide = LambdaClaim(LambdaThresholds(band=(2.0, 2.5)))
+    default_row, wide_row = claims(r, (LambdaClaim(), wide))
+    assert default_row.verdict == "not supported" and "(2, 2.25]" in default_row.rule
+    assert wide_row.verdict == "supported" and "(2, 2.5]" in wide_row.rule
+
+
+@dataclass(frozen=True)
+class _Within:
+    limit: float = 1e6
+
+
+class _ForceClaim(Claim):
+    """A claim made up for the test: F/D^2 at z/D = 10 below a limit, where measured."""
+
+    key, statement, paper = "force", "F/D^2 small", "(none)"
+    section, template, Thresholds = "force", "F/D^2 at z/D = 10 below {t.limit:g}", _Within
+
+    def decide(self, force, res, cfg):
+        vals = {D: v["10.0"][0] for D, v in force["F_over_D2"].items()}
+        ok = all(v < self.thresholds.limit for v in vals.values() if v is not None)
+        return Decision(Verdict.SUPPORTED if ok else Verdict.NOT_SUPPORTED, "see numbers",
+                        numbers=vals)
+
+
+def test_a_new_claim_is_one_class_and_one_registry_entry(result):
+    res, _ = result
+    rows = claims(res, REGISTRY + (_ForceClaim(), _ForceClaim(_Within(0.0))))
+    assert [r.key for r in rows[-2:]] == ["force", "force"]
+    assert rows[-2].verdict == "supported" and rows[-1].verdict == "not supported"
+    assert rows[-2].rule == "F/D^2 at z/D = 10 below 1e+06" and set(rows[-2].numbers) == {"2", "4"}
+    assert AnalysisConfig.from_dict(res.config) == AnalysisConfig(n_boot=30, n_boot_exponents=3)

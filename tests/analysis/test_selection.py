@@ -1,0 +1,36 @@
+"""The one selection rule of the report, the figures and reproduce."""
+
+import pytest
+
+from tetrisdrag.analysis.selection import select_runs
+
+
+def _quadratic(z, D):
+    return 0.5 * z**2
+
+
+def test_family_fill_heights_and_duplicates(make_runs):
+    primary = make_runs((2, 4), 2, _quadratic, H0=40, W=64)            # two sizes
+    taller = make_runs((2,), 3, _quadratic, H0=56, W=64)               # more runs, one size
+    other = make_runs((2,), 1, _quadratic, H0=40, W=96)                # another family
+    copy = primary[0].copy()
+    copy["extra"] = ("step", copy["z"].values)                         # the richer copy wins
+    stopped = make_runs((4,), 1, _quadratic, H0=40, W=64, seed=9)[0]
+    stopped.attrs.update(seed=99, error="LatticeOverflow")
+    sel = select_runs(primary + taller + other + [copy, stopped])
+    assert sel.family["W"] == 64 and sel.primary_H0 == 40             # most sizes wins
+    assert sel.sizes(40) == [2, 4] and sel.sizes(56) == [2]
+    assert len(sel.primary) == 4 and any("extra" in ds for ds in sel.primary)
+    assert sel.n_runs == 7 and sel.ignored == 3
+    assert sel.notes == ["1 run(s) that stopped early were left out",
+                         "1 run(s) of other (W, p_right, max_sweeps, steps) were left out",
+                         "1 duplicate run(s) (same H0, D, seed) counted once"]
+
+
+def test_nothing_to_select(make_runs):
+    with pytest.raises(ValueError, match="no results"):
+        select_runs([])
+    run = make_runs((2,), 1, _quadratic)[0]
+    run.attrs["error"] = "stopped"
+    with pytest.raises(ValueError, match="no finished runs"):
+        select_runs([run])
