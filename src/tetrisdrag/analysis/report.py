@@ -7,7 +7,7 @@ selects the runs (:mod:`.selection`), sets each size's depth window
 support (:mod:`.sections`), with the settings of one
 :class:`~.config.AnalysisConfig`; :class:`~.results.AnalysisResults` holds
 the numbers. :func:`~.claims.claims` turns them into verdicts on the paper's
-claims; :func:`format_table` prints them for a terminal.
+claims; :func:`~.text.format_table` prints them for a terminal.
 
 Examples
 --------
@@ -20,14 +20,10 @@ Examples
 from __future__ import annotations
 
 import dataclasses
-import textwrap
 from collections import Counter
 
 import numpy as np
 
-from ._format import fmt as _fmt
-from ._format import fmt_ci as _ci
-from ._format import num as _f
 from .claims import claims
 from .config import AnalysisConfig
 from .results import AnalysisResults, plain
@@ -41,6 +37,7 @@ from .sections.interface import interface
 from .sections.stickslip import stickslip
 from .sections.tracers import tracers
 from .selection import attr, select_runs
+from .text import format_table
 
 __all__ = ["AnalysisConfig", "AnalysisResults", "analyze", "claims", "format_table", "plain"]
 
@@ -129,84 +126,3 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
         stickslip=sections["stick-slip"], heave=sections["heave"], tracers=sections["tracers"],
         checks=_checks(ctx, force_, history_), notes=ctx.notes,
         config=dataclasses.asdict(cfg))
-
-
-# -- text ------------------------------------------------------------------------------
-
-def format_table(res: AnalysisResults, width: int = 100) -> str:
-    """A readable summary of the results for a terminal."""
-    r = res.to_dict() if isinstance(res, AnalysisResults) else res
-    e = r["ensemble"]
-    depths = AnalysisConfig.from_dict(r.get("config")).table_depths_D
-    lines = [f"ensemble: {e['n_runs']} runs, W={e['family']['W']}, primary H0={e['primary_H0']}, "
-             f"sizes D={', '.join(map(str, e['sizes']))}"]
-    for k, n in e["runs"].items():
-        lines.append(f"  {k}: {n} runs")
-    if e["extras"]:
-        lines.append("  extras: " + "; ".join(
-            f"{name} ({', '.join(f'D={D}: {n}' for D, n in c.items())})"
-            for name, c in e["extras"].items()))
-    lines.append("depth windows (z):")
-    for D, w in e["window"].items():
-        lines.append(f"  D={D}: " + ("none" if w["z"] is None else
-                                     f"{_fmt(w['z'][0], 1)} .. {_fmt(w['z'][1], 1)}")
-                     + (" (history-checked)" if w["history_checked"] else
-                        " (default; history not checked)"))
-    lines.append("")
-    lines.append("F/D^2 at z/D =   " + "".join(f"{q:>16g}" for q in depths))
-    for D, row in r["force"]["F_over_D2"].items():
-        lines.append(f"  D={D:<4}         " + "".join(
-            f"{_fmt(_f(v[0]), 2):>9} +-{_fmt(_f(v[1]), 2):<5}" if v[0] is not None
-            else f"{'':>16}" for v in row.values()))
-    lam = r.get("lambda_") or {}
-    if lam.get("local"):
-        lines.append("lambda_eff at z/D =" + "".join(f"{q:>16g}" for q in depths))
-        for D, e2 in lam["local"].items():
-            cells = []
-            for q in depths:
-                a = e2["at"].get(str(q))
-                cells.append(f"{'':>16}" if not a or a["lambda_eff"] is None else
-                             f"{a['lambda_eff']:>9.3f} {'+-' + format(((a['upper'] or 0) - (a['lower'] or 0)) / 2, '.3f'):<6}"
-                             + ("" if a["trusted"] else "*"))
-            lines.append(f"  D={D:<4}           " + "".join(cells))
-        lines.append("  (band: 68 % bootstrap; * outside the trusted window)")
-    if lam.get("windowed"):
-        lines.append("windowed power laws (95 % bootstrap):")
-        for w in lam["windowed"]:
-            lines.append(f"  D={w['D']:<3} z/D {w['window_z_D'][0]:6.1f}-{w['window_z_D'][1]:<6.1f} "
-                         f"lambda = {w['lambda']:.3f} {_ci(w['ci'])}"
-                         + ("" if w["history_checked"] else "  (history not checked)"))
-    if lam.get("two_term"):
-        t = lam["two_term"]
-        lines.append(f"two-term fit c1 D z + c2 z^2: c1 = {t['c1']:.4f} +- {t['c1_se']:.4f}, "
-                     f"c2 = {t['c2']:.5f} +- {t['c2_se']:.5f}, chi^2/dof = {t['chi2_red']:.2f}")
-    h = r.get("history")
-    if h:
-        lines.append("history (curves from different H0):")
-        for D, ent in h.items():
-            for hh, cmp in ent["comparisons"].items():
-                w = cmp["window"]
-                lines.append(f"  D={D}, H0 {ent['H0'][0]} vs {hh}: agree for z in "
-                             + ("none" if w is None else f"[{w[0]:.1f}, {w[1]:.1f}]")
-                             + f" ({_fmt(100 * _f(cmp['fraction_agree']), 0)} % of bins within 2 se)")
-                for zq, pts in cmp["points"].items():
-                    a, b = pts[str(ent["H0"][0])], pts[hh]
-                    if a[0] is not None and b[0] is not None:
-                        lines.append(f"    <F>(z={float(zq):g}) = {a[0]:.1f} +- {a[1]:.1f} vs "
-                                     f"{b[0]:.1f} +- {b[1]:.1f}")
-                for hk, f in (cmp.get("fits") or {}).items():
-                    if f:
-                        lines.append(f"    H0={hk}: lambda = {f['lambda']:.3f} {_ci(f['ci'])} "
-                                     f"in z {f['window_z'][0]:.1f}-{f['window_z'][1]:.1f}")
-    lines.append("")
-    lines.append("claims:")
-    for c in claims(res):
-        lines.append(f"* {c.claim}: {c.verdict.upper()}")
-        lines += textwrap.wrap(f"measured: {c.measured}", width, initial_indent="    ",
-                               subsequent_indent="      ")
-        lines += textwrap.wrap(f"interval: {c.interval}", width, initial_indent="    ",
-                               subsequent_indent="      ")
-    if r.get("notes"):
-        lines.append("")
-        lines += ["note: " + n for n in r["notes"]]
-    return "\n".join(lines)
