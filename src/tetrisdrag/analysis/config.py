@@ -55,8 +55,15 @@ class AnalysisConfig:
         Depths ``z`` at which the history comparison is tabulated.
     window_edges_D : tuple of float
         Edges (z/D) of the windowed power-law fits.
+    window_min_fraction : float
+        Least fraction (in log z) of a nominal window that must survive the
+        clipping to the trusted window for the windowed fit to be made.
     interface_depths_D : tuple of float
         Depths (z/D) of the interface profiles.
+    interface_tolerance : float
+        Depth tolerance (rows) of the steps averaged into an interface profile.
+    interface_lambda_factor : float
+        lambda is fitted for ``1 + 1/alpha`` within this factor of the profile's depth.
     min_interface_columns : int
         Fewest columns a poweroid fit needs to count in a verdict.
     table_depths_D : tuple of float
@@ -81,7 +88,10 @@ class AnalysisConfig:
     history_run_length: int = 2
     history_points: tuple = (20.0, 100.0, 200.0, 300.0)
     window_edges_D: tuple = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 400.0, 800.0)
+    window_min_fraction: float = 0.6
     interface_depths_D: tuple = (10.0, 20.0, 50.0, 100.0, 200.0, 400.0)
+    interface_tolerance: float = 3.0
+    interface_lambda_factor: float = 1.5
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
     collapse_chi2: float = COLLAPSE_CHI2

@@ -10,7 +10,7 @@ from ..collapse import _interp
 from ..config import AnalysisConfig
 from ..exponents import windowed_power_law
 from ..runs import Run, by_size
-from ..selection import Selection, attr
+from ..selection import Selection
 from ..windows import default_window
 
 
@@ -68,9 +68,6 @@ class Context:
         """The primary runs of the sizes with two or more runs and a trusted window."""
         return [r for g in self.groups.values() if len(g) >= 2 for r in g
                 if self.trusted[r.D] is not None]
-
-    def datasets_of(self, D: int) -> list:
-        return [ds for ds in self.selection.primary if int(attr(ds, "D")) == D]
 
 
 def curve_dict(c) -> dict:

@@ -17,7 +17,7 @@ def windowed_fits(runs, trusted, D, cfg) -> list:
     for lo_D, hi_D in zip(edges[:-1], edges[1:]):
         lo, hi = max(lo_D * D, trusted[0]), min(hi_D * D, trusted[1])
         # Keep a window only if most of it (in log z) survives the clipping.
-        if hi <= lo or np.log(hi / lo) < 0.6 * np.log(hi_D / lo_D):
+        if hi <= lo or np.log(hi / lo) < cfg.window_min_fraction * np.log(hi_D / lo_D):
             continue
         try:
             fit = windowed_power_law(zs, Fs, (lo, hi), n_boot=cfg.n_boot, seed=cfg.seed)

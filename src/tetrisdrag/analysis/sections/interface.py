@@ -10,12 +10,13 @@ from ..interface import InterfaceProfile, lambda_alpha_consistency
 from .context import fit_window
 
 
-def _quiet_alphas(runs, depths, **fit_kw):
+def _quiet_alphas(runs, depths, tolerance, **fit_kw):
     """The fitted alpha at each depth; NaN where the fit fails."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            return [f.alpha for f in InterfaceProfile(depths, 3.0).compute(runs).fit(**fit_kw)]
+            prof = InterfaceProfile(depths, tolerance).compute(runs)
+            return [f.alpha for f in prof.fit(**fit_kw)]
         except (RuntimeError, ValueError):
             return [np.nan] * len(depths)
 
@@ -41,7 +42,8 @@ def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
          "alpha_r_min_D_plus_4": alt, "z0": f.z0, "A": f.A, "r_range": list(f.r_range),
          "n_runs": n_runs, "n_columns": ncol,
          "usable": bool(ncol >= cfg.min_interface_columns and np.isfinite(ci[0]))}
-    window = (max(trusted[0], f.depth / 1.5), min(trusted[1], f.depth * 1.5))
+    x = cfg.interface_lambda_factor
+    window = (max(trusted[0], f.depth / x), min(trusted[1], f.depth * x))
     cons = _consistency(f, se, g, window, cfg)
     if cons is not None:
         e["consistency"] = cons
@@ -52,12 +54,13 @@ def _size(runs, g, D, trusted, cfg, rng):
     depths = [q * D for q in cfg.interface_depths_D if trusted[0] <= q * D <= trusted[1]]
     if not depths:
         return None
-    prof = InterfaceProfile(depths, tolerance=3.0).compute(runs)
+    prof = InterfaceProfile(depths, tolerance=cfg.interface_tolerance).compute(runs)
     fits = prof.fit()
     # Sensitivity to the first fitted column (the object's corner bends the profile).
-    alt = _quiet_alphas(runs, depths, r_min=D + 4)
+    alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + 4)
     boot = np.array([_quiet_alphas([runs[i] for i in rng.integers(len(runs), size=len(runs))],
-                                   depths) for _ in range(cfg.n_boot)], float)
+                                   depths, cfg.interface_tolerance) for _ in range(cfg.n_boot)],
+                    float)
     entries = [_fit_entry(f, D, boot[:, j], alt[j], len(runs), g, trusted, cfg)
                for j, f in enumerate(fits)]
     # The mean profile itself, for plots and the report.
