@@ -6,9 +6,13 @@ returns the object, and results are read as attributes (in the style of
 :class:`xarray.Dataset` from the simulator or a :class:`Run` built from
 arrays.
 
-Modules: :mod:`.runs` (input, depth window), :mod:`.force` (``<F>(z)``),
-:mod:`.collapse`, :mod:`.exponents`, :mod:`.interface`,
-:mod:`.fluctuations`, :mod:`.stickslip`, :mod:`.tracers`.
+Compute modules: :mod:`.runs` (input, depth window), :mod:`.force`
+(``<F>(z)``), :mod:`.collapse`, :mod:`.exponents`, :mod:`.interface`,
+:mod:`.fluctuations`, :mod:`.stickslip`, :mod:`.tracers`. On top of them,
+the ensemble analysis: :mod:`.selection` (which runs), :mod:`.windows`
+(which depths), :mod:`.config` (every setting), :mod:`.sections` (one
+function per section of the results), :mod:`.report` (``analyze``),
+:mod:`.claims` (the verdicts) and :mod:`.text`.
 """
 
 from .collapse import Collapse, EffectiveSizeCollapse, ExponentFit, collapse_quality
