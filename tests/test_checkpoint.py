@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from tetrisdrag.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from tetrisdrag.checkpoint import CheckpointError, save_checkpoint
 from tetrisdrag.model import Params
 from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
 from tetrisdrag.simulation import Simulation
@@ -80,7 +80,7 @@ def test_resume_continues_bit_for_bit(uninterrupted, K, tmp_path):
     path = save_checkpoint(sim, tmp_path / "run.ckpt.h5")
     before = everything(sim)
     del sim
-    resumed = load_checkpoint(path)
+    resumed = Simulation.from_checkpoint(path)
     assert resumed.engine_name == engine and resumed.params == P
     assert_equal_trees(everything(resumed), before, "right after loading")
     resumed.run()
@@ -93,12 +93,12 @@ def test_resume_twice_and_with_checks(tmp_path):
     want_sim.run()
     sim = new_sim("fast", check=True)
     sim.step()
-    sim = load_checkpoint(save_checkpoint(sim, tmp_path / "a.h5"))
+    sim = Simulation.from_checkpoint(save_checkpoint(sim, tmp_path / "a.h5"))
     assert sim.check is True
     for _ in range(3):
         sim.step()
-    sim = load_checkpoint(save_checkpoint(sim, tmp_path / "b.h5"))
-    assert load_checkpoint(tmp_path / "b.h5", check=False).check is False
+    sim = Simulation.from_checkpoint(save_checkpoint(sim, tmp_path / "b.h5"))
+    assert Simulation.from_checkpoint(tmp_path / "b.h5", check=False).check is False
     sim.run()
     assert_equal_trees(everything(sim), everything(want_sim))
 
@@ -110,7 +110,7 @@ def test_resume_switches_nothing_between_engines(tmp_path):
         sim = new_sim(engine)
         for _ in range(2):
             sim.step()
-        sim = load_checkpoint(save_checkpoint(sim, tmp_path / f"{engine}.h5"))
+        sim = Simulation.from_checkpoint(save_checkpoint(sim, tmp_path / f"{engine}.h5"))
         assert sim.engine_name == engine
         sim.run()
         runs[engine] = everything(sim)
@@ -145,7 +145,7 @@ def test_checkpoint_before_settling_is_refused(tmp_path):
 def test_missing_file(tmp_path):
     path = tmp_path / "nothing-here.h5"
     with pytest.raises(CheckpointError) as info:
-        load_checkpoint(path)
+        Simulation.from_checkpoint(path)
     assert str(path) in str(info.value)
 
 
@@ -153,7 +153,7 @@ def test_not_hdf5_at_all(tmp_path):
     path = tmp_path / "garbage.h5"
     path.write_bytes(b"this is not an HDF5 file\n" * 100)
     with pytest.raises(CheckpointError) as info:
-        load_checkpoint(path)
+        Simulation.from_checkpoint(path)
     assert str(path) in str(info.value) and "checkpoint" in str(info.value)
 
 
@@ -164,7 +164,7 @@ def test_truncated_checkpoint(tmp_path):
     path = tmp_path / "truncated.h5"
     path.write_bytes(good[: len(good) // 2])
     with pytest.raises(CheckpointError) as info:
-        load_checkpoint(path)
+        Simulation.from_checkpoint(path)
     assert str(path) in str(info.value)
 
 
@@ -174,7 +174,7 @@ def test_hdf5_file_that_is_not_a_checkpoint(tmp_path):
         f.create_dataset("x", data=np.arange(5))
         f.attrs["format"] = "something-else"
     with pytest.raises(CheckpointError) as info:
-        load_checkpoint(path)
+        Simulation.from_checkpoint(path)
     assert "not a tetrisdrag checkpoint" in str(info.value) and str(path) in str(info.value)
 
 
@@ -195,5 +195,5 @@ def test_damaged_checkpoint(tmp_path, damage):
         else:
             f.attrs["params"] = json.dumps({"W": 7, "H0": 20, "D": 2})
     with pytest.raises(CheckpointError) as info:
-        load_checkpoint(path)
+        Simulation.from_checkpoint(path)
     assert str(path) in str(info.value)

@@ -11,8 +11,10 @@ import pandas as pd
 import pytest
 
 from tetrisdrag import reproduce as rp
-from tetrisdrag.cli import UserError, _Parser
-from tetrisdrag.report_cli import add_reproduce_parser, cmd_reproduce
+from tetrisdrag.cli import UserError
+from tetrisdrag.cli.options import Parser as _Parser
+from tetrisdrag.cli.reproduce import add_parser as add_reproduce_parser
+from tetrisdrag.cli.reproduce import cmd_reproduce
 
 CLAIMS = ["F/D^2 collapses as a function of z/D", "lambda slightly above 2 (asymptotically)",
           "near-linear interface (alpha near 1)", "uncorrelated force fluctuations",

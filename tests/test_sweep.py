@@ -19,7 +19,7 @@ from tetrisdrag.io import read_results
 from tetrisdrag.model import InvalidParameters, Params
 from tetrisdrag.sweep import (INDEX_COLUMNS, Sweep, SweepError, load_sweep, parse_seeds,
                               read_sweep_config, run_file_name)
-from tetrisdrag.sweep_cli import add_sweep_parser
+from tetrisdrag.cli.sweep import add_parser as add_sweep_parser
 
 BASE, GRID, SEEDS = {"W": 32, "H0": 20}, {"D": [2, 3]}, "0:12"
 N_RUNS = 24

@@ -10,24 +10,21 @@ Examples
 >>> sim = Simulation(Params(W=32, H0=20, D=2, seed=1)); sim.settle(); sim.step()
 ... # doctest: +SKIP
 >>> save_checkpoint(sim, "run.ckpt.h5")                        # doctest: +SKIP
->>> sim2 = load_checkpoint("run.ckpt.h5")                      # doctest: +SKIP
+>>> sim2 = Simulation.from_checkpoint("run.ckpt.h5")           # doctest: +SKIP
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from . import invariants, observables
-from .engines import engine_class
-from .invariants import InvariantViolation
 from .io import atomic_write
 from .model import PROTOCOL, Params, TetrisError
-from .rng import rng_from_state_json, rng_state_json
-from .simulation import Settled, Simulation, StepRecords
+from .rng import rng_state_json
 
 FORMAT = "tetrisdrag-checkpoint"
 VERSION = 1
@@ -37,7 +34,7 @@ class CheckpointError(TetrisError):
     """A path is not a readable tetrisdrag checkpoint."""
 
 
-def save_checkpoint(sim: Simulation, path) -> Path:
+def save_checkpoint(sim, path) -> Path:
     """Write ``sim``'s whole state to ``path`` (HDF5), atomically."""
     path = Path(path)
     if sim.settled is None:
@@ -63,36 +60,40 @@ def save_checkpoint(sim: Simulation, path) -> Path:
     return path
 
 
-def _rebuild_observer(name: str, state: dict):
-    """A fresh observer of class ``name`` configured as the saved one was."""
-    if name == "InterfaceProfile":
-        return observables.InterfaceProfile(half_width=int(state["half_width"]))
-    if name == "Tracers":
-        return observables.Tracers(state["ids"])
-    if name == "Snapshots":
-        return observables.Snapshots(int(state["every"]))
-    if name == "SurfaceProfile":
-        return observables.SurfaceProfile()
-    if name == "WakeVoid":
-        return observables.WakeVoid(int(state["depth"]))
-    raise CheckpointError(f"the checkpoint has an observer of unknown class {name!r}")
+@dataclass(frozen=True)
+class SavedRun:
+    """What a checkpoint holds, read back: :meth:`Simulation.from_checkpoint` rebuilds it.
+
+    ``arrays`` has ``x, y, s, last_cluster, last_moved``; ``records`` the
+    per-step columns; ``observers`` ``(class name, state_dict)`` pairs in
+    the order they were attached.
+    """
+
+    params: Params
+    engine: str
+    check: bool
+    rng_state: str
+    yc: int
+    finished: bool
+    settled: dict
+    arrays: dict
+    records: dict
+    observers: list
 
 
-def load_checkpoint(path, check: bool | None = None) -> Simulation:
-    """Rebuild the Simulation saved in ``path``, its observers included.
+def damaged(path, e: Exception) -> CheckpointError:
+    """The error for a checkpoint that opened but cannot be restored."""
+    return CheckpointError(f"{path}: a damaged checkpoint ({e.__class__.__name__}: "
+                           f"{str(e)[:120]}); write it again with --checkpoint")
 
-    The configuration is checked (MODEL.md section 9, but for movable dimers,
-    which a capped relaxation may leave) before it is returned.
 
-    Parameters
-    ----------
-    check : bool, optional
-        Override the saved ``check`` setting.
+def read_checkpoint(path) -> SavedRun:
+    """Read the checkpoint at ``path``; :meth:`Simulation.from_checkpoint` restores it.
 
     Raises
     ------
     CheckpointError
-        If the file is missing, not a checkpoint, or damaged.
+        If the file is missing, not a checkpoint, of another protocol, or damaged.
     """
     path = Path(path)
     try:
@@ -100,47 +101,26 @@ def load_checkpoint(path, check: bool | None = None) -> Simulation:
     except OSError as e:
         raise CheckpointError(f"{path}: cannot open as a checkpoint ({e.__class__.__name__}); "
                               f"pass a file written by --checkpoint") from None
-    try:
-        with f:
-            if f.attrs.get("format") != FORMAT:
-                raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
-                                      f"written by --checkpoint")
-            if int(f.attrs["protocol"]) != PROTOCOL:
-                raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
-                                      f"tetrisdrag runs protocol {PROTOCOL}")
-            saved = _read(f)
-        sim = _rebuild(*saved, check)
-        invariants.check(sim.state, grid=sim._engine.occupancy(),
-                         n_dimers=sim.settled.n_dimers, uncapped=False)
-    except (KeyError, ValueError, TypeError, IndexError, InvariantViolation) as e:
-        raise CheckpointError(f"{path}: a damaged checkpoint ({e.__class__.__name__}: "
-                              f"{str(e)[:120]}); write it again with --checkpoint") from None
-    return sim
+    with f:
+        if f.attrs.get("format") != FORMAT:
+            raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
+                                  f"written by --checkpoint")
+        if int(f.attrs["protocol"]) != PROTOCOL:
+            raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
+                                  f"tetrisdrag runs protocol {PROTOCOL}")
+        try:
+            return _read(f)
+        except (KeyError, ValueError, TypeError, IndexError) as e:
+            raise damaged(path, e) from None
 
 
-def _read(f):
-    data = {k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")}
-    records = {k: f["records"][k][()] for k in f["records"]}
+def _read(f) -> SavedRun:
+    attrs = f.attrs
     groups = [f["observers"][k] for k in sorted(f["observers"], key=int)]
-    observers = [(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups]
-    return dict(f.attrs), data, records, observers
-
-
-def _rebuild(attrs, data, records, observers, check):
-    params = Params(**json.loads(attrs["params"]))
-    settled = Settled(**json.loads(attrs["settled"]))
-
-    def restore(sim):
-        sim.rng = rng_from_state_json(attrs["rng_state"])
-        sim._engine = engine_class(str(attrs["engine"]))(params, sim.rng, deposit=False)
-        sim._engine.load(data["x"], data["y"], data["s"], int(attrs["yc"]), settled.h_s,
-                         data["last_cluster"], data["last_moved"])
-        sim.settled = settled
-        sim.records = StepRecords.from_arrays(records)
-        sim.finished = bool(attrs["finished"])
-
-    sim = Simulation(params, engine=str(attrs["engine"]),
-                     check=bool(attrs["check"]) if check is None else check, _restore=restore)
-    for name, state in observers:
-        sim.attach(_rebuild_observer(name, state)).load_state_dict(state)
-    return sim
+    return SavedRun(
+        params=Params(**json.loads(attrs["params"])), engine=str(attrs["engine"]),
+        check=bool(attrs["check"]), rng_state=str(attrs["rng_state"]), yc=int(attrs["yc"]),
+        finished=bool(attrs["finished"]), settled=json.loads(attrs["settled"]),
+        arrays={k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")},
+        records={k: f["records"][k][()] for k in f["records"]},
+        observers=[(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups])

@@ -28,6 +28,7 @@ import numbers
 import tomllib
 from pathlib import Path
 
+from . import observables
 from .engines import ENGINE_NAMES
 from .model import TetrisError
 
@@ -44,14 +45,6 @@ class ConfigError(TetrisError):
 
 def _int(v):
     return isinstance(v, numbers.Integral) and not isinstance(v, bool)
-
-
-def _positive(v):
-    return _int(v) and v >= 1
-
-
-def _tracers(v):
-    return _positive(v) or (isinstance(v, list) and len(v) == 2 and all(map(_positive, v)))
 
 
 def _path(example):
@@ -76,11 +69,7 @@ KEYS = {
     "check": _BOOL,
     "output": _path('"run.nc"'),
     "png": _path('"run.png"'),
-    "interface": _BOOL,
-    "tracers": ("a positive integer or a list of two of them", _tracers, "[8, 6]"),
-    "snapshot_every": ("a positive integer", _positive, "10"),
-    "surface": _BOOL,
-    "wake": _BOOL,
+    **{key: opt.toml for key, opt in observables.options().items()},
     "quiet": _BOOL,
 }
 
@@ -162,10 +151,9 @@ def _normalise(config: dict) -> dict:
             out[key] = None
     if "p_right" in out:
         out["p_right"] = float(out["p_right"])
-    if _int(out.get("tracers")):
-        out["tracers"] = (out["tracers"], out["tracers"])
-    elif "tracers" in out:
-        out["tracers"] = tuple(out["tracers"])
+    for key, opt in observables.options().items():
+        if key in out:
+            out[key] = opt.normalise(out[key])
     return out
 
 

@@ -30,8 +30,7 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from .model import PROTOCOL, Params, TetrisError
-from .simulation import RECORD_FIELDS
+from .model import PROTOCOL, RECORD_FIELDS, Params, TetrisError
 from .trace import config_sha256
 
 SUFFIXES = (".nc", ".h5")

@@ -34,6 +34,9 @@ FALL_MOVES = (("drop", 0, -2), ("slide_along", -1, -1), ("slide_across", +1, -1)
 #: Values of an occupancy grid that are not dimer ids (ids are >= 0).
 FREE, OBJECT, NOT_A_SITE = -1, -2, -3
 
+#: The fields of a step's record (MODEL.md section 8), in the trace's order.
+RECORD_FIELDS = ("k", "yc", "z", "F", "moves", "sweeps")
+
 #: The push vector of protocol v1 (MODEL.md section 2): one vertical lattice step.
 PUSH = (0, 2)
 

@@ -2,21 +2,26 @@
 
 >>> spec = RunSpec(Params(W=32, H0=20, D=2, seed=1), interface=True)   # doctest: +SKIP
 >>> outcome = run_to_file(spec, "run.nc")                             # doctest: +SKIP
+
+Hooks (:class:`Hook`) act during a run without being recorded in its file:
+a progress bar, a picture, a checkpoint (:class:`SaveCheckpoint`).  The CLI
+drives ``trace`` with them too, so h5py and xarray are imported only where
+a file is written.
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 from . import observables
-from .io import write_results
 from .model import LatticeOverflow, Params
 from .simulation import Simulation
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class RunSpec:
     """What to simulate and what to record besides the per-step records.
 
@@ -26,72 +31,138 @@ class RunSpec:
     engine : {"fast", "reference"}
     check : bool
         Verify MODEL.md section 9 after every step.
-    interface : bool
-        Record :class:`~tetrisdrag.observables.InterfaceProfile`.
-    tracers : (nx, ny) or None
-        Record :class:`~tetrisdrag.observables.Tracers` on an ``nx`` by ``ny`` grid.
-    snapshot_every : int or None
-        Record :class:`~tetrisdrag.observables.Snapshots` every N steps.
-    surface : bool
-        Record :class:`~tetrisdrag.observables.SurfaceProfile` (the heave).
-    wake : bool
-        Record :class:`~tetrisdrag.observables.WakeVoid` (stick-slip).
+    **recording
+        One keyword per recordable extra (:func:`tetrisdrag.observables.options`):
+        ``interface``, ``surface``, ``wake`` (switches), ``tracers=(nx, ny)``
+        (or ``n``), ``snapshot_every=N``; left out or None means off.
+
+    Attributes
+    ----------
+    recording : dict
+        Every extra's value, normalised (off: False or None).
+
+    Raises
+    ------
+    ValueError
+        For an unknown extra or a value out of range.
     """
 
     params: Params
-    engine: str = "fast"
-    check: bool = False
-    interface: bool = False
-    tracers: tuple[int, int] | None = None
-    snapshot_every: int | None = None
-    surface: bool = False
-    wake: bool = False
+    engine: str
+    check: bool
+    recording: dict
 
-    def __post_init__(self):
-        if self.snapshot_every is not None and self.snapshot_every < 1:
-            raise ValueError(f"snapshot_every must be >= 1, got {self.snapshot_every}")
-        if self.tracers is not None and min(self.tracers) < 1:
-            raise ValueError(f"the tracer grid needs nx, ny >= 1, got {self.tracers}")
+    def __init__(self, params: Params, engine: str = "fast", check: bool = False, **recording):
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "engine", engine)
+        object.__setattr__(self, "check", check)
+        object.__setattr__(self, "recording", observables.recording(recording))
 
 
 @dataclass(frozen=True)
 class RunOutcome:
+    """What :func:`run_to_file` did; ``simulation`` is the finished run."""
+
     path: Path
     n_steps: int
     finished: bool
     wall_s: float
     error: str | None = None
+    simulation: Simulation | None = None
 
 
-def attach_observers(sim: Simulation, spec: RunSpec):
-    """Attach the observers ``spec`` asks for (settles ``sim`` if tracers need it)."""
-    if spec.interface:
-        sim.attach(observables.InterfaceProfile())
-    if spec.tracers:
-        sim.attach(observables.Tracers(observables.Tracers.on_grid(sim, *spec.tracers)))
-    if spec.snapshot_every:
-        sim.attach(observables.Snapshots(spec.snapshot_every))
-    if spec.surface:
-        sim.attach(observables.SurfaceProfile())
-    if spec.wake:
-        sim.attach(observables.WakeVoid())
+class Hook:
+    """Something done during a run that its results file does not record.
+
+    :func:`drive` calls :meth:`start` before the first step it makes,
+    :meth:`update` after every step, and :meth:`finish` when the run has
+    ended (not after a LatticeOverflow).
+    """
+
+    def start(self, sim):
+        """Before the first step."""
+
+    def update(self, sim, record):
+        """After every step."""
+
+    def finish(self, sim):
+        """After the last step."""
 
 
-def run_to_file(spec: RunSpec, path, on_step=None) -> RunOutcome:
-    """Run ``spec`` to its end and write its results file atomically.
+class SaveCheckpoint(Hook):
+    """Write a checkpoint of the run to ``path`` after the step ``at`` (its ``k``).
+
+    Warns if the run ends before that step.
+    """
+
+    def __init__(self, path, at: int):
+        if at < 0:
+            raise ValueError(f"the checkpoint step must be >= 0, got {at}")
+        self.path, self.at = Path(path), at
+
+    def update(self, sim, record):
+        if record.k == self.at:
+            from .checkpoint import save_checkpoint
+            save_checkpoint(sim, self.path)
+
+    def finish(self, sim):
+        if sim.k <= self.at:
+            warnings.warn(f"the run ended after {sim.k} steps, before step {self.at}; "
+                          f"no checkpoint written", stacklevel=2)
+
+
+def prepare(spec: RunSpec) -> Simulation:
+    """A settled Simulation of ``spec`` with the observers it asks for attached."""
+    sim = Simulation(spec.params, engine=spec.engine, check=spec.check)
+    sim.settle()
+    observables.attach_recorders(sim, spec.recording)
+    return sim
+
+
+def drive(sim: Simulation, hooks=(), until: int | None = None) -> LatticeOverflow | None:
+    """Step ``sim`` to its end (or past step ``until``), calling ``hooks``.
+
+    Returns
+    -------
+    LatticeOverflow or None
+        The overflow that stopped the run, if one did (the steps before it
+        are kept); hooks are then not finished.
+    """
+    sim.settle()
+    for hook in hooks:
+        hook.start(sim)
+    try:
+        while not sim.finished and (until is None or sim.k <= until):
+            rec = sim.step()
+            for hook in hooks:
+                hook.update(sim, rec)
+    except LatticeOverflow as e:
+        return e
+    for hook in hooks:
+        hook.finish(sim)
+    return None
+
+
+def run_to_file(run: RunSpec | Simulation, path, hooks=()) -> RunOutcome:
+    """Run to the end and write the results file atomically.
+
+    Parameters
+    ----------
+    run : RunSpec or Simulation
+        What to run, or a simulation to continue (e.g. from a checkpoint,
+        with its observers).
+    path : str or os.PathLike
+        The results file (``.nc`` or ``.h5``).
+    hooks : sequence of Hook
 
     A LatticeOverflow does not raise: the steps before it are written, with
     the error in the file's ``error`` attribute and ``finished = 0``.
     """
+    from .io import write_results
     t0 = time.perf_counter()
-    sim = Simulation(spec.params, engine=spec.engine, check=spec.check)
-    sim.settle()
-    attach_observers(sim, spec)
-    error = None
-    try:
-        sim.run(on_step=on_step)
-    except LatticeOverflow as e:
-        error = e
+    sim = run if isinstance(run, Simulation) else prepare(run)
+    error = drive(sim, hooks)
     wall = time.perf_counter() - t0
     write_results(path, sim, wall_time_s=wall, extras=sim.observers, error=error)
-    return RunOutcome(Path(path), sim.k, sim.finished, wall, None if error is None else str(error))
+    return RunOutcome(Path(path), sim.k, sim.finished, wall,
+                      None if error is None else str(error), sim)

@@ -21,10 +21,9 @@ import numpy as np
 
 from . import invariants
 from .engines import engine_class
-from .model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, diamond_offsets
-from .rng import make_rng
-
-RECORD_FIELDS = ("k", "yc", "z", "F", "moves", "sweeps")
+from .model import FREE, NOT_A_SITE, OBJECT, RECORD_FIELDS, LatticeOverflow, Params, \
+    diamond_offsets
+from .rng import make_rng, rng_from_state_json
 
 
 @dataclass(frozen=True)
@@ -158,23 +157,67 @@ class Simulation:
     Construction deposits the bed (MODEL.md section 5); :meth:`settle` must
     come before the first :meth:`step` (:meth:`run` settles if needed).
     Observers attached with :meth:`attach` are called after every step.
+    :meth:`from_checkpoint` continues a saved run.
     """
 
-    def __init__(self, params: Params, engine: str = "fast", check: bool = False, *,
-                 _restore=None):
+    def __init__(self, params: Params, engine: str = "fast", check: bool = False):
+        params.warn_if_wrapping(stacklevel=3)
+        self._setup(params, engine, check)
+        self.rng = make_rng(params.seed)
+        self._engine = engine_class(engine)(params, self.rng)
+        self.settled: Settled | None = None
+        self.records = StepRecords()
+        self.finished = params.steps == 0
+
+    def _setup(self, params: Params, engine: str, check: bool):
         self.params = params
         self.engine_name = engine
         self.check = check
         self.observers: list = []
-        if _restore is None:
-            params.warn_if_wrapping(stacklevel=3)
-            self.rng = make_rng(params.seed)
-            self._engine = engine_class(engine)(params, self.rng)
-            self.settled: Settled | None = None
-            self.records = StepRecords()
-            self.finished = params.steps == 0
-        else:
-            _restore(self)
+
+    @classmethod
+    def from_checkpoint(cls, path, check: bool | None = None) -> "Simulation":
+        """The run saved by :func:`~tetrisdrag.checkpoint.save_checkpoint`, observers included.
+
+        It continues bit for bit.  The configuration is checked (MODEL.md
+        section 9, but for movable dimers, which a capped relaxation may
+        leave) before it is returned.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        check : bool, optional
+            Override the saved ``check`` setting.
+
+        Raises
+        ------
+        tetrisdrag.checkpoint.CheckpointError
+            If the file is missing, not a checkpoint, or damaged.
+        """
+        from . import checkpoint, observables  # h5py and xarray: only when resuming
+        saved = checkpoint.read_checkpoint(path)
+        try:
+            sim = cls.__new__(cls)
+            sim._setup(saved.params, saved.engine, saved.check if check is None else check)
+            sim.rng = rng_from_state_json(saved.rng_state)
+            sim._engine = engine_class(saved.engine)(saved.params, sim.rng, deposit=False)
+            a = saved.arrays
+            sim.settled = Settled(**saved.settled)
+            sim._engine.load(a["x"], a["y"], a["s"], saved.yc, sim.settled.h_s,
+                             a["last_cluster"], a["last_moved"])
+            sim.records = StepRecords.from_arrays(saved.records)
+            sim.finished = saved.finished
+            for name, state in saved.observers:
+                kind = observables.base.by_class_name(name)
+                if kind is None:
+                    raise checkpoint.CheckpointError(
+                        f"the checkpoint has an observer of unknown class {name!r}")
+                sim.attach(kind.from_state(state)).load_state_dict(state)
+            invariants.check(sim.state, grid=sim._engine.occupancy(),
+                             n_dimers=sim.settled.n_dimers, uncapped=False)
+        except (KeyError, ValueError, TypeError, IndexError, invariants.InvariantViolation) as e:
+            raise checkpoint.damaged(path, e) from None
+        return sim
 
     # -- driving -------------------------------------------------------------
 
@@ -227,13 +270,11 @@ class Simulation:
             left = min(left, p.steps - k - 1)
         return max(needed_H, p.H) + 2 * left
 
-    def run(self, progress=None, on_step=None) -> StepRecords:
+    def run(self, on_step=None) -> StepRecords:
         """Settle if needed, then step until the run ends (MODEL.md section 7).
 
         Parameters
         ----------
-        progress : callable, optional
-            Called as ``progress(sim)`` after every step (a progress bar).
         on_step : callable, optional
             Called as ``on_step(sim, record)`` after every step.
         """
@@ -242,8 +283,6 @@ class Simulation:
             rec = self.step()
             if on_step is not None:
                 on_step(self, rec)
-            if progress is not None:
-                progress(self)
         return self.records
 
     def attach(self, observer):

@@ -55,6 +55,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
+from . import observables
 from .config import KEYS, ConfigError, _closest, read_toml
 from .engines import ENGINE_NAMES
 from .io import REQUIRED_ATTRS, atomic_write, params_from_results, read_results
@@ -65,7 +66,7 @@ from .runner import RunSpec, run_to_file
 #: Parameters a sweep can take several values of.
 AXES = ("W", "H", "H0", "D", "p_right", "max_sweeps")
 #: What a run records besides its steps: runs in one directory must agree on it.
-RECORDING = ("interface", "tracers", "snapshot_every", "surface", "wake")
+RECORDING = tuple(observables.options())
 OPTIONS = ("engine", "check") + RECORDING
 #: The keys of a ``[sweep]`` table.
 SWEEP_KEYS = AXES + ("seeds", "steps") + OPTIONS + ("output",)
@@ -169,13 +170,7 @@ def _value(key, value):
 
 def _recording(options: dict) -> dict:
     """The recording options, normalised so that equal choices compare equal."""
-    tracers = options.get("tracers")
-    if isinstance(tracers, int):
-        tracers = (tracers, tracers)
-    return {"interface": bool(options.get("interface")),
-            "tracers": None if tracers is None else tuple(tracers),
-            "snapshot_every": options.get("snapshot_every"),
-            "surface": bool(options.get("surface")), "wake": bool(options.get("wake"))}
+    return observables.recording({k: options.get(k) for k in RECORDING})
 
 
 @dataclass
@@ -212,8 +207,9 @@ class Sweep:
         As :func:`parse_seeds` reads them, e.g. ``"0:100"`` or ``range(100)``.
     out_dir : str or os.PathLike
         The sweep's directory; created by :meth:`run`.
-    engine, check, interface, tracers, snapshot_every, surface, wake
-        As in :class:`~tetrisdrag.runner.RunSpec`; ``tracers`` may be one n for n by n.
+    engine, check, **recording
+        As in :class:`~tetrisdrag.runner.RunSpec` (``interface``, ``tracers``, ...;
+        see :data:`RECORDING`).
 
     Raises
     ------
@@ -224,7 +220,7 @@ class Sweep:
     """
 
     def __init__(self, base: dict, grid: dict, seeds, out_dir, *, engine="fast", check=False,
-                 interface=False, tracers=None, snapshot_every=None, surface=False, wake=False):
+                 **recording):
         params = {f.name for f in dataclasses.fields(Params)} - {"seed"}
         for name in base:
             if name == "seed":
@@ -247,15 +243,12 @@ class Sweep:
         self.grid = {k: list(dict.fromkeys(_value(k, v) for v in vs)) for k, vs in grid.items()}
         self.seeds = parse_seeds(seeds)
         self.out_dir = Path(out_dir)
-        rec = _recording({"interface": interface, "tracers": tracers,
-                          "snapshot_every": snapshot_every, "surface": surface, "wake": wake})
-        self.options = {"engine": engine, "check": bool(check), **rec}
         try:
-            self._specs = self._make_specs()
-        except InvalidParameters:
-            raise
-        except ValueError as e:  # RunSpec's checks of the run options
+            rec = observables.recording(recording)
+        except ValueError as e:
             raise SweepError(str(e)) from None
+        self.options = {"engine": engine, "check": bool(check), **rec}
+        self._specs = self._make_specs()
 
     @classmethod
     def from_config(cls, config: dict, out_dir=None) -> "Sweep":

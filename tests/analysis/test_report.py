@@ -11,10 +11,12 @@ from tetrisdrag.analysis.force import ForceCurve
 from tetrisdrag.analysis.report import (AnalysisResults, analyze, claims, format_table,
                                         history_window, immersion_depth, load_results, plain,
                                         run_from_dataset, surface_before, tracer_zones)
-from tetrisdrag.cli import UserError, _Parser
+from tetrisdrag.cli import UserError
+from tetrisdrag.cli.analyze import add_parser as add_analyze_parser
+from tetrisdrag.cli.analyze import cmd_analyze
+from tetrisdrag.cli.options import Parser as _Parser
 from tetrisdrag.io import read_results
 from tetrisdrag.model import Params
-from tetrisdrag.report_cli import add_analyze_parser, cmd_analyze
 from tetrisdrag.runner import RunSpec, run_to_file
 
 VERDICTS = {"supported", "not supported", "inconclusive"}

@@ -455,8 +455,3 @@ def test_shuffle_is_models_shuffle(n):
     naive.shuffle(b, r2)
     assert a.tolist() == b
     assert r1.bit_generator.state == r2.bit_generator.state
-
-
-def test_owner_values_are_the_models():
-    """The kernels' FREE / OBJECT are the model's (the occupancy grid relies on it)."""
-    assert (K.FREE, K.OBJECT) == (FREE, OBJECT)

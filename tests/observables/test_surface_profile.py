@@ -54,7 +54,7 @@ def test_heave_rises_above_the_initial_surface():
 
 
 def test_checkpoint_resume_continues_the_profile(tmp_path):
-    from tetrisdrag.checkpoint import load_checkpoint, save_checkpoint
+    from tetrisdrag.checkpoint import save_checkpoint
     from tetrisdrag.observables import WakeVoid
 
     def fresh():
@@ -68,7 +68,7 @@ def test_checkpoint_resume_continues_the_profile(tmp_path):
     for _ in range(4):
         sim2.step()
     save_checkpoint(sim2, tmp_path / "c.h5")
-    sim3 = load_checkpoint(tmp_path / "c.h5")
+    sim3 = Simulation.from_checkpoint(tmp_path / "c.h5")
     sim3.run()
     surface3, wake3 = sim3.observers
     assert surface3.to_dataset().equals(surface.to_dataset())

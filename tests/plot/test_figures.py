@@ -16,7 +16,8 @@ from matplotlib.figure import Figure  # noqa: E402
 from tetrisdrag.analysis import (Collapse, DisplacementField, MeanForce,  # noqa: E402
                                  ResidualAutocorrelation, tracks)
 from tetrisdrag.cli import UserError  # noqa: E402
-from tetrisdrag.figures_cli import add_figures_parser, cmd_figures  # noqa: E402
+from tetrisdrag.cli.figures import add_parser as add_figures_parser  # noqa: E402
+from tetrisdrag.cli.figures import cmd_figures  # noqa: E402
 from tetrisdrag.io import read_results  # noqa: E402
 from tetrisdrag.model import Params  # noqa: E402
 from tetrisdrag.plot import COLORS  # noqa: E402

@@ -1,10 +1,14 @@
 """Optional per-step extras, recorded by observers attached to a Simulation.
 
-Each observer has ``start(sim)``, ``update(sim, record)`` (called by
+Each observer (an :class:`~tetrisdrag.observables.base.Observer`) has
+``start(sim)``, ``update(sim, record)`` (called by
 :meth:`~tetrisdrag.simulation.Simulation.attach` and after every step),
 ``to_dataset()`` for :func:`tetrisdrag.io.write_results` (``extras=``), and
 ``state_dict()`` / ``load_state_dict(d)`` for checkpoints.  Attach them before
-the first step so that they cover every step of the run.
+the first step so that they cover every step of the run.  Those a run can be
+asked for by key (``interface``, ``tracers``, ...) are listed by
+:func:`~tetrisdrag.observables.base.options`, in the order the imports below
+register them.
 
 Examples
 --------
@@ -18,10 +22,13 @@ Examples
 True
 """
 
+# The order of these imports is the order runs attach the observers (and of the flags).
+from .base import Observer, Option, attach_recorders, options, recording  # noqa: I001
 from .interface import InterfaceProfile
+from .tracers import Tracers
 from .snapshots import Snapshots
 from .surface import SurfaceProfile
-from .tracers import Tracers
 from .wake import WakeVoid
 
-__all__ = ["InterfaceProfile", "Snapshots", "SurfaceProfile", "Tracers", "WakeVoid"]
+__all__ = ["InterfaceProfile", "Observer", "Option", "Snapshots", "SurfaceProfile", "Tracers",
+           "WakeVoid", "attach_recorders", "options", "recording"]

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numbers
 
 import numpy as np
-import xarray as xr
 
 from ._rows import position_dtype, stack
+from .base import Observer, Option
 
 
-class InterfaceProfile:
+class InterfaceProfile(Observer):
     """Per step, the lowest row covered by a lifted dimer in each column near the axis.
 
     For each column offset ``r = -R..R`` from the object's axis ``xc``
@@ -36,6 +36,17 @@ class InterfaceProfile:
         self.R: int | None = None
         self._rows: list = []
 
+    option = Option("interface", "record the lifted cluster's interface profile every step")
+    needs_lifted_positions = True
+
+    @classmethod
+    def from_option(cls, value, sim) -> "InterfaceProfile":
+        return cls()
+
+    @classmethod
+    def from_state(cls, state: dict) -> "InterfaceProfile":
+        return cls(half_width=int(state["half_width"]))
+
     def start(self, sim):
         W = sim.params.W
         R = W // 2 - 1 if self.half_width is None else int(self.half_width)
@@ -45,8 +56,6 @@ class InterfaceProfile:
         self.R, self.W = R, W
         self.dtype = position_dtype(W, sim.params.H)
         self._rows = []
-
-    needs_lifted_positions = True
 
     def update(self, sim, record):
         x, y, s = sim.lifted_positions()
@@ -67,7 +76,9 @@ class InterfaceProfile:
         lowest[lowest == np.iinfo(np.int64).max] = -1
         return lowest.astype(self.dtype)
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         if self.R is None:
             raise RuntimeError("attach the InterfaceProfile to a Simulation first")
         r = np.arange(-self.R, self.R + 1, dtype=np.int32)
@@ -86,7 +97,6 @@ class InterfaceProfile:
                 stack(self._rows, 2 * self.R + 1, self.dtype)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         if int(d["half_width"]) != self.R:
             raise ValueError(f"the saved profile has half_width {int(d['half_width'])}, "
                              f"this one {self.R}")

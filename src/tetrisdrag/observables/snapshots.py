@@ -5,12 +5,12 @@ from __future__ import annotations
 import numbers
 
 import numpy as np
-import xarray as xr
 
 from ._rows import position_dtype, stack
+from .base import Observer, Option, is_positive_int, parse_int, positive_int
 
 
-class Snapshots:
+class Snapshots(Observer):
     """Every dimer's position after settling (step -1) and after every ``every``-th step.
 
     Step ``k`` is kept when ``(k + 1) % every == 0``: with ``every=10``, steps
@@ -22,6 +22,10 @@ class Snapshots:
         ``>= 1``.
     """
 
+    option = Option("snapshot_every", "store the full configuration every N steps", metavar="N",
+                    parse=parse_int, toml=("a positive integer", is_positive_int, "10"),
+                    normalise=positive_int("snapshot_every"))
+
     def __init__(self, every: int):
         if not isinstance(every, numbers.Integral) or isinstance(every, bool) or every < 1:
             raise ValueError(f"every must be an integer >= 1, got {every!r}")
@@ -31,6 +35,14 @@ class Snapshots:
         self._y: list = []
         self._xc: list = []
         self._yc: list = []
+
+    @classmethod
+    def from_option(cls, value, sim) -> "Snapshots":
+        return cls(value)
+
+    @classmethod
+    def from_state(cls, state: dict) -> "Snapshots":
+        return cls(int(state["every"]))
 
     def start(self, sim):
         sim.settle()
@@ -59,7 +71,6 @@ class Snapshots:
                 "yc": np.array(self._yc, dtype=self.dtype)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         if int(d["every"]) != self.every:
             raise ValueError(f"the saved snapshots were taken every {int(d['every'])} "
                              f"steps, these every {self.every}")
@@ -70,7 +81,9 @@ class Snapshots:
         self._xc = [int(v) for v in d["xc"]]
         self._yc = [int(v) for v in d["yc"]]
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         d = self.state_dict()
         after = {"comment": "after the step; step -1 is the settled bed"}
         return xr.Dataset(

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
 
 from ._rows import position_dtype, stack
+from .base import Observer, Option
 
 
-class SurfaceProfile:
+class SurfaceProfile(Observer):
     """Per step, the height of every column: 1 + its highest row covered by a dimer.
 
     This is the column height that defines ``h_s`` (MODEL.md section 5), kept
@@ -21,6 +21,16 @@ class SurfaceProfile:
     object spans, which gives a second depth measure, the immersion depth
     below the current surface, ``surface_above_object - (yc + D)``.
     """
+
+    option = Option("surface", "record the free-surface height of every column every step (heave)")
+
+    @classmethod
+    def from_option(cls, value, sim) -> "SurfaceProfile":
+        return cls()
+
+    @classmethod
+    def from_state(cls, state: dict) -> "SurfaceProfile":
+        return cls()
 
     def start(self, sim):
         sim.settle()
@@ -61,7 +71,9 @@ class SurfaceProfile:
         np.maximum.at(start, cols_new, rows_new)
         self.tops[cols] = sim.column_tops(cols, np.minimum(start[cols], self.H - 1))
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         x = np.arange(self.W, dtype=np.int32)
         rows = {"units": "lattice rows"}
         return xr.Dataset(
@@ -81,7 +93,6 @@ class SurfaceProfile:
                 "above": np.array(self._above, dtype=np.float64)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         self.tops = np.asarray(d["tops"], dtype=np.int64)
         self.pos = np.asarray(d["pos"], dtype=np.int64)
         self.tops0 = np.asarray(d["tops0"], dtype=self.dtype)

@@ -3,13 +3,35 @@
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
-from scipy.spatial import cKDTree
 
 from ._rows import position_dtype, stack
+from .base import Observer, Option, is_int, is_positive_int
 
 
-class Tracers:
+def _grid(value) -> tuple[int, int]:
+    """``(nx, ny)`` from ``n`` (n by n) or a pair; ValueError unless both are >= 1."""
+    parts = [value, value] if is_int(value) else list(value)
+    if len(parts) != 2 or not all(map(is_positive_int, parts)):
+        raise ValueError(f"the tracer grid needs nx, ny >= 1, got {value}")
+    return int(parts[0]), int(parts[1])
+
+
+def _parse_grid(text: str) -> tuple[int, int]:
+    try:
+        parts = [int(p) for p in text.lower().split("x")]
+    except ValueError:
+        parts = []
+    if len(parts) not in (1, 2) or min(parts) < 1:
+        raise ValueError(f"expected N or NXxNY (e.g. 8x6), got {text!r}")
+    return (parts[0], parts[-1])
+
+
+def _toml_grid(v) -> bool:
+    return is_positive_int(v) or (isinstance(v, list) and len(v) == 2
+                                  and all(map(is_positive_int, v)))
+
+
+class Tracers(Observer):
     """Positions ``(x, y)`` of a set of dimers after settling and after every step.
 
     Dimer ids are stable indices into ``state.x``, ``state.y``, ``state.s``.
@@ -22,12 +44,25 @@ class Tracers:
         The dimers to follow, e.g. from :meth:`on_grid`.
     """
 
+    option = Option("tracers", "record tracks of dimers picked on an NX by NY grid",
+                    metavar="NXxNY", parse=_parse_grid,
+                    toml=("a positive integer or a list of two of them", _toml_grid, "[8, 6]"),
+                    normalise=_grid)
+
     def __init__(self, ids):
         self.ids = np.asarray(ids, dtype=np.int64).reshape(-1)
         if len(np.unique(self.ids)) != len(self.ids):
             raise ValueError("tracer ids must be distinct")
         self._x: list = []
         self._y: list = []
+
+    @classmethod
+    def from_option(cls, value, sim) -> "Tracers":
+        return cls(cls.on_grid(sim, *value))
+
+    @classmethod
+    def from_state(cls, state: dict) -> "Tracers":
+        return cls(state["ids"])
 
     @staticmethod
     def on_grid(sim, nx: int, ny: int) -> np.ndarray:
@@ -40,6 +75,7 @@ class Tracers:
         """
         if nx < 1 or ny < 1:
             raise ValueError(f"the tracer grid needs nx, ny >= 1, got {nx}, {ny}")
+        from scipy.spatial import cKDTree
         sim.settle()
         st, W = sim.state, sim.params.W
         cx, cy = st.x + st.s / 2, st.y + 0.5
@@ -70,7 +106,9 @@ class Tracers:
         self._x.append(x)
         self._y.append(y)
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         n = len(self.ids)
         pos = {"units": "lattice columns"}
         row = {"units": "lattice rows"}
@@ -91,7 +129,6 @@ class Tracers:
                 "x": stack(self._x, n, self.dtype), "y": stack(self._y, n, self.dtype)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         if not np.array_equal(d["ids"], self.ids):
             raise ValueError("the saved tracers follow other dimer ids")
         self.x0 = np.asarray(d["x0"], dtype=self.dtype)

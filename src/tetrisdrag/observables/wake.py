@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
-from scipy import ndimage
 
 from ..model import FREE, OBJECT
+from .base import Observer, Option
 
 
-class WakeVoid:
+class WakeVoid(Observer):
     """Per step, the open cavity under the object, in its path.
 
     ``wake_void`` counts the free sites in the object's path (columns
@@ -25,10 +24,20 @@ class WakeVoid:
         ``wake_truncated`` says when the cavity reached that limit.
     """
 
+    option = Option("wake", "record the void in the object's wake every step (stick-slip)")
+
     def __init__(self, depth: int | None = None):
         if depth is not None and depth < 1:
             raise ValueError(f"depth must be none or >= 1, got {depth}")
         self.depth = depth
+
+    @classmethod
+    def from_option(cls, value, sim) -> "WakeVoid":
+        return cls()
+
+    @classmethod
+    def from_state(cls, state: dict) -> "WakeVoid":
+        return cls(int(state["depth"]))
 
     def start(self, sim):
         self.D = sim.params.D
@@ -36,6 +45,7 @@ class WakeVoid:
         self._void, self._depth, self._cut = [], [], []
 
     def update(self, sim, record):
+        from scipy import ndimage
         xc, yc = sim.object_center
         D = self.D
         y_bot = yc - D
@@ -51,7 +61,9 @@ class WakeVoid:
         self._depth.append(int(y_bot - (y0 + rows[0])) if len(rows) else 0)
         self._cut.append(bool(len(rows) and rows[0] == 0 and y0 > 0))
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         rows = {"units": "lattice rows"}
         return xr.Dataset({
             "wake_void": ("step", np.array(self._void, dtype=np.int32), {
@@ -70,7 +82,6 @@ class WakeVoid:
                 "cut": np.array(self._cut, dtype=bool)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         self.reach = int(d["depth"])
         self._void = [int(v) for v in d["void"]]
         self._depth = [int(v) for v in d["wake_depth"]]

@@ -28,10 +28,9 @@ Semantics are MODEL.md's to the last random draw; see
 
 import numpy as np
 
+from ...model import FREE, OBJECT
 from ._numba import inline_once, kernel, nogc
 
-FREE = -1
-OBJECT = -2
 U1 = np.uint64(1)
 ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
 NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3

@@ -1,6 +1,6 @@
 """The ``tetrisdrag sweep`` subcommand: an ensemble over parameters and seeds.
 
-Wired into :func:`tetrisdrag.cli.build_parser` by :func:`add_sweep_parser`.
+Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
 Exit status: 0; 1 if a run raised (a bug: see index.csv); 2 for a user
 error; 3 if a run hit a LatticeOverflow; 130 when interrupted (Ctrl-C or
 SIGTERM), after which the same command resumes.
@@ -21,16 +21,15 @@ import signal
 import sys
 from pathlib import Path
 
-from .cli import EXIT_BUG, EXIT_OVERFLOW, RUN_DEFAULTS, UserError, _int_or_none, add_extras
-from .engines import ENGINE_NAMES
+from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_OVERFLOW, UserError
+from .options import RECORDING_KEYS, RUN_DEFAULTS, SWEPT_KEYS, add_engine, add_extras, \
+    add_params
 
 #: Options whose command-line value, when given, overrides the config's.
-FLAG_KEYS = ("W", "H", "H0", "D", "p_right", "max_sweeps", "seeds", "steps", "engine", "check",
-             "interface", "tracers", "snapshot_every", "surface", "wake", "output")
-EXIT_INTERRUPTED = 130
+FLAG_KEYS = SWEPT_KEYS + ("seeds", "steps", "engine", "check") + RECORDING_KEYS + ("output",)
 
 
-def add_sweep_parser(subparsers):
+def add_parser(subparsers):
     """Add ``sweep`` to the ``tetrisdrag`` subcommands (``subparsers`` of build_parser)."""
     p = subparsers.add_parser(
         "sweep", help="an ensemble: every combination of values and seeds, in parallel",
@@ -38,22 +37,12 @@ def add_sweep_parser(subparsers):
                     "parallel: one results file per run, plus index.csv and sweep.toml in the "
                     "output directory.  Rerunning the same command skips finished runs.")
     g = p.add_argument_group("model parameters (one or more values each; MODEL.md section 3)")
-    g.add_argument("--W", type=int, nargs="+",
-                   help="lattice widths, even (default %d)" % RUN_DEFAULTS["W"])
-    g.add_argument("--H", type=int, nargs="+",
-                   help="lattice heights (default: H0 + 4D + 16 + H0//4)")
-    g.add_argument("--H0", type=int, nargs="+", help="fill rows (default %d)" % RUN_DEFAULTS["H0"])
-    g.add_argument("--D", type=int, nargs="+", help="object sizes (default %d)" % RUN_DEFAULTS["D"])
-    g.add_argument("--p-right", dest="p_right", type=float, nargs="+", help="default 0.5")
-    g.add_argument("--max-sweeps", dest="max_sweeps", type=_int_or_none, nargs="+",
-                   help="sweep caps per step's relaxation, integers or 'none' (default none)")
+    add_params(g, SWEPT_KEYS, many=True)
     g.add_argument("--seeds", nargs="+", metavar="SEEDS",
                    help="A:B (seeds A..B-1), integers, or both, e.g. 0:100 or 0 1 5 (default 0)")
     r = p.add_argument_group("run options")
-    r.add_argument("--steps", type=_int_or_none, help="stop each run after this many steps")
-    r.add_argument("--engine", choices=ENGINE_NAMES, help="default fast")
-    r.add_argument("--check", action="store_true", default=None,
-                   help="verify MODEL.md section 9's invariants after every step (slow)")
+    add_params(r, ("steps",))
+    add_engine(r)
     add_extras(r)
     p.add_argument("--config", metavar="TOML", help="the sweep from a [sweep] table; command-line "
                    "values override it")
@@ -74,7 +63,7 @@ def add_sweep_parser(subparsers):
 
 
 def _options(args) -> dict:
-    from .sweep import SWEEP_TOML, read_sweep_config
+    from ..sweep import SWEEP_TOML, read_sweep_config
     if args.config and args.resume:
         raise UserError("give --config or --resume, not both")
     config = {}
@@ -133,8 +122,8 @@ def _cluster(args):
 
 
 def cmd_sweep(args) -> int:
-    """Run the sweep ``args`` describes (see :func:`add_sweep_parser`)."""
-    from .sweep import INDEX, Sweep, SweepInterrupted
+    """Run the sweep ``args`` describes (see :func:`add_parser`)."""
+    from ..sweep import INDEX, Sweep, SweepInterrupted
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
     opts = _options(args)

@@ -1,6 +1,6 @@
 """The ``tetrisdrag figures`` subcommand: every figure a directory of results supports.
 
-Wired into :func:`tetrisdrag.cli.build_parser` by :func:`add_figures_parser`.
+Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
 Figures whose data are missing (extras not recorded, too few runs) are
 skipped with a note on stderr; exit status 0 if at least one was written.
 
@@ -19,12 +19,12 @@ import logging
 import sys
 from pathlib import Path
 
-from .cli import UserError
+from .errors import UserError
 
 FORMATS = ("png", "pdf", "svg")
 
 
-def add_figures_parser(subparsers):
+def add_parser(subparsers):
     """Add ``figures`` to the ``tetrisdrag`` subcommands (``subparsers`` of build_parser)."""
     p = subparsers.add_parser(
         "figures", help="the paper's figures from a directory of results files",
@@ -74,7 +74,7 @@ def cmd_figures(args) -> int:
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
 
-    from .plot import figures  # matplotlib and the analysis: only for this subcommand
+    from ..plot import figures  # matplotlib and the analysis: only for this subcommand
     if not figures.find_results(src):
         raise UserError(f"{src}: no results files (*.nc, *.h5) in it; run tetrisdrag run or "
                         f"sweep with -o {src} first")

@@ -1,0 +1,19 @@
+"""The ``tetrisdrag`` command's error and every exit status, each defined once."""
+
+from __future__ import annotations
+
+from ..model import TetrisError
+
+EXIT_OK = 0
+#: An invariant violated under ``--check``, or a run of a sweep that raised: a bug.
+EXIT_BUG = 1
+#: A bad parameter or combination, config key, or file: one line names the fix.
+EXIT_USER_ERROR = 2
+#: A LatticeOverflow (MODEL.md section 10): the lattice was too short.
+EXIT_OVERFLOW = 3
+#: Ctrl-C or SIGTERM (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
+
+
+class UserError(TetrisError):
+    """A mistake on the command line; the message says what to do."""

@@ -1,0 +1,57 @@
+"""The ``tetrisdrag reproduce`` subcommand.
+
+Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
+User errors raise :class:`tetrisdrag.cli.UserError` (one line on stderr, exit 2).
+
+Examples
+--------
+.. code-block:: console
+
+    $ tetrisdrag reproduce --quick -o report/
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .errors import UserError
+
+
+def add_parser(subparsers):
+    """Add ``reproduce`` to the ``tetrisdrag`` subcommands."""
+    from ..reproduce import PRESETS
+    p = subparsers.add_parser(
+        "reproduce", help="sweep, analyze and draw: report.md with the paper's claims",
+        description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
+                    "them, draw the figures and write OUT/report.md with the claims table, "
+                    "parameters, seeds, runtime and versions. Without --quick: the full "
+                    "ensemble (31 minutes on 2 cores here; the quick report states the estimate).")
+    p.add_argument("--quick", action="store_true",
+                   help="the quick ensemble (under 10 minutes on 2 cores)")
+    p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
+    p.add_argument("-o", "--output", metavar="OUT", default="report",
+                   help="the report's directory (default report/)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes (default: the number of cores)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress")
+    p.set_defaults(func=cmd_reproduce)
+    return p
+
+
+def cmd_reproduce(args) -> int:
+    from ..reproduce import ReproduceError, reproduce
+    if args.quick and args.preset and args.preset != "quick":
+        raise UserError(f"--quick and --preset {args.preset} contradict each other; give one")
+    preset = args.preset or ("quick" if args.quick else "full")
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers must be >= 1, got {args.workers}")
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UserError(f"-o {out}: exists and is not a directory; give a directory")
+    try:
+        path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet)
+    except ReproduceError as e:
+        raise UserError(str(e)) from None
+    print(f"wrote {path}")
+    return 0

@@ -1,0 +1,42 @@
+"""``tetrisdrag trace``: MODEL.md section 10's JSON-lines trace on stdout."""
+
+from __future__ import annotations
+
+import sys
+
+from .. import trace as lines
+from ..runner import Hook, drive
+from .errors import EXIT_OVERFLOW
+from .options import add_single_run, check_checkpoint_args, checkpoint_hooks, start_run
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("trace", help="print MODEL.md section 10's JSON-lines trace",
+                              description="Print the run as JSON lines (MODEL.md section 10). "
+                                          "Exit 2: invalid parameters; 3: LatticeOverflow.")
+    add_single_run(p)
+    p.set_defaults(func=cmd_trace)
+    return p
+
+
+class _PrintSteps(Hook):
+    def update(self, sim, r):
+        print(lines.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps), flush=True)
+
+
+def cmd_trace(args) -> int:
+    check_checkpoint_args(args)
+    sim = start_run(args, {})
+    if not args.resume:
+        s = sim.settle()
+        st = sim.state
+        print(lines.settled_line(s.h_s, s.n_dimers, s.settle_moves, s.settle_sweeps,
+                                 lines.config_sha256(st.x, st.y, st.s)), flush=True)
+    error = drive(sim, [_PrintSteps(), *checkpoint_hooks(args)])
+    if error is not None:
+        print(lines.error_line(error.k, str(error)), flush=True)
+        print(f"tetrisdrag: LatticeOverflow: {error}", file=sys.stderr)
+        return EXIT_OVERFLOW
+    st = sim.state
+    print(lines.final_line(lines.config_sha256(st.x, st.y, st.s), sim.k), flush=True)
+    return 0

@@ -1,0 +1,36 @@
+"""What every subcommand shares: user errors in one line, exit statuses, the console script."""
+
+import subprocess
+import sys
+
+import pytest
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["run", "--W", "7"], "W must be an even integer"),
+    (["run", "--W", "64", "--H0", "40", "--D", "4", "--H", "45"], "H must be >="),
+    (["trace", "--W", "64"], "missing parameters"),
+    (["run", "--p-right", "1.5"], "p_right"),
+    (["run", "--config", "/nonexistent/run.toml"], "cannot read"),
+    (["trace", "--resume", "/nonexistent.h5"], "checkpoint"),
+    (["trace", "--W", "64", "--H0", "40", "--D", "4", "--checkpoint", "x.h5"],
+     "--checkpoint-at"),
+    (["run", "-o", "/nonexistent-dir/x.nc"], "does not exist"),
+])
+def test_user_errors_one_line_exit_2(argv, words, cli):
+    rc, out, err = cli(*argv)
+    assert rc == 2
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1 and words in err
+
+
+def test_console_script_errors_have_no_traceback(tmp_path):
+    bad = tmp_path / "corrupt.h5"
+    bad.write_bytes(b"not an hdf5 file at all")
+    for argv in (["trace", "--W", "7", "--H0", "8", "--D", "1"], ["trace", "--resume", str(bad)],
+                 ["run", "--bogus"]):
+        p = subprocess.run([sys.executable, "-m", "tetrisdrag.cli", *argv],
+                           capture_output=True, text=True, cwd=tmp_path)
+        assert p.returncode == 2, p.stderr
+        assert "Traceback" not in p.stderr and p.stdout == ""
+        assert len(p.stderr.strip().splitlines()) == 1
