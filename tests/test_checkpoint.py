@@ -11,7 +11,8 @@ import pytest
 
 from tetrisdrag.checkpoint import CheckpointError, save_checkpoint
 from tetrisdrag.model import Params
-from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
+from tetrisdrag import observables
+from tetrisdrag.observables import InterfaceProfile, Snapshots, SurfaceProfile, Tracers, WakeVoid
 from tetrisdrag.simulation import Simulation
 
 ENGINES = ("fast", "reference")
@@ -32,7 +33,15 @@ def new_sim(engine, params=P, check=False):
     sim.attach(InterfaceProfile(half_width=5))
     sim.attach(Tracers(Tracers.on_grid(sim, 4, 3)))
     sim.attach(Snapshots(3))
+    sim.attach(SurfaceProfile())
+    sim.attach(WakeVoid(depth=12))
     return sim
+
+
+def test_new_sim_has_every_registered_observer():
+    """So that the round trips below cover each observer a run can record."""
+    kinds = {type(o) for o in new_sim("fast").observers}
+    assert kinds == set(observables.registry().values())
 
 
 def everything(sim) -> dict:
@@ -130,7 +139,7 @@ def test_file_opens_with_plain_h5py(tmp_path):
         assert np.array_equal(f["records"]["F"][()], sim.records.F)
         assert json.loads(f.attrs["rng_state"]) == sim.rng.bit_generator.state
         assert Params(**json.loads(f.attrs["params"])) == P
-        assert len(f["observers"]) == 3
+        assert len(f["observers"]) == len(sim.observers)
 
 
 def test_checkpoint_before_settling_is_refused(tmp_path):

@@ -66,3 +66,32 @@ def test_overflow_exit_3_says_how_tall(tmp_path, cli, trace_lines):
     ds = xr.load_dataset(tmp_path / "o.nc")
     assert ds.attrs["finished"] == 0 and "LatticeOverflow" in ds.attrs["error"]
     assert ds.sizes["step"] == last["k"]
+
+
+def test_resume_continues_the_run_and_its_extras(tmp_path, cli, small):
+    whole, part = tmp_path / "whole.nc", tmp_path / "part.nc"
+    ckpt = tmp_path / "c.h5"
+    rc, _, err = cli("run", *small, "--interface", "--wake", "-o", str(whole), "--no-png", "-q")
+    assert rc == 0, err
+    rc, _, err = cli("run", *small, "--interface", "--wake", "-o", str(tmp_path / "x.nc"),
+                     "--no-png", "-q", "--checkpoint", str(ckpt), "--checkpoint-at", "5")
+    assert rc == 0 and ckpt.is_file(), err
+    rc, _, err = cli("run", "--resume", str(ckpt), "-o", str(part), "--no-png", "-q")
+    assert rc == 0, err
+    a, b = xr.load_dataset(whole), xr.load_dataset(part)
+    for name in ("F", "z", "moves", "interface_y", "wake_void"):
+        assert a[name].values.tolist() == b[name].values.tolist(), name
+    assert a.attrs["final_config_sha256"] == b.attrs["final_config_sha256"]
+
+
+def test_resume_refuses_what_it_would_ignore(tmp_path, cli, small):
+    ckpt = tmp_path / "c.h5"
+    cli("run", *small, "-o", str(tmp_path), "--no-png", "-q", "--checkpoint", str(ckpt),
+        "--checkpoint-at", "0")
+    cfg = tmp_path / "run.toml"
+    cfg.write_text("D = 4\nsurface = true\n")
+    for extra, named in ((["--tracers", "3x2"], "--tracers"), (["--surface"], "--surface"),
+                         (["--config", str(cfg)], f"D (in {cfg})")):
+        rc, out, err = cli("run", "--resume", str(ckpt), *extra, "-o", str(tmp_path / "r.nc"))
+        assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+        assert named in err and "checkpoint" in err

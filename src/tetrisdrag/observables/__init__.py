@@ -23,7 +23,7 @@ True
 """
 
 # The order of these imports is the order runs attach the observers (and of the flags).
-from .base import Observer, Option, attach_recorders, options, recording  # noqa: I001
+from .base import Observer, Option, attach_recorders, options, recording, registry  # noqa: I001
 from .interface import InterfaceProfile
 from .tracers import Tracers
 from .snapshots import Snapshots
@@ -31,4 +31,4 @@ from .surface import SurfaceProfile
 from .wake import WakeVoid
 
 __all__ = ["InterfaceProfile", "Observer", "Option", "Snapshots", "SurfaceProfile", "Tracers",
-           "WakeVoid", "attach_recorders", "options", "recording"]
+           "WakeVoid", "attach_recorders", "options", "recording", "registry"]

@@ -137,6 +137,11 @@ class Observer:
         raise NotImplementedError
 
 
+def registry() -> dict[str, type[Observer]]:
+    """Every recordable extra's observer class, by key, in the order runs attach them."""
+    return dict(_REGISTRY)
+
+
 def options() -> dict[str, Option]:
     """Every recordable extra's option, by key, in the order runs attach them."""
     return {key: cls.option for key, cls in _REGISTRY.items()}
