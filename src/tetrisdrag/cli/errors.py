@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from ..model import TetrisError
 
-EXIT_OK = 0
 #: An invariant violated under ``--check``, or a run of a sweep that raised: a bug.
 EXIT_BUG = 1
 #: A bad parameter or combination, config key, or file: one line names the fix.

@@ -39,12 +39,13 @@ def int_or_none(text: str):
 
 
 #: key -> (type, help) of the model parameters' flags (MODEL.md section 3); "{s}" is
-#: the plural of the sweep, whose flags take one or more values.
+#: the plural of the sweep, whose flags take one or more values, "{d}" how its
+#: defaults are named (``trace`` has none).
 PARAMETERS = {
-    "W": (int, f"lattice width{{s}}, even (default {RUN_DEFAULTS['W']})"),
+    "W": (int, f"lattice width{{s}}, even ({{d}} {RUN_DEFAULTS['W']})"),
     "H": (int, "lattice height{s} (default: H0 + 4D + 16 + H0//4)"),
-    "H0": (int, f"fill rows (default {RUN_DEFAULTS['H0']})"),
-    "D": (int, f"object size{{s}} (default {RUN_DEFAULTS['D']})"),
+    "H0": (int, f"fill rows ({{d}} {RUN_DEFAULTS['H0']})"),
+    "D": (int, f"object size{{s}} ({{d}} {RUN_DEFAULTS['D']})"),
     "seed": (int, "seed of the generator (default 0)"),
     "p_right": (float, "P(dimer leans right), default 0.5"),
     "max_sweeps": (int_or_none, "sweep cap{s} per step's relaxation (finite drive speed), an "
@@ -68,7 +69,8 @@ def add_params(group, keys=PARAM_KEYS, *, many: bool = False):
     for key in keys:
         kind, text = PARAMETERS[key]
         group.add_argument(flag(key), dest=key, type=kind, nargs="+" if many else None,
-                           help=text.format(s="s" if many else ""))
+                           help=text.format(s="s" if many else "",
+                                            d="default" if many else "run default"))
 
 
 def add_engine(p):
@@ -85,7 +87,8 @@ def add_single_run(p):
     p.add_argument("--checkpoint-at", dest="checkpoint_at", metavar="K", type=int,
                    help="the step (k, from 0) after which --checkpoint is written")
     p.add_argument("--resume", metavar="FILE",
-                   help="continue the run saved in a checkpoint (its parameters are used)")
+                   help="continue the run saved in a checkpoint (its parameters and extras "
+                        "are used)")
 
 
 def _typed(parse):
