@@ -6,17 +6,15 @@ import numpy as np
 import pytest
 
 from tetrisdrag.analysis import MeanForce, select
-from tetrisdrag.analysis.report import (
-    AnalysisResults,
-    analyze,
-    plain,
-)
+from tetrisdrag.analysis.report import AnalysisResults, analyze, plain
 from tetrisdrag.analysis.runs import Run
 from tetrisdrag.analysis.selection import load_results
-from tetrisdrag.cli import UserError, _Parser
+from tetrisdrag.cli import UserError
+from tetrisdrag.cli.analyze import add_parser as add_analyze_parser
+from tetrisdrag.cli.analyze import cmd_analyze
+from tetrisdrag.cli.options import Parser as _Parser
 from tetrisdrag.io import read_results
 from tetrisdrag.model import Params
-from tetrisdrag.report_cli import add_analyze_parser, cmd_analyze
 from tetrisdrag.runner import RunSpec, run_to_file
 
 

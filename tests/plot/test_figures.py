@@ -15,7 +15,8 @@ from matplotlib.figure import Figure  # noqa: E402
 from plot_helpers import _ensemble  # noqa: E402
 
 from tetrisdrag.cli import UserError  # noqa: E402
-from tetrisdrag.figures_cli import add_figures_parser, cmd_figures  # noqa: E402
+from tetrisdrag.cli.figures import add_parser as add_figures_parser  # noqa: E402
+from tetrisdrag.cli.figures import cmd_figures  # noqa: E402
 from tetrisdrag.model import Params  # noqa: E402
 from tetrisdrag.plot import figures as fg  # noqa: E402
 from tetrisdrag.plot.force import force_vs_depth  # noqa: E402
