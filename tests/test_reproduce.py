@@ -17,8 +17,12 @@ from tetrisdrag.cli.reproduce import add_parser as add_reproduce_parser
 from tetrisdrag.cli.reproduce import cmd_reproduce
 
 CLAIMS = ["F/D^2 collapses as a function of z/D", "lambda slightly above 2 (asymptotically)",
-          "near-linear interface (alpha near 1)", "uncorrelated force fluctuations",
-          "stick-slip in the wake", "convective zone near the track",
+          "near-linear interface (alpha near 1)",
+          "uncorrelated changes dF/F between consecutive moves",
+          "F depends on the depth z alone", "stick-slip in the wake",
+          "convective zone near the track", "a cap on the relaxation is a finite drive speed",
+          "motion at an angle above the horizontal",
+          "object shape (diamond, disk, plate) at equal width",
           "experiment's withdrawal exponent (for comparison)"]
 
 
@@ -42,9 +46,11 @@ def test_tiny_end_to_end(tiny):
         assert row.startswith(f"| {claim} |")
         verdict = re.search(r"\*\*(.+?)\*\*", row).group(1)
         assert verdict.split(" (")[0].split(" with")[0] in (
-            "supported", "not supported", "inconclusive", "comparison: model shallower than "
-            "the experiment", "comparison: model steeper than the experiment",
-            "comparison: mixed: some sizes consistent with 1.6 or on either side")
+            "supported", "partly supported", "not supported", "inconclusive",
+            "comparison: model shallower than the experiment",
+            "comparison: model steeper than the experiment",
+            "comparison: mixed: some sizes consistent with 1.6 or on either side",
+            "comparison: n/a")
     # every claim's rule is written down
     for claim in CLAIMS:
         assert f"- **{claim}**:" in text
@@ -65,6 +71,12 @@ def test_tiny_end_to_end(tiny):
     assert data["ensemble"]["primary_H0"] == 40
     claims = json.loads((out / "claims.json").read_text())
     assert [c["claim"] for c in claims] == CLAIMS
+    by_key = {c["key"]: c for c in claims}
+    assert len(by_key["fluctuations"]["numbers"]["dFF_acf"]) >= 5
+    assert by_key["speed"]["numbers"]["caps"] == [1, -1]
+    assert by_key["collapse"]["numbers"]["H0_over_D"] == 12
+    for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
+        assert f"{stem}.png" in links
     meta = json.loads((out / "reproduce.json").read_text())
     assert meta["sweeps"]["force"]["ran"] == 6 and meta["estimate"]["total_s"] > 0
 

@@ -298,6 +298,16 @@ FIGURE_CAPTIONS = {
     "displacement_field": "mean tracer displacement over initial positions",
     "history": "<F>(z) from two fill heights and their difference in standard errors",
     "depth_heave": "force vs the depth below the current surface, and the surface heave",
+    "study_step_changes": "autocorrelation of dF/F (the paper's Fig. 4 quantity) with the "
+                          "white-noise-on-a-trend reference; the residual's slow part and the "
+                          "step noise per size",
+    "study_similar_collapse": "F/D^2 at fixed z/D across sizes started at H0 = c D, and its "
+                              "relative spread (also in D + d0)",
+    "study_history": "<F> at fixed depth against the start depth z0/D; mismatch of consecutive "
+                     "starts' curves in z, distance travelled and immersion depth",
+    "study_speed": "force, exponent, wake void and heave against the relaxation cap max_sweeps",
+    "study_angle": "force per row risen and exponent against the drive's angle",
+    "study_shape": "exponent and prefactor of each shape at one width, beside the experiment's",
 }
 
 
@@ -372,17 +382,20 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     # parameters
     L.append("## Parameters and seeds")
     L.append("")
-    L.append("| sweep | W | H0 | D | seeds | recorded |")
-    L.append("|---|---|---|---|---|---|")
+    L.append("| sweep | W | H0 | D | also swept | seeds | recorded |")
+    L.append("|---|---|---|---|---|---|---|")
     for name, base, grid, seeds, options in preset.sweeps():
         rec = ", ".join(f"{k}={v}" if not isinstance(v, bool) else k
                         for k, v in options.items()) or "per-step records only"
+        more = "; ".join(f"{k} {', '.join(map(str, v))}" for k, v in grid.items() if k != "D")
         L.append(f"| {name} (`runs/{name}/`) | {base['W']} | {base['H0']} | "
-                 f"{', '.join(map(str, grid['D']))} | {seeds} (half-open) | {rec} |")
+                 f"{', '.join(map(str, grid['D']))} | {more or '-'} | {seeds} (half-open) | "
+                 f"{rec} |")
     L.append("")
-    L.append("All runs: p_right = 0.5, full relaxation (max_sweeps none), the default lattice "
-             "height H = H0 + 4D + 16 + H0//4, the fast engine. Each run is redone alone by "
-             "`tetrisdrag run --W W --H0 H0 --D D --seed S`.")
+    L.append("All runs: p_right = 0.5, the default lattice height H = H0 + 4D + 16 + H0//4, "
+             "the fast engine; full relaxation (max_sweeps none), the diamond and the drive "
+             "0:1 (straight up) unless the sweep says otherwise. Each run is redone alone by "
+             "`tetrisdrag run --W W --H0 H0 --D D --seed S` (and `--max-sweeps`).")
     L.append(f"Analysis: {preset.n_boot} bootstrap resamples of runs for the intervals, "
              f"{preset.n_boot_exponents} for the collapse exponents (a, b); bootstrap seed 0.")
     L.append("")
@@ -510,7 +523,8 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
         notes.append(f"make_figures failed: {type(e).__name__}: {e}")
         log.warning("make_figures failed: %s", e)
     from .plot.history import depth_figure, history_figure
-    for extra in (history_figure, depth_figure):
+    from .plot.studies import study_figures
+    for extra in (history_figure, depth_figure, study_figures):
         try:
             figures += extra(res, out, preset.formats)
         except Exception as e:

@@ -95,3 +95,9 @@ def test_decomposition_without_a_slow_part():
     d = ForceDecomposition(max_lag=20, noise_lags=6).compute(runs_of(6, noise=0.05)).sizes[4]
     assert d.slow_fraction < 0.05
     assert np.all(d.noise_excess < 3 * d.noise_band)
+
+
+def test_decomposition_leaves_out_sizes_with_short_runs():
+    fd = ForceDecomposition(smooth=9).compute(runs_of(7, n_runs=5, n_steps=12, D=2)
+                                              + runs_of(8, n_runs=5, n_steps=80, D=4))
+    assert list(fd.sizes) == [4] and fd.skipped == [2]

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tetrisdrag.analysis import (designs, geometry, grouping, history, similarity, speed,
-                                 stepnoise, studies)
-from tetrisdrag.analysis.report import plain
+from tetrisdrag.analysis import designs, geometry, grouping, history, similarity, speed, stepnoise
+from tetrisdrag.analysis.sections import studies
+from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.results import plain
 
-CFG = studies.StudyConfig(n_boot=20)
+CFG = AnalysisConfig(n_boot=20)
 
 
 @pytest.mark.parametrize("module", [designs, geometry, grouping, history, similarity, speed,

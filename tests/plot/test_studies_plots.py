@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from tetrisdrag.analysis import studies
-from tetrisdrag.analysis.report import plain
+from tetrisdrag.analysis.sections import studies
+from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.results import plain
 from tetrisdrag.plot import studies as ps
 
-CFG = studies.StudyConfig(n_boot=10)
+CFG = AnalysisConfig(n_boot=10)
 
 
 def law(z, D):

@@ -70,6 +70,18 @@ class AnalysisConfig:
         Depths (z/D) at which lambda_eff, F/D^2 and the heave are tabulated.
     collapse_chi2 : float
         Collapse quality that sets the size it holds from.
+    dff_max_lag : int
+        Lags ``1..L`` of the autocorrelation of ``dF/F``.
+    slow_lags, noise_lags, noise_smooth : int
+        The force decomposition's lags (slow part, noise) and the width
+        (steps, odd) of the running mean that estimates the slow part.
+    similar_z_D : tuple of float
+        Depths (z/D) of the similar design's collapse (those beyond a size's
+        window are dropped).
+    study_at_D : tuple of float
+        Depths (z/D) of the history, speed, angle and shape comparisons.
+    experiment_lambda : float
+        The experiment's withdrawal exponent the shapes are compared with.
     """
 
     n_boot: int = 200
@@ -95,6 +107,13 @@ class AnalysisConfig:
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
     collapse_chi2: float = COLLAPSE_CHI2
+    dff_max_lag: int = 10
+    slow_lags: int = 60
+    noise_lags: int = 10
+    noise_smooth: int = 9
+    similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
+    study_at_D: tuple = (10.0, 20.0, 40.0)
+    experiment_lambda: float = 1.6
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "AnalysisConfig":

@@ -35,6 +35,7 @@ from .sections.force import force, heave, immersion
 from .sections.history import history, windows_summary
 from .sections.interface import interface
 from .sections.stickslip import stickslip
+from .sections.studies import studies
 from .sections.tracers import tracers
 from .selection import attr, select_runs
 from .text import format_table
@@ -119,10 +120,11 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
                      ("heave", heave), ("tracers", tracers)):
         say(name)
         sections[name] = fn(ctx)
+    study_sections = studies(ctx, say)
     return AnalysisResults(
         ensemble=ensemble, force=force_, collapse=sections["collapse"], history=history_,
         immersion=sections["immersion depth"], lambda_=sections["exponents"],
         interface=sections["interface"], fluctuations=sections["fluctuations"],
         stickslip=sections["stick-slip"], heave=sections["heave"], tracers=sections["tracers"],
         checks=_checks(ctx, force_, history_), notes=ctx.notes,
-        config=dataclasses.asdict(cfg))
+        config=dataclasses.asdict(cfg), **study_sections)

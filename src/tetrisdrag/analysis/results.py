@@ -60,6 +60,11 @@ class AnalysisResults:
         ``lambda_eff(z/D)`` with bands, the two-term fit, windowed power laws,
         the asymptotic estimate.
     interface, fluctuations, stickslip, heave, tracers : dict or None
+    step_changes, similar, history_study, speed, angle, shape : dict or None
+        The studies of :mod:`~tetrisdrag.analysis.studies`: ``dF/F`` and the
+        force decomposition, the collapse of the design ``H0 = c D``, the
+        force against the start depth, the relaxation cap, the drive's angle
+        and the object's shape (``None`` without their ensembles).
     checks : dict
         Point values to compare with other implementations.
     notes : list of str
@@ -81,6 +86,12 @@ class AnalysisResults:
     checks: dict
     notes: list = field(default_factory=list)
     config: dict = field(default_factory=dict)
+    step_changes: dict | None = None
+    similar: dict | None = None
+    history_study: dict | None = None
+    speed: dict | None = None
+    angle: dict | None = None
+    shape: dict | None = None
 
     def to_dict(self) -> dict:
         """The results as JSON values (``json.dumps`` takes it as is)."""

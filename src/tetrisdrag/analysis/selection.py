@@ -104,6 +104,9 @@ class Selection:
         Runs left out: stopped early, of another family, or duplicates.
     notes : list of str
         Why each left-out group was left out.
+    finished : list
+        Every finished run, of any family: the studies
+        (:mod:`~tetrisdrag.analysis.studies`) find their own ensembles in it.
     """
 
     family: dict
@@ -111,6 +114,7 @@ class Selection:
     primary_H0: int
     ignored: int
     notes: list = field(default_factory=list)
+    finished: list = field(default_factory=list)
 
     @property
     def primary(self) -> list:
@@ -179,4 +183,4 @@ def select_runs(data) -> Selection:
     primary_H0 = max(by_h0, key=lambda h: (len({int(attr(d, "D")) for d in by_h0[h]}),
                                            len(by_h0[h]), -h))
     return Selection(dict(zip(FAMILY, family)), by_h0, primary_H0,
-                     len(all_ds) - len(chosen), notes)
+                     len(all_ds) - len(chosen), notes, good)

@@ -48,6 +48,7 @@ from scipy import optimize
 
 from .fluctuations import ResidualAutocorrelation, relative_changes
 from .force import MeanForce
+from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
 
 
@@ -100,9 +101,9 @@ class _Pool:
 def _bootstrap(pool: _Pool, n_boot: int, ci: float, seed: int):
     rng = np.random.default_rng(seed)
     n = len(pool.moments)
-    samples = np.array([pool.acf(rng.integers(n, size=n))[0] for _ in range(n_boot)])
-    q = 50 * (1 - ci)
-    return np.nanpercentile(samples, q, axis=0), np.nanpercentile(samples, 100 - q, axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):  # a lag no resampled run reaches
+        samples = np.array([pool.acf(rng.integers(n, size=n))[0] for _ in range(n_boot)])
+    return percentile_interval(samples, ci)
 
 
 class RelativeChangeACF:
@@ -286,6 +287,9 @@ class ForceDecomposition:
     lags : ndarray of int
         ``1..max_lag``.
     sizes : dict of int to SizeDecomposition
+        The sizes with a run longer than ``smooth`` steps in the window.
+    skipped : list of int
+        The other sizes.
     """
 
     def __init__(self, max_lag=60, noise_lags=10, smooth=9, z_min_D=Z_MIN_D, floor_D=FLOOR_D):
@@ -295,10 +299,12 @@ class ForceDecomposition:
     def compute(self, runs) -> "ForceDecomposition":
         """Fit the slow part and measure the noise of each size; returns self."""
         self.lags = np.arange(1, self.max_lag + 1)
-        self.sizes = {D: self._one(D, group) for D, group in by_size(as_runs(runs)).items()}
+        parts = {D: self._one(D, group) for D, group in by_size(as_runs(runs)).items()}
+        self.sizes = {D: p for D, p in parts.items() if p is not None}
+        self.skipped = [D for D, p in parts.items() if p is None]
         return self
 
-    def _one(self, D, group) -> SizeDecomposition:
+    def _one(self, D, group) -> SizeDecomposition | None:
         ra = ResidualAutocorrelation(self.max_lag, z_min_D=self.z_min_D,
                                      floor_D=self.floor_D).compute(group)
         slow, xi = _exp_fit(ra.lags, ra.acf, ra.n_pairs)
@@ -308,7 +314,7 @@ class ForceDecomposition:
             if len(x) > self.smooth:
                 noise.append(x - moving_average(x, self.smooth))
         if not noise:
-            raise ValueError(f"D={D}: no run has more than {self.smooth} steps in the window")
+            return None
         acf, n = _Pool.of(noise, self.noise_lags).acf()
         with np.errstate(divide="ignore"):
             band = 1.96 / np.sqrt(n)

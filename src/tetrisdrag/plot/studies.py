@@ -12,17 +12,20 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`angle_plot`          force per row risen and exponent against the drive's angle
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
 ==========================  ==========================================================
+
+:func:`study_figures` writes every one whose section the results hold.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from pathlib import Path
+
 from matplotlib.figure import Figure
 
 import matplotlib as mpl
 
-from .figures import STYLE, size_colors
-from .figures import _styled as styled
+from .style import STYLE, save_figure, size_colors, styled
 
 
 def _arr(x):
@@ -239,3 +242,26 @@ def shape_plot(sec: dict, ax=None):
     ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
     ax.legend()
     return ax
+
+
+#: ``(results field, file stem, function)`` of the study figures.
+STUDY_FIGURES = (
+    ("step_changes", "study_step_changes", step_changes_plot),
+    ("similar", "study_similar_collapse", similar_collapse_plot),
+    ("history_study", "study_history", history_study_plot),
+    ("speed", "study_speed", speed_plot),
+    ("angle", "study_angle", angle_plot),
+    ("shape", "study_shape", shape_plot),
+)
+
+
+def study_figures(res, out_dir, formats=("png",)) -> list[Path]:
+    """Each study figure whose section ``res`` (AnalysisResults or its dict) holds, as files."""
+    r = res.to_dict() if hasattr(res, "to_dict") else res
+    paths = []
+    for field, stem, plot in STUDY_FIGURES:
+        if r.get(field):
+            drawn = plot(r[field])
+            fig = (drawn[0] if isinstance(drawn, list) else drawn).figure
+            paths += save_figure(fig, Path(out_dir) / stem, formats)
+    return paths

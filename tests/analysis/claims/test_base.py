@@ -8,17 +8,21 @@ from tetrisdrag.analysis.claims.lambda_ import LambdaClaim, LambdaThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.report import format_table
 
-VERDICTS = {"supported", "not supported", "inconclusive"}
-CLAIM_KEYS = ["collapse", "lambda", "alpha", "fluctuations", "stickslip", "convective",
-              "experiment"]
+VERDICTS = {"supported", "partly supported", "not supported", "inconclusive"}
+CLAIM_KEYS = ["collapse", "lambda", "alpha", "fluctuations", "history", "stickslip",
+              "convective", "speed", "angle", "shape", "experiment"]
+COMPARISONS = {"angle", "shape", "experiment"}
 
 
 def test_claims_rows_and_table(result):
     res, _ = result
     rows = claims(res)
     assert [c.key for c in rows] == CLAIM_KEYS == [c.key for c in REGISTRY]
-    for c in rows[:-1]:
-        assert c.verdict.split(" (")[0].split(" with")[0] in VERDICTS, c.verdict
+    for c in rows:
+        if c.key in COMPARISONS:
+            assert c.verdict.startswith("comparison"), c.verdict
+        else:
+            assert c.verdict.split(" (")[0].split(" with")[0] in VERDICTS, c.verdict
         assert c.rule and c.measured
     assert "1.6" in rows[-1].paper and "Hill" in rows[-1].paper
     assert rows[-1].verdict.startswith("comparison: ")
@@ -37,10 +41,12 @@ def test_every_row_has_named_numbers_as_json(result):
 
 def test_missing_sections_are_inconclusive(with_sections):
     r = with_sections(interface=None, stickslip=None, tracers=None, fluctuations=None,
-                      collapse=None, lambda_=None)
+                      collapse=None, lambda_=None, step_changes=None, similar=None,
+                      history_study=None, speed=None, angle=None, shape=None)
     v = {c.key: c.verdict for c in claims(r)}
-    assert set(v[k] for k in CLAIM_KEYS[:-1]) == {"inconclusive"}
+    assert set(v[k] for k in CLAIM_KEYS if k not in COMPARISONS) == {"inconclusive"}
     assert v["experiment"] == "comparison: n/a"
+    assert v["angle"].startswith("comparison: n/a") and v["shape"].startswith("comparison: n/a")
 
 
 def test_verdict_values():

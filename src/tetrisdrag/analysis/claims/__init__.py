@@ -7,12 +7,16 @@ Adding a claim: a module with its ``Thresholds`` and a
 from __future__ import annotations
 
 from .alpha import AlphaClaim
+from .angle import AngleClaim
 from .base import Claim, ClaimRow, Decision, Verdict
 from .collapse import CollapseClaim
 from .convective import ConvectiveClaim
 from .experiment import ExperimentClaim
 from .fluctuations import FluctuationsClaim
+from .history import HistoryClaim
 from .lambda_ import LambdaClaim
+from .shape import ShapeClaim
+from .speed import SpeedClaim
 from .stickslip import StickSlipClaim
 
 #: The claims in the order of the report's table.
@@ -21,8 +25,12 @@ REGISTRY = (
     LambdaClaim(),
     AlphaClaim(),
     FluctuationsClaim(),
+    HistoryClaim(),
     StickSlipClaim(),
     ConvectiveClaim(),
+    SpeedClaim(),
+    AngleClaim(),
+    ShapeClaim(),
     ExperimentClaim(),
 )
 

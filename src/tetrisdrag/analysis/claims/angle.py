@@ -32,16 +32,15 @@ class AngleClaim(Claim):
     key = "angle"
     statement = "motion at an angle above the horizontal"
     paper = "motion at any angle, but only above the horizontal (future work)"
-    Thresholds = AngleThresholds
+    section, template, Thresholds = "angle", RULE, AngleThresholds
 
-    def rule(self, cfg):
-        return " ".join(RULE.split()).format(at=", ".join(f"{q:g}" for q in cfg.study_at_D),
-                                             t=self.thresholds)
+    def values(self, cfg):
+        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
 
-    def decide(self, res, cfg):
-        a = res.get("angle")
-        if not a:
-            return Decision(Verdict.INCONCLUSIVE)
+    def missing(self):
+        return Decision(Verdict.COMPARISON, detail=": n/a (no runs at several angles)")
+
+    def decide(self, a, res, cfg):
         tol = self.thresholds.mirror_tolerance
         parts = [f"{d} ({fmt(num(ang), 0)} deg): lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, "
                  f"F per row {fmt(num(rel), 2)} x straight up"

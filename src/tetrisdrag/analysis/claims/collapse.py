@@ -1,56 +1,85 @@
-"""Claim: F/D^2 collapses as a function of z/D (the paper's Fig. 3)."""
+"""Claim: F/D^2 collapses as a function of z/D (the paper's Fig. 3), in a similar design."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
 
 from .._format import fmt, fmt_ci, num
 from .base import Claim, Decision, Verdict
 
 
+@dataclass(frozen=True)
+class CollapseThresholds:
+    """``spread``: the relative spread across sizes within which F/D^2 counts as collapsed."""
+
+    spread: float = 0.1
+
+
 RULE = """
-supported if F/D^2 vs z/D collapses within the errors (pooled chi^2 per point <=
-{cfg.collapse_chi2:g}) for all sizes, or from some D on with >= 2 sizes left (the D it holds
-from is given); not supported if it holds for no such set, neither in D nor in the fitted
-effective size D + d0; inconclusive with fewer than 2 sizes
+design H0 = c D (every size starts at the same z0/D); F/D^2 at z/D = {at} (those inside every
+size's window) with 95 % bootstrap intervals over runs per size; relative spread = std/mean
+across sizes; supported if every spread's interval lies below {t.spread:g}; partly supported if
+not, but the two largest sizes differ by less than {t.spread:g} (intervals) at every z/D (the
+collapse holds at large D: corrections to scaling), or the spread with an effective size D + d0
+does; not supported otherwise; inconclusive without >= 3 sizes of one c. The chi^2 of the
+fixed-H0 sweep (the experiment-like case) is reported, not decided: against standard errors of
+0.1 % it rejects any collapse with corrections to scaling
 """
 
 
-class CollapseClaim(Claim):
-    """Supported if the collapse holds for all sizes, or from some D on, in D or D + d0.
+def _arr(x):
+    return np.array(x, dtype=float) if x is not None else None
 
-    The chi^2 bound is the analysis config's ``collapse_chi2``: the analysis
-    finds the size the collapse holds from with it.
-    """
+
+class CollapseClaim(Claim):
+    """Decided on the similar design's spread across sizes (see the rule)."""
 
     key = "collapse"
     statement = "F/D^2 collapses as a function of z/D"
     paper = "data collapse, as in the experiment (Fig. 3)"
-    section, template = "collapse", RULE
+    section, template, Thresholds = "similar", RULE, CollapseThresholds
 
-    def decide(self, c, res, cfg):
-        q, on, eff, fit = num(c["quality"]), c["onset_D"], c["effective"], c["fit"]
-        hf = c.get("history_free")
-        numbers = {"quality": q, "spread": c["spread"], "onset_D": on, "d0": eff["d0"],
-                   "d0_ci": eff["d0_ci"], "quality_effective": eff["quality"],
-                   "onset_D_effective": eff["onset_D"], "a": fit["a"], "b": fit["b"],
-                   "a_ci": fit["a_ci"], "b_ci": fit["b_ci"],
-                   "quality_history_free": hf["quality"] if hf else None}
-        meas = (f"chi^2/pt = {fmt(q, 1)} (all D; rms spread {fmt(100 * num(c['spread']), 1)} %); "
-                f"holds from D = {on if on is not None else 'none'}; with D + d0, "
-                f"d0 = {fmt(num(eff['d0']), 2)}: chi^2/pt = {fmt(num(eff['quality']), 1)}, "
-                f"holds from D = {eff['onset_D'] if eff['onset_D'] is not None else 'none'}; "
-                f"best (a, b) = ({fmt(num(fit['a']), 2)}, {fmt(num(fit['b']), 2)})")
-        if hf:
-            meas += (f"; history-free windows (D = {', '.join(map(str, hf['sizes']))}): "
-                     f"chi^2/pt = {fmt(num(hf['quality']), 1)}")
-        interval = (f"a {fmt_ci(fit['a_ci'], 2)}, b {fmt_ci(fit['b_ci'], 2)}, "
-                    f"d0 {fmt_ci(eff['d0_ci'], 2)} (95 %)")
-        verdict, detail = Verdict.SUPPORTED, ""
-        if q <= cfg.collapse_chi2:
-            pass
-        elif on is not None:
-            detail = f" (from D = {on})"
-        elif eff["onset_D"] is not None:
-            detail = f" with D + d0 (from D = {eff['onset_D']})"
+    def values(self, cfg):
+        return {"at": ", ".join(f"{q:g}" for q in cfg.similar_z_D)}
+
+    def decide(self, s, res, cfg):
+        fixed = res.get("collapse") or {}
+        numbers = {"fixed_H0": {k: fixed.get(k) for k in ("quality", "spread", "onset_D")}}
+        tol = self.thresholds.spread
+        spread_hi = _arr([np.nan if v is None else v for v in s["spread_ci"][1]])
+        step_ci = np.array([[[np.nan if v is None else v for v in row] for row in side]
+                            for side in s["step_ci"]], float)
+        largest_ok = bool(np.all((step_ci[0][:, -1] > -tol) & (step_ci[1][:, -1] < tol)))
+        eff = s.get("effective")
+        eff_ok = bool(eff) and bool(np.all(_arr([np.nan if v is None else v
+                                                 for v in eff["spread_ci"][1]]) < tol))
+        detail = ""
+        if np.all(spread_hi < tol):
+            verdict = Verdict.SUPPORTED
+        elif largest_ok or eff_ok:
+            verdict = Verdict.PARTLY
+            detail = (f" (D = {s['sizes'][-2]} and {s['sizes'][-1]} agree)" if largest_ok
+                      else f" (with D + d0, d0 = {fmt(num(eff['d0']), 2)})")
         else:
             verdict = Verdict.NOT_SUPPORTED
+        spreads = ", ".join(f"{fmt(100 * num(v), 1)} %" for v in s["spread"])
+        meas = (f"H0 = {s['H0_over_D']} D, D = {', '.join(map(str, s['sizes']))}: spread of "
+                f"F/D^2 at z/D = {', '.join(f'{q:g}' for q in s['z_D'])}: {spreads}; largest two "
+                f"sizes differ by {', '.join(fmt(100 * num(v[-1]), 1) + ' %' for v in s['step'])}")
+        if eff:
+            meas += (f"; with D + d0 (d0 = {fmt(num(eff['d0']), 2)}): "
+                     + ", ".join(f"{fmt(100 * num(v), 1)} %" for v in eff["spread"]))
+        if fixed:
+            meas += (f"; fixed H0 (experiment-like): chi^2/pt {fmt(num(fixed.get('quality')), 1)}, "
+                     f"rms spread {fmt(100 * num(fixed.get('spread')), 1)} %")
+        numbers.update({"H0_over_D": s["H0_over_D"], "sizes": s["sizes"], "z_D": s["z_D"],
+                        "spread": s["spread"], "spread_ci": s["spread_ci"],
+                        "step_largest": [v[-1] for v in s["step"]],
+                        "deviation_from_largest": s["deviation"],
+                        "d0": eff["d0"] if eff else None,
+                        "spread_effective": eff["spread"] if eff else None})
+        interval = "spread " + ", ".join(fmt_ci([lo, hi], 3) for lo, hi in
+                                         zip(s["spread_ci"][0], s["spread_ci"][1])) + " (95 %)"
         return Decision(verdict, meas, interval, numbers, detail)

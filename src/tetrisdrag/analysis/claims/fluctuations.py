@@ -1,42 +1,80 @@
-"""Claim: the force fluctuations are uncorrelated (the paper's Fig. 4)."""
+"""Claim: the changes between consecutive moves are uncorrelated (the paper's Fig. 4)."""
 
 from __future__ import annotations
 
-from .._format import fmt, num
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._format import fmt, fmt_ci, num
 from .base import Claim, Decision, Verdict
 
 
+@dataclass(frozen=True)
+class FluctuationsThresholds:
+    """``tolerance``: the largest |ACF| that is "essentially trivial"; ``min_lags``: fewest lags."""
+
+    tolerance: float = 0.1
+    min_lags: int = 5
+
+
 RULE = """
-autocorrelation of the standardised residuals F - <F>(z) over lags 1-{cfg.max_lag} (fewer for
-short runs) against 95 % white-noise bands; one-sided binomial test of the number of lags
-outside (level 0.05); supported if the test passes and lag 1 is inside its band; not supported
-if the test fails; inconclusive if it passes with lag 1 outside
+pooled autocorrelation of dF/F = (F_(k+1) - F_k) / F_k over the primary sweep's runs (each run's
+steps with {cfg.z_min_D:g} D <= z <= h_s - {top:g} D and F_k > 0, the pool's mean removed), lags 1-{L},
+95 % bootstrap intervals over runs; uncorrelated step-to-step noise on a smooth trend gives -1/2
+at lag 1 and 0 beyond, so lag 1 is expected negative; supported if |ACF| <= {t.tolerance:g} at
+lags 2-{L} and ACF(1) <= {t.tolerance:g}; not supported if a lag 2-{L} has its whole interval
+outside +-{t.tolerance:g}, or lag 1 above +{t.tolerance:g}; inconclusive otherwise or with fewer
+than {t.min_lags} lags. The decomposition F = <F>(z) + slow per-run deviation + step noise is
+reported beside it, not decided: differences do not see the slow part
 """
 
 
+def _vec(x):
+    return np.array([np.nan if v is None else v for v in x], float)
+
+
 class FluctuationsClaim(Claim):
-    """Tested on the autocorrelation of the residuals ``F - <F>(z)``."""
+    """Decided on the paper's quantity dF/F (see the rule)."""
 
     key = "fluctuations"
-    statement = "uncorrelated force fluctuations"
-    paper = "fluctuations seem entirely uncorrelated (Fig. 4)"
-    section, template = "fluctuations", RULE
+    statement = "uncorrelated changes dF/F between consecutive moves"
+    paper = "correlation functions of dF/F essentially trivial: no memory between moves (Fig. 4)"
+    section, template, Thresholds = "step_changes", RULE, FluctuationsThresholds
 
-    def decide(self, fl, res, cfg):
-        a1, b1 = num(fl["acf"][0]), num(fl["band"][0])
-        if not fl["uncorrelated"]:
+    def values(self, cfg):
+        return {"top": 2 + cfg.floor_D, "L": cfg.dff_max_lag}
+
+    def decide(self, s, res, cfg):
+        t = self.thresholds
+        acf, lo, hi = _vec(s["acf"]), _vec(s["ci"][0]), _vec(s["ci"][1])
+        beyond = slice(1, None)
+        if len(acf) < t.min_lags or not np.isfinite(acf).all():
+            verdict = Verdict.INCONCLUSIVE
+        elif (np.any((lo[beyond] > t.tolerance) | (hi[beyond] < -t.tolerance))
+              or lo[0] > t.tolerance):
             verdict = Verdict.NOT_SUPPORTED
-        elif abs(a1) <= b1:
+        elif np.all(np.abs(acf[beyond]) <= t.tolerance) and acf[0] <= t.tolerance:
             verdict = Verdict.SUPPORTED
         else:
             verdict = Verdict.INCONCLUSIVE
-        rc = fl.get("relative_change_acf") or {}
-        meas = (f"residual ACF lag 1 = {fmt(a1)} (band +-{fmt(b1, 4)}), "
-                f"{fl['lags_outside']}/{len(fl['lags'])} lags outside, p = "
-                f"{fmt(num(fl['p_value']), 2)}")
-        if rc.get("acf"):
-            meas += f"; ACF of dF/F at lag 1 = {fmt(num(rc['acf'][0]))}"
-        numbers = {"acf_lag1": a1, "band_lag1": b1, "lags": len(fl["lags"]),
-                   "lags_outside": fl["lags_outside"], "p_value": fl["p_value"],
-                   "relative_change_acf_lag1": rc["acf"][0] if rc.get("acf") else None}
-        return Decision(verdict, meas, f"band +-{fmt(b1, 4)} (95 %, lag 1)", numbers)
+        dec = s.get("decomposition") or {}
+        slow = "; ".join(f"D={D}: slow {fmt(100 * num(d['slow_fraction']), 0)} % of the residual "
+                         f"variance, xi {fmt(num(d['xi_steps']), 0)} steps "
+                         f"({fmt(num(d['xi_z_D']), 1)} D), noise ACF beyond white "
+                         f"<= {fmt(num(d['noise_excess_max']), 2)}" for D, d in dec.items())
+        meas = (f"ACF of dF/F: lag 1 {fmt(acf[0], 3)}, lags 2-{len(acf)} in "
+                f"[{fmt(np.nanmin(acf[beyond]), 3)}, {fmt(np.nanmax(acf[beyond]), 3)}] "
+                f"({s['n_runs']} runs); the mean's own change removed: lag 1 "
+                f"{fmt(num(s['detrended']['acf'][0]), 3)}; decomposition: {slow}")
+        numbers = {"dFF_acf": s["acf"], "dFF_acf_ci": s["ci"], "dFF_band": s["band"],
+                   "lags": s["lags"], "n_runs": s["n_runs"],
+                   "dFF_acf_detrended": s["detrended"]["acf"],
+                   "white_reference": s["reference"],
+                   "decomposition": {D: {k: d[k] for k in ("slow_fraction", "xi_steps", "xi_z_D",
+                                                          "noise_excess_max")}
+                                     for D, d in dec.items()},
+                   "residual_acf_lag1": {D: d["residual_acf"][0] for D, d in dec.items()}}
+        return Decision(verdict, meas,
+                        f"lag 1 {fmt_ci([lo[0], hi[0]], 3)}; white-noise band "
+                        f"+-{fmt(num(s['band'][0]), 4)} (95 %)", numbers)

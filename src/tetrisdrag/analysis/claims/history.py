@@ -20,7 +20,7 @@ class HistoryThresholds:
 RULE = """
 <F> at z/D = {at} from runs started at different depths z0 (fill heights H0; per size, each start
 against the next deeper one), ratio <F>(deeper start) / <F>(start) with 95 % bootstrap intervals
-over runs, in each run's window z >= {zmin:g} D, at least {floor:g} D travelled; supported if every
+over runs, in each run's window z >= {cfg.z_min_D:g} D, at least {cfg.floor_D:g} D travelled; supported if every
 ratio's interval reaches into 1 +- {t.tolerance:g}; partly supported (a steady state: F(z) is
 reached from deep enough starts) if only the deepest pair's intervals all do; not supported if an
 interval of the deepest pair lies outside 1 +- {t.tolerance:g}; inconclusive without a size with
@@ -39,15 +39,13 @@ class HistoryClaim(Claim):
     key = "history"
     statement = "F depends on the depth z alone"
     paper = "F(z): the force as a function of depth (assumed throughout, Fig. 3)"
-    Thresholds = HistoryThresholds
+    section, template, Thresholds = "history_study", RULE, HistoryThresholds
 
-    def rule(self, cfg):
-        return " ".join(RULE.split()).format(at=", ".join(f"{q:g}" for q in cfg.study_at_D),
-                                             zmin=cfg.z_min_D, floor=cfg.floor_D,
-                                             t=self.thresholds)
+    def values(self, cfg):
+        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
 
-    def decide(self, res, cfg):
-        st = (res.get("history_study") or {}).get("variables") or {}
+    def decide(self, sec, res, cfg):
+        st = sec.get("variables") or {}
         z = st.get("z") or {}
         tol = self.thresholds.tolerance
         deepest, earlier, parts, numbers = [], [], [], {}
@@ -77,5 +75,5 @@ class HistoryClaim(Claim):
         else:
             verdict = Verdict.SUPPORTED
         numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D,
-                   "scaling": (res.get("history_study") or {}).get("scaling")}
+                   "scaling": sec.get("scaling")}
         return Decision(verdict, "; ".join(parts), "95 % bootstrap over runs", numbers)

@@ -10,7 +10,7 @@ from .base import Claim, Decision, Verdict
 RULE = """
 diamond, disk and plate of one width 2D+1 at one fill height: <F> = c z^lambda fitted over each
 shape's window, 95 % bootstrap over runs; the shape whose lambda is nearest the experiment's
-{target:g} (a horizontal bar) is named, "within the noise" when another shape's lambda lies inside
+{cfg.experiment_lambda:g} (a horizontal bar) is named, "within the noise" when another shape's lambda lies inside
 its interval
 """
 
@@ -22,13 +22,12 @@ class ShapeClaim(Claim):
     statement = "object shape (diamond, disk, plate) at equal width"
     paper = "the experiment's horizontal bar: lambda ~ 1.6 (Hill, Yeung & Koehler 2005)"
 
-    def rule(self, cfg):
-        return " ".join(RULE.split()).format(target=cfg.experiment_lambda)
+    section, template = "shape", RULE
 
-    def decide(self, res, cfg):
-        s = res.get("shape")
-        if not s:
-            return Decision(Verdict.INCONCLUSIVE)
+    def missing(self):
+        return Decision(Verdict.COMPARISON, detail=": n/a (no runs of several shapes)")
+
+    def decide(self, s, res, cfg):
         cis = np.array(s["exponent_ci"], dtype=object).T
         parts = [f"{name}: lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, c {fmt(num(c), 3)}"
                  for name, lam, ci, c in zip(s["shapes"], s["exponent"], cis, s["prefactor"])]

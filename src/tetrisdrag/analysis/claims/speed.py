@@ -39,20 +39,17 @@ class SpeedClaim(Claim):
     key = "speed"
     statement = "a cap on the relaxation is a finite drive speed"
     paper = "velocity tuned by prematurely stopping the relaxation (future work)"
-    Thresholds = SpeedThresholds
+    section, template, Thresholds = "speed", RULE, SpeedThresholds
 
-    def rule(self, cfg):
-        return " ".join(RULE.split()).format(at=", ".join(f"{q:g}" for q in cfg.study_at_D),
-                                             t=self.thresholds)
+    def values(self, cfg):
+        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
 
-    def decide(self, res, cfg):
-        s = res.get("speed")
-        if not s or -1 not in s["caps"] or len(s["caps"]) < 2:
+    def decide(self, s, res, cfg):
+        if -1 not in s["caps"] or len(s["caps"]) < 2:
             return Decision(Verdict.INCONCLUSIVE)
         tol = self.thresholds.tolerance
         rel = _matrix(s["relative_force"])
-        lo = _matrix([c[0] for c in np.moveaxis(np.array(s["relative_force_ci"], dtype=object), 1, 0)])
-        hi = _matrix([c[1] for c in np.moveaxis(np.array(s["relative_force_ci"], dtype=object), 1, 0)])
+        lo, hi = (_matrix(side) for side in s["relative_force_ci"])
         out = (lo > 1 + tol) | (hi < 1 - tol)
         finite = [i for i, c in enumerate(s["caps"]) if c != -1]
         smallest, largest = finite[0], finite[-1]

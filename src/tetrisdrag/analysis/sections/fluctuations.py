@@ -1,30 +1,15 @@
-"""The fluctuation section: autocorrelation of the residuals and of ``dF/F``."""
+"""The fluctuation section: autocorrelation of the residuals ``F - <F>(z)``.
+
+The paper's quantity, ``dF/F``, and the decomposition of the residuals are
+the ``step_changes`` study (:mod:`.studies`).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..fluctuations import ResidualAutocorrelation, relative_changes
+from ..fluctuations import ResidualAutocorrelation
 from ..windows import in_windows
-
-
-def relative_change_acf(runs, max_lag) -> dict:
-    """Pooled autocorrelation of the relative changes dF/F (the paper's Fig. 4 quantity)."""
-    series = [relative_changes(r.z, r.F)[1] for r in runs]
-    allv = np.concatenate(series)
-    mu = np.nanmean(allv)
-    c0 = np.nanmean((allv - mu) ** 2)
-    acf, band = [], []
-    for lag in range(1, max_lag + 1):
-        s, n = 0.0, 0
-        for d in series:
-            if len(d) > lag:
-                p = (d[:-lag] - mu) * (d[lag:] - mu)
-                s += np.nansum(p)
-                n += int(np.sum(~np.isnan(p)))
-        acf.append(s / n / c0 if n else np.nan)
-        band.append(1.96 / np.sqrt(n) if n else np.nan)
-    return {"acf": acf, "band": band}
 
 
 def _acf(runs, lags, bin_width):
@@ -48,7 +33,7 @@ def fluctuations(ctx) -> dict | None:
     out = {"lags": ra.lags, "acf": ra.acf, "band": ra.band, "n_pairs": ra.n_pairs,
            "uncorrelated": unc, "p_value": p,
            "lags_outside": int(np.sum(np.abs(ra.acf) > ra.band)),
-           "relative_change_acf": relative_change_acf(win, lags), "per_size_lag1": {}}
+           "per_size_lag1": {}}
     for D in ctx.sizes:
         sub = [r for r in win if r.D == D]
         if len(sub) >= 2:

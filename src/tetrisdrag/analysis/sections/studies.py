@@ -1,63 +1,26 @@
-"""The studies of issue 8 as JSON-able sections: one function per claim row.
+"""The studies' sections: one function per claim row beyond the paper's figures.
 
-Each function takes the results files (all of them; it finds its own
-ensemble with :mod:`.designs`) or, for the fluctuations, the primary
-sweep's runs, and returns a dict of plain values, or ``None`` when the
-data hold no such ensemble. The settings are those of a
-:class:`StudyConfig`.
+Each function takes the results files (every finished run of the input,
+of any family: it finds its own ensemble with :mod:`..designs`) or, for
+the fluctuations, the primary sweep's runs, and returns a dict of plain
+values, or ``None`` when the data hold no such ensemble; :func:`studies`
+runs them all on an analysis's context. The settings are those of the analysis's
+:class:`~tetrisdrag.analysis.config.AnalysisConfig`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from .designs import cap_series, drive_series, shape_series, similar_design, start_series
-from .geometry import DriveComparison, ShapeComparison
-from .grouping import runs_by_attr
-from .history import VARIABLES, StartDependence, by_start_depth_D
-from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size
-from .similarity import SizeSpread, start_depths_D
-from .speed import CapResponse
-from .stepnoise import ForceDecomposition, RelativeChangeACF
-
-
-@dataclass(frozen=True)
-class StudyConfig:
-    """The settings of the studies.
-
-    Attributes
-    ----------
-    n_boot, seed : int
-        Bootstrap resamples of runs, and their seed.
-    z_min_D, floor_D, bin_width : float
-        The depth window of every run and the depth bins.
-    dff_max_lag : int
-        Lags ``1..L`` of the ``dF/F`` autocorrelation.
-    slow_lags, noise_lags, noise_smooth : int
-        The decomposition's lags and running-mean width (steps).
-    similar_z_D : tuple of float
-        Depths ``z/D`` of the similar-design collapse (those beyond a size's
-        window are dropped).
-    study_at_D : tuple of float
-        Depths ``z/D`` of the history, speed and geometry comparisons.
-    experiment_lambda : float
-        The experiment's withdrawal exponent the shapes are compared with.
-    """
-
-    n_boot: int = 200
-    seed: int = 0
-    z_min_D: float = Z_MIN_D
-    floor_D: float = FLOOR_D
-    bin_width: float = 2.0
-    dff_max_lag: int = 10
-    slow_lags: int = 60
-    noise_lags: int = 10
-    noise_smooth: int = 9
-    similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
-    study_at_D: tuple = (10.0, 20.0, 40.0)
-    experiment_lambda: float = 1.6
+from ..config import AnalysisConfig
+from ..designs import cap_series, drive_series, shape_series, similar_design, start_series
+from ..geometry import DriveComparison, ShapeComparison
+from ..grouping import runs_by_attr
+from ..history import VARIABLES, StartDependence, by_start_depth_D
+from ..runs import Run, as_runs, by_size
+from ..similarity import SizeSpread, start_depths_D
+from ..speed import CapResponse
+from ..stepnoise import ForceDecomposition, RelativeChangeACF
 
 
 def _acf_dict(a: RelativeChangeACF) -> dict:
@@ -65,20 +28,28 @@ def _acf_dict(a: RelativeChangeACF) -> dict:
             "n_runs": a.n_runs}
 
 
-def step_changes(primary, cfg: StudyConfig) -> dict | None:
-    """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition."""
+def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
+    """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition.
+
+    ``None`` when no run has two steps in the depth window; sizes whose runs
+    are too short for a measure are left out of it.
+    """
     runs = as_runs(primary)
-    if len(runs) < 2:
-        return None
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
               n_boot=cfg.n_boot, seed=cfg.seed)
-    pooled = RelativeChangeACF(**kw).compute(runs)
+    try:
+        pooled = RelativeChangeACF(**kw).compute(runs)
+    except ValueError:
+        return None
     out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled),
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
            "per_size": {}, "decomposition": {}}
     ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
     for D, group in ensembles.items():
-        out["per_size"][str(D)] = _acf_dict(RelativeChangeACF(**kw).compute(group))
+        try:
+            out["per_size"][str(D)] = _acf_dict(RelativeChangeACF(**kw).compute(group))
+        except ValueError:
+            continue
     fd = ForceDecomposition(cfg.slow_lags, cfg.noise_lags, cfg.noise_smooth, cfg.z_min_D,
                             cfg.floor_D).compute([r for g in ensembles.values() for r in g])
     for D, s in fd.sizes.items():
@@ -113,7 +84,7 @@ def _size_spread(runs, cfg, z_D):
     return out
 
 
-def similar_collapse(datasets, cfg: StudyConfig) -> dict | None:
+def similar_collapse(datasets, cfg: AnalysisConfig) -> dict | None:
     """The collapse of the design ``H0 = c D``: spreads, deviations, ``D + d0``."""
     c, dss = similar_design(datasets)
     if c is None:
@@ -135,7 +106,7 @@ def _start_dict(sd: StartDependence) -> dict:
             for D in sd.starts}
 
 
-def history_study(datasets, cfg: StudyConfig) -> dict | None:
+def history_study(datasets, cfg: AnalysisConfig) -> dict | None:
     """``<F>`` from several start depths in each depth variable, and ``f(z/D, z0/D)``."""
     series = start_series(datasets)
     if not series:
@@ -162,8 +133,8 @@ def _fields(obj, names) -> dict:
     return {n: getattr(obj, n) for n in names}
 
 
-def speed_study(datasets, cfg: StudyConfig) -> dict | None:
-    """The response to the relaxation cap ``max_sweeps`` (see :class:`~.speed.CapResponse`)."""
+def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """The response to the relaxation cap ``max_sweeps`` (see :class:`~tetrisdrag.analysis.speed.CapResponse`)."""
     dss = cap_series(datasets)
     if not dss:
         return None
@@ -178,8 +149,8 @@ def speed_study(datasets, cfg: StudyConfig) -> dict | None:
     return out
 
 
-def angle_study(datasets, cfg: StudyConfig) -> dict | None:
-    """Drives at several angles (see :class:`~.geometry.DriveComparison`)."""
+def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Drives at several angles (see :class:`~tetrisdrag.analysis.geometry.DriveComparison`)."""
     dss = drive_series(datasets)
     if not dss:
         return None
@@ -192,8 +163,8 @@ def angle_study(datasets, cfg: StudyConfig) -> dict | None:
     return out
 
 
-def shape_study(datasets, cfg: StudyConfig) -> dict | None:
-    """Shapes at one width (see :class:`~.geometry.ShapeComparison`)."""
+def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Shapes at one width (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
     dss = shape_series(datasets)
     if not dss:
         return None
@@ -203,4 +174,31 @@ def shape_study(datasets, cfg: StudyConfig) -> dict | None:
     out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
                        "prefactor", "distance", "nearest", "separated", "target"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    return out
+
+#: ``(results field, progress label, function of (ctx))``, in the order they run.
+STUDIES = (
+    ("step_changes", "dF/F and the force decomposition",
+     lambda ctx: step_changes(ctx.primary, ctx.cfg)),
+    ("similar", "collapse at H0 = c D", lambda ctx: similar_collapse(_all(ctx), ctx.cfg)),
+    ("history_study", "start depth", lambda ctx: history_study(_all(ctx), ctx.cfg)),
+    ("speed", "relaxation cap", lambda ctx: speed_study(_all(ctx), ctx.cfg)),
+    ("angle", "drive angle", lambda ctx: angle_study(_all(ctx), ctx.cfg)),
+    ("shape", "object shape", lambda ctx: shape_study(_all(ctx), ctx.cfg)),
+)
+
+
+def _all(ctx):
+    return ctx.selection.finished
+
+
+def studies(ctx, say=lambda s: None) -> dict:
+    """``{results field: section}`` of every study (``None`` where its ensemble is missing)."""
+    out = {}
+    for name, label, fn in STUDIES:
+        say(label)
+        out[name] = fn(ctx)
+        if out[name] is None:
+            ctx.notes.append(f"{label}: no such ensemble among the runs; the {name} section is "
+                             f"empty")
     return out

@@ -1,0 +1,109 @@
+"""The rules of the studies' rows: collapse (H0 = c D), history, speed, angle, shape."""
+
+import numpy as np
+
+from tetrisdrag.analysis.claims.collapse import CollapseClaim, CollapseThresholds
+from tetrisdrag.analysis.claims.history import HistoryClaim, HistoryThresholds
+from tetrisdrag.analysis.claims.speed import SpeedClaim
+from tetrisdrag.analysis.config import AnalysisConfig
+
+
+def similar(spread, step_last, eff_spread=None, half=0.01):
+    n = len(spread)
+    out = {"H0_over_D": 50, "sizes": [2, 4, 8], "z_D": [5.0, 10.0, 20.0][:n],
+           "spread": spread, "spread_ci": [[s - half for s in spread], [s + half for s in spread]],
+           "step": [[0.3, d] for d in step_last],
+           "step_ci": [[[0.2, d - half] for d in step_last], [[0.4, d + half] for d in step_last]],
+           "deviation": [[0.3, 0.1, 0.0]] * n, "effective": None}
+    if eff_spread is not None:
+        out["effective"] = {"d0": 1.5, "spread": eff_spread,
+                            "spread_ci": [[s - half for s in eff_spread],
+                                          [s + half for s in eff_spread]]}
+    return out
+
+
+def test_collapse_rule(row):
+    assert row("collapse", similar=similar([0.05, 0.04], [0.02, 0.01])).verdict == "supported"
+    r = row("collapse", similar=similar([0.2, 0.15], [0.05, 0.03]))
+    assert r.verdict == "partly supported (D = 4 and 8 agree)"
+    r = row("collapse", similar=similar([0.2, 0.15], [0.3, 0.2], eff_spread=[0.05, 0.04]))
+    assert r.verdict == "partly supported (with D + d0, d0 = 1.50)"
+    r = row("collapse", similar=similar([0.2, 0.15], [0.3, 0.2]))
+    assert r.verdict == "not supported"
+    assert r.numbers["spread"] == [0.2, 0.15] and r.numbers["H0_over_D"] == 50
+    assert "quality" in r.numbers["fixed_H0"]
+
+
+def test_collapse_rule_text_follows_its_threshold(with_sections):
+    res = with_sections(similar=similar([0.2, 0.15], [0.3, 0.2]))
+    loose = CollapseClaim(CollapseThresholds(spread=0.25))
+    assert loose.row(res).verdict == "supported"
+    assert "below 0.25" in loose.rule(AnalysisConfig())
+    assert "z/D = 5, 10" in CollapseClaim().rule(AnalysisConfig(similar_z_D=(5.0, 10.0)))
+
+
+def starts(ratios, half=0.02):
+    """One size, three starts: ``ratios`` is (n_at, 2), the deepest pair last."""
+    r = np.array(ratios, float)
+    return {"at_D": [10.0, 20.0], "scaling": {}, "variables": {
+        v: {"4": {"H0": [200, 420, 800], "z0_D": [47.0, 100.0, 196.0], "ratio": r.tolist(),
+                  "ratio_ci": [(r - half).tolist(), (r + half).tolist()],
+                  "slope": [0.0, 0.0], "mismatch": [0.1, 0.1], "value": [[1, 1, 1]] * 2,
+                  "value_ci": [[[1, 1, 1]] * 2] * 2}}
+        for v in ("z", "travelled")}}
+
+
+def test_history_rule(row):
+    assert row("history", history_study=starts([[1.0, 1.01], [0.99, 1.0]])).verdict == \
+        "supported"
+    assert row("history", history_study=starts([[1.3, 1.01], [0.8, 1.0]])).verdict == \
+        "partly supported"
+    r = row("history", history_study=starts([[1.0, 0.8], [1.0, 1.0]]))
+    assert r.verdict == "not supported"
+    assert r.numbers["sizes"]["4"]["ratio"][0] == [1.0, 0.8]
+    assert set(r.numbers["sizes"]["4"]["mismatch"]) == {"z", "travelled"}
+
+
+def test_history_tolerance_reads_in_rule_and_verdict(with_sections):
+    res = with_sections(history_study=starts([[1.0, 0.9], [1.0, 1.0]]))
+    assert HistoryClaim().row(res).verdict == "not supported"
+    loose = HistoryClaim(HistoryThresholds(tolerance=0.15))
+    assert loose.row(res).verdict == "supported" and "1 +- 0.15" in loose.rule(AnalysisConfig())
+
+
+def capped(rel, half=0.02):
+    rel = np.array(rel, float)
+    n = len(rel)
+    return {"D": 4, "H0": 200, "caps": [1, 8, -1][-n:], "speed": [1.0, 0.125, 0.0][-n:],
+            "at_D": [10.0, 20.0], "relative_force": rel.tolist(),
+            "relative_force_ci": [(rel - half).tolist(), (rel + half).tolist()],
+            "exponent": [1.0] * n, "exponent_ci": [[0.9] * n, [1.1] * n], "wake_void": [1.0] * n,
+            "heave": [1.0] * n, "capped_fraction": [1.0, 0.5, 0.0][-n:],
+            "sweeps_median": [1, 8, 15][-n:], "sweeps_p90": [1, 8, 27][-n:]}
+
+
+def test_speed_rule(row):
+    assert row("speed", speed=capped([[2.0, 1.2], [1.0, 1.01], [1, 1]])).verdict == "supported"
+    assert row("speed", speed=capped([[2.0, 1.2], [1.3, 1.01], [1, 1]])).verdict == "partly supported"
+    r = row("speed", speed=capped([[1.01, 1.0], [1.0, 1.01], [1, 1]]))
+    assert r.verdict == "not supported" and r.numbers["caps"] == [1, 8, -1]
+    assert SpeedClaim().rule(AnalysisConfig()).count("1 +- 0.05") >= 2
+
+
+def test_angle_and_shape_are_comparisons(row):
+    angle = {"D": 4, "H0": 200, "drives": ["0:1", "1:1", "-1:1"], "angle": [90.0, 45.0, 135.0],
+             "exponent": [1.6, 1.7, 1.7], "exponent_ci": [[1.5, 1.6, 1.6], [1.7, 1.8, 1.8]],
+             "per_row": [10.0, 12.0, 12.1], "per_row_ci": [[9, 11, 11], [11, 13, 13]],
+             "relative_per_row": [1.0, 1.2, 1.21], "path_slope": [0.0, 1.0, -1.0],
+             "mirror": {"1:1": {"mirror": "-1:1", "force_ratio": [1.0, 1.01],
+                                "force_ratio_ci": [[0.97, 0.98], [1.03, 1.04]],
+                                "exponent_difference": 0.0}}}
+    r = row("angle", angle=angle)
+    assert r.verdict == "comparison: mirrored drives agree" and r.numbers["mirror_agree"] == [True]
+    angle["mirror"]["1:1"]["force_ratio_ci"] = [[1.2, 1.2], [1.3, 1.3]]
+    assert row("angle", angle=angle).verdict.endswith("mirrored drives differ (a symmetry is broken)")
+    shape = {"D": 8, "H0": 400, "shapes": ["diamond", "disk", "plate"],
+             "exponent": [1.9, 1.8, 1.62], "exponent_ci": [[1.85, 1.75, 1.55], [1.95, 1.85, 1.7]],
+             "prefactor": [0.1, 0.1, 0.2], "distance": [0.3, 0.2, 0.02], "nearest": "plate",
+             "separated": True, "target": 1.6}
+    assert row("shape", shape=shape).verdict == "comparison: plate nearest 1.6"
