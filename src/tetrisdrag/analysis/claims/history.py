@@ -33,6 +33,12 @@ def _outside(ci, tol):
     return (lo > 1 + tol) | (hi < 1 - tol)
 
 
+def _mean_mismatch(per_size) -> float:
+    """Mean over sizes and pairs of the consecutive starts' rms curve mismatch."""
+    vals = [v for e in per_size.values() for v in e["mismatch"] if v is not None]
+    return float(np.mean(vals)) if vals else float("nan")
+
+
 class HistoryClaim(Claim):
     """Per size, consecutive starts' ratios at fixed depth (see the rule)."""
 
@@ -61,7 +67,8 @@ class HistoryClaim(Claim):
             deepest.append(bool(out[:, last].any()))
             earlier.append(bool(out[:, :last].any()))
             parts.append(f"D={D} (z0/D {', '.join(fmt(num(v), 0) for v in e['z0_D'])}): "
-                         f"ratios {'; '.join(fmt(num(v), 2) for v in ratio[:, last])} (deepest pair)")
+                         f"deepest pair's ratios {', '.join(fmt(num(v), 2) for v in ratio[:, last])}"
+                         f", dln<F>/dln z0 {', '.join(fmt(num(v), 2) for v in e['slope'])}")
             numbers[D] = {"H0": e["H0"], "z0_D": e["z0_D"], "ratio": e["ratio"],
                           "ratio_ci": e["ratio_ci"], "slope_log_z0": e["slope"],
                           "mismatch": {v: (st.get(v) or {}).get(D, {}).get("mismatch")
@@ -74,6 +81,10 @@ class HistoryClaim(Claim):
             verdict = Verdict.PARTLY
         else:
             verdict = Verdict.SUPPORTED
-        numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D,
+        mismatch = {v: _mean_mismatch(e) for v, e in st.items() if e}
+        parts.append("rms mismatch of consecutive starts in " + ", ".join(
+            f"{v} {fmt(m, 2)}" for v, m in sorted(mismatch.items(), key=lambda t: t[1])))
+        numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D, "mismatch_mean": mismatch,
                    "scaling": sec.get("scaling")}
-        return Decision(verdict, "; ".join(parts), "95 % bootstrap over runs", numbers)
+        return Decision(verdict, f"at z/D = {', '.join(f'{q:g}' for q in cfg.study_at_D)}: "
+                        + "; ".join(parts), "95 % bootstrap over runs", numbers)
