@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from .grouping import ForceByGroup, percentile_interval
-from .runs import FLOOR_D, Z_MIN_D
+from .runs import FLOOR_D, Z_MIN_D, select
 
 #: The experiment's withdrawal exponent (Hill, Yeung & Koehler, EPL 72, 137 (2005)).
 EXPERIMENT_LAMBDA = 1.6
@@ -62,12 +62,38 @@ def _sideways(run) -> np.ndarray:
     return (dx + W / 2) % W - W / 2 if W else dx
 
 
+def _rise_sums(runs, width):
+    """Per run and depth bin of ``width`` rows: sums of ``F``, rows risen, ``z`` and steps."""
+    idx = [np.floor(r.z[:-1] / width).astype(np.int64) for r in runs]
+    lo = min(i.min() for i in idx)
+    nb = max(i.max() for i in idx) - lo + 1
+    out = np.zeros((4, len(runs), nb))
+    for row, (i, r) in enumerate(zip(idx, runs)):
+        for k, w in enumerate((r.F[:-1], _rise(r), r.z[:-1], np.ones(len(i)))):
+            out[k, row] = np.bincount(i - lo, weights=np.asarray(w, float), minlength=nb)
+    return out
+
+
+def _per_row_curve(sums, rows=None):
+    """Depth of each bin and the force per row risen there, over the runs ``rows``."""
+    F, dy, z, n = (x.sum(axis=0) for x in (sums if rows is None else sums[:, rows]))
+    ok = (n > 0) & (dy > 0)
+    return z[ok] / n[ok], F[ok] / dy[ok]
+
+
 class DriveComparison:
-    """``<F>(z)``, exponent, force per row risen and path of each drive, one size.
+    """Force per row of vertical progress, its exponent and the path of each drive, one size.
+
+    A slanted drive rises by fewer rows a step than ``0:1`` (and by none in
+    a sideways step), so the force is compared per row risen: in depth bins
+    of ``2 bin_width`` rows, the sum of ``F`` over the rows risen, over all
+    runs of a drive. Straight up it is ``<F> / 2``.
 
     Parameters
     ----------
-    at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width
+    at_D : sequence of float, default (10, 20, 40)
+        Depths ``z / D`` at which the drives are compared.
+    n_boot, ci, seed, z_min_D, floor_D, bin_width
         As for :class:`~tetrisdrag.analysis.grouping.ForceByGroup`.
 
     Attributes
@@ -75,10 +101,12 @@ class DriveComparison:
     drives : list of str
     angle : ndarray
         Degrees above the horizontal.
-    force, force_ci, exponent, exponent_ci : ndarray
-        See :class:`~tetrisdrag.analysis.grouping.ForceByGroup`.
+    force, force_ci : ndarray, shape (n, n_at), (2, n, n_at)
+        Force per row risen at each depth.
+    exponent, exponent_ci : ndarray, shape (n,), (2, n)
+        ``lambda`` of the force per row risen ``~ z^lambda`` over the window.
     per_row, per_row_ci : ndarray, shape (n,), (2, n)
-        Force per row of vertical progress in the window, mean over runs.
+        Force per row risen over the whole window.
     relative_per_row : ndarray
         ``per_row`` over the straight-up drive's (NaN without ``0:1``).
     path_slope : ndarray
@@ -92,35 +120,54 @@ class DriveComparison:
 
     def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
                  floor_D=FLOOR_D, bin_width=2.0):
-        self._fg = ForceByGroup(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width)
+        self.at_D = np.asarray(at_D, float)
+        self.n_boot, self.ci, self.seed = n_boot, ci, seed
+        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
 
     def compute(self, groups: dict) -> "DriveComparison":
         """``groups``: ``{"a:b": runs}`` of one size; returns self."""
-        fg = self._fg.compute(groups)
-        self.drives, self.D = [str(d) for d in fg.labels], fg.D
+        sizes = {r.D for runs in groups.values() for r in runs}
+        if len(sizes) != 1:
+            raise ValueError(f"compare drives at one size, got D = {sorted(sizes)}")
+        self.D = sizes.pop()
+        self.drives = [str(d) for d in groups]
         self.angle = np.array([drive_angle(d) for d in self.drives])
-        self.force, self.force_ci = fg.force, fg.force_ci
-        self.exponent, self.exponent_ci = fg.exponent, fg.exponent_ci
-        per = [self._per_row(runs, i) for i, runs in enumerate(fg.runs)]
-        self.per_row = np.array([p[0] for p in per])
-        self.per_row_ci = np.array([p[1] for p in per]).T
+        runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]
+                for d in groups]
+        parts = [self._one(rs, i) for i, rs in enumerate(runs)]
+        for k, name in enumerate(("force", "force_ci", "exponent", "exponent_ci", "per_row",
+                                  "per_row_ci")):
+            vals = np.array([p[k] for p in parts])
+            setattr(self, name, np.moveaxis(vals, 0, 1) if name.endswith("_ci") else vals)
         up = [i for i, d in enumerate(self.drives) if parse_drive(d)[0] == 0]
         self.relative_per_row = self.per_row / self.per_row[up[0]] if up else \
             np.full_like(self.per_row, np.nan)
-        self.path_slope = np.array([self._slope(runs) for runs in fg.runs])
-        self.mirror = self._mirrors(fg)
+        self.path_slope = np.array([self._slope(rs) for rs in runs])
+        self.mirror = self._mirrors()
         return self
 
-    def _per_row(self, runs, i):
-        F = np.array([float(np.sum(r.F[:-1])) for r in runs])
-        dy = np.array([float(np.sum(_rise(r))) for r in runs])
-        rng = np.random.default_rng(self._fg.seed + i)
+    def _one(self, runs, i):
+        if not runs:
+            raise ValueError(f"drive {self.drives[i]} has no step in the depth window")
+        sums = _rise_sums(runs, 2 * self.bin_width)
+        v = self.at_D * self.D
+        lo = self.z_min_D * self.D
+
+        def measure(rows):
+            z, f = _per_row_curve(sums, rows)
+            at = np.interp(v, z, f, left=np.nan, right=np.nan) if len(z) > 1 else v * np.nan
+            fit = (z >= lo) & (f > 0)
+            lam = np.polyfit(np.log(z[fit]), np.log(f[fit]), 1)[0] if fit.sum() >= 2 else np.nan
+            whole = sums[0].sum() / sums[1].sum() if rows is None else \
+                sums[0][rows].sum() / sums[1][rows].sum()
+            return at, lam, whole
+
+        rng = np.random.default_rng(self.seed + i)
         n = len(runs)
-        boot = []
-        for _ in range(self._fg.n_boot):
-            rows = rng.integers(n, size=n)
-            boot.append(np.mean(F[rows] / dy[rows]))
-        return float(np.mean(F / dy)), percentile_interval(np.array(boot), self._fg.ci)
+        boot = [measure(rng.integers(n, size=n)) for _ in range(self.n_boot)]
+        at, lam, whole = measure(None)
+        ci = [percentile_interval(np.array([b[k] for b in boot]), self.ci) for k in range(3)]
+        return at, ci[0], lam, ci[1], whole, ci[2]
 
     @staticmethod
     def _slope(runs):
@@ -128,7 +175,7 @@ class DriveComparison:
             return np.nan
         return float(sum(np.sum(_sideways(r)) for r in runs) / sum(np.sum(_rise(r)) for r in runs))
 
-    def _mirrors(self, fg):
+    def _mirrors(self):
         out = {}
         index = {parse_drive(d): i for i, d in enumerate(self.drives)}
         for (a, b), i in index.items():
@@ -136,9 +183,9 @@ class DriveComparison:
             if a > 0 and j is not None:
                 out[self.drives[i]] = {
                     "mirror": self.drives[j],
-                    "force_ratio": fg.force[j] / fg.force[i],
-                    "force_ratio_ci": fg.force_ci[:, j] / fg.force[i],
-                    "exponent_difference": float(fg.exponent[j] - fg.exponent[i]),
+                    "force_ratio": self.force[j] / self.force[i],
+                    "force_ratio_ci": self.force_ci[:, j] / self.force[i],
+                    "exponent_difference": float(self.exponent[j] - self.exponent[i]),
                 }
         return out
 
