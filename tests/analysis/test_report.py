@@ -106,6 +106,19 @@ def test_deep_window_from_the_two_tallest_fill_heights(tmp_path):
     json.dumps(res.to_dict(), allow_nan=False)
 
 
+def test_a_shorter_fill_height_is_compared_but_does_not_set_the_window(tmp_path):
+    """Only a taller start checks the primary's window: a shorter one parts from it where
+    its own start at the floor is (the design H0 = c D puts such runs beside the primary)."""
+    for H0, seeds in ((40, 4), (30, 3)):
+        for seed in range(seeds):
+            run_to_file(RunSpec(Params(W=64, H0=H0, D=2, seed=seed)),
+                        tmp_path / f"H0{H0}_s{seed}.nc")
+    res = analyze(load_results(tmp_path), n_boot=10, n_boot_exponents=2)
+    assert res.ensemble["primary_H0"] == 40 and set(res.history["2"]["comparisons"]) == {"30"}
+    w = res.ensemble["window"]["2"]
+    assert not w["history_checked"] and w["z"] == w["default_z"]
+
+
 def test_plain():
     assert plain({1: np.float64("nan"), "a": (np.int32(2), np.array([1.5, np.inf]))}) == \
         {"1": None, "a": [2, [1.5, None]]}

@@ -41,8 +41,11 @@ def _size_entry(ctx, D, per_h, runs_of):
              "curves": {str(h0): curve_dict(base)}, "comparisons": {}}
     # Each fill height is checked against the next taller one: the primary's
     # window comes from that comparison alone (a much taller start parts from
-    # it near the surface, where its heave piles up, and would say little).
-    neighbour = min((h for h in per_h if h > h0), default=max(per_h))
+    # it near the surface, where its heave piles up, and would say little; a
+    # shorter one parts from it where its own start at the floor is, which says
+    # nothing about the primary's). Without a taller one the window stays the
+    # default, not checked.
+    neighbour = min((h for h in per_h if h > h0), default=None)
     windows = []
     for h in sorted(per_h):
         runs_h = [Run.from_dataset(ds) for ds in per_h[h]]
@@ -55,7 +58,7 @@ def _size_entry(ctx, D, per_h, runs_of):
         if h == neighbour:
             windows.append(window)
         entry["comparisons"][str(h)] = cmp
-    if entry["comparisons"]:
+    if windows:
         ctx.checked[D] = True
         ok = windows and all(w is not None for w in windows)
         lo = max(w[0] for w in windows) if ok else None
