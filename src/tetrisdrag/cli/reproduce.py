@@ -26,9 +26,10 @@ def add_parser(subparsers):
         description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
                     "them, draw the figures and write OUT/report.md with the claims table, "
                     "parameters, seeds, runtime and versions. Without --quick: the full "
-                    "ensemble (31 minutes on 2 cores here; the quick report states the estimate).")
+                    "ensemble (sized for about an hour on 2 cores, not yet timed with the "
+                    "studies; the quick report states the estimate).")
     p.add_argument("--quick", action="store_true",
-                   help="the quick ensemble (under 10 minutes on 2 cores)")
+                   help="the quick ensemble (sized for 8 minutes on 2 idle cores)")
     p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
     p.add_argument("-o", "--output", metavar="OUT", default="report",
                    help="the report's directory (default report/)")
