@@ -40,27 +40,43 @@ class CheckpointError(TetrisError):
 def save_checkpoint(sim: Simulation, path) -> Path:
     """Write ``sim``'s whole state to ``path`` (HDF5), atomically."""
     path = Path(path)
+    attrs, data, records, observers = memory_checkpoint(sim)
+    with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL, **attrs)
+        for name, arr in data.items():
+            f.create_dataset(name, data=arr, compression="gzip")
+        rec = f.create_group("records")
+        for name, arr in records.items():
+            rec.create_dataset(name, data=arr)
+        obs = f.create_group("observers")
+        for i, (name, state) in enumerate(observers):
+            g = obs.create_group(f"{i}")
+            g.attrs["class"] = name
+            for key, value in state.items():
+                g.create_dataset(key, data=np.asarray(value))
+    return path
+
+
+def memory_checkpoint(sim: Simulation) -> tuple:
+    """What :func:`save_checkpoint` writes, as ``(attrs, data, records, observers)`` in memory.
+
+    :func:`restore_memory_checkpoint` turns it back into a Simulation that
+    continues bit for bit (a viewer seeks with these, without touching the disk).
+    """
     if sim.settled is None:
         raise ValueError("checkpoint a settled simulation: call settle() first")
     st = sim.state
-    with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
-        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
-                       params=json.dumps(sim.params.as_dict()), engine=sim.engine_name,
-                       check=sim.check, rng_state=rng_state_json(sim.rng), yc=st.yc,
-                       finished=sim.finished,
-                       settled=json.dumps(sim.settled.__dict__))
-        for name in ("x", "y", "s", "last_cluster", "last_moved"):
-            f.create_dataset(name, data=getattr(st, name), compression="gzip")
-        rec = f.create_group("records")
-        for name, arr in sim.records.as_arrays().items():
-            rec.create_dataset(name, data=arr)
-        obs = f.create_group("observers")
-        for i, o in enumerate(sim.observers):
-            g = obs.create_group(f"{i}")
-            g.attrs["class"] = type(o).__name__
-            for key, value in o.state_dict().items():
-                g.create_dataset(key, data=np.asarray(value))
-    return path
+    attrs = dict(params=json.dumps(sim.params.as_dict()), engine=sim.engine_name,
+                 check=sim.check, rng_state=rng_state_json(sim.rng), yc=st.yc,
+                 finished=sim.finished, settled=json.dumps(sim.settled.__dict__))
+    data = {name: getattr(st, name) for name in ("x", "y", "s", "last_cluster", "last_moved")}
+    observers = [(type(o).__name__, o.state_dict()) for o in sim.observers]
+    return attrs, data, sim.records.as_arrays(), observers
+
+
+def restore_memory_checkpoint(saved: tuple, check: bool | None = None) -> Simulation:
+    """The Simulation saved by :func:`memory_checkpoint` (not re-checked: it never left memory)."""
+    return _rebuild(*saved, check)
 
 
 def _rebuild_observer(name: str, state: dict):
