@@ -139,6 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.set_defaults(func=cmd_bench)
 
     # These modules import UserError from here, so they are imported last.
+    from .animate_cli import add_animate_parser
     from .figures_cli import add_figures_parser
     from .report_cli import add_analyze_parser, add_reproduce_parser
     from .sweep_cli import add_sweep_parser
@@ -146,6 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_figures_parser(sub)
     add_analyze_parser(sub)
     add_reproduce_parser(sub)
+    add_animate_parser(sub)
+    from .viewer.cli import add_view_parser
+    add_view_parser(sub)
     return top
 
 

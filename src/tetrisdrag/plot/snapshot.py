@@ -265,15 +265,23 @@ def _segments(state, code, window):
 
 
 def _raster(grid, window):
-    """RGB image: pixel ``[j, j+1]`` of column ``x`` belongs to the one site of that
-    column at ``y = j`` or ``j + 1``, whose 1 x 2 cell ``[y-1, y+1]`` holds it."""
+    """RGB image of :func:`raster_codes`."""
+    return _PALETTE[raster_codes(grid, window)]
+
+
+def raster_codes(grid, window):
+    """The site grid's codes as an image, row ``0`` at the bottom.
+
+    Pixel ``[j, j+1]`` of column ``x`` belongs to the one site of that column at
+    ``y = j`` or ``j + 1``, whose 1 x 2 cell ``[y-1, y+1]`` holds it; the image
+    spans ``[x0 - 1/2, x1 - 1/2] x [y0 - 1, y1]`` in lattice coordinates.
+    """
     x0, x1, y0, y1 = window
     H, W = grid.shape
     j = np.arange(y0 - 1, y1, dtype=np.int32)[:, None]
     x = np.arange(x0, x1, dtype=np.int32)[None, :]
     y = j + ((x + j) & 1)
-    codes = np.where((y >= 0) & (y < H), grid[np.clip(y, 0, H - 1), x % W], _FREE)
-    return _PALETTE[codes]
+    return np.where((y >= 0) & (y < H), grid[np.clip(y, 0, H - 1), x % W], _FREE)
 
 
 def _voids(grid, window):

@@ -1,0 +1,106 @@
+"""Where ``animate`` and ``view`` get their run: parameters on the command line, or a results file.
+
+Either way the run is re-made from its parameters and seed (a
+:class:`~tetrisdrag.replay.Replay`); a results file adds what was recorded
+in it (tracer tracks) and is checked against the re-run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .cli import PARAM_KEYS, RUN_DEFAULTS, UserError, _int_or_none, _params
+from .model import TetrisError
+from .progress import progress_bar
+from .replay import CHECKPOINT_EVERY, Replay
+
+
+@dataclass
+class Run:
+    """A replayed run, what its file recorded, and a label for titles."""
+
+    replay: Replay
+    tracks: tuple | None
+    label: str
+
+
+def add_run_arguments(p, *, positional: bool):
+    """The model parameters and the results file a run can come from."""
+    g = p.add_argument_group("the run: its parameters (MODEL.md section 3) or a results file")
+    if positional:
+        g.add_argument("results", nargs="?", metavar="RUN.nc",
+                       help="a results file (tetrisdrag run); its run is re-made from its "
+                            "parameters and seed")
+    else:
+        g.add_argument("--from", dest="results", metavar="RUN.nc",
+                       help="a results file (tetrisdrag run); its run is re-made from its "
+                            "parameters and seed")
+    g.add_argument("--W", type=int, help="lattice width, even (default %d)" % RUN_DEFAULTS["W"])
+    g.add_argument("--H", type=int, help="lattice height (default: H0 + 4D + 16 + H0//4)")
+    g.add_argument("--H0", type=int, help="fill rows (default %d)" % RUN_DEFAULTS["H0"])
+    g.add_argument("--D", type=int, help="object size (default %d)" % RUN_DEFAULTS["D"])
+    g.add_argument("--seed", type=int, help="seed of the generator (default 0)")
+    g.add_argument("--p-right", dest="p_right", type=float, help="P(dimer leans right), default 0.5")
+    g.add_argument("--max-sweeps", dest="max_sweeps", type=_int_or_none,
+                   help="sweep cap per step's relaxation; default none")
+    g.add_argument("--steps", type=_int_or_none, help="stop after this many steps (default none)")
+
+
+def load_run(args, *, every: int | None = CHECKPOINT_EVERY, need_tracks=False,
+             quiet=False) -> Run:
+    """Re-make the run that ``args`` names; UserError if it cannot give what is asked."""
+    given = [k for k in PARAM_KEYS if getattr(args, k, None) is not None]
+    if args.results is not None:
+        if given:
+            raise UserError(f"{args.results} fixes the parameters; drop "
+                            f"{', '.join('--' + k.replace('_', '-') for k in given)}")
+        return _from_file(args.results, every, need_tracks, quiet)
+    if need_tracks:
+        raise UserError("the tracers colour mode needs tracer tracks: pass a results file "
+                        "made with tetrisdrag run --tracers NXxNY, or choose another --color")
+    params = _params({k: getattr(args, k) for k in PARAM_KEYS}, RUN_DEFAULTS)
+    replay = _replay(params, every, quiet)
+    return Run(replay, None, _label(params))
+
+
+def _from_file(path, every, need_tracks, quiet) -> Run:
+    from .io import params_from_results, read_results
+    ds = read_results(path)
+    tracks = None
+    if need_tracks:
+        if "tracer_x" not in ds or ds["tracer_x"].shape[1] == 0:
+            raise UserError(f"{path} has no tracer tracks, which the tracers colour mode "
+                            f"needs; rerun with tetrisdrag run --tracers NXxNY, or choose "
+                            f"another --color")
+        tracks = (ds["tracer_x"].values.astype(np.int64), ds["tracer_y"].values.astype(np.int64))
+    try:
+        params = params_from_results(ds)
+    except TetrisError as e:
+        raise UserError(f"{path}: its parameters are not valid here ({e})") from None
+    replay = _replay(params, every, quiet)
+    F = ds["F"].values
+    if len(F) != replay.n_steps or not np.array_equal(F, replay.records["F"]):
+        raise UserError(f"{path}: re-running its parameters and seed does not give its "
+                        f"records (written by another version of the model?); remake it "
+                        f"with this tetrisdrag's run")
+    return Run(replay, tracks, _label(params))
+
+
+def _replay(params, every, quiet):
+    bar = progress_bar(None, "re-running the withdrawal", quiet=quiet)
+    last = [0]
+
+    def progress(k):
+        bar.update(k - last[0])
+        last[0] = k
+
+    try:
+        return Replay(params, every=every, progress=progress)
+    finally:
+        bar.close()
+
+
+def _label(p) -> str:
+    return f"W={p.W} H0={p.H0} D={p.D} seed={p.seed}"

@@ -1,0 +1,120 @@
+"""The ``tetrisdrag view`` subcommand: explore one run in the browser.
+
+Examples
+--------
+.. code-block:: console
+
+    $ tetrisdrag view run.nc                      # serves on 127.0.0.1, opens the browser
+    $ tetrisdrag view --W 1024 --H0 400 --D 16 --no-browser --port 5006
+    $ tetrisdrag view run.nc --export view.html --stride 4 --crop auto
+"""
+
+from __future__ import annotations
+
+import sys
+import webbrowser
+
+from ..cli import UserError
+from ..plot.frames import MODES
+from ..replay import CHECKPOINT_EVERY
+from ..run_source import add_run_arguments, load_run
+
+LOOPBACK = "127.0.0.1"
+
+
+def add_view_parser(subparsers):
+    """Add ``view`` to the ``tetrisdrag`` subcommands."""
+    p = subparsers.add_parser(
+        "view", help="explore one run in the browser (or --export a self-contained page)",
+        description="Re-run a withdrawal and serve a page to explore it: a step slider, "
+                    "play/pause, the bed at any zoom, colour modes, the force and the wake "
+                    "void against z, a dimer's history under the mouse. Serves on "
+                    f"{LOOPBACK} only unless --host is given.")
+    add_run_arguments(p, positional=True)
+    p.add_argument("--color", default="lifted", metavar="MODE",
+                   help=f"first colour mode: {', '.join(MODES)} (default lifted)")
+    p.add_argument("--host", default=LOOPBACK,
+                   help=f"address to listen on (default {LOOPBACK}: this machine only)")
+    p.add_argument("--port", type=int, default=0, help="port (default 0: a free one)")
+    p.add_argument("--no-browser", dest="no_browser", action="store_true",
+                   help="print the URL, do not open a browser")
+    p.add_argument("--checkpoint-every", dest="every", type=int, default=CHECKPOINT_EVERY,
+                   metavar="N", help=f"in-memory checkpoints every N steps (default "
+                                     f"{CHECKPOINT_EVERY}): seeks step at most N times")
+    e = p.add_argument_group("export instead of serving")
+    e.add_argument("--export", metavar="PAGE.html",
+                   help="write one self-contained HTML file (data embedded, at most ~50 MB)")
+    e.add_argument("--stride", type=int, default=1, metavar="N",
+                   help="--export: a frame every N steps (default 1)")
+    e.add_argument("--crop", default="auto",
+                   help="--export: 'auto' (follows the object), 'full', or x0,x1,y0,y1")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(func=cmd_view)
+
+
+def cmd_view(args) -> int:
+    from ..plot import frames
+    try:
+        frames.check_mode(args.color)
+        crop = frames.parse_crop(args.crop)
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    if args.every < 1:
+        raise UserError(f"--checkpoint-every must be >= 1, got {args.every}")
+    if args.export is None and not 0 <= args.port <= 65535:
+        raise UserError(f"--port must be in 0..65535, got {args.port}")
+    run = load_run(args, every=args.every, need_tracks=args.color == "tracers",
+                   quiet=args.quiet)
+    if run.replay.n_steps == 0:
+        raise UserError("the run has no steps to view; drop --steps 0")
+    if args.export is not None:
+        return _export(run, args, crop)
+    return _serve(run, args)
+
+
+def _export(run, args, crop) -> int:
+    from ..progress import progress_bar
+    from .export import export_html, export_steps
+    if not args.export.lower().endswith((".html", ".htm")):
+        raise UserError(f"--export {args.export}: the page must end in .html")
+    try:
+        n = len(export_steps(run.replay.n_steps, args.stride))
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    bar = progress_bar(n, "frames", quiet=args.quiet, unit="frame")
+    try:
+        out = export_html(run, args.export, stride=args.stride, crop=crop, mode=args.color,
+                          progress=lambda i: bar.update(i - bar.n))
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    finally:
+        bar.close()
+    print(f"wrote {args.export} ({out['frames']} frames, {out['bytes'] / 2**20:.1f} MB, "
+          f"{run.label})")
+    return 0
+
+
+def _serve(run, args) -> int:
+    from .server import make_server
+    if args.host != LOOPBACK:
+        print(f"tetrisdrag: warning: --host {args.host}: the viewer is reachable from other "
+              f"machines, with no password; use it only on a network you trust",
+              file=sys.stderr)
+    try:
+        server = make_server(run, mode=args.color, host=args.host, port=args.port)
+    except OSError as e:
+        raise UserError(f"cannot listen on {args.host}:{args.port} ({e.strerror or e}); "
+                        f"pass another --port, or --port 0 for a free one") from None
+    host = f"[{args.host}]" if ":" in args.host else args.host
+    url = f"http://{host}:{server.port}/"
+    server.start()
+    print(f"tetrisdrag view: serving {run.label} at {url} (Ctrl-C to stop)", flush=True)
+    if not args.no_browser:
+        server.io_loop.add_callback(webbrowser.open, url)
+    try:
+        server.io_loop.start()
+    except KeyboardInterrupt:
+        print("tetrisdrag view: stopped", file=sys.stderr)
+    finally:
+        server.stop()
+    return 0
