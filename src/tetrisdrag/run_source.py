@@ -60,7 +60,7 @@ def load_run(args, *, every: int | None = CHECKPOINT_EVERY, need_tracks=False,
     if need_tracks:
         raise UserError("the tracers colour mode needs tracer tracks: pass a results file "
                         "made with tetrisdrag run --tracers NXxNY, or choose another --color")
-    params = _params({k: getattr(args, k) for k in PARAM_KEYS}, RUN_DEFAULTS)
+    params = _params({k: getattr(args, k) for k in given}, RUN_DEFAULTS)
     replay = _replay(params, every, quiet)
     return Run(replay, None, _label(params))
 

@@ -115,3 +115,19 @@ def bed_pixels(driver):
 
 def console_errors(driver):
     return [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+def hover(driver, x, y):
+    """Move the mouse over lattice point ``(x, y)`` of the bed (from one pixel beside it)."""
+    from selenium.webdriver.common.actions.action_builder import ActionBuilder
+    g = driver.execute_script(_GEOMETRY_JS)
+    px = int(g["left"] + g["x0"] + x * (g["x1"] - g["x0"]))
+    py = int(g["top"] + g["y0"] + y * (g["y1"] - g["y0"]))
+    builder = ActionBuilder(driver)
+    builder.pointer_action.move_to_location(px - 1, py)
+    builder.pointer_action.move_to_location(px, py)
+    builder.perform()
+
+
+def model_text(driver, name) -> str:
+    return driver.execute_script(f"return Bokeh.documents[0].get_model_by_name('{name}').text")

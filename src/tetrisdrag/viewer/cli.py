@@ -11,6 +11,7 @@ Examples
 
 from __future__ import annotations
 
+import socket
 import sys
 import webbrowser
 
@@ -59,10 +60,16 @@ def cmd_view(args) -> int:
         crop = frames.parse_crop(args.crop)
     except ValueError as e:
         raise UserError(str(e)) from None
+    if args.stride < 1:
+        raise UserError(f"--stride must be >= 1, got {args.stride}")
+    if args.export is not None and not args.export.lower().endswith((".html", ".htm")):
+        raise UserError(f"--export {args.export}: the page must end in .html")
     if args.every < 1:
         raise UserError(f"--checkpoint-every must be >= 1, got {args.every}")
     if args.export is None and not 0 <= args.port <= 65535:
         raise UserError(f"--port must be in 0..65535, got {args.port}")
+    if args.export is None:
+        _check_listen(args.host, args.port)  # before the re-run, which may take a while
     run = load_run(args, every=args.every, need_tracks=args.color == "tracers",
                    quiet=args.quiet)
     if run.replay.n_steps == 0:
@@ -75,12 +82,7 @@ def cmd_view(args) -> int:
 def _export(run, args, crop) -> int:
     from ..progress import progress_bar
     from .export import export_html, export_steps
-    if not args.export.lower().endswith((".html", ".htm")):
-        raise UserError(f"--export {args.export}: the page must end in .html")
-    try:
-        n = len(export_steps(run.replay.n_steps, args.stride))
-    except ValueError as e:
-        raise UserError(str(e)) from None
+    n = len(export_steps(run.replay.n_steps, args.stride))
     bar = progress_bar(n, "frames", quiet=args.quiet, unit="frame")
     try:
         out = export_html(run, args.export, stride=args.stride, crop=crop, mode=args.color,
@@ -94,17 +96,30 @@ def _export(run, args, crop) -> int:
     return 0
 
 
-def _serve(run, args) -> int:
-    from .server import make_server
-    if args.host != LOOPBACK:
-        print(f"tetrisdrag: warning: --host {args.host}: the viewer is reachable from other "
+def _check_listen(host, port):
+    """Warn about a host other machines reach; UserError if ``host:port`` cannot be bound."""
+    if host != LOOPBACK:
+        print(f"tetrisdrag: warning: --host {host}: the viewer may be reachable from other "
               f"machines, with no password; use it only on a network you trust",
               file=sys.stderr)
     try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+            s.bind((host, port))
+    except OSError as e:
+        raise UserError(_listen_error(host, port, e)) from None
+
+
+def _listen_error(host, port, e) -> str:
+    return (f"cannot listen on {host}:{port} ({e.strerror or e}); pass another --port, or "
+            f"--port 0 for a free one")
+
+
+def _serve(run, args) -> int:
+    from .server import make_server
+    try:
         server = make_server(run, mode=args.color, host=args.host, port=args.port)
     except OSError as e:
-        raise UserError(f"cannot listen on {args.host}:{args.port} ({e.strerror or e}); "
-                        f"pass another --port, or --port 0 for a free one") from None
+        raise UserError(_listen_error(args.host, args.port, e)) from None
     host = f"[{args.host}]" if ":" in args.host else args.host
     url = f"http://{host}:{server.port}/"
     server.start()
