@@ -14,8 +14,7 @@ import sys
 from pathlib import Path
 
 from .cli import UserError
-from .plot.frames import MODES
-from .run_source import add_run_arguments, load_run
+from .run_source import COLOR_MODES, add_run_arguments, load_run
 
 
 def add_animate_parser(subparsers):
@@ -33,7 +32,7 @@ def add_animate_parser(subparsers):
     p.add_argument("--scale", type=int, metavar="PX", help="pixels per lattice column and row "
                    "(default: the bed about 720 px wide)")
     p.add_argument("--color", default="lifted", metavar="MODE",
-                   help=f"colour mode: {', '.join(MODES)} (default lifted)")
+                   help=f"colour mode: {COLOR_MODES} (default lifted)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_animate)
 

@@ -28,6 +28,10 @@ from .simulation import Simulation, State
 #: Steps between in-memory checkpoints: a seek steps at most this many times.
 CHECKPOINT_EVERY = 25
 
+#: A checkpoint also follows this many processed dimers (lifted + moved) since the last:
+#: where steps are heavy (deep in a big bed) a seek then costs a fraction of a second.
+CHECKPOINT_WORK = 3_000_000
+
 
 @dataclass(frozen=True)
 class Frame:
@@ -56,7 +60,8 @@ class Replay:
     ----------
     params : Params
     every : int or None
-        Keep a checkpoint every ``every`` steps (``None``: only the settled
+        Keep a checkpoint every ``every`` steps, and sooner after
+        :data:`CHECKPOINT_WORK` processed dimers (``None``: only the settled
         bed, for pictures taken in order, which never seek back).
     engine : {"fast", "reference"}
     progress : callable, optional
@@ -93,15 +98,18 @@ class Replay:
         self._checkpoints = {0: self._live.checkpoint()}
         self.top = max(int(st.y.max()) + 2, st.yc + params.D + 1)
         self.reach, self.error = 0, None
+        since, work = 0, 0
         while not sim.finished:
             try:
-                self._live.step()
+                rec = self._live.step()
             except LatticeOverflow as e:
                 self.error = e
                 break
             self._note_extent(sim)
-            if every is not None and sim.k % every == 0:
+            since, work = since + 1, work + rec.F + rec.moves
+            if every is not None and (since >= every or work >= CHECKPOINT_WORK):
                 self._checkpoints[sim.k] = self._live.checkpoint()
+                since, work = 0, 0
             if progress is not None:
                 progress(sim.k)
         self.n_steps = sim.k
@@ -140,10 +148,11 @@ class _Live:
         self.sim, self.n_lifted, self.n_moved = sim, n_lifted, n_moved
 
     def step(self):
-        self.sim.step()
-        # uint16 counts saturate far beyond any run's steps (a step lifts a dimer once).
+        rec = self.sim.step()
+        # uint16 counts hold 65535 steps, more than any lattice this fits in memory allows.
         self.n_lifted[self.sim.last_cluster] += 1
         self.n_moved[self.sim.last_moved] += 1
+        return rec
 
     def checkpoint(self):
         attrs, data, records, _ = memory_checkpoint(self.sim)

@@ -8,13 +8,19 @@ in it (tracer tracks) and is checked against the re-run.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .cli import PARAM_KEYS, RUN_DEFAULTS, UserError, _int_or_none, _params
 from .model import TetrisError
-from .progress import progress_bar
-from .replay import CHECKPOINT_EVERY, Replay
+
+if TYPE_CHECKING:
+    from .replay import Replay
+
+#: The colour modes of :mod:`tetrisdrag.plot.frames`, for the commands' help (a test keeps
+#: the two equal; importing frames would load matplotlib whenever the CLI starts).
+COLOR_MODES = "lifted, orientation, displacement, tracers"
 
 
 @dataclass
@@ -48,8 +54,7 @@ def add_run_arguments(p, *, positional: bool):
     g.add_argument("--steps", type=_int_or_none, help="stop after this many steps (default none)")
 
 
-def load_run(args, *, every: int | None = CHECKPOINT_EVERY, need_tracks=False,
-             quiet=False) -> Run:
+def load_run(args, *, every: int | None, need_tracks=False, quiet=False) -> Run:
     """Re-make the run that ``args`` names; UserError if it cannot give what is asked."""
     given = [k for k in PARAM_KEYS if getattr(args, k, None) is not None]
     if args.results is not None:
@@ -89,6 +94,8 @@ def _from_file(path, every, need_tracks, quiet) -> Run:
 
 
 def _replay(params, every, quiet):
+    from .progress import progress_bar
+    from .replay import Replay
     bar = progress_bar(None, "re-running the withdrawal", quiet=quiet)
     last = [0]
 

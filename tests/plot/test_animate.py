@@ -89,3 +89,8 @@ def test_animate_command(tmp_path, capsys):
     assert main(["animate", "--W", "64", "--H0", "40", "--D", "4", "-o",
                  str(tmp_path / "none" / "x.gif")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_the_commands_list_the_colour_modes():
+    from tetrisdrag.run_source import COLOR_MODES
+    assert COLOR_MODES.split(", ") == list(fr.MODES)

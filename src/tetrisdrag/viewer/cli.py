@@ -16,9 +16,7 @@ import sys
 import webbrowser
 
 from ..cli import UserError
-from ..plot.frames import MODES
-from ..replay import CHECKPOINT_EVERY
-from ..run_source import add_run_arguments, load_run
+from ..run_source import COLOR_MODES, add_run_arguments, load_run
 
 LOOPBACK = "127.0.0.1"
 
@@ -33,15 +31,15 @@ def add_view_parser(subparsers):
                     f"{LOOPBACK} only unless --host is given.")
     add_run_arguments(p, positional=True)
     p.add_argument("--color", default="lifted", metavar="MODE",
-                   help=f"first colour mode: {', '.join(MODES)} (default lifted)")
+                   help=f"first colour mode: {COLOR_MODES} (default lifted)")
     p.add_argument("--host", default=LOOPBACK,
                    help=f"address to listen on (default {LOOPBACK}: this machine only)")
     p.add_argument("--port", type=int, default=0, help="port (default 0: a free one)")
     p.add_argument("--no-browser", dest="no_browser", action="store_true",
                    help="print the URL, do not open a browser")
-    p.add_argument("--checkpoint-every", dest="every", type=int, default=CHECKPOINT_EVERY,
-                   metavar="N", help=f"in-memory checkpoints every N steps (default "
-                                     f"{CHECKPOINT_EVERY}): seeks step at most N times")
+    p.add_argument("--checkpoint-every", dest="every", type=int, metavar="N",
+                   help="in-memory checkpoints every N steps (default 25): a seek steps at "
+                        "most N times")
     e = p.add_argument_group("export instead of serving")
     e.add_argument("--export", metavar="PAGE.html",
                    help="write one self-contained HTML file (data embedded, at most ~50 MB)")
@@ -64,6 +62,9 @@ def cmd_view(args) -> int:
         raise UserError(f"--stride must be >= 1, got {args.stride}")
     if args.export is not None and not args.export.lower().endswith((".html", ".htm")):
         raise UserError(f"--export {args.export}: the page must end in .html")
+    if args.every is None:
+        from ..replay import CHECKPOINT_EVERY
+        args.every = CHECKPOINT_EVERY
     if args.every < 1:
         raise UserError(f"--checkpoint-every must be >= 1, got {args.every}")
     if args.export is None and not 0 <= args.port <= 65535:
