@@ -74,12 +74,11 @@ def _from_file(path, every, need_tracks, quiet) -> Run:
     from .io import params_from_results, read_results
     ds = read_results(path)
     tracks = None
-    if need_tracks:
-        if "tracer_x" not in ds or ds["tracer_x"].shape[1] == 0:
-            raise UserError(f"{path} has no tracer tracks, which the tracers colour mode "
-                            f"needs; rerun with tetrisdrag run --tracers NXxNY, or choose "
-                            f"another --color")
+    if "tracer_x" in ds and ds["tracer_x"].shape[1]:
         tracks = (ds["tracer_x"].values.astype(np.int64), ds["tracer_y"].values.astype(np.int64))
+    elif need_tracks:
+        raise UserError(f"{path} has no tracer tracks, which the tracers colour mode needs; "
+                        f"rerun with tetrisdrag run --tracers NXxNY, or choose another --color")
     try:
         params = params_from_results(ds)
     except TetrisError as e:

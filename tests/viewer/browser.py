@@ -32,10 +32,10 @@ return {left: rect.left + window.scrollX, top: rect.top + window.scrollY,
         y0: f.y_scale.compute(0), y1: f.y_scale.compute(1)};
 """
 
-# The slider's handle, inside BokehJS's shadow roots.
-_HANDLE_JS = """
+# The first element matching a CSS selector, inside BokehJS's shadow roots.
+_DEEP_FIND_JS = """
 const find = (root) => {
-    const h = root.querySelector('.noUi-handle');
+    const h = root.querySelector(arguments[0]);
     if (h) return h;
     for (const el of root.querySelectorAll('*'))
         if (el.shadowRoot) { const r = find(el.shadowRoot); if (r) return r; }
@@ -87,7 +87,8 @@ def title(driver) -> str:
 def move_slider(driver, presses: int):
     """Press the right arrow key on the slider's handle, as a person would."""
     from selenium.webdriver.common.keys import Keys
-    handle = wait_for(driver, lambda d: d.execute_script(_HANDLE_JS), what="the slider")
+    handle = wait_for(driver, lambda d: d.execute_script(_DEEP_FIND_JS, ".noUi-handle"),
+                      what="the slider")
     handle.click()
     for _ in range(presses):
         handle.send_keys(Keys.ARROW_RIGHT)
@@ -131,3 +132,10 @@ def hover(driver, x, y):
 
 def model_text(driver, name) -> str:
     return driver.execute_script(f"return Bokeh.documents[0].get_model_by_name('{name}').text")
+
+
+def choose(driver, value):
+    """Pick ``value`` in the page's drop-down menu, as a person would."""
+    from selenium.webdriver.support.select import Select
+    menu = wait_for(driver, lambda d: d.execute_script(_DEEP_FIND_JS, "select"), what="the menu")
+    Select(menu).select_by_value(value)

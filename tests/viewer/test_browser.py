@@ -61,4 +61,9 @@ def test_live_server_shows_the_run(server, replay, driver):
     text = b.wait_for(driver, lambda d: "dimer" in b.model_text(d, "info") and
                       b.model_text(d, "info"), what="the hover text")
     assert f"dimer {owner}:" in text and f"({st.x[owner]}, {st.y[owner]})" in text
+    b.choose(driver, "tracers")  # the file has tracks: black lines over pale dimers
+    b.wait_for(driver, lambda d: not np.all(b.bed_pixels(d)[0] == GREEN, axis=-1).any(),
+               what="the tracers mode")
+    frame, _, s = b.bed_pixels(driver)
+    assert np.all(frame[1:-1, 1:-1] == 0, axis=-1).sum() > 2 * s * s * len(st.object_sites())
     assert b.console_errors(driver) == []

@@ -140,7 +140,7 @@ def _panel_background(replay, width, height):
     """The F(z) axes as an RGB array, and each step's (z, F) in its pixels."""
     dpi = 100
     fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
-    ax = fig.add_axes((0.25, 0.14, 0.7, 0.72))  # room for 5-digit force labels
+    ax = fig.add_axes((0.25, 0.17, 0.7, 0.69))  # room for 5-digit force labels
     z, F = replay.records["z"], replay.records["F"]
     ax.plot(z, F, color="0.8", lw=1)
     ax.set_xlabel("depth z (rows)")

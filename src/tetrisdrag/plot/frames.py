@@ -24,7 +24,8 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.colors import to_rgb
 
-from .snapshot import _LEFT, _LIFTED, _MOVED, _PALETTE, _RIGHT, _site_grid, raster_codes
+from .snapshot import (_LEFT, _LIFTED, _MOVED, _OBJECT, _PALETTE, _RIGHT, _site_grid,
+                       raster_codes)
 
 MODES = ("lifted", "orientation", "displacement", "tracers")
 
@@ -77,6 +78,24 @@ def frame_image(frame, mode: str, replay, window) -> np.ndarray:
     """
     return raster_codes(_site_grid(frame.state, dimer_codes(frame, mode, replay)), window) \
         .astype(np.uint8)
+
+
+def downsample(image, step: int) -> np.ndarray:
+    """Every ``step``-th pixel of ``image`` each way, for views zoomed out below 1 pixel a site.
+
+    A ``step x step`` block shows its first pixel, unless it holds the object,
+    a lifted or a moved dimer: those show whatever the zoom (in that order of
+    precedence), as a person looking for them expects. Trailing pixels that
+    fill no whole block are dropped.
+    """
+    if step == 1:
+        return image
+    rows, cols = image.shape[0] // step * step, image.shape[1] // step * step
+    blocks = image[:rows, :cols].reshape(rows // step, step, cols // step, step)
+    out = blocks[:, 0, :, 0].copy()
+    for code in (_MOVED, _LIFTED, _OBJECT):
+        out[(blocks == code).any(axis=(1, 3))] = code
+    return out
 
 
 def window(replay, state, crop="auto"):

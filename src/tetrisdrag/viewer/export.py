@@ -29,7 +29,7 @@ _SLIDER_JS = """
 const i = Math.max(0, Math.min(frames.data.k.length - 1,
                    frames.data.k.findIndex(k => k >= cb_obj.value)));
 const k = frames.data.k[i], z = frames.data.z[i], F = frames.data.F[i];
-bed.data = {image: [frames.data.image[i]]};
+bed.data = {...bed.data, image: [frames.data.image[i]], x: [frames.data.x[i]]};
 for (const s of spans) s.location = z;
 dot.data = {z: [z], F: [F], wake: [frames.data.wake[i]]};
 title.text = prefix + ` &nbsp; after step k = ${k}: depth z = ${z.toFixed(1)}, force F = ${F}`;
@@ -77,36 +77,38 @@ def export_html(run, path, *, stride=1, crop="auto", mode="lifted", progress=Non
     replay = run.replay
     fr.check_mode(mode)
     ks = export_steps(replay.n_steps, stride)
-    window = fr.window(replay, replay.at(1).state, crop)
-    per_frame = (window[1] - window[0]) * (window[3] - window[2] + 1)
+    first = fr.window(replay, replay.at(ks[0] + 1).state, crop)
+    per_frame = (first[1] - first[0]) * (first[3] - first[2] + 1)
     estimate = _PAGE_BYTES + _B64 * per_frame * len(ks)
     if estimate > MAX_BYTES:
         fit = int(np.ceil(stride * estimate / (MAX_BYTES - _PAGE_BYTES)))
         raise ExportTooLarge(f"--export would hold {len(ks)} frames of {per_frame} pixels "
                              f"(about {estimate / 2**20:.0f} MB, more than "
                              f"{MAX_BYTES // 2**20} MB); pass --stride {fit} or a smaller --crop")
-    images, tracks = [], []
+    images, lefts, tracks = [], [], []
     for i, k in enumerate(ks, 1):
         frame = replay.at(k + 1)
         window = fr.window(replay, frame.state, crop)
         images.append(fr.frame_image(frame, mode, replay, window))
+        lefts.append(window[0] - 0.5)
         if mode == "tracers":
             xs, ys = track_lines(run.tracks, k + 1, window[0], replay.params.W)
             tracks.append({"xs": xs, "ys": ys})
         if progress is not None:
             progress(i)
-    page = _page(run, ks, images, tracks, window, mode)
+    page = _page(run, ks, images, lefts, tracks, first, mode)
     with atomic_write(path) as tmp:
         Path(tmp).write_text(page, encoding="utf-8")
     return {"frames": len(ks), "bytes": Path(path).stat().st_size}
 
 
-def _page(run, ks, images, tracks, window, mode) -> str:
+def _page(run, ks, images, lefts, tracks, window, mode) -> str:
     replay = run.replay
     rec = replay.records
     z, F, wake = rec["z"], rec["F"], replay.wake_void
     first = replay.at(ks[0] + 1).state
-    bed, bed_src = layout.bed_figure(window, images[0], (first.xc, first.yc))
+    bed, bed_src = layout.bed_figure(window, (first.xc, first.yc))
+    bed_src.data = layout.image_columns(images[0], window)
     track_src = ColumnDataSource(tracks[0] if tracks else {"xs": [], "ys": []})
     bed.multi_line("xs", "ys", source=track_src, color="black", line_width=1.5)
     curves, marker = layout.curve_figures(z, F, wake, ks[0])
@@ -114,7 +116,7 @@ def _page(run, ks, images, tracks, window, mode) -> str:
     slider.step = ks[1] - ks[0] if len(ks) > 1 else 1
     title = layout.title_div(run.label, ks[0], z[ks[0]], F[ks[0]])
     frames = ColumnDataSource({"k": ks, "z": z[ks].tolist(), "F": F[ks].tolist(),
-                               "wake": wake[ks].tolist(), "image": images})
+                               "wake": wake[ks].tolist(), "image": images, "x": lefts})
     slider.js_on_change("value", CustomJS(
         args=dict(frames=frames, bed=bed_src, spans=marker["span"], dot=marker["dot"],
                   title=title, prefix=f"<b>{run.label}</b>", tracks=track_src,

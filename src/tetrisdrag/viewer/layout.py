@@ -32,18 +32,23 @@ def bed_scale(window) -> int:
     return max(1, min(BED_MAX_W // (x1 - x0), BED_MAX_H // (y1 - y0 + 1)))
 
 
-def bed_figure(window, image, centre):
-    """The bed's figure and its image source; the view starts centred on ``centre``.
+def bed_figure(window, centre):
+    """The bed's figure and its (empty) image source; the view starts centred on ``centre``.
 
     Parameters
     ----------
     window : tuple of int
-        ``(x0, x1, y0, y1)``: the image spans ``[x0 - 1/2, x1 - 1/2] x [y0 - 1, y1]``.
-    image : ndarray of uint8
-        The first frame's codes.
+        ``(x0, x1, y0, y1)``: the lattice window the bed may show
+        (:func:`tetrisdrag.plot.frames.window`).
     centre : tuple of float
-        Lattice coordinates to centre the first view on when the image is
+        Lattice coordinates to centre the first view on when the window is
         larger than the frame.
+
+    Returns
+    -------
+    fig : bokeh Figure
+    source : ColumnDataSource
+        Fill it with :func:`image_columns`.
     """
     x0, x1, y0, y1 = window
     s = bed_scale(window)
@@ -58,10 +63,19 @@ def bed_figure(window, image, centre):
                  output_backend="canvas")
     fig.grid.visible = False
     fig.axis.major_tick_in = fig.axis.minor_tick_in = 0  # nothing of the axes over the bed
-    source = ColumnDataSource({"image": [image]})
-    fig.image(image="image", source=source, x=x0 - 0.5, y=y0 - 1, dw=cols, dh=rows,
+    source = ColumnDataSource({k: [] for k in ("image", "x", "y", "dw", "dh")})
+    fig.image(image="image", x="x", y="y", dw="dw", dh="dh", source=source,
               color_mapper=LinearColorMapper(**COLOR_MAPPER_ARGS))
     return fig, source
+
+
+def image_columns(image, window, step=1) -> dict:
+    """The image source's data: ``image`` (codes over ``window``, every ``step``-th pixel
+    pooled, :func:`tetrisdrag.plot.frames.downsample`) placed where ``window`` is."""
+    x0, _, y0, _ = window
+    rows, cols = image.shape
+    return {"image": [image], "x": [x0 - 0.5], "y": [y0 - 1.0], "dw": [cols * step],
+            "dh": [rows * step]}
 
 
 def curve_figures(z, F, wake, k):

@@ -10,10 +10,11 @@ page, BokehJS's own assets and the session's websocket, nothing else.
 
 from __future__ import annotations
 
+import math
 import socket
 
 import numpy as np
-from bokeh.events import MouseMove, Tap
+from bokeh.events import MouseMove, RangesUpdate, Tap
 from bokeh.models import ColumnDataSource, Div, Select
 
 from ..model import FREE, NOT_A_SITE, OBJECT
@@ -46,8 +47,11 @@ class Session:
         self.frame = self.replay.at(1)
         self.window = fr.window(self.replay, self.frame.state, crop)
         st = self.frame.state
-        self.bed, self.image = layout.bed_figure(self.window, self._image(),
-                                                 (st.xc, st.yc))
+        self.bed, self.image = layout.bed_figure(self.window, (st.xc, st.yc))
+        xr, yr = self.bed.x_range, self.bed.y_range
+        self._view = (xr.start, xr.end, yr.start, yr.end)
+        self._shown = None
+        self._paint()
         self.tracks = ColumnDataSource({"xs": [], "ys": []})
         self.bed.multi_line("xs", "ys", source=self.tracks, color="black", line_width=1.5)
         self.curves, self.marker = layout.curve_figures(rec["z"], rec["F"],
@@ -62,6 +66,7 @@ class Session:
         self.slider.on_change("value", self._on_slider)
         self.select.on_change("value", self._on_mode)
         self.bed.on_event(MouseMove, self._on_hover)
+        self.bed.on_event(RangesUpdate, self._on_ranges)
         for f in self.curves:
             f.on_event(Tap, self._on_tap)
         self._update_tracks()
@@ -73,8 +78,40 @@ class Session:
 
     # -- painting ----------------------------------------------------------------
 
-    def _image(self):
-        return fr.frame_image(self.frame, self.mode, self.replay, self.window)
+    def _paint(self):
+        """Send the visible part of the bed, with a margin for panning, at about one image
+        pixel per screen pixel: a zoomed-out view of a huge bed stays a small image."""
+        window, step = self._view_window()
+        codes = fr.downsample(fr.frame_image(self.frame, self.mode, self.replay, window), step)
+        self.image.data = layout.image_columns(codes, window, step)
+        self._shown = (window, step)
+
+    def _view_window(self):
+        vx0, vx1, vy0, vy1 = self._view
+        X0, X1, Y0, Y1 = self.window
+        # Whole lattice units per screen pixel (1 while zoomed in): blocks of step x step.
+        step = max(1, int((vx1 - vx0) / self.bed.frame_width),
+                   int((vy1 - vy0) / self.bed.frame_height))
+        mx, my = (vx1 - vx0) / 2, (vy1 - vy0) / 2
+        # On the step grid from the window's corner, so a pan keeps every block in place.
+        x0 = X0 + max(0, math.floor(vx0 - mx + 0.5) - X0) // step * step
+        y0 = Y0 + max(0, math.floor(vy0 - my) + 1 - Y0) // step * step
+        x1 = min(X1, math.ceil(vx1 + mx + 0.5))
+        y1 = min(Y1, math.ceil(vy1 + my))
+        return (x0, max(x1, x0 + step), y0, max(y1, y0 + step)), step
+
+    def _on_ranges(self, event):
+        self._view = (event.x0, event.x1, event.y0, event.y1)
+        window, step = self._view_window()
+        if self._shown is not None:
+            (sx0, sx1, sy0, sy1), shown_step = self._shown
+            inside = (sx0 <= max(event.x0 + 0.5, self.window[0]) and
+                      min(event.x1 + 0.5, self.window[1]) <= sx1 and
+                      sy0 - 1 <= max(event.y0, self.window[2] - 1) and
+                      min(event.y1, self.window[3]) <= sy1)
+            if inside and step == shown_step:
+                return
+        self._paint()
 
     def _on_slider(self, attr, old, new):
         self._target = int(new)
@@ -88,7 +125,7 @@ class Session:
         self.frame = self.replay.at(self.k + 1)
         self._grid = None
         self.window = fr.window(self.replay, self.frame.state, self.crop)
-        self.image.data = {"image": [self._image()]}
+        self._paint()
         rec = self.replay.records
         z, F = float(rec["z"][self.k]), int(rec["F"][self.k])
         for span in self.marker["span"]:
@@ -100,7 +137,7 @@ class Session:
     def _on_mode(self, attr, old, new):
         self.mode = new
         self.legend.text = layout.legend_div(new).text
-        self.image.data = {"image": [self._image()]}
+        self._paint()
         self._update_tracks()
 
     def _update_tracks(self):
