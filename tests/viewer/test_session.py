@@ -9,7 +9,7 @@ from tetrisdrag.plot import frames as fr
 from tetrisdrag.plot.snapshot import _LIFTED, _OBJECT
 from tetrisdrag.replay import Replay
 from tetrisdrag.run_source import Run
-from tetrisdrag.viewer.server import Session
+from tetrisdrag.viewer.server import PAN_MARGIN, Session
 
 
 def test_downsample_keeps_what_a_person_looks_for():
@@ -26,8 +26,8 @@ def test_a_zoomed_out_view_of_a_wide_bed_sends_a_small_image():
     replay = Replay(Params(W=2048, H0=60, D=4, seed=3, steps=4))
     session = Session(Document(), Run(replay, None, "test"), "lifted")
     bed = session.bed
-    # The view and half a view each side (for panning), not all 2048 columns.
-    assert session.image.data["image"][0].shape[1] <= 2 * bed.frame_width + 1
+    # The view and a margin each side (for panning), not all 2048 columns.
+    assert session.image.data["image"][0].shape[1] <= (1 + 2 * PAN_MARGIN) * bed.frame_width + 1
     x0, x1, y0, y1 = session.window
     session._on_ranges(RangesUpdate(bed, x0=x0 - 0.5, x1=x1 - 0.5, y0=y0 - 1, y1=y1))
     data = session.image.data

@@ -132,8 +132,9 @@ def legend_div(mode) -> Div:
                             "log(1 + h_s), dark blue (0) to yellow; black: the object",
             "tracers": "pale red / blue: leaning left / right; black lines: tracer tracks "
                        "so far; black: the object"}[mode]
-    return Div(text=f"<small>{text}; white: free sites</small>", width=900)
+    return Div(text=f"<small>{text}; white: free sites</small>", width=420)
 
 
-def assemble(title, legend, slider, play, bed, curves, extra=()):
-    return column(title, row(play, slider, *extra), row(bed, column(*curves)), legend)
+def assemble(title, legend, slider, play, bed, curves, controls=(), notes=()):
+    """The page: the title, the controls, the bed, and beside it the curves and the notes."""
+    return column(title, row(play, slider, *controls), row(bed, column(*curves, legend, *notes)))

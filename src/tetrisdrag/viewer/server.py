@@ -24,6 +24,10 @@ from . import layout
 #: Milliseconds between frames while playing.
 PLAY_INTERVAL_MS = 120
 
+#: The image sent reaches this fraction of the view beyond each edge, so a short pan
+#: needs no new image (and a longer one, a new image when it ends).
+PAN_MARGIN = 0.25
+
 
 class Session:
     """The document of one browser tab, kept in step with its slider.
@@ -61,7 +65,7 @@ class Session:
         self.select = Select(name="color", title="colour", value=mode, options=modes, width=160)
         self.title = layout.title_div(run.label, 0, rec["z"][0], rec["F"][0])
         self.info = Div(name="info", text="<small>hover over the bed: a dimer's id, position "
-                                          "and moves</small>", width=900)
+                                          "and moves</small>", width=420)
         self.legend = layout.legend_div(mode)
         self.slider.on_change("value", self._on_slider)
         self.select.on_change("value", self._on_mode)
@@ -71,8 +75,7 @@ class Session:
             f.on_event(Tap, self._on_tap)
         self._update_tracks()
         doc.add_root(layout.assemble(self.title, self.legend, self.slider, self.play, self.bed,
-                                     self.curves, extra=(self.select,)))
-        doc.add_root(self.info)
+                                     self.curves, controls=(self.select,), notes=(self.info,)))
         doc.title = f"tetrisdrag view: {run.label}"
         doc.add_periodic_callback(self._tick, PLAY_INTERVAL_MS)
 
@@ -92,7 +95,7 @@ class Session:
         # Whole lattice units per screen pixel (1 while zoomed in): blocks of step x step.
         step = max(1, int((vx1 - vx0) / self.bed.frame_width),
                    int((vy1 - vy0) / self.bed.frame_height))
-        mx, my = (vx1 - vx0) / 2, (vy1 - vy0) / 2
+        mx, my = (vx1 - vx0) * PAN_MARGIN, (vy1 - vy0) * PAN_MARGIN
         # On the step grid from the window's corner, so a pan keeps every block in place.
         x0 = X0 + max(0, math.floor(vx0 - mx + 0.5) - X0) // step * step
         y0 = Y0 + max(0, math.floor(vy0 - my) + 1 - Y0) // step * step
