@@ -51,7 +51,7 @@ def test_extent_covers_every_step(fresh):
     for st in states[1:]:
         dx = (st.x[st.last_cluster] - st.xc + W // 2) % W - W // 2
         assert len(dx) == 0 or np.abs(dx).max() < replay.reach
-        assert st.y.max() + 1 < replay.top
+        assert st.y.max() + 1 < replay.top and st.object_sites()[:, 1].max() + 1 < replay.top
     assert len(replay.wake_void) == replay.n_steps
 
 

@@ -53,6 +53,25 @@ class Frame:
     n_moved: np.ndarray
 
 
+@dataclass(frozen=True)
+class Run:
+    """A replayed run as the commands show it.
+
+    Attributes
+    ----------
+    replay : Replay
+    tracks : tuple of ndarray or None
+        ``(x, y)``, each ``(step, tracer)``: the tracer tracks its results file
+        recorded, if any.
+    label : str
+        The parameters, for titles.
+    """
+
+    replay: "Replay"
+    tracks: tuple | None
+    label: str
+
+
 class Replay:
     """Run ``params`` once and answer :meth:`at` for any number of steps.
 
@@ -96,7 +115,9 @@ class Replay:
         self.x0, self.y0 = st.x.copy(), st.y.copy()
         self._live = _Live(sim, np.zeros(st.n_dimers, np.uint16), np.zeros(st.n_dimers, np.uint16))
         self._checkpoints = {0: self._live.checkpoint()}
-        self.top = max(int(st.y.max()) + 2, st.yc + params.D + 1)
+        # The object moves rigidly: its top stays this far above its centre.
+        self._object_top = int(st.object_sites()[:, 1].max()) - st.yc
+        self.top = max(int(st.y.max()) + 2, st.yc + self._object_top + 2)
         self.reach, self.error = 0, None
         since, work = 0, 0
         while not sim.finished:
@@ -118,14 +139,15 @@ class Replay:
         sim.observers.remove(wake)
 
     def _note_extent(self, sim):
+        xc, yc = sim.object_center
+        self.top = max(self.top, yc + self._object_top + 2)
         ids = sim.last_cluster
         if not len(ids):
             return
         x, y, _ = sim.positions(ids)
-        xc, yc = sim.object_center
         W = self.params.W
         self.reach = max(self.reach, int(np.abs((x - xc + W // 2) % W - W // 2).max()) + 1)
-        self.top = max(self.top, int(y.max()) + 2, yc + self.params.D + 1)
+        self.top = max(self.top, int(y.max()) + 2)
 
     def at(self, n_done: int) -> Frame:
         """The bed after ``n_done`` steps (``0 <= n_done <= n_steps``)."""

@@ -7,29 +7,14 @@ in it (tracer tracks) and is checked against the re-run.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from .cli import PARAM_KEYS, RUN_DEFAULTS, UserError, _int_or_none, _params
 from .model import TetrisError
 
-if TYPE_CHECKING:
-    from .replay import Replay
-
 #: The colour modes of :mod:`tetrisdrag.plot.frames`, for the commands' help (a test keeps
 #: the two equal; importing frames would load matplotlib whenever the CLI starts).
 COLOR_MODES = "lifted, orientation, displacement, tracers"
-
-
-@dataclass
-class Run:
-    """A replayed run, what its file recorded, and a label for titles."""
-
-    replay: Replay
-    tracks: tuple | None
-    label: str
 
 
 def add_run_arguments(p, *, positional: bool):
@@ -54,8 +39,12 @@ def add_run_arguments(p, *, positional: bool):
     g.add_argument("--steps", type=_int_or_none, help="stop after this many steps (default none)")
 
 
-def load_run(args, *, every: int | None, need_tracks=False, quiet=False) -> Run:
-    """Re-make the run that ``args`` names; UserError if it cannot give what is asked."""
+def load_run(args, *, every: int | None, need_tracks=False, quiet=False):
+    """Re-make the run that ``args`` names, a :class:`~tetrisdrag.replay.Run`.
+
+    Raises UserError if it cannot give what is asked.
+    """
+    from .replay import Run
     given = [k for k in PARAM_KEYS if getattr(args, k, None) is not None]
     if args.results is not None:
         if given:
@@ -70,8 +59,9 @@ def load_run(args, *, every: int | None, need_tracks=False, quiet=False) -> Run:
     return Run(replay, None, _label(params))
 
 
-def _from_file(path, every, need_tracks, quiet) -> Run:
+def _from_file(path, every, need_tracks, quiet):
     from .io import params_from_results, read_results
+    from .replay import Run
     ds = read_results(path)
     tracks = None
     if "tracer_x" in ds and ds["tracer_x"].shape[1]:

@@ -2,7 +2,7 @@
 
 import pytest
 
-from tetrisdrag.run_source import Run
+from tetrisdrag.replay import Run
 from tetrisdrag.viewer import export
 
 

@@ -7,8 +7,7 @@ from bokeh.events import RangesUpdate
 from tetrisdrag.model import Params
 from tetrisdrag.plot import frames as fr
 from tetrisdrag.plot.snapshot import _LIFTED, _OBJECT
-from tetrisdrag.replay import Replay
-from tetrisdrag.run_source import Run
+from tetrisdrag.replay import Replay, Run
 from tetrisdrag.viewer.server import PAN_MARGIN, Session
 
 
