@@ -10,24 +10,21 @@ Examples
 >>> sim = Simulation(Params(W=32, H0=20, D=2, seed=1)); sim.settle(); sim.step()
 ... # doctest: +SKIP
 >>> save_checkpoint(sim, "run.ckpt.h5")                        # doctest: +SKIP
->>> sim2 = load_checkpoint("run.ckpt.h5")                      # doctest: +SKIP
+>>> sim2 = Simulation.from_checkpoint("run.ckpt.h5")           # doctest: +SKIP
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from . import invariants, observables
-from .engines import engine_class
-from .invariants import InvariantViolation
 from .io import atomic_write
 from .model import PROTOCOL, Params, TetrisError
-from .rng import rng_from_state_json, rng_state_json
-from .simulation import Settled, Simulation, StepRecords
+from .rng import rng_state_json
 
 FORMAT = "tetrisdrag-checkpoint"
 VERSION = 1
@@ -37,19 +34,22 @@ class CheckpointError(TetrisError):
     """A path is not a readable tetrisdrag checkpoint."""
 
 
-def save_checkpoint(sim: Simulation, path) -> Path:
+def save_checkpoint(sim, path) -> Path:
     """Write ``sim``'s whole state to ``path`` (HDF5), atomically."""
     path = Path(path)
-    attrs, data, records, observers = memory_checkpoint(sim)
+    saved = saved_run(sim)
     with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
-        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL, **attrs)
-        for name, arr in data.items():
+        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
+                       params=json.dumps(saved.params.as_dict()), engine=saved.engine,
+                       check=saved.check, rng_state=saved.rng_state, yc=saved.yc,
+                       finished=saved.finished, settled=json.dumps(saved.settled))
+        for name, arr in saved.arrays.items():
             f.create_dataset(name, data=arr, compression="gzip")
         rec = f.create_group("records")
-        for name, arr in records.items():
+        for name, arr in saved.records.items():
             rec.create_dataset(name, data=arr)
         obs = f.create_group("observers")
-        for i, (name, state) in enumerate(observers):
+        for i, (name, state) in enumerate(saved.observers):
             g = obs.create_group(f"{i}")
             g.attrs["class"] = name
             for key, value in state.items():
@@ -57,58 +57,58 @@ def save_checkpoint(sim: Simulation, path) -> Path:
     return path
 
 
-def memory_checkpoint(sim: Simulation) -> tuple:
-    """What :func:`save_checkpoint` writes, as ``(attrs, data, records, observers)`` in memory.
+def saved_run(sim) -> "SavedRun":
+    """What :func:`save_checkpoint` writes, in memory.
 
-    :func:`restore_memory_checkpoint` turns it back into a Simulation that
-    continues bit for bit (a viewer seeks with these, without touching the disk).
+    :meth:`Simulation.from_saved <tetrisdrag.simulation.Simulation.from_saved>`
+    continues it bit for bit (a viewer seeks with these, without the disk).
     """
     if sim.settled is None:
         raise ValueError("checkpoint a settled simulation: call settle() first")
     st = sim.state
-    attrs = dict(params=json.dumps(sim.params.as_dict()), engine=sim.engine_name,
-                 check=sim.check, rng_state=rng_state_json(sim.rng), yc=st.yc,
-                 finished=sim.finished, settled=json.dumps(sim.settled.__dict__))
-    data = {name: getattr(st, name) for name in ("x", "y", "s", "last_cluster", "last_moved")}
-    observers = [(type(o).__name__, o.state_dict()) for o in sim.observers]
-    return attrs, data, sim.records.as_arrays(), observers
+    return SavedRun(
+        params=sim.params, engine=sim.engine_name, check=sim.check,
+        rng_state=rng_state_json(sim.rng), yc=st.yc, finished=sim.finished,
+        settled=dict(sim.settled.__dict__),
+        arrays={name: getattr(st, name) for name in ("x", "y", "s", "last_cluster", "last_moved")},
+        records=sim.records.as_arrays(),
+        observers=[(type(o).__name__, o.state_dict()) for o in sim.observers])
 
 
-def restore_memory_checkpoint(saved: tuple, check: bool | None = None) -> Simulation:
-    """The Simulation saved by :func:`memory_checkpoint` (not re-checked: it never left memory)."""
-    return _rebuild(*saved, check)
+@dataclass(frozen=True)
+class SavedRun:
+    """What a checkpoint holds, read back: :meth:`Simulation.from_checkpoint` rebuilds it.
+
+    ``arrays`` has ``x, y, s, last_cluster, last_moved``; ``records`` the
+    per-step columns; ``observers`` ``(class name, state_dict)`` pairs in
+    the order they were attached.
+    """
+
+    params: Params
+    engine: str
+    check: bool
+    rng_state: str
+    yc: int
+    finished: bool
+    settled: dict
+    arrays: dict
+    records: dict
+    observers: list
 
 
-def _rebuild_observer(name: str, state: dict):
-    """A fresh observer of class ``name`` configured as the saved one was."""
-    if name == "InterfaceProfile":
-        return observables.InterfaceProfile(half_width=int(state["half_width"]))
-    if name == "Tracers":
-        return observables.Tracers(state["ids"])
-    if name == "Snapshots":
-        return observables.Snapshots(int(state["every"]))
-    if name == "SurfaceProfile":
-        return observables.SurfaceProfile()
-    if name == "WakeVoid":
-        return observables.WakeVoid(int(state["depth"]))
-    raise CheckpointError(f"the checkpoint has an observer of unknown class {name!r}")
+def damaged(path, e: Exception) -> CheckpointError:
+    """The error for a checkpoint that opened but cannot be restored."""
+    return CheckpointError(f"{path}: a damaged checkpoint ({e.__class__.__name__}: "
+                           f"{str(e)[:120]}); write it again with --checkpoint")
 
 
-def load_checkpoint(path, check: bool | None = None) -> Simulation:
-    """Rebuild the Simulation saved in ``path``, its observers included.
-
-    The configuration is checked (MODEL.md section 9, but for movable dimers,
-    which a capped relaxation may leave) before it is returned.
-
-    Parameters
-    ----------
-    check : bool, optional
-        Override the saved ``check`` setting.
+def read_checkpoint(path) -> SavedRun:
+    """Read the checkpoint at ``path``; :meth:`Simulation.from_checkpoint` restores it.
 
     Raises
     ------
     CheckpointError
-        If the file is missing, not a checkpoint, or damaged.
+        If the file is missing, not a checkpoint, of another protocol, or damaged.
     """
     path = Path(path)
     try:
@@ -116,47 +116,26 @@ def load_checkpoint(path, check: bool | None = None) -> Simulation:
     except OSError as e:
         raise CheckpointError(f"{path}: cannot open as a checkpoint ({e.__class__.__name__}); "
                               f"pass a file written by --checkpoint") from None
-    try:
-        with f:
-            if f.attrs.get("format") != FORMAT:
-                raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
-                                      f"written by --checkpoint")
-            if int(f.attrs["protocol"]) != PROTOCOL:
-                raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
-                                      f"tetrisdrag runs protocol {PROTOCOL}")
-            saved = _read(f)
-        sim = _rebuild(*saved, check)
-        invariants.check(sim.state, grid=sim._engine.occupancy(),
-                         n_dimers=sim.settled.n_dimers, uncapped=False)
-    except (KeyError, ValueError, TypeError, IndexError, InvariantViolation) as e:
-        raise CheckpointError(f"{path}: a damaged checkpoint ({e.__class__.__name__}: "
-                              f"{str(e)[:120]}); write it again with --checkpoint") from None
-    return sim
+    with f:
+        if f.attrs.get("format") != FORMAT:
+            raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
+                                  f"written by --checkpoint")
+        if int(f.attrs["protocol"]) != PROTOCOL:
+            raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
+                                  f"tetrisdrag runs protocol {PROTOCOL}")
+        try:
+            return _read(f)
+        except (KeyError, ValueError, TypeError, IndexError) as e:
+            raise damaged(path, e) from None
 
 
-def _read(f):
-    data = {k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")}
-    records = {k: f["records"][k][()] for k in f["records"]}
+def _read(f) -> SavedRun:
+    attrs = f.attrs
     groups = [f["observers"][k] for k in sorted(f["observers"], key=int)]
-    observers = [(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups]
-    return dict(f.attrs), data, records, observers
-
-
-def _rebuild(attrs, data, records, observers, check):
-    params = Params(**json.loads(attrs["params"]))
-    settled = Settled(**json.loads(attrs["settled"]))
-
-    def restore(sim):
-        sim.rng = rng_from_state_json(attrs["rng_state"])
-        sim._engine = engine_class(str(attrs["engine"]))(params, sim.rng, deposit=False)
-        sim._engine.load(data["x"], data["y"], data["s"], int(attrs["yc"]), settled.h_s,
-                         data["last_cluster"], data["last_moved"])
-        sim.settled = settled
-        sim.records = StepRecords.from_arrays(records)
-        sim.finished = bool(attrs["finished"])
-
-    sim = Simulation(params, engine=str(attrs["engine"]),
-                     check=bool(attrs["check"]) if check is None else check, _restore=restore)
-    for name, state in observers:
-        sim.attach(_rebuild_observer(name, state)).load_state_dict(state)
-    return sim
+    return SavedRun(
+        params=Params(**json.loads(attrs["params"])), engine=str(attrs["engine"]),
+        check=bool(attrs["check"]), rng_state=str(attrs["rng_state"]), yc=int(attrs["yc"]),
+        finished=bool(attrs["finished"]), settled=json.loads(attrs["settled"]),
+        arrays={k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")},
+        records={k: f["records"][k][()] for k in f["records"]},
+        observers=[(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups])

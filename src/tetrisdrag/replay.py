@@ -2,7 +2,7 @@
 
 A run is fixed bit for bit by its parameters and seed, so pictures of any step
 need not be stored: :class:`Replay` runs the withdrawal once, keeps in-memory
-checkpoints every few steps (:func:`tetrisdrag.checkpoint.memory_checkpoint`),
+checkpoints every few steps (:func:`tetrisdrag.checkpoint.saved_run`),
 and reaches step ``k`` by restoring the last checkpoint before it and stepping
 on. Playing forward steps the live simulation and restores nothing.
 
@@ -16,11 +16,12 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from .checkpoint import memory_checkpoint, restore_memory_checkpoint
+from .checkpoint import saved_run
 from .model import LatticeOverflow, Params
 from .observables import WakeVoid
 from .simulation import Simulation, State
@@ -177,15 +178,17 @@ class _Live:
         return rec
 
     def checkpoint(self):
-        attrs, data, records, _ = memory_checkpoint(self.sim)
+        saved = saved_run(self.sim)
         # Only the bed's own state: the replayed simulation needs no observers.
-        return (attrs, {k: _compact(v) for k, v in data.items()}, records, []), \
-            self.n_lifted.copy(), self.n_moved.copy()
+        saved = dataclasses.replace(saved, observers=[],
+                                    arrays={k: _compact(v) for k, v in saved.arrays.items()})
+        return saved, self.n_lifted.copy(), self.n_moved.copy()
 
     @classmethod
     def restore(cls, saved):
         ckpt, n_lifted, n_moved = saved
-        return cls(restore_memory_checkpoint(ckpt), n_lifted.copy(), n_moved.copy())
+        # Not re-checked: it never left memory.
+        return cls(Simulation.from_saved(ckpt, verify=False), n_lifted.copy(), n_moved.copy())
 
 
 def _compact(a):

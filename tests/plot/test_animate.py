@@ -92,5 +92,5 @@ def test_animate_command(tmp_path, capsys):
 
 
 def test_the_commands_list_the_colour_modes():
-    from tetrisdrag.run_source import COLOR_MODES
+    from tetrisdrag.cli.replayed import COLOR_MODES
     assert COLOR_MODES.split(", ") == list(fr.MODES)

@@ -35,7 +35,7 @@ class Session:
     Parameters
     ----------
     doc : bokeh.document.Document
-    run : tetrisdrag.run_source.Run
+    run : tetrisdrag.replay.Run
     mode : str
         The first colour mode.
     crop : "full", "auto" or tuple

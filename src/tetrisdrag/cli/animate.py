@@ -1,5 +1,7 @@
 """The ``tetrisdrag animate`` subcommand: a withdrawal as MP4 or GIF.
 
+Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
+
 Examples
 --------
 .. code-block:: console
@@ -13,11 +15,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .cli import UserError
-from .run_source import COLOR_MODES, add_run_arguments, load_run
+from .errors import UserError
+from .replayed import COLOR_MODES, add_run_arguments, load_run
 
 
-def add_animate_parser(subparsers):
+def add_parser(subparsers):
     """Add ``animate`` to the ``tetrisdrag`` subcommands."""
     p = subparsers.add_parser(
         "animate", help="an MP4 or GIF of a withdrawal, frame by frame",
@@ -35,12 +37,13 @@ def add_animate_parser(subparsers):
                    help=f"colour mode: {COLOR_MODES} (default lifted)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_animate)
+    return p
 
 
 def cmd_animate(args) -> int:
-    from .plot import frames
-    from .plot.animate import SUFFIXES, frame_steps, write_animation
-    from .progress import progress_bar
+    from ..plot import frames
+    from ..plot.animate import SUFFIXES, frame_steps, write_animation
+    from ..progress import progress_bar
     out = Path(args.output)
     if out.suffix.lower() not in SUFFIXES:
         raise UserError(f"-o {out}: an animation must end in .mp4 or .gif")

@@ -1,4 +1,4 @@
-"""Where ``animate`` and ``view`` get their run: parameters on the command line, or a results file.
+"""What ``animate`` and ``view`` share: a run given by its parameters or a results file.
 
 Either way the run is re-made from its parameters and seed (a
 :class:`~tetrisdrag.replay.Replay`); a results file adds what was recorded
@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .cli import PARAM_KEYS, RUN_DEFAULTS, UserError, _int_or_none, _params
-from .model import TetrisError
+from ..model import TetrisError
+from .errors import UserError
+from .options import PARAM_KEYS, RUN_DEFAULTS, add_params, flag, given, params_from
 
 #: The colour modes of :mod:`tetrisdrag.plot.frames`, for the commands' help (a test keeps
 #: the two equal; importing frames would load matplotlib whenever the CLI starts).
@@ -20,23 +21,12 @@ COLOR_MODES = "lifted, orientation, displacement, tracers"
 def add_run_arguments(p, *, positional: bool):
     """The model parameters and the results file a run can come from."""
     g = p.add_argument_group("the run: its parameters (MODEL.md section 3) or a results file")
+    text = "a results file (tetrisdrag run); its run is re-made from its parameters and seed"
     if positional:
-        g.add_argument("results", nargs="?", metavar="RUN.nc",
-                       help="a results file (tetrisdrag run); its run is re-made from its "
-                            "parameters and seed")
+        g.add_argument("results", nargs="?", metavar="RUN.nc", help=text)
     else:
-        g.add_argument("--from", dest="results", metavar="RUN.nc",
-                       help="a results file (tetrisdrag run); its run is re-made from its "
-                            "parameters and seed")
-    g.add_argument("--W", type=int, help="lattice width, even (default %d)" % RUN_DEFAULTS["W"])
-    g.add_argument("--H", type=int, help="lattice height (default: H0 + 4D + 16 + H0//4)")
-    g.add_argument("--H0", type=int, help="fill rows (default %d)" % RUN_DEFAULTS["H0"])
-    g.add_argument("--D", type=int, help="object size (default %d)" % RUN_DEFAULTS["D"])
-    g.add_argument("--seed", type=int, help="seed of the generator (default 0)")
-    g.add_argument("--p-right", dest="p_right", type=float, help="P(dimer leans right), default 0.5")
-    g.add_argument("--max-sweeps", dest="max_sweeps", type=_int_or_none,
-                   help="sweep cap per step's relaxation; default none")
-    g.add_argument("--steps", type=_int_or_none, help="stop after this many steps (default none)")
+        g.add_argument("--from", dest="results", metavar="RUN.nc", help=text)
+    add_params(g)
 
 
 def load_run(args, *, every: int | None, need_tracks=False, quiet=False):
@@ -44,24 +34,23 @@ def load_run(args, *, every: int | None, need_tracks=False, quiet=False):
 
     Raises UserError if it cannot give what is asked.
     """
-    from .replay import Run
-    given = [k for k in PARAM_KEYS if getattr(args, k, None) is not None]
+    from ..replay import Run
+    values = {k: v for k, v in given(args, PARAM_KEYS).items() if v is not None}
     if args.results is not None:
-        if given:
+        if values:
             raise UserError(f"{args.results} fixes the parameters; drop "
-                            f"{', '.join('--' + k.replace('_', '-') for k in given)}")
+                            f"{', '.join(flag(k) for k in values)}")
         return _from_file(args.results, every, need_tracks, quiet)
     if need_tracks:
         raise UserError("the tracers colour mode needs tracer tracks: pass a results file "
                         "made with tetrisdrag run --tracers NXxNY, or choose another --color")
-    params = _params({k: getattr(args, k) for k in given}, RUN_DEFAULTS)
-    replay = _replay(params, every, quiet)
-    return Run(replay, None, _label(params))
+    params = params_from(values, RUN_DEFAULTS)
+    return Run(_replay(params, every, quiet), None, _label(params))
 
 
 def _from_file(path, every, need_tracks, quiet):
-    from .io import params_from_results, read_results
-    from .replay import Run
+    from ..io import params_from_results, read_results
+    from ..replay import Run
     ds = read_results(path)
     tracks = None
     if "tracer_x" in ds and ds["tracer_x"].shape[1]:
@@ -83,8 +72,8 @@ def _from_file(path, every, need_tracks, quiet):
 
 
 def _replay(params, every, quiet):
-    from .progress import progress_bar
-    from .replay import Replay
+    from ..progress import progress_bar
+    from ..replay import Replay
     bar = progress_bar(None, "re-running the withdrawal", quiet=quiet)
     last = [0]
 

@@ -1,5 +1,7 @@
 """The ``tetrisdrag view`` subcommand: explore one run in the browser.
 
+Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
+
 Examples
 --------
 .. code-block:: console
@@ -15,13 +17,13 @@ import socket
 import sys
 import webbrowser
 
-from ..cli import UserError
-from ..run_source import COLOR_MODES, add_run_arguments, load_run
+from .errors import UserError
+from .replayed import COLOR_MODES, add_run_arguments, load_run
 
 LOOPBACK = "127.0.0.1"
 
 
-def add_view_parser(subparsers):
+def add_parser(subparsers):
     """Add ``view`` to the ``tetrisdrag`` subcommands."""
     p = subparsers.add_parser(
         "view", help="explore one run in the browser (or --export a self-contained page)",
@@ -49,6 +51,7 @@ def add_view_parser(subparsers):
                    help="--export: 'auto' (follows the object), 'full', or x0,x1,y0,y1")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_view)
+    return p
 
 
 def cmd_view(args) -> int:
@@ -82,7 +85,7 @@ def cmd_view(args) -> int:
 
 def _export(run, args, crop) -> int:
     from ..progress import progress_bar
-    from .export import export_html, export_steps
+    from ..viewer.export import export_html, export_steps
     n = len(export_steps(run.replay.n_steps, args.stride))
     bar = progress_bar(n, "frames", quiet=args.quiet, unit="frame")
     try:
@@ -116,7 +119,7 @@ def _listen_error(host, port, e) -> str:
 
 
 def _serve(run, args) -> int:
-    from .server import make_server
+    from ..viewer.server import make_server
     try:
         server = make_server(run, mode=args.color, host=args.host, port=args.port)
     except OSError as e:
