@@ -55,23 +55,7 @@ def add_parser(subparsers):
 
 
 def cmd_view(args) -> int:
-    from ..plot import frames
-    try:
-        frames.check_mode(args.color)
-        crop = frames.parse_crop(args.crop)
-    except ValueError as e:
-        raise UserError(str(e)) from None
-    if args.stride < 1:
-        raise UserError(f"--stride must be >= 1, got {args.stride}")
-    if args.export is not None and not args.export.lower().endswith((".html", ".htm")):
-        raise UserError(f"--export {args.export}: the page must end in .html")
-    if args.every is None:
-        from ..replay import CHECKPOINT_EVERY
-        args.every = CHECKPOINT_EVERY
-    if args.every < 1:
-        raise UserError(f"--checkpoint-every must be >= 1, got {args.every}")
-    if args.export is None and not 0 <= args.port <= 65535:
-        raise UserError(f"--port must be in 0..65535, got {args.port}")
+    crop = _check_args(args)
     if args.export is None:
         _check_listen(args.host, args.port)  # before the re-run, which may take a while
     run = load_run(args, every=args.every, need_tracks=args.color == "tracers",
@@ -81,6 +65,27 @@ def cmd_view(args) -> int:
     if args.export is not None:
         return _export(run, args, crop)
     return _serve(run, args)
+
+
+def _check_args(args):
+    """UserError for a bad option, before anything runs; returns the crop; fills the defaults."""
+    from ..plot import frames
+    from ..replay import CHECKPOINT_EVERY
+    try:
+        frames.check_mode(args.color)
+        crop = frames.parse_crop(args.crop)
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    if args.stride < 1:
+        raise UserError(f"--stride must be >= 1, got {args.stride}")
+    if args.export is not None and not args.export.lower().endswith((".html", ".htm")):
+        raise UserError(f"--export {args.export}: the page must end in .html")
+    args.every = CHECKPOINT_EVERY if args.every is None else args.every
+    if args.every < 1:
+        raise UserError(f"--checkpoint-every must be >= 1, got {args.every}")
+    if args.export is None and not 0 <= args.port <= 65535:
+        raise UserError(f"--port must be in 0..65535, got {args.port}")
+    return crop
 
 
 def _export(run, args, crop) -> int:
