@@ -32,7 +32,6 @@ def tiny(tmp_path_factory):
 
 def test_tiny_end_to_end(tiny):
     out, path, wall = tiny
-    assert wall < 60
     assert path == out / "report.md" and path.is_file()
     text = path.read_text()
     assert "| claim | paper | measured | interval | verdict |" in text

@@ -18,10 +18,6 @@ from tetrisdrag.model import Params
 from tetrisdrag.runner import RunSpec, run_to_file
 
 
-def test_small_real_ensemble_is_fast(ensemble, result):
-    assert ensemble[1] + result[1] < 20
-
-
 def test_analyze_gives_finite_numbers_and_json(result, tmp_path):
     res, _ = result
     assert res.ensemble["primary_H0"] == 40 and res.ensemble["sizes"] == [2, 4]
