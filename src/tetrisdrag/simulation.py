@@ -194,29 +194,48 @@ class Simulation:
         tetrisdrag.checkpoint.CheckpointError
             If the file is missing, not a checkpoint, or damaged.
         """
-        from . import checkpoint, observables  # h5py and xarray: only when resuming
+        from . import checkpoint  # h5py: only when resuming
         saved = checkpoint.read_checkpoint(path)
         try:
-            sim = cls.__new__(cls)
-            sim._setup(saved.params, saved.engine, saved.check if check is None else check)
-            sim.rng = rng_from_state_json(saved.rng_state)
-            sim._engine = engine_class(saved.engine)(saved.params, sim.rng, deposit=False)
-            a = saved.arrays
-            sim.settled = Settled(**saved.settled)
-            sim._engine.load(a["x"], a["y"], a["s"], saved.yc, sim.settled.h_s,
-                             a["last_cluster"], a["last_moved"])
-            sim.records = StepRecords.from_arrays(saved.records)
-            sim.finished = saved.finished
-            for name, state in saved.observers:
-                kind = observables.base.by_class_name(name)
-                if kind is None:
-                    raise checkpoint.CheckpointError(
-                        f"the checkpoint has an observer of unknown class {name!r}")
-                sim.attach(kind.from_state(state)).load_state_dict(state)
-            invariants.check(sim.state, grid=sim._engine.occupancy(),
-                             n_dimers=sim.settled.n_dimers, uncapped=False)
+            return cls.from_saved(saved, check)
         except (KeyError, ValueError, TypeError, IndexError, invariants.InvariantViolation) as e:
             raise checkpoint.damaged(path, e) from None
+
+    @classmethod
+    def from_saved(cls, saved, check: bool | None = None, *, verify: bool = True) -> "Simulation":
+        """The run a :class:`~tetrisdrag.checkpoint.SavedRun` holds, observers included.
+
+        Parameters
+        ----------
+        saved : tetrisdrag.checkpoint.SavedRun
+            From :func:`~tetrisdrag.checkpoint.read_checkpoint`, or from
+            :func:`~tetrisdrag.checkpoint.saved_run` in memory.
+        check : bool, optional
+            Override the saved ``check`` setting.
+        verify : bool
+            Check the configuration (MODEL.md section 9, but for movable
+            dimers); skip it only for a ``saved_run`` that never left memory.
+        """
+        from . import checkpoint, observables  # xarray: only when resuming
+        sim = cls.__new__(cls)
+        sim._setup(saved.params, saved.engine, saved.check if check is None else check)
+        sim.rng = rng_from_state_json(saved.rng_state)
+        sim._engine = engine_class(saved.engine)(saved.params, sim.rng, deposit=False)
+        a = saved.arrays
+        sim.settled = Settled(**saved.settled)
+        sim._engine.load(a["x"], a["y"], a["s"], saved.yc, sim.settled.h_s,
+                         a["last_cluster"], a["last_moved"])
+        sim.records = StepRecords.from_arrays(saved.records)
+        sim.finished = saved.finished
+        for name, state in saved.observers:
+            kind = observables.base.by_class_name(name)
+            if kind is None:
+                raise checkpoint.CheckpointError(
+                    f"the checkpoint has an observer of unknown class {name!r}")
+            sim.attach(kind.from_state(state)).load_state_dict(state)
+        if verify:
+            invariants.check(sim.state, grid=sim._engine.occupancy(),
+                             n_dimers=sim.settled.n_dimers, uncapped=False)
         return sim
 
     # -- driving -------------------------------------------------------------
