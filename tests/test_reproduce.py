@@ -168,6 +168,21 @@ def test_presets_reach_the_depths_they_promise():
     assert full.seeds >= 5 * quick.seeds // 2 and set(full.history_sizes) == set(full.sizes)
 
 
+def test_the_presets_hold_every_study():
+    for p in (rp.PRESETS["full"], rp.PRESETS["quick"]):
+        names = [s[0] for s in p.sweeps()]
+        similar = [s for s in p.sweeps() if s[0].startswith("similar-D")]
+        # H0 = c D for one c, three sizes or more, no wrap-around warning
+        assert len({s[1]["H0"] // s[2]["D"][0] for s in similar}) == 1 and len(similar) >= 3
+        assert all(s[1]["W"] >= s[1]["H0"] + 4 * s[2]["D"][0] for s in similar)
+        assert sum(n.startswith("starts-H0-") for n in names) >= 2
+        speed = next(s for s in p.sweeps() if s[0] == "speed")
+        assert speed[2]["max_sweeps"] == list(rp.CAPS) and speed[4] == {"surface": True,
+                                                                         "wake": True}
+        # every cap's runs are counted
+        assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
+
+
 # -- the command -------------------------------------------------------------------------
 
 def _parse(*argv):
