@@ -165,7 +165,7 @@ PRESETS = {
                    deep_H0=1600, deep_sizes=(2,), deep_seeds=64,
                    extras_sizes=(4, 16), extras_seeds=64, tracers=(512, 24),
                    n_boot=500, n_boot_exponents=100, formats=("png", "pdf"),
-                   studies=similar_sweeps(50, 2048, (2, 4, 8, 16, 32), 64)
+                   studies=similar_sweeps(50, 2048, (2, 4, 8, 16, 32), 40)
                    + start_sweeps(2048, (200, 800, 1600), 4, 16)
                    + (study_sweep("speed", 1024, 400, 4, 32, grid={"max_sweeps": list(CAPS)},
                                   surface=True, wake=True),)),
