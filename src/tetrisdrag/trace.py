@@ -7,9 +7,17 @@ import json
 
 import numpy as np
 
+from .engines.fast.kernels import MAX_LINE, config_text, row_major_order
 
-def config_sha256(x: np.ndarray, y: np.ndarray, s: np.ndarray) -> str:
+#: Bytes of text hashed at a time (the text of a large bed is larger).
+CHUNK = 1 << 20
+
+
+def config_sha256(x: np.ndarray, y: np.ndarray, s: np.ndarray, chunk: int = CHUNK) -> str:
     """SHA-256 of the lines ``"{x} {y} {s}\\n"`` sorted by ``(y, x)``.
+
+    The text is written ``chunk`` bytes at a time by compiled code and never
+    held whole (a large bed's is hundreds of megabytes).
 
     Examples
     --------
@@ -18,9 +26,15 @@ def config_sha256(x: np.ndarray, y: np.ndarray, s: np.ndarray) -> str:
     >>> h == hashlib.sha256(b"0 0 -1\\n2 0 1\\n").hexdigest()
     True
     """
-    order = np.lexsort((x, y))
-    text = "".join(f"{int(x[i])} {int(y[i])} {int(s[i])}\n" for i in order)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+    x, y, s = (np.ascontiguousarray(a, dtype=np.int64) for a in (x, y, s))
+    order = row_major_order(x, y)
+    h = hashlib.sha256()
+    buf = np.empty(max(chunk, MAX_LINE), np.uint8)
+    i = 0
+    while i < len(order):
+        i, nbytes = config_text(x, y, s, order, i, buf)
+        h.update(buf[:nbytes])
+    return h.hexdigest()
 
 
 def settled_line(h_s, n_dimers, settle_moves, settle_sweeps, sha) -> str:

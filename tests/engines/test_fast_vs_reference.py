@@ -11,7 +11,7 @@ at the same step, with the same ``needed_H``, and change nothing.
 The second half starts both engines from random unphysical configurations
 (loose packings, long rows of movable dimers, the object anywhere), and checks
 the fast engine's kernels and bookkeeping (first move, candidate set, tagging,
-column tops, row bits, sort, shuffle) against the brute-force oracles of
+column tops, row bits, shuffle) against the brute-force oracles of
 ``tests/naive.py``.
 """
 
@@ -268,41 +268,37 @@ def internal(e):
     return e.dx, e.dy, e.ds
 
 
-def candidate_set(e):
-    """``(flag, next, prev, head, count, rowbits, total)`` of the fast engine's set of
-    dimers to look at, whatever the engine's layout."""
-    if hasattr(e, "dim"):
-        return (e.dim[:, K.CFLAG], e.dim[:, K.CNEXT], e.dim[:, K.CPREV]) + tuple(e.rows)
-    return e.cs if hasattr(e, "cs") else e.mv
+def candidate_bits(e):
+    """``(cand, csum, rowbits)`` of the fast engine's set of dimers to look at, as
+    sets: candidate lower sites ``(x // 2, y)``, non-zero words ``(word, y)``, rows."""
+    cand, csum, rowbits = e.cands
+    NW, NS = K.words(e.W)
+    sites = {(w % NW * 64 + b, w // NW) for w in np.flatnonzero(cand) for b in range(64)
+             if int(cand[w]) >> b & 1}
+    sums = {(w % NS * 64 + b, w // NS) for w in np.flatnonzero(csum) for b in range(64)
+            if int(csum[w]) >> b & 1}
+    rows = {w * 64 + b for w in np.flatnonzero(rowbits) for b in range(64)
+            if int(rowbits[w]) >> b & 1}
+    return sites, sums, rows
 
 
 def assert_candidates_cover_movable(e, object_sites):
-    """Every movable dimer is in the fast engine's set, and the set's lists are sound.
+    """Every movable dimer is in the fast engine's set, and the set's bits are sound.
 
-    The set (flags, per-row doubly linked lists, counts, row bits, total) may hold
-    more than the movable dimers, never fewer: a relaxation only looks at it.
+    The set (a bit at each candidate's lower site, a summary bit per non-zero word,
+    a bit per non-empty row) may hold more than the movable dimers, never fewer: a
+    relaxation only looks at it.  Every bit is a dimer's lower site.
     """
     x, y, s = internal(e)
     occ = naive.occupancy(x, y, s, e.W, object_sites)  # also: nothing covered twice
-    y = np.asarray(y)
     movable = np.array(naive.movable(occ, x, y, s, e.W), dtype=bool)
-    flag, nxt, prv, head, count, rowbits, total = candidate_set(e)
-    flag = flag.astype(bool)
-    missing = np.flatnonzero(movable & ~flag)
-    assert len(missing) == 0, f"movable dimers {missing.tolist()} are not candidates"
-    assert int(total[0]) == int(flag.sum())
-    for row in range(e.H):
-        members, d, prev = [], int(head[row]), -1
-        while d >= 0:
-            assert int(prv[d]) == prev, f"row {row}: broken back link at dimer {d}"
-            members.append(d)
-            assert len(members) <= len(x), f"row {row}: the list loops"
-            prev, d = d, int(nxt[d])
-        expect = np.flatnonzero(flag & (y == row)).tolist()
-        assert sorted(members) == expect, f"row {row}: list {members}, flagged {expect}"
-        assert int(count[row]) == len(expect)
-        bit = (int(rowbits[row >> 6]) >> (row & 63)) & 1
-        assert bit == (len(expect) > 0), f"row {row}: row bit {bit}"
+    sites, sums, rows = candidate_bits(e)
+    lower = {(int(a) // 2, int(b)) for a, b in zip(x, y)}
+    assert sites <= lower, f"candidate bits {sorted(sites - lower)} are no dimer's lower site"
+    missing = [d for d in np.flatnonzero(movable) if (int(x[d]) // 2, int(y[d])) not in sites]
+    assert not missing, f"movable dimers {missing} are not candidates"
+    assert sums == {(xi // 64, row) for xi, row in sites}, "summary bits disagree"
+    assert rows == {row for _, row in sites}, "row bits disagree"
 
 
 @settings(max_examples=60, deadline=None, print_blob=True)
@@ -334,10 +330,10 @@ def test_engines_agree_on_unphysical_configurations(case, seed, cap):
         assert_candidates_cover_movable(fast, naive.diamond_sites(fast.xc, fast.yc, D, W))
 
 
-@pytest.mark.parametrize("W,s", [(64, 1), (128, -1), (100, 1)])
+@pytest.mark.parametrize("W,s", [(64, 1), (128, -1), (100, 1), (300, -1)])
 def test_engines_agree_on_a_long_movable_row(W, s):
     """A full row of dimers over empty rows: more movable dimers in one row (W/2)
-    than the generated beds ever hold, so every branch of the row sort runs."""
+    than the generated beds ever hold, spanning up to three candidate words."""
     H, D = 14, 1
     x = list(range(1, W, 2))  # row 9 (odd): the odd columns, all of them
     y = [9] * len(x)
@@ -432,17 +428,6 @@ def test_next_row_matches_brute_force(rows, start):
     want = min((r for r in rows if r >= start), default=-1)
     assert K.next_row(bits, start, H) == (want if start < H else -1)
     assert K.next_row(bits, 0, H) == min(rows, default=-1)
-
-
-@settings(max_examples=200, deadline=None)
-@given(st.lists(st.integers(-2**31, 2**31 - 1), max_size=120))
-def test_sort_matches_numpy(values):
-    """Both branches: insertion sort (n <= 24) and heapsort."""
-    a = np.array(values + [7, 7], dtype=np.int32)
-    n = len(values)
-    K._sort(a, n)
-    assert a[:n].tolist() == sorted(values)
-    assert a[n:].tolist() == [7, 7]  # nothing beyond n is touched
 
 
 @pytest.mark.parametrize("n", [0, 1, 2, 3, 17, 64])

@@ -12,7 +12,8 @@ from . import kernels as K
 class FastEngine:
     """Event-driven engine over flat arrays; same runs as the reference, bit for bit.
 
-    Memory: 4 bytes a site (``owner``) and about 48 bytes a dimer.
+    Memory: 4 bytes and a bit a site (``owner``, the candidates) and 36 bytes a
+    dimer (its record, its two ids, three per-step lists).
 
     Inside, dimers are numbered by their position after deposition (rows, then
     columns), so that neighbours on the lattice are neighbours in memory: the
@@ -38,10 +39,11 @@ class FastEngine:
         self.h_s = 0.0
         self.record_lifted = False  # keep lifted_positions(): costs a copy of the cluster
         self._lifted = np.zeros((0, 3), np.int32)
-        cap = params.H0 * (W // 2) if deposit else 0  # a lower site each, in rows < H0
-        x, y, s = (np.zeros(cap, np.int32) for _ in range(3))
-        n = K.deposit(self.owner, W, params.H0, params.p_right, rng, x, y, s) if deposit else 0
-        self._build(x[:n], y[:n], s[:n])
+        self.event = 0  # the last id handed to a tagging or a relaxation
+        if deposit:
+            self._deposit()
+        else:
+            self._records(np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.int32))
 
     def _place_object(self):
         W2 = self.W // 2
@@ -49,31 +51,47 @@ class FastEngine:
         y = self.yc + self.obj_off[:, 1]
         self.owner[y * W2 + x // 2] = OBJECT
 
-    def _build(self, x, y, s):
-        """The dimer records, numbered by position, and their sites in ``owner``."""
-        n, H, W2 = len(x), self.H, self.W // 2
+    def _deposit(self):
+        """MODEL.md section 5's deposition, numbered by position in the kernel."""
+        W2 = self.W // 2
+        cap = (self.p.H0 + 1) * W2 // 2  # each covers 2 of the sites of rows <= H0
+        # np.empty: pages the bed does not fill are never touched, so never resident.
+        dim = np.empty(cap * K.N_FIELDS, np.int32)
+        ext, int_of = np.empty(cap, np.int32), np.empty(cap, np.int32)
+        n = K.deposit(self.owner, self.W, self.p.H0, self.p.p_right, self.rng, dim, ext, int_of,
+                      np.empty(W2, np.int64), np.empty(W2, np.int8))
+        self._index(dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
+
+    def _records(self, x, y, s):
+        """The dimer records of ``x, y, s`` (by persistent id), numbered by position."""
+        n = len(x)
         order = np.lexsort((x, y))
-        self.ext = order.astype(np.int32)
-        self.int_of = np.empty(n, np.int32)
-        self.int_of[order] = np.arange(n, dtype=np.int32)
-        x, y, s = x[order], y[order], s[order]
-        code = (np.arange(n, dtype=np.int32) << 2) | (s > 0)
-        self.owner[y * W2 + x // 2] = code
-        self.owner[(y + 1) * W2 + (x + s) % self.W // 2] = code | 2
-        self.dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
-        self.dim[:, K.X], self.dim[:, K.Y], self.dim[:, K.S] = x, y, s
-        self.dim[:, K.CFLAG] = 0
-        self.flat = self.dim.reshape(-1)  # what the kernels index: d * N_FIELDS + field
-        self.rows = (np.full(H, -1, np.int32), np.zeros(H, np.int32),
-                     np.zeros((H + 63) // 64, np.uint64), np.zeros(1, np.int64))
-        self.relax_id = 0
+        int_of = np.empty(n, np.int32)
+        int_of[order] = np.arange(n, dtype=np.int32)
+        dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
+        dim[:, K.X], dim[:, K.Y], dim[:, K.S] = x[order], y[order], s[order]
+        K.cover_all(self.owner, dim.reshape(-1), n, self.W)
+        self._index(dim.reshape(-1), order.astype(np.int32), int_of)
+
+    def _index(self, flat, ext, int_of):
+        """Adopt the records ``flat`` (ids ``ext``, inverse ``int_of``); find the movable."""
+        n, H = len(ext), self.H
+        self.flat, self.ext, self.int_of = flat, ext, int_of
+        self.dim = flat.reshape(n, K.N_FIELDS)
+        NW, NS = K.words(self.W)
+        self.cands = (np.zeros(H * NW, np.uint64), np.zeros(H * NS, np.uint64),
+                      np.zeros((H + 63) // 64, np.uint64))
         self.cluster = np.zeros(n, np.int32)
         self.tagged = np.zeros(n, np.int32)  # where a step tags, until it is sure to stand
         self.n_cluster = 0
         self.moved = np.zeros(n, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.add_movable(n, self.owner, self.flat, self.rows, self.W)
+        K.add_movable(n, self.owner, self.flat, self.cands, self.W)
+
+    def _next_event(self) -> int:
+        self.event += 1
+        return self.event
 
     @property
     def n(self) -> int:
@@ -87,10 +105,9 @@ class FastEngine:
         return moves, sweeps
 
     def relax(self, max_sweeps):
-        self.relax_id += 1
         moves, sweeps, self.n_moved = K.relax(
-            self.owner, self.flat, self.rows, self.W, self.H,
-            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self.relax_id,
+            self.owner, self.flat, self.cands, self.W, self.H,
+            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self._next_event(),
             self.moved)
         return moves, sweeps
 
@@ -98,13 +115,12 @@ class FastEngine:
         yc, D = self.yc, self.p.D
         z = self.h_s - (yc + D)
         n, top = K.tag(self.owner, self.flat, self.W, self.H, self.xc, yc, self.new_off,
-                       PUSH[0], PUSH[1], k, self.tagged)
+                       PUSH[0], PUSH[1], self._next_event(), self.tagged)
         top = max(top, yc + self.obj_top + PUSH[1])
         if top >= self.H:
-            self.dim[self.tagged[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)
         self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
-        K.lift(self.owner, self.flat, self.rows, self.W, self.H, self.xc, yc,
+        K.lift(self.owner, self.flat, self.cands, self.W, self.H, self.xc, yc,
                self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
         if self.record_lifted:
             self._lifted = self.dim[self.cluster[:n]][:, [K.X, K.Y, K.S]]
@@ -154,7 +170,7 @@ class FastEngine:
         self.yc, self.h_s = int(yc), float(h_s)
         self.owner[:] = FREE
         self._place_object()
-        self._build(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
+        self._records(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
         self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]
         self.moved[:self.n_moved] = self.int_of[np.asarray(last_moved, dtype=np.int64)]
