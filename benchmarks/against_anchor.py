@@ -46,11 +46,13 @@ QUICK = {
     "start": WORKLOADS["start"],
 }
 
-#: Times one run through the API, phase by phase, in a fresh process.
+#: Times one run through the API, phase by phase, in a fresh process, after a
+#: tiny run has loaded every kernel from numba's cache (start-up is the
+#: ``start`` workload's business, not deposition's).
 PHASES = r"""
 import json, sys, time
-t0 = time.perf_counter(); c0 = time.process_time()
 from tetrisdrag import Params, Simulation
+Simulation(Params(W=64, H0=40, D=4, seed=0)).run()
 p = Params(**json.loads(sys.argv[1]))
 t1 = time.perf_counter(); c1 = time.process_time()
 sim = Simulation(p)
@@ -101,7 +103,6 @@ def ours_run(params: dict, out: Path, tetrisdrag: str):
     """tetrisdrag's whole trace process, then its phases in another process."""
     with open(out, "w") as f:
         wall, cpu, _ = timed([tetrisdrag, "trace", *flags(params)], stdout=f)
-    _, _, _ = None, None, None
     ph = subprocess.run([sys.executable, "-c", PHASES, json.dumps(params)], check=True,
                         capture_output=True, text=True)
     t = json.loads(ph.stdout)
@@ -144,7 +145,8 @@ def report(name: str, params: dict, anchor_rows: list[dict], ours_rows: list[dic
         print(f"  {key:32} {cell(a):>26} {cell(o):>30} {o[0] / a[0]:6.2f}")
     for key in ("deposit (CPU)", "settle (CPU)", "steps (CPU)", "ns per processed dimer (CPU)"):
         o = summary(ours_rows, key)
-        if o is not None and not (name == "bed" and "steps" in key or "dimer" in key and name == "bed"):
+        if o is not None and (name == "c" or name == "bed" and "steps" not in key
+                              and "dimer" not in key):
             print(f"  {'tetrisdrag ' + key:32} {'':>26} {o[0]:>24.3f} [{o[1]:.3f}-{o[2]:.3f}]")
 
 
