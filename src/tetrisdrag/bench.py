@@ -21,10 +21,6 @@ from dataclasses import dataclass
 from .model import LatticeOverflow, Params, default_H
 from .simulation import Simulation
 
-#: ns per processed dimer of a careful C implementation of the same algorithm
-#: on this machine kind (9.4 s on workload c), as given in the engine issue.
-C_NS_PER_DIMER = 80.0
-
 
 @dataclass(frozen=True)
 class Workload:
@@ -149,8 +145,8 @@ def _ratios(results, say):
         say(f"area: ns per processed dimer (b)/(a) = {r:.3f} (4x the area; must be <= 1.15: "
             f"{'met' if r <= 1.15 else 'MISSED'})")
     if "c" in results:
-        say(f"vs C: {ns('c'):.0f} ns per processed dimer on (c), {ns('c') / C_NS_PER_DIMER:.2f}x "
-            f"the {C_NS_PER_DIMER:.0f} ns of a careful C implementation")
+        say("against the C anchor: python benchmarks/against_anchor.py PATH (interleaved, "
+            "one sitting; a quoted time is no comparison)")
     if "d" in results and "d-fast" in results:
         ref, fast = results["d"][0], results["d-fast"][0]
         say(f"speed-up of the fast engine over the reference on (d): "
