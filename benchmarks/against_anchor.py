@@ -127,7 +127,8 @@ def summary(rows: list[dict], key: str) -> tuple[float, float, float] | None:
 
 def report(name: str, params: dict, anchor_rows: list[dict], ours_rows: list[dict]):
     print(f"\nworkload {name}: " + " ".join(f"{k}={v}" for k, v in params.items()))
-    print(f"  {'phase':32} {'anchor median [min-max]':>26} {'tetrisdrag median [min-max]':>30} {'ratio':>6}")
+    print(f"  {'phase':32} {'anchor median [min-max]':>26} "
+          f"{'tetrisdrag median [min-max]':>30} {'ratio':>6}")
     keys = ["deposit", "settle", "steps", "ns per processed dimer", "whole process",
             "whole process (CPU)"]
     if name == "bed":
@@ -159,7 +160,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if not (args.anchor / "tetris").is_file() or not (args.anchor / "run.sh").is_file():
         ap.error(f"{args.anchor} has no built anchor (tetris, run.sh): run make -C {args.anchor}")
-    tetrisdrag = shutil.which("tetrisdrag") or ap.error("tetrisdrag is not on PATH: pip install -e .")
+    tetrisdrag = shutil.which("tetrisdrag") or \
+        ap.error("tetrisdrag is not on PATH: pip install -e . in this checkout")
     loads = [os.getloadavg()[0]]
     print(f"machine: {os.cpu_count()} cpus, {platform.processor() or platform.machine()}, "
           f"Python {platform.python_version()}; load average at start {loads[0]:.2f}")
