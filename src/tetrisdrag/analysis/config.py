@@ -51,6 +51,8 @@ class AnalysisConfig:
         ``|t|`` beyond which two curves differ in a bin.
     history_run_length : int
         Consecutive differing bins that part two curves.
+    history_min_bins : int
+        Fewest consecutive agreeing bins that make an agreement stretch.
     history_points : tuple of float
         Depths ``z`` at which the history comparison is tabulated.
     window_edges_D : tuple of float
@@ -64,10 +66,20 @@ class AnalysisConfig:
         Depth tolerance (rows) of the steps averaged into an interface profile.
     interface_lambda_factor : float
         lambda is fitted for ``1 + 1/alpha`` within this factor of the profile's depth.
+    interface_alt_r_min : float
+        The first fitted column of the sensitivity fit is ``r = D + interface_alt_r_min``
+        (the object's corner bends the profile near ``r = D``).
     min_interface_columns : int
         Fewest columns a poweroid fit needs to count in a verdict.
     table_depths_D : tuple of float
         Depths (z/D) at which lambda_eff, F/D^2 and the heave are tabulated.
+    immersion_tolerance : float
+        Depth tolerance (rows) of the steps averaged into the immersion offset at a depth.
+    tracer_bins_D : tuple of float
+        Edges (|x0| / D) of the tracer displacement profile.
+    tracer_y0_min_D : float
+        Tracers counted start at least this many D above the floor (the object
+        passes under them).
     collapse_chi2 : float
         Collapse quality that sets the size it holds from.
     """
@@ -86,14 +98,19 @@ class AnalysisConfig:
     heave_bin_width: float = 4.0
     history_threshold: float = 2.0
     history_run_length: int = 2
+    history_min_bins: int = 3
     history_points: tuple = (20.0, 100.0, 200.0, 300.0)
     window_edges_D: tuple = (2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 400.0, 800.0)
     window_min_fraction: float = 0.6
     interface_depths_D: tuple = (10.0, 20.0, 50.0, 100.0, 200.0, 400.0)
     interface_tolerance: float = 3.0
     interface_lambda_factor: float = 1.5
+    interface_alt_r_min: float = 4.0
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
+    immersion_tolerance: float = 2.0
+    tracer_bins_D: tuple = (0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 64.0)
+    tracer_y0_min_D: float = 2.0
     collapse_chi2: float = COLLAPSE_CHI2
 
     @classmethod

@@ -43,19 +43,19 @@ def _empty():
     return {"z": [], "t": [], "window": None, "stretches": [], "fraction_agree": np.nan}
 
 
-def _stretches(z, parted):
+def _stretches(z, parted, min_bins):
     out, start = [], None
     for i, p in enumerate(np.append(parted, True)):
         if not p and start is None:
             start = i
         elif p and start is not None:
-            if i - start >= 3:
+            if i - start >= min_bins:
                 out.append((float(z[start]), float(z[i - 1])))
             start = None
     return out
 
 
-def history_window(curve_a, curve_b, z_lo=0.0, threshold=2.0, run_length=2):
+def history_window(curve_a, curve_b, z_lo=0.0, threshold=2.0, run_length=2, min_bins=3):
     """Where two ``<F>(z)`` curves agree within their errors.
 
     The second curve is interpolated onto the bins of the first (inside the
@@ -63,7 +63,7 @@ def history_window(curve_a, curve_b, z_lo=0.0, threshold=2.0, run_length=2):
     The curves *part* wherever ``|t| > threshold`` in ``run_length`` or more
     consecutive bins (a single bin beyond 2 sigma happens by chance in 1 of
     20 and does not count); the agreement window is the longest stretch in
-    ``z`` between partings (at least 3 bins).
+    ``z`` between partings (at least ``min_bins`` bins).
 
     Returns
     -------
@@ -89,7 +89,7 @@ def history_window(curve_a, curve_b, z_lo=0.0, threshold=2.0, run_length=2):
     for i in range(len(z) - run_length + 1):
         if bad[i:i + run_length].all():
             parted[i:i + run_length] = True
-    stretches = _stretches(z, parted)
+    stretches = _stretches(z, parted, min_bins)
     window = max(stretches, key=lambda w: w[1] - w[0]) if stretches else None
     return {"z": z, "t": t, "window": window, "stretches": stretches,
             "fraction_agree": float(np.mean(~bad))}
@@ -99,7 +99,7 @@ def agreement_window(curve_a, curve_b, D, z_hi, cfg):
     """The comparison of two curves of size D, and their agreement window cut to
     ``[z_min_D D, z_hi]`` (None if empty)."""
     cmp = history_window(curve_a, curve_b, z_lo=cfg.z_min_D * D, threshold=cfg.history_threshold,
-                         run_length=cfg.history_run_length)
+                         run_length=cfg.history_run_length, min_bins=cfg.history_min_bins)
     if cmp["window"] is None:
         return cmp, None
     lo, hi = max(cfg.z_min_D * D, cmp["window"][0]), min(cmp["window"][1], z_hi)

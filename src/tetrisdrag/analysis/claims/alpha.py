@@ -17,12 +17,13 @@ class AlphaThresholds:
 
 def _fit_text(f):
     c = f.get("consistency")
-    return (f"D={int(round(f['depth'] / f['depth_D']))}"
+    D = int(round(f["depth"] / f["depth_D"]))
+    return (f"D={D}"
             + (f" H0={f['H0']}" if f.get("H0") else "")
             + (" (history-dependent)" if f.get("history_free") is False else "")
             + f" z/D={fmt(f['depth_D'], 0)}: alpha = {fmt(num(f['alpha']), 2)}"
-            + (f" [{fmt(num(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
-               if f.get("alpha_r_min_D_plus_4") is not None else "")
+            + (f" [{fmt(num(f['alpha_alt_r_min']), 2)} from r > D + "
+               f"{f['alt_r_min'] - D - 1:g}]" if f.get("alpha_alt_r_min") is not None else "")
             + (f" (1+1/alpha = {fmt(num(c['lambda_pred']), 2)} vs lambda "
                f"{fmt(num(c['lambda']), 2)}: {'consistent' if c['consistent'] else 'inconsistent'})"
                if c else ""))

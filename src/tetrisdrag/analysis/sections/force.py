@@ -23,12 +23,13 @@ def force(ctx) -> dict:
     return out
 
 
-def _offset(runs_D, D, depths_D):
-    """Immersion minus z: how much deeper the object is below the heaved surface."""
+def _offset(runs_D, D, depths_D, tolerance):
+    """Immersion minus z: how much deeper the object is below the heaved surface,
+    averaged over the steps within ``tolerance`` rows of each depth."""
     dz = np.concatenate([r.extras["surface_y"] - r.h_s for r in runs_D])
     zz = np.concatenate([r.z for r in runs_D])
-    return {str(q): float(np.mean(dz[np.abs(zz - q * D) <= 2]))
-            if np.any(np.abs(zz - q * D) <= 2) else None for q in depths_D}
+    return {str(q): float(np.mean(dz[np.abs(zz - q * D) <= tolerance]))
+            if np.any(np.abs(zz - q * D) <= tolerance) else None for q in depths_D}
 
 
 def _immersion_fit(runs_D, window, cfg):
@@ -56,7 +57,7 @@ def immersion(ctx) -> dict | None:
     for D, c in mfi.curves.items():
         out["curves"][str(D)] = curve_dict(c)
         runs_D = [r for r in with_surf if r.D == D]
-        out["offset"][str(D)] = _offset(runs_D, D, cfg.table_depths_D)
+        out["offset"][str(D)] = _offset(runs_D, D, cfg.table_depths_D, cfg.immersion_tolerance)
         if len(runs_D) >= 2 and ctx.trusted[D] is not None:
             fit = _immersion_fit(runs_D, ctx.trusted[D], cfg)
             if fit is not None:

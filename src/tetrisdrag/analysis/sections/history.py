@@ -85,7 +85,8 @@ def history(ctx) -> dict | None:
     for D in ctx.sizes:
         if ctx.checked[D] and ctx.trusted[D] is None:
             ctx.notes.append(f"D={D}: the curves from different fill heights agree nowhere "
-                             f"(no 3 consecutive bins); no history-free window")
+                             f"(no {ctx.cfg.history_min_bins} consecutive bins); no "
+                             f"history-free window")
     return out
 
 

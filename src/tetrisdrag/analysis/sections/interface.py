@@ -39,7 +39,7 @@ def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
     ncol = int(f.r_range[1] - f.r_range[0] + 1) if np.isfinite(f.r_range[0]) else 0
     e = {"depth": f.depth, "depth_D": f.depth / D, "alpha": f.alpha,
          "alpha_ci": ci, "alpha_se": se, "alpha_ci_fit": list(f.alpha_ci),
-         "alpha_r_min_D_plus_4": alt, "z0": f.z0, "A": f.A, "r_range": list(f.r_range),
+         "alpha_alt_r_min": alt, "alt_r_min": D + cfg.interface_alt_r_min, "z0": f.z0, "A": f.A, "r_range": list(f.r_range),
          "n_runs": n_runs, "n_columns": ncol,
          "usable": bool(ncol >= cfg.min_interface_columns and np.isfinite(ci[0]))}
     x = cfg.interface_lambda_factor
@@ -57,7 +57,7 @@ def _size(runs, g, D, trusted, cfg, rng):
     prof = InterfaceProfile(depths, tolerance=cfg.interface_tolerance).compute(runs)
     fits = prof.fit()
     # Sensitivity to the first fitted column (the object's corner bends the profile).
-    alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + 4)
+    alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min)
     boot = np.array([_quiet_alphas([runs[i] for i in rng.integers(len(runs), size=len(runs))],
                                    depths, cfg.interface_tolerance) for _ in range(cfg.n_boot)],
                     float)

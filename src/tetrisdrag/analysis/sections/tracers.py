@@ -7,10 +7,8 @@ import numpy as np
 from ..runs import by_size
 from ..tracers import DisplacementField, tracks
 
-#: Edges (|x0| / D) of the displacement profile.
-TRACER_BINS_D = (0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 64.0)
 ZONES = ("axis", "near", "flank", "far")
-DEFINITION = ("displacement after the last step of tracers with y0 >= 2D, binned "
+DEFINITION = ("displacement after the last step of tracers with y0 >= {y0_min_D:g}D, binned "
               "by initial distance |x0| from the axis in units of D; zones (see "
               "zones_D) scale with the wedge half-width w: near |x0| < max(2D, w/3), "
               "flank up to max(6D, w), far beyond max(6D, 2w); ratio = mean "
@@ -36,13 +34,13 @@ def tracer_zones(wedge_D):
             "far": (max(flank, 2 * wedge_D), np.inf)}
 
 
-def _per_run(g, D):
+def _per_run(g, D, y0_min_D):
     """Per run: ``|x0| / D, dx, dy`` of the tracers the object passed under."""
     out = []
     for r in g:
         t = tracks(r)
         # Only tracers the object passed under: below the surface, above its start.
-        keep = t.y0 >= 2 * D
+        keep = t.y0 >= y0_min_D * D
         out.append((np.abs(t.x0[keep]) / D, t.dx[-1][keep], t.dy[-1][keep]))
     return out
 
@@ -90,19 +88,19 @@ def _half_width(edges, prof_abs, near):
     return np.nan
 
 
-def _size(g, D, n_boot, rng):
-    per_run = _per_run(g, D)
+def _size(g, D, cfg, rng):
+    per_run = _per_run(g, D, cfg.tracer_y0_min_D)
     x = np.concatenate([p[0] for p in per_run])
     dx = np.concatenate([p[1] for p in per_run]).astype(float)
     dy = np.concatenate([p[2] for p in per_run]).astype(float)
-    edges = np.array(TRACER_BINS_D)
+    edges = np.array(cfg.tracer_bins_D)
     prof = _profile(x, np.hypot(dx, dy), dy, edges)
     depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
     wedge = (D + float(np.mean(depth0[depth0 >= 0])) / 3) / D
     zones_D = tracer_zones(wedge)
     res, ratio = _zones(per_run, zones_D)
     boot_ratio, boot_dy = [], []
-    for _ in range(n_boot):
+    for _ in range(cfg.n_boot):
         rb, qb = _zones([per_run[i] for i in rng.integers(len(per_run), size=len(per_run))],
                         zones_D)
         boot_ratio.append(qb)
@@ -128,6 +126,6 @@ def tracers(ctx) -> dict | None:
     if not runs:
         return None
     rng = np.random.default_rng(ctx.cfg.seed)
-    out = {str(D): _size(g, D, ctx.cfg.n_boot, rng) for D, g in by_size(runs).items()}
-    out["definition"] = DEFINITION
+    out = {str(D): _size(g, D, ctx.cfg, rng) for D, g in by_size(runs).items()}
+    out["definition"] = DEFINITION.format(y0_min_D=ctx.cfg.tracer_y0_min_D)
     return out
