@@ -453,11 +453,10 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     say("figures")
     figures = []
     try:
-        from .plot.figures import make_figures, windows_of
+        from .plot.figures import make_figures
         primary = select_runs(datasets).primary
         logging.getLogger("tetrisdrag.plot.figures").setLevel(logging.ERROR)
-        figures += make_figures(primary, out, formats=preset.formats, n_boot=preset.n_boot,
-                                windows=windows_of(res))
+        figures += make_figures(primary, out, formats=preset.formats, analysis=res)
     except Exception as e:  # the figures are a bonus; the report must still appear
         notes.append(f"make_figures failed: {type(e).__name__}: {e}")
         log.warning("make_figures failed: %s", e)

@@ -25,3 +25,11 @@ def full_dir(tmp_path_factory):
 @pytest.fixture(scope="module")
 def datasets(full_dir):
     return [read_results(p) for p in sorted(full_dir.glob("*.nc"))]
+
+
+@pytest.fixture(scope="module")
+def analysis(datasets):
+    """The analysis of the small runs, which the claims' figures draw."""
+    from tetrisdrag.analysis.report import analyze
+    # Depths a 40-row bed holds, so that the interface has poweroid fits.
+    return analyze(datasets, n_boot=10, n_boot_exponents=5, interface_depths_D=(3.0, 5.0))

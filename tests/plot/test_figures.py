@@ -25,10 +25,10 @@ from tetrisdrag.runner import RunSpec, run_to_file  # noqa: E402
 ALL_STEMS = set(fg.FIGURES)
 
 
-def test_plots_draw_on_a_given_axes(datasets):
+def test_plots_draw_on_a_given_axes(analysis):
     fig = Figure()
     ax = fig.add_subplot()
-    assert force_vs_depth(datasets, ax) is ax
+    assert force_vs_depth(analysis, ax) is ax
 
 
 # -- make_figures ---------------------------------------------------------------------

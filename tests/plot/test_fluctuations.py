@@ -13,7 +13,6 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from plot_helpers import _check_axes  # noqa: E402
 
-from tetrisdrag.analysis import ResidualAutocorrelation  # noqa: E402
 from tetrisdrag.plot.fluctuations import (fluctuations_plot, residual_acf_plot,  # noqa: E402
                                           stick_slip_plot)
 from tetrisdrag.plot.style import as_runs  # noqa: E402
@@ -69,10 +68,13 @@ def test_stick_slip_plot_needs_the_wake(datasets):
         stick_slip_plot(bare)
 
 
-def test_residual_acf_plot_band_and_values(datasets):
-    ax = residual_acf_plot(datasets, max_lag=5)
+def test_residual_acf_plot_draws_the_analysis_acf(analysis):
+    ax = residual_acf_plot(analysis)
     _check_axes(ax)
-    rac = ResidualAutocorrelation(max_lag=5).compute(as_runs(datasets))
+    fl = analysis.fluctuations
     pooled = next(li for li in ax.lines if li.get_label().startswith("pooled"))
-    np.testing.assert_allclose(pooled.get_ydata(), rac.acf)
+    np.testing.assert_allclose(pooled.get_ydata(), np.asarray(fl["acf"], float))
     assert "band" in ax.get_legend().get_texts()[0].get_text()
+    assert ("uncorrelated" if fl["uncorrelated"] else "correlated") in ax.get_title()
+    sizes = {li.get_label() for li in ax.lines if li.get_label().startswith("D = ")}
+    assert sizes == {f"D = {D}" for D in fl["per_size"]}

@@ -13,57 +13,66 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from plot_helpers import SEEDS, SIZES, _check_axes  # noqa: E402
 
-from tetrisdrag.analysis import Collapse, MeanForce  # noqa: E402
-from tetrisdrag.plot.force import (collapse_plot, force_vs_depth, lambda_eff_plot,  # noqa: E402
-                                   local_exponent_curves)
-from tetrisdrag.plot.style import as_runs  # noqa: E402
+from tetrisdrag.plot.force import collapse_plot, force_vs_depth, lambda_eff_plot  # noqa: E402
 
 
-def test_force_vs_depth_draws_the_mean_force(datasets):
-    ax = force_vs_depth(datasets)
+def test_force_vs_depth_draws_the_analysis_curves(analysis):
+    ax = force_vs_depth(analysis)
     _check_axes(ax)
     lines = {line.get_label(): line for line in ax.lines}
-    runs = [r.masked(r.z >= 0) for r in as_runs(datasets)]
-    mf = MeanForce().compute(runs)
     for D in SIZES:
+        c = analysis.force["curves"][str(D)]
+        z, mean = np.asarray(c["z"], float), np.asarray(c["mean"], float)
         line = lines[f"D = {D} ({len(SEEDS)} runs)"]
-        np.testing.assert_allclose(line.get_ydata(), mf.curves[D].mean)
-        np.testing.assert_allclose(line.get_xdata(), mf.curves[D].z)
+        np.testing.assert_allclose(line.get_xdata(), z[z >= 0])
+        np.testing.assert_allclose(line.get_ydata(), mean[z >= 0])
     assert len(ax.collections) == len(SIZES)  # one SE band each
     assert "rows" in ax.get_xlabel() and "dimers" in ax.get_ylabel()
 
 
-def test_collapse_plot_log_log_with_quality(datasets):
-    ax = collapse_plot(datasets)
+def test_collapse_plot_draws_the_claims_collapse(analysis):
+    ax = collapse_plot(analysis)
     _check_axes(ax)
     assert ax.get_xscale() == ax.get_yscale() == "log"
-    q = Collapse(a=2, b=1).compute(as_runs(datasets)).quality
-    assert f"{q:.2f}" in ax.get_title()
-    assert ax.collapse.quality == pytest.approx(q)
-    assert ax.get_legend() is not None
+    assert f"{analysis.collapse['quality']:.2f}" in ax.get_title()
+    for D in SIZES:
+        c = analysis.collapse["curves"][str(D)]
+        line = next(li for li in ax.lines if li.get_label() == f"D = {D}")
+        x, y = np.asarray(c["x"], float), np.asarray(c["y"], float)
+        ok = (x > 0) & (y > 0)
+        np.testing.assert_allclose(line.get_xdata(), x[ok])
+        np.testing.assert_allclose(line.get_ydata(), y[ok])
 
 
-def test_collapse_plot_effective_size(datasets):
-    ax = collapse_plot(datasets, effective=True, n_boot=5)
-    assert "d_0" in ax.get_title() and np.isfinite(ax.collapse.d0)
+def test_collapse_plot_effective_size(analysis):
+    ax = collapse_plot(analysis, effective=True)
+    eff = analysis.collapse["effective"]
+    assert "d_0" in ax.get_title() and f"{eff['d0']:.2f}" in ax.get_title()
+    assert f"{eff['quality']:.2f}" in ax.get_title()
     _check_axes(ax)
 
 
-def test_lambda_eff_plot_has_bands_and_the_line_at_two(datasets):
-    ax = lambda_eff_plot(datasets, n_boot=20)
+def test_lambda_eff_plot_draws_the_local_exponent(analysis):
+    ax = lambda_eff_plot(analysis)
     _check_axes(ax)
     assert any(np.allclose(li.get_ydata(), 2) for li in ax.lines)
-    assert set(ax.curves) == set(SIZES)
     assert ax.get_xscale() == "log"
-    assert ax.two_term is not None and ax.windowed is not None
+    for D in SIZES:
+        c = analysis.lambda_["local"][str(D)]
+        line = next(li for li in ax.lines if li.get_label().startswith(f"D = {D}"))
+        np.testing.assert_allclose(line.get_xdata(), np.asarray(c["z_D"], float))
+        inside = np.where(c["trusted"], np.asarray(c["lambda_eff"], float), np.nan)
+        np.testing.assert_allclose(line.get_ydata(), inside)
+    if analysis.lambda_["two_term"]:
+        assert any("two-term" in li.get_label() for li in ax.lines)
 
 
-def test_local_exponent_curves_auto_widens_bins():
-    from tetrisdrag.analysis import Run
-    z = 400.5 - 2.0 * np.arange(198)
-    runs = [Run(z=z + 0.3 * i, F=np.round(0.5 * z**2).astype(int), D=2) for i in range(3)]
-    x, lam, lo, hi = local_exponent_curves(runs, "auto", n_boot=5)[2]
-    assert np.all(np.diff(x) > 0)
-    np.testing.assert_allclose(lam[x * 2 > 20], 2, atol=0.03)  # binning bias ~ 1/z^2 below
-    gaps = np.diff(x * 2)
-    assert gaps[-1] > 4 * gaps[0]  # deeper bins are wider
+def test_the_claims_figures_say_what_the_analysis_lacks():
+    from tetrisdrag.analysis.results import AnalysisResults
+    empty = AnalysisResults.from_dict({k: None for k in (
+        "ensemble", "force", "collapse", "history", "immersion", "lambda_", "interface",
+        "fluctuations", "stickslip", "heave", "tracers", "checks")})
+    with pytest.raises(ValueError, match="the analysis has no collapse"):
+        collapse_plot(empty)
+    with pytest.raises(ValueError, match="the analysis has no mean force"):
+        force_vs_depth(empty)

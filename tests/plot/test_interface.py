@@ -10,26 +10,27 @@ matplotlib.use("Agg")
 sys.path.insert(0, str(Path(__file__).parent))  # tests/plot/plot_helpers.py
 
 import numpy as np  # noqa: E402
-from plot_helpers import SIZES, _check_axes  # noqa: E402
+import pytest  # noqa: E402
+from plot_helpers import _check_axes  # noqa: E402
 
-from tetrisdrag.plot.interface import default_depths, interface_plot  # noqa: E402
-from tetrisdrag.plot.style import as_runs  # noqa: E402
+from tetrisdrag.plot.interface import interface_plot  # noqa: E402
 
 
-def test_interface_plot_overlays_poweroid_fits(datasets):
-    ax = interface_plot(datasets, depths=[14, 22])
+def test_interface_plot_draws_the_analysis_profile_and_fits(analysis):
+    ax = interface_plot(analysis)
     _check_axes(ax)
-    assert len(ax.fits) == 2
     assert ax.yaxis_inverted()
+    D = max(int(k) for k in analysis.interface)
+    assert f"D = {D}" in ax.get_title()
+    fits = analysis.interface[str(D)]["fits"]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    for fit in ax.fits:
-        if np.isfinite(fit.alpha):
-            assert any(f"{fit.alpha:.2f}" in lab for lab in labels)
-    assert any(np.isfinite(f.alpha) for f in ax.fits)
+    assert sum(lab.startswith("z = ") for lab in labels) == len(fits)
+    fitted = [f["alpha"] for f in fits if np.isfinite(f["alpha"])]
+    assert fitted, "some depth has a poweroid fit"
+    for alpha in fitted:
+        assert any(f"{alpha:.2f}" in lab for lab in labels)
 
 
-def test_default_depths_inside_the_runs(datasets):
-    d = default_depths(datasets)
-    runs = [r for r in as_runs(datasets) if r.D == max(SIZES)]
-    assert len(d) == 3 and np.all(d <= min(r.z.max() for r in runs))
-    assert np.all(d >= 2 * max(SIZES))
+def test_interface_plot_names_a_missing_size(analysis):
+    with pytest.raises(ValueError, match="no interface profile for D = 99"):
+        interface_plot(analysis, D=99)

@@ -10,13 +10,11 @@ matplotlib.use("Agg")
 sys.path.insert(0, str(Path(__file__).parent))  # tests/plot/plot_helpers.py
 
 import numpy as np  # noqa: E402
-import pytest  # noqa: E402
 from plot_helpers import SIZES, _check_axes  # noqa: E402
 
-from tetrisdrag.analysis import DisplacementField, tracks  # noqa: E402
+from tetrisdrag.analysis import tracks  # noqa: E402
 from tetrisdrag.plot.style import as_runs  # noqa: E402
-from tetrisdrag.plot.tracers import (_spacing, displacement_field_plot,  # noqa: E402
-                                     tracer_tracks_plot)
+from tetrisdrag.plot.tracers import displacement_field_plot, tracer_tracks_plot  # noqa: E402
 
 
 def test_tracer_tracks_start_at_initial_positions(datasets):
@@ -31,19 +29,14 @@ def test_tracer_tracks_start_at_initial_positions(datasets):
     assert ax.get_aspect() == 1.0
 
 
-def test_displacement_field_plot_quiver_is_the_field(datasets):
-    ax = displacement_field_plot(datasets, cell=(8.0, 8.0))
+def test_displacement_field_plot_quiver_is_the_analysis_field(analysis):
+    ax = displacement_field_plot(analysis)
     _check_axes(ax)
-    f = DisplacementField(cell=(8.0, 8.0)).compute(
-        [r for r in as_runs(datasets) if r.D == max(SIZES)])
+    f = analysis.tracers[str(max(SIZES))]["field"]
+    count = np.asarray(f["count"])
+    ok = count > 0
     from matplotlib.quiver import Quiver
     q = next(c for c in ax.collections if isinstance(c, Quiver))
-    ok = f.count > 0
-    np.testing.assert_allclose(np.sort(q.U), np.sort(f.dx[ok]))
-    np.testing.assert_allclose(np.sort(q.V), np.sort(f.dy[ok]))
-
-
-def test_grid_spacing_from_jittered_points():
-    rng = np.random.default_rng(0)
-    v = np.repeat(np.arange(5) * 8.0 + 4, 6) + rng.integers(-1, 2, 30)
-    assert _spacing(v) == pytest.approx(8.0, abs=0.5)
+    np.testing.assert_allclose(np.sort(q.U), np.sort(np.asarray(f["dx"], float)[ok]))
+    np.testing.assert_allclose(np.sort(q.V), np.sort(np.asarray(f["dy"], float)[ok]))
+    np.testing.assert_allclose(np.sort(q.X), np.sort(np.asarray(f["x_mean"], float)[ok]))

@@ -66,6 +66,9 @@ class AnalysisConfig:
         Depth tolerance (rows) of the steps averaged into an interface profile.
     interface_lambda_factor : float
         lambda is fitted for ``1 + 1/alpha`` within this factor of the profile's depth.
+    interface_min_fraction : float
+        A column is fitted if it is lifted in at least this fraction of the
+        steps averaged into the profile.
     interface_alt_r_min : float
         The first fitted column of the sensitivity fit is ``r = D + interface_alt_r_min``
         (the object's corner bends the profile near ``r = D``).
@@ -105,6 +108,7 @@ class AnalysisConfig:
     interface_depths_D: tuple = (10.0, 20.0, 50.0, 100.0, 200.0, 400.0)
     interface_tolerance: float = 3.0
     interface_lambda_factor: float = 1.5
+    interface_min_fraction: float = 0.9
     interface_alt_r_min: float = 4.0
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)

@@ -1,13 +1,16 @@
 """Publication figures from results files, in the style of the paper's Figs. 2-6.
 
-Every plotting function takes the data and an optional ``ax`` and returns
+Every plotting function takes its data and an optional ``ax`` and returns
 the :class:`~matplotlib.axes.Axes` it drew on (a :class:`~matplotlib.figure.Figure`
-for the multi-panel :func:`snapshot_panels`). ``runs`` is a results
-:class:`xarray.Dataset` (from :func:`tetrisdrag.io.read_results`), a path to a
-results file, an :class:`~tetrisdrag.analysis.Run`, or a list of them.
-Without ``ax`` each function draws on a new bare :class:`~matplotlib.figure.Figure`
-(no pyplot: nothing to close). :func:`make_figures` writes them all from a
-directory of results files.
+for the multi-panel :func:`snapshot_panels`). The figures of a claim (Fig. 3,
+Fig. 5, the local exponent, the interface, the residual autocorrelation, the
+displacement field) draw what :func:`~tetrisdrag.analysis.report.analyze`
+computed, an :class:`~tetrisdrag.analysis.AnalysisResults`, so that a figure
+and the claim it illustrates show the same numbers; the pictures of single
+runs (Figs. 2, 4, 6) take a results :class:`xarray.Dataset`, a path or an
+:class:`~tetrisdrag.analysis.Run`. Without ``ax`` each function draws on a new
+bare :class:`~matplotlib.figure.Figure` (no pyplot: nothing to close).
+:func:`make_figures` writes them all from a directory of results files.
 
 ========================  =====================================================
 :func:`snapshot_panels`   Fig. 2: lifted cluster, relaxation, next lift
@@ -26,7 +29,7 @@ Examples
 --------
 >>> from tetrisdrag.plot.figures import make_figures, collapse_plot
 >>> paths = make_figures("results/", "figures/")          # doctest: +SKIP
->>> ax = collapse_plot([read_results(p) for p in files])  # doctest: +SKIP
+>>> ax = collapse_plot(analyze(load_results("results/")))  # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -40,6 +43,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..analysis import by_size
+from ..analysis.config import AnalysisConfig
+from ..analysis.report import analyze
+from ..analysis.results import AnalysisResults
 from ..analysis.selection import select_runs
 from ..model import TetrisError
 from .bed import snapshot_panels
@@ -69,9 +75,9 @@ def find_results(directory) -> list[Path]:
                   if p.suffix in RESULTS_SUFFIXES and p.is_file() and not p.name.startswith("."))
 
 
-def _primary(results) -> list:
-    """The primary runs of ``results`` by the analysis's one selection rule
-    (:mod:`tetrisdrag.analysis.selection`); what it leaves out is logged."""
+def _select(results):
+    """The :class:`~tetrisdrag.analysis.selection.Selection` of ``results`` by the
+    analysis's one rule; what the figures leave out is logged."""
     if isinstance(results, (str, Path)) and not Path(results).is_dir():
         raise NoResultsError(f"{results}: not a directory of results files")
     with warnings.catch_warnings(record=True) as caught:
@@ -90,7 +96,15 @@ def _primary(results) -> list:
     if others:
         log.warning("plotting the primary fill height H0 = %d; %d run(s) at other fill "
                     "heights are not plotted", sel.primary_H0, others)
-    return sel.primary
+    return sel
+
+
+def _analysis(sel, analysis, n_boot) -> AnalysisResults:
+    """The analysis the figures draw: the one given, or that of the selected runs
+    (every fill height: the windows are checked for history)."""
+    if analysis is None:
+        return analyze([ds for dss in sel.by_h0.values() for ds in dss], n_boot=n_boot)
+    return AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
 
 
 def windows_of(res) -> dict:
@@ -101,7 +115,7 @@ def windows_of(res) -> dict:
 
 def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = None,
                  snapshot: bool = True, effective: bool = True, n_boot: int = 200,
-                 snapshot_step: int | None = None, windows: dict | None = None) -> list[Path]:
+                 snapshot_step: int | None = None, analysis=None) -> list[Path]:
     """Every figure the results support, as ``{stem}.{fmt}`` files in ``out_dir``.
 
     Parameters
@@ -124,11 +138,12 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
     effective : bool
         Also the effective-size collapse ``D + d0`` (needs 2 sizes).
     n_boot : int
-        Bootstrap resamples for bands and intervals.
-    windows : dict, optional
-        ``{D: (z_lo, z_hi) or None}``, the analysis's depth windows
-        (:func:`windows_of` of its results): Fig. 5 then draws the slips the
-        stick-slip claim counts. Default: each size's default window.
+        Bootstrap resamples of the analysis when it is run here.
+    analysis : AnalysisResults or dict, optional
+        The analysis of the same results (``analysis.json`` as a dict, or
+        :func:`~tetrisdrag.analysis.report.analyze`'s return), which the
+        claims' figures draw; default: :func:`analyze` them here with
+        ``n_boot`` resamples.
 
     Returns
     -------
@@ -144,7 +159,10 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
         If there is no readable results file.
     """
     from ..io import atomic_write, params_from_results
-    datasets = _primary(results)
+    sel = _select(results)
+    datasets = sel.primary
+    res = _analysis(sel, analysis, n_boot)
+    cfg = AnalysisConfig.from_dict(res.config)
     runs = as_runs(datasets)
     sizes = sorted({r.D for r in runs})
     groups = by_size(runs)
@@ -176,10 +194,10 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
         two = len(sizes) >= 2
         fig = Figure(figsize=(9.6 if two else 4.8, 3.8), layout="constrained")
         axes = fig.subplots(1, 2 if two else 1, squeeze=False)[0]
-        force_vs_depth(runs, axes[0], colors=colors)
+        force_vs_depth(res, axes[0], colors=colors)
         axes[0].set_title("(a) raw data")
         if two:
-            collapse_plot(runs, axes[1], colors=colors)
+            collapse_plot(res, axes[1], colors=colors)
             axes[1].set_title("(b) " + axes[1].get_title())
         else:
             log.warning("fig3_force_collapse: one size only (D = %d), no collapse panel",
@@ -205,24 +223,24 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
         ("fig3_force_collapse", True, "", fig3),
         ("fig3_collapse_effective", effective and len(sizes) >= 2,
          "needs two or more sizes" if effective else "not asked for (effective=False)",
-         single(lambda: collapse_plot(runs, effective=True, n_boot=n_boot, colors=colors))),
+         single(lambda: collapse_plot(res, effective=True, colors=colors))),
         ("fig4_fluctuations", True, "", fig4),
         ("fig5_stick_slip", has["wake_void"],
          "no results file records wake_void (record it with --wake / RunSpec(wake=True))",
-         single(lambda: stick_slip_plot(runs, windows=windows))),
+         single(lambda: stick_slip_plot(runs, windows=windows_of(res),
+                                        quantile=cfg.slip_quantile, window=cfg.slip_window))),
         ("fig6_tracer_tracks", has["tracer_x"],
          "no results file records tracers (--tracers NXxNY / RunSpec(tracers=(nx, ny)))", fig6),
         ("lambda_eff", bool(ensemble), "needs two or more runs of a size",
-         single(lambda: lambda_eff_plot([r for g in ensemble for r in g], n_boot=n_boot,
-                                        colors=colors))),
+         single(lambda: lambda_eff_plot(res, colors=colors))),
         ("interface", has["interface_y"],
          "no results file records interface_y (--interface / RunSpec(interface=True))",
-         single(lambda: interface_plot(runs))),
+         single(lambda: interface_plot(res))),
         ("residual_acf", bool(ensemble), "needs two or more runs of a size",
-         single(lambda: residual_acf_plot([r for g in ensemble for r in g], colors=colors))),
+         single(lambda: residual_acf_plot(res, colors=colors))),
         ("displacement_field", has["tracer_x"],
          "no results file records tracers (--tracers NXxNY / RunSpec(tracers=(nx, ny)))",
-         single(lambda: displacement_field_plot(runs))),
+         single(lambda: displacement_field_plot(res))),
     ]
     paths = []
     for stem, ok, why, make in plan:

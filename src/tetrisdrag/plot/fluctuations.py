@@ -6,11 +6,12 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib import ticker
 
-from ..analysis import ResidualAutocorrelation, by_size, relative_changes
+from ..analysis import by_size, relative_changes
 from ..analysis.stickslip import WakeSlips
 from ..analysis.windows import default_window
 from ..analysis.runs import FLOOR_D, Z_MIN_D
-from .style import STYLE, as_runs, new_axes, run_label, size_colors, styled, with_extras
+from .style import (STYLE, arrays, as_runs, needs, new_axes, per_size, run_label, size_colors,
+                    styled, with_extras)
 
 
 @styled
@@ -62,47 +63,44 @@ def fluctuations_plot(run, ax=None, *, ensemble=None, color=None, z_min_D: float
 # -- residual autocorrelation -------------------------------------------------------
 
 @styled
-def residual_acf_plot(runs, ax=None, *, max_lag: int = 20, per_size: bool = True,
-                      min_pairs: int = 100, colors=None):
-    """Autocorrelation of the standardised force residuals, with the 95 % white-noise band.
+def residual_acf_plot(res, ax=None, *, min_pairs: int = 100, colors=None):
+    """The autocorrelation of the standardised force residuals the analysis measured,
+    with the 95 % white-noise band.
 
-    Pooled over all sizes (black); with ``per_size`` also each size alone
-    (thin coloured lines, at the lags with at least ``min_pairs`` pairs;
-    their own bands are wider).
+    Pooled over all sizes (black), in each size's trusted depth window; each
+    size alone in thin coloured lines, at the lags with at least
+    ``min_pairs`` pairs (their own bands are wider).
 
-    Returns
-    -------
-    Axes
-        ``ax.acf`` holds the pooled :class:`~tetrisdrag.analysis.ResidualAutocorrelation`.
+    Parameters
+    ----------
+    res : AnalysisResults
+        Its ``fluctuations`` section.
     """
-    runs = as_runs(runs)
-    rac = ResidualAutocorrelation(max_lag=max_lag).compute(runs)
+    fl = needs(res.fluctuations, "residual autocorrelation (it needs two or more runs of a "
+                                 "size in a trusted window)")
+    lags, acf, bnd = arrays(fl, "lags", "acf", "band")
     ax = new_axes(ax)
-    ax.fill_between(rac.lags, -rac.band, rac.band, color="0.85", lw=0, step="mid",
+    ax.fill_between(lags, -bnd, bnd, color="0.85", lw=0, step="mid",
                     label="95% white-noise band (pooled)")
     ax.axhline(0, color="k", lw=0.6)
-    groups = by_size(runs)
-    if per_size and len(groups) > 1:
-        colors = colors or size_colors(groups)
-        for D, g in groups.items():
-            try:
-                r = ResidualAutocorrelation(max_lag=max_lag).compute(g)
-            except (ValueError, IndexError):
-                continue
-            enough = r.n_pairs >= min_pairs
-            ax.plot(r.lags[enough], r.acf[enough], color=colors[D], lw=0.9, alpha=0.9,
+    sizes = per_size(fl.get("per_size"))
+    if len(sizes) > 1:
+        colors = colors or size_colors(sizes)
+        for D, e in sizes.items():
+            a, n = arrays(e, "acf", "n_pairs")
+            enough = n >= min_pairs
+            ax.plot(lags[enough], a[enough], color=colors[D], lw=0.9, alpha=0.9,
                     label=f"D = {D}")
-    unc, p = rac.verdict()
-    ax.plot(rac.lags, rac.acf, "o-", color="k", ms=STYLE["ms"] + 0.5, lw=1.2,
-            label=f"pooled: lag 1 = {rac.acf[0]:+.3f}", zorder=4)
+    ax.plot(lags, acf, "o-", color="k", ms=STYLE["ms"] + 0.5, lw=1.2,
+            label=f"pooled: lag 1 = {acf[0]:+.3f}", zorder=4)
     ax.set_xlabel("lag $\\ell$ (steps of 2 rows)")
     ax.set_ylabel("autocorrelation of the force residuals")
-    ax.set_xlim(0.5, max_lag + 0.5)
+    ax.set_xlim(0.5, lags[-1] + 0.5)
     ax.xaxis.set_major_locator(ticker.MaxNLocator(integer=True))
     ax.set_title(f"residuals $(F - \\langle F\\rangle(z))/s(z)$: "
-                 f"{'uncorrelated' if unc else 'correlated'} (binomial p = {p:.2g})")
+                 f"{'uncorrelated' if fl['uncorrelated'] else 'correlated'} "
+                 f"(binomial p = {fl['p_value']:.2g})")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
-    ax.acf = rac
     return ax
 
 

@@ -100,17 +100,21 @@ def with_extras(runs, *names) -> list[Run]:
     return [r for r in runs if all(n in r.extras for n in names)]
 
 
-def one_size(runs, D, names, missing):
-    """``(D, runs)``: those of size ``D`` (default: the largest) recording every extra
-    in ``names``; ``missing`` is the error when no run records them."""
-    runs = with_extras(as_runs(runs), *names)
-    if not runs:
-        raise KeyError(missing)
-    groups = by_size(runs)
-    D = max(groups) if D is None else D
-    if D not in groups:
-        raise ValueError(f"no runs of size D = {D} with {names[0]} (sizes: {list(groups)})")
-    return D, groups[D]
+def arrays(entry, *keys) -> list[np.ndarray]:
+    """``entry[key]`` for each key as float arrays (a results file's None is NaN)."""
+    return [np.asarray(entry[k], dtype=float) for k in keys]
+
+
+def per_size(section) -> dict:
+    """``{D: entry}`` of an analysis section's per-size entries (keys ``str(D)``), by D."""
+    return dict(sorted((int(k), v) for k, v in (section or {}).items() if k.isdigit()))
+
+
+def needs(section, what: str):
+    """``section``, or a ValueError that names the missing part of the analysis."""
+    if not section:
+        raise ValueError(f"the analysis has no {what}")
+    return section
 
 
 def band(ax, x, y, lo, hi, color, label=None, marker=None, zorder=2):

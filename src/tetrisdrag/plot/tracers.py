@@ -7,8 +7,8 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
-from ..analysis import DisplacementField, tracks
-from .style import STYLE, as_runs, new_axes, one_size, run_label, styled
+from ..analysis import tracks
+from .style import STYLE, arrays, as_runs, needs, new_axes, per_size, run_label, styled
 
 
 def _thin(x, y, n_max):
@@ -94,77 +94,42 @@ def tracer_tracks_plot(run, ax=None, *, min_move: float = 2.0, max_tracers: int 
 
 # -- displacement field -------------------------------------------------------------
 
-def _spacing(v, jitter: float = 2.0) -> float:
-    """Spacing of the grid the values ``v`` cluster on (tracers sit near grid points).
-
-    Values closer than ``jitter`` are one cluster; the spacing is the median
-    gap between cluster means (4 if there are fewer than two clusters).
-    """
-    u = np.sort(np.asarray(v, float))
-    if len(u) < 2:
-        return 4.0
-    cut = np.flatnonzero(np.diff(u) > jitter) + 1
-    means = np.array([c.mean() for c in np.split(u, cut)])
-    return float(np.median(np.diff(means))) if len(means) > 1 else 4.0
-
-
 @styled
-def displacement_field_plot(runs, ax=None, *, D: int | None = None, cell=None, step: int = -1,
-                            fold: bool = True):
-    """Quiver of the mean tracer displacement over initial positions, one size.
+def displacement_field_plot(res, ax=None, *, D: int | None = None):
+    """Quiver of the mean tracer displacement over initial positions, one size, from
+    the analysis's binned field (sides folded: ``dx > 0`` is outward).
 
     Each arrow starts at the mean initial position of the tracers of a
-    cell and is their mean displacement, scaled so that the 90th percentile
-    of the moving cells spans 1.2 cells (the key gives the scale); colour is
-    its length in lattice units.
+    cell and is their mean displacement by the end of the run, scaled so
+    that the 90th percentile of the moving cells spans 1.2 cells (the key
+    gives the scale); colour is its length in lattice units.
 
     Parameters
     ----------
-    runs : Dataset, Run, path or a list of them
-        Those of size ``D`` with the tracer extras are used.
+    res : AnalysisResults
+        Its ``tracers`` section.
+    ax : Axes, optional
     D : int, optional
         Default: the largest size with tracers.
-    cell : (float, float), optional
-        Cell size in initial offset and row; default: the tracer grid's
-        spacing (every run picks its tracers on the same grid).
-    step : int
-        Displacement after this step (-1: end of the run).
-    fold : bool
-        Fold the two sides together (``|x0|``, ``dx > 0`` outward).
-
-    Returns
-    -------
-    Axes
-        ``ax.field`` holds the :class:`~tetrisdrag.analysis.DisplacementField`.
     """
-    D, group = one_size(runs, D, ("tracer_x", "tracer_x0"),
-                         "displacement_field_plot needs the tracer extras "
-                         "(RunSpec(tracers=(nx, ny)))")
-    parts = [tracks(r) for r in group]
-    x0 = np.concatenate([t.x0 for t in parts]).astype(float)
-    y0 = np.concatenate([t.y0 for t in parts]).astype(float)
-    if fold:
-        x0 = np.abs(x0)
-    if cell is None:
-        cell = (_spacing(x0), _spacing(y0))
-    f = DisplacementField(cell=cell, fold=fold, step=step).compute(group)
-    bins = (f.x_edges, f.y_edges)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mx = np.histogram2d(x0, y0, bins, weights=x0)[0] / f.count
-        my = np.histogram2d(x0, y0, bins, weights=y0)[0] / f.count
-    ok = f.count > 0
-    mag = np.hypot(f.dx, f.dy)
+    sizes = per_size(needs(res.tracers, "tracer section (record tracers with --tracers NXxNY)"))
+    D = max(sizes) if D is None else D
+    if D not in sizes:
+        raise ValueError(f"the analysis has no tracer field for D = {D}")
+    f = sizes[D]["field"]
+    mx, my, dx, dy, count = arrays(f, "x_mean", "y_mean", "dx", "dy", "count")
+    x_edges, y_edges, cell = arrays(f, "x_edges", "y_edges", "cell")
+    ok = count > 0
+    mag = np.hypot(dx, dy)
     ax = new_axes(ax, figsize=(6.2, 4.6))
-    ax.axvspan(0 if fold else -D, D, color="0.93", lw=0, zorder=0)
+    ax.axvspan(0, D, color="0.93", lw=0, zorder=0)
     ax.axvline(D, color="k", ls="--", lw=0.8, zorder=1)
-    if not fold:
-        ax.axvline(-D, color="k", ls="--", lw=0.8, zorder=1)
     moving = ok & (mag > 0.5)
     # The typical (90th percentile) moving cell's arrow spans 1.2 cells; the few
     # longest, on the axis, are longer; colour gives every length.
     big = float(np.quantile(mag[moving], 0.9)) if moving.any() else 1.0
     scale = big / (1.2 * min(cell))  # displacement per lattice unit of arrow
-    q = ax.quiver(mx[ok], my[ok], f.dx[ok], f.dy[ok], mag[ok], angles="xy", scale_units="xy",
+    q = ax.quiver(mx[ok], my[ok], dx[ok], dy[ok], mag[ok], angles="xy", scale_units="xy",
                   scale=scale, cmap=STYLE["cmap"], width=0.005, headwidth=3.5, headlength=4,
                   zorder=3)
     ax.scatter(mx[ok], my[ok], s=1.5, color="0.45", zorder=2)
@@ -174,17 +139,14 @@ def displacement_field_plot(runs, ax=None, *, D: int | None = None, cell=None, s
     cb = ax.figure.colorbar(q, ax=ax, shrink=0.8, pad=0.02)
     cb.set_label("mean displacement (lattice units)")
     ax.set_aspect("equal")
-    x_hi = f.x_edges[-1]
+    x_hi = x_edges[-1]
     if moving.any():
         x_hi = min(x_hi, max(1.4 * np.nanmax(mx[moving]) + cell[0], 3 * D))
-    ax.set_xlim(f.x_edges[0] if not fold else 0, x_hi)
-    ax.set_ylim(f.y_edges[0], f.y_edges[-1])
-    ax.set_xlabel("initial distance from the object's axis $|x_0 - x_c|$ (lattice columns)"
-                  if fold else "initial offset $x_0 - x_c$ (lattice columns)")
+    ax.set_xlim(0, x_hi)
+    ax.set_ylim(y_edges[0], y_edges[-1])
+    ax.set_xlabel("initial distance from the object's axis $|x_0 - x_c|$ (lattice columns)")
     ax.set_ylabel("initial row $y_0$ (lattice rows)")
-    when = "by the end of the run" if step == -1 else f"after step {step}"
-    ax.set_title(f"mean tracer displacement {when}, D = {D}, {len(group)} runs\n"
-                 + ("sides folded: $\\Delta x > 0$ is outward; " if fold else "")
-                 + f"cells {cell[0]:.1f} x {cell[1]:.1f}")
-    ax.field = f
+    ax.set_title(f"mean tracer displacement by the end of the run, D = {D}, "
+                 f"{sizes[D]['n_runs']} runs\nsides folded: $\\Delta x > 0$ is outward; "
+                 f"cells {cell[0]:.1f} x {cell[1]:.1f}")
     return ax

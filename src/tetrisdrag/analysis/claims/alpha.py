@@ -32,7 +32,7 @@ def _fit_text(f):
 RULE = """
 poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth (in the primary
 runs' history windows, and in the runs of a size's tallest fill height, flagged where no window
-is history-free there) (columns r > D lifted in >= 90 % of the steps; depths with fewer than
+is history-free there) (columns r > D lifted in >= {pct:g} % of the steps; depths with fewer than
 {cfg.min_interface_columns} such columns are shown but not used); 95 % bootstrap interval over
 runs; a depth resolves alpha if its interval is no wider than [{t.band[0]:g}, {t.band[1]:g}];
 supported if every resolving depth's interval lies in [{t.band[0]:g}, {t.band[1]:g}]; not
@@ -49,6 +49,9 @@ class AlphaClaim(Claim):
     statement = "near-linear interface (alpha near 1)"
     paper = "interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha"
     section, template, Thresholds = "interface", RULE, AlphaThresholds
+
+    def values(self, cfg):
+        return {"pct": 100 * cfg.interface_min_fraction}
 
     def decide(self, itf, res, cfg):
         fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]

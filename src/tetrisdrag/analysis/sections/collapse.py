@@ -25,6 +25,11 @@ def _spread(col) -> float:
     return float(np.sqrt(np.mean(np.concatenate(rel) ** 2))) if rel else np.nan
 
 
+def rescaled_curves(col) -> dict:
+    """``{str(D): {x, y, se}}``: the rescaled curves a collapse compared."""
+    return {str(D): {"x": col.x[D], "y": col.y[D], "se": col.se[D]} for D in col.sizes}
+
+
 def _pairs(pq) -> dict:
     return {f"{p[0]}-{p[1]}": q for p, q in pq.items()}
 
@@ -40,7 +45,8 @@ def _history_free(ctx):
 
 
 def collapse(ctx) -> dict | None:
-    """Quality of the collapse, the fitted exponents, the effective size ``D + d0``."""
+    """Quality of the collapse and its rescaled curves, the fitted exponents, the
+    effective size ``D + d0``."""
     cfg = ctx.cfg
     if len(ctx.sizes) < 2 or not all(len(g) >= 2 for g in ctx.groups.values()):
         ctx.notes.append("collapse: needs two sizes with two or more runs each")
@@ -55,13 +61,13 @@ def collapse(ctx) -> dict | None:
     out = {
         "window": f"z >= {cfg.z_min_D:g} D and z <= h_s - {2 + cfg.floor_D:g} D",
         "a": 2.0, "b": 1.0, "quality": col.quality, "pair_quality": _pairs(col.pair_quality),
-        "spread": _spread(col),
+        "spread": _spread(col), "curves": rescaled_curves(col),
         "onset_D": onset, "onset_quality": {str(k): v for k, v in qualities.items()},
         "fit": {"a": fit.a, "b": fit.b, "a_ci": list(fit.a_ci), "b_ci": list(fit.b_ci),
                 "quality": fit.quality, "lambda_ratio": fit.a / fit.b,
                 "n_boot": cfg.n_boot_exponents},
         "effective": {"d0": eff.d0, "d0_ci": list(eff.d0_ci), "quality": eff.quality,
-                      "onset_D": eff_onset,
+                      "onset_D": eff_onset, "curves": rescaled_curves(eff),
                       "onset_quality": {str(k): v for k, v in eff_q.items()}},
     }
     hf = _history_free(ctx)

@@ -33,7 +33,8 @@ def _acf(runs, lags, bin_width):
 
 
 def fluctuations(ctx) -> dict | None:
-    """The residual autocorrelation in the trusted windows, pooled and per size."""
+    """The residual autocorrelation in the trusted windows, pooled and per size (the
+    curves with their white-noise bands and pair counts, and each size's lag 1)."""
     cfg = ctx.cfg
     win = in_windows(ctx.ensembles(), ctx.trusted)
     if not win:
@@ -48,10 +49,13 @@ def fluctuations(ctx) -> dict | None:
     out = {"lags": ra.lags, "acf": ra.acf, "band": ra.band, "n_pairs": ra.n_pairs,
            "uncorrelated": unc, "p_value": p,
            "lags_outside": int(np.sum(np.abs(ra.acf) > ra.band)),
-           "relative_change_acf": relative_change_acf(win, lags), "per_size_lag1": {}}
+           "relative_change_acf": relative_change_acf(win, lags), "per_size": {},
+           "per_size_lag1": {}}
     for D in ctx.sizes:
         sub = [r for r in win if r.D == D]
         if len(sub) >= 2:
-            rd = _acf(sub, 3, cfg.bin_width)
+            # Each lag's sum is over its own pairs: lag 1 does not depend on the lags computed.
+            rd = _acf(sub, lags, cfg.bin_width)
+            out["per_size"][str(D)] = {"acf": rd.acf, "band": rd.band, "n_pairs": rd.n_pairs}
             out["per_size_lag1"][str(D)] = [rd.acf[0], rd.band[0]]
     return out

@@ -55,12 +55,14 @@ def _size(runs, g, D, trusted, cfg, rng):
     if not depths:
         return None
     prof = InterfaceProfile(depths, tolerance=cfg.interface_tolerance).compute(runs)
-    fits = prof.fit()
+    fits = prof.fit(min_fraction=cfg.interface_min_fraction)
     # Sensitivity to the first fitted column (the object's corner bends the profile).
-    alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min)
+    alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min,
+                        min_fraction=cfg.interface_min_fraction)
     boot = np.array([_quiet_alphas([runs[i] for i in rng.integers(len(runs), size=len(runs))],
-                                   depths, cfg.interface_tolerance) for _ in range(cfg.n_boot)],
-                    float)
+                                   depths, cfg.interface_tolerance,
+                                   min_fraction=cfg.interface_min_fraction)
+                     for _ in range(cfg.n_boot)], float)
     entries = [_fit_entry(f, D, boot[:, j], alt[j], len(runs), g, trusted, cfg)
                for j, f in enumerate(fits)]
     # The mean profile itself, for plots and the report.

@@ -88,6 +88,40 @@ def _half_width(edges, prof_abs, near):
     return np.nan
 
 
+def grid_spacing(v, jitter: float = 2.0) -> float:
+    """Spacing of the grid the values ``v`` cluster on (tracers sit near grid points).
+
+    Values closer than ``jitter`` are one cluster; the spacing is the median
+    gap between cluster means (4 if there are fewer than two clusters).
+    """
+    u = np.sort(np.asarray(v, float))
+    if len(u) < 2:
+        return 4.0
+    cut = np.flatnonzero(np.diff(u) > jitter) + 1
+    means = np.array([c.mean() for c in np.split(u, cut)])
+    return float(np.median(np.diff(means))) if len(means) > 1 else 4.0
+
+
+def field(g) -> dict:
+    """The mean displacement by the end of the runs ``g`` on the tracer grid, sides folded.
+
+    One cell per grid point of the tracers' initial positions (every run picks
+    them on the same grid); ``x_mean, y_mean`` are the mean initial position
+    of each cell's tracers, where its arrow starts.
+    """
+    parts = [tracks(r) for r in g]
+    x0 = np.abs(np.concatenate([t.x0 for t in parts]).astype(float))
+    y0 = np.concatenate([t.y0 for t in parts]).astype(float)
+    cell = (grid_spacing(x0), grid_spacing(y0))
+    f = DisplacementField(cell=cell).compute(g)
+    bins = (f.x_edges, f.y_edges)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        x_mean = np.histogram2d(x0, y0, bins, weights=x0)[0] / f.count
+        y_mean = np.histogram2d(x0, y0, bins, weights=y0)[0] / f.count
+    return {"cell": list(cell), "folded": True, "x_edges": f.x_edges, "y_edges": f.y_edges,
+            "x_mean": x_mean, "y_mean": y_mean, "dx": f.dx, "dy": f.dy, "count": f.count}
+
+
 def _size(g, D, cfg, rng):
     per_run = _per_run(g, D, cfg.tracer_y0_min_D)
     x = np.concatenate([p[0] for p in per_run])
@@ -107,7 +141,6 @@ def _size(g, D, cfg, rng):
         boot_dy.append([rb[k][1] for k in ZONES])
     boot_ratio, boot_dy = np.array(boot_ratio, float), np.array(boot_dy, float)
     zone = _half_width(edges, np.array(prof["mean_abs"], float), res["near"][0])
-    field_ = DisplacementField(cell=(max(2.0, float(D)), 16.0)).compute(g)
     return {
         "n_runs": len(g), "n_tracers": int(len(x)), "profile": prof,
         "zones_D": {k: list(v) for k, v in zones_D.items()},
@@ -115,8 +148,7 @@ def _size(g, D, cfg, rng):
         "ratio_near_far": ratio, "ratio_ci": _ci(boot_ratio),
         "zone_half_width_D": zone, "zone_half_width": zone * D, "wedge_half_width_D": wedge,
         "mean_dy_ci": {k: _ci(boot_dy[:, j]) for j, k in enumerate(ZONES)},
-        "field": {"x_edges": field_.x_edges, "y_edges": field_.y_edges,
-                  "dx": field_.dx, "dy": field_.dy, "count": field_.count},
+        "field": field(g),
     }
 
 
