@@ -141,6 +141,20 @@ def test_cli_writes_figures(full_dir, tmp_path, capsys):
     assert "skipped fig2_snapshots" in captured.err
 
 
+def test_cli_draws_a_given_analysis(full_dir, analysis, tmp_path):
+    path = tmp_path / "analysis.json"
+    analysis.to_json(path)
+    out = tmp_path / "figs"
+    assert cmd_figures(_args(str(full_dir), "-o", str(out), "--format", "png", "--no-snapshot",
+                             "--analysis", str(path), "-q")) == 0
+    assert (out / "interface.png").exists() and (out / "residual_acf.png").exists()
+    (tmp_path / "bad.json").write_text("[1, 2]")
+    with pytest.raises(UserError, match="not the output of tetrisdrag analyze"):
+        cmd_figures(_args(str(full_dir), "--analysis", str(tmp_path / "bad.json")))
+    with pytest.raises(UserError, match="cannot read it"):
+        cmd_figures(_args(str(full_dir), "--analysis", str(tmp_path / "missing.json")))
+
+
 def test_make_figures_selects_runs_as_the_analysis_does(full_dir, tmp_path, caplog):
     import shutil
     src = tmp_path / "res"

@@ -39,7 +39,8 @@ class AnalysisResults:
 
     Every section is a dict of plain JSON values; ``None`` when the data do
     not support it (``notes`` says why). Per-size entries are keyed by
-    ``str(D)``.
+    ``str(D)``. The sections hold every curve the claims' figures draw
+    (:mod:`tetrisdrag.plot`), so that a figure shows what its claim decides on.
 
     Attributes
     ----------
@@ -49,8 +50,9 @@ class AnalysisResults:
     force : dict
         Per D: ``z, mean, se, n`` of ``<F>(z)``; ``F/D^2`` at a few ``z/D``.
     collapse : dict
-        Quality of ``F/D^2`` vs ``z/D``, fitted ``(a, b)`` with intervals,
-        the effective-size collapse ``D + d0``, and from which D it holds.
+        Quality of ``F/D^2`` vs ``z/D`` and its rescaled curves ``x, y, se``,
+        fitted ``(a, b)`` with intervals, the effective-size collapse
+        ``D + d0`` (with its curves), and from which D it holds.
     history : dict or None
         Per D with two fill heights: both curves, their z-scores, the
         agreement window and exponents fitted inside it.
@@ -59,7 +61,14 @@ class AnalysisResults:
     lambda_ : dict
         ``lambda_eff(z/D)`` with bands, the two-term fit, windowed power laws,
         the asymptotic estimate.
-    interface, fluctuations, stickslip, heave, tracers : dict or None
+    interface : dict or None
+        Per size: the mean profile ``r, z, z_I, se, fraction`` and its poweroid fits.
+    fluctuations : dict or None
+        The residual autocorrelation with its white-noise band, pooled and per size.
+    tracers : dict or None
+        Per size: displacement profile, zones, the near/far ratio and the
+        binned ``field`` (cells on the tracer grid, sides folded).
+    stickslip, heave : dict or None
     checks : dict
         Point values to compare with other implementations.
     notes : list of str

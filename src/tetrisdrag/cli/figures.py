@@ -15,6 +15,7 @@ Examples
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 from pathlib import Path
@@ -40,8 +41,11 @@ def add_parser(subparsers):
                    default=["png", "pdf"], metavar="FMT",
                    help=f"file formats, any of {', '.join(FORMATS)} (default: png pdf)")
     p.add_argument("--dpi", type=int, default=200, help="resolution of PNGs (default 200)")
+    p.add_argument("--analysis", metavar="JSON",
+                   help="the analysis of these results (the -o of tetrisdrag analyze) for the "
+                        "claims' figures to draw; default: analyze them here")
     p.add_argument("--n-boot", dest="n_boot", type=int, default=200,
-                   help="bootstrap resamples for bands and intervals (default 200)")
+                   help="bootstrap resamples of the analysis run here (default 200)")
     p.add_argument("--no-snapshot", dest="snapshot", action="store_false",
                    help="skip Fig. 2 (it reruns the smallest size)")
     p.add_argument("-q", "--quiet", action="store_true",
@@ -57,6 +61,19 @@ class _Notes(logging.Handler):
         print(f"tetrisdrag figures: {record.getMessage()}", file=sys.stderr)
 
 
+def _read_analysis(path) -> dict:
+    """The analysis JSON at ``path`` as a dict; a UserError if it is not one."""
+    try:
+        d = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as e:
+        raise UserError(f"--analysis {path}: cannot read it ({e}); give the JSON file that "
+                        f"tetrisdrag analyze wrote") from None
+    if not isinstance(d, dict) or "force" not in d:
+        raise UserError(f"--analysis {path}: not the output of tetrisdrag analyze; give the "
+                        f"JSON file it wrote (-o)")
+    return d
+
+
 def cmd_figures(args) -> int:
     """Run ``tetrisdrag figures``; returns the exit status."""
     src = Path(args.results_dir)
@@ -70,6 +87,7 @@ def cmd_figures(args) -> int:
         raise UserError(f"--dpi must be >= 1, got {args.dpi}")
     if args.n_boot < 1:
         raise UserError(f"--n-boot must be >= 1, got {args.n_boot}")
+    analysis = _read_analysis(args.analysis) if args.analysis else None
     out = Path(args.out_dir) if args.out_dir else src / "figures"
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
@@ -86,7 +104,8 @@ def cmd_figures(args) -> int:
     log.propagate = False
     try:
         paths = figures.make_figures(src, out, formats=tuple(dict.fromkeys(args.formats)),
-                                     dpi=args.dpi, snapshot=args.snapshot, n_boot=args.n_boot)
+                                     dpi=args.dpi, snapshot=args.snapshot, n_boot=args.n_boot,
+                                     analysis=analysis)
     except figures.NoResultsError as e:
         raise UserError(f"{e}; every file there was skipped (see the notes above)") from None
     finally:

@@ -10,7 +10,7 @@ import numpy as np
 from matplotlib import ticker
 from matplotlib.figure import Figure
 
-from ..analysis import Run, by_size
+from ..analysis import Run
 
 #: The one style of every figure: colour per D from ``cmap`` (sampled in
 #: ``cmap_range`` so that no curve is too pale), band opacity, sizes, rcParams.

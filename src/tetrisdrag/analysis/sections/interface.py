@@ -39,7 +39,8 @@ def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
     ncol = int(f.r_range[1] - f.r_range[0] + 1) if np.isfinite(f.r_range[0]) else 0
     e = {"depth": f.depth, "depth_D": f.depth / D, "alpha": f.alpha,
          "alpha_ci": ci, "alpha_se": se, "alpha_ci_fit": list(f.alpha_ci),
-         "alpha_alt_r_min": alt, "alt_r_min": D + cfg.interface_alt_r_min, "z0": f.z0, "A": f.A, "r_range": list(f.r_range),
+         "alpha_alt_r_min": alt, "alt_r_min": D + cfg.interface_alt_r_min,
+         "z0": f.z0, "A": f.A, "r_range": list(f.r_range),
          "n_runs": n_runs, "n_columns": ncol,
          "usable": bool(ncol >= cfg.min_interface_columns and np.isfinite(ci[0]))}
     x = cfg.interface_lambda_factor
