@@ -61,19 +61,6 @@ class _Notes(logging.Handler):
         print(f"tetrisdrag figures: {record.getMessage()}", file=sys.stderr)
 
 
-def _read_analysis(path) -> dict:
-    """The analysis JSON at ``path`` as a dict; a UserError if it is not one."""
-    try:
-        d = json.loads(Path(path).read_text())
-    except (OSError, ValueError) as e:
-        raise UserError(f"--analysis {path}: cannot read it ({e}); give the JSON file that "
-                        f"tetrisdrag analyze wrote") from None
-    if not isinstance(d, dict) or "force" not in d:
-        raise UserError(f"--analysis {path}: not the output of tetrisdrag analyze; give the "
-                        f"JSON file it wrote (-o)")
-    return d
-
-
 def cmd_figures(args) -> int:
     """Run ``tetrisdrag figures``; returns the exit status."""
     src = Path(args.results_dir)
@@ -117,3 +104,16 @@ def cmd_figures(args) -> int:
     if not args.quiet:
         print(f"wrote {len(paths)} files to {out}")
     return 0
+
+
+def _read_analysis(path) -> dict:
+    """The analysis JSON at ``path`` as a dict; a UserError if it is not one."""
+    try:
+        d = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as e:
+        raise UserError(f"--analysis {path}: cannot read it ({e}); give the JSON file that "
+                        f"tetrisdrag analyze wrote") from None
+    if not isinstance(d, dict) or "force" not in d:
+        raise UserError(f"--analysis {path}: not the output of tetrisdrag analyze; give the "
+                        f"JSON file it wrote (-o)")
+    return d

@@ -50,9 +50,6 @@ class AlphaClaim(Claim):
     paper = "interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha"
     section, template, Thresholds = "interface", RULE, AlphaThresholds
 
-    def values(self, cfg):
-        return {"pct": 100 * cfg.interface_min_fraction}
-
     def decide(self, itf, res, cfg):
         fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]
         if not fits:
@@ -73,3 +70,6 @@ class AlphaClaim(Claim):
                              "resolves": f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9}
                             for f in fits]}
         return Decision(verdict, meas, interval, numbers)
+
+    def values(self, cfg):
+        return {"pct": 100 * cfg.interface_min_fraction}
