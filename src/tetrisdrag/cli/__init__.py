@@ -23,7 +23,8 @@ from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR, UserError
 from .options import Parser, show_warning
 
 #: The subcommands' modules, in the order ``tetrisdrag --help`` lists them.
-COMMANDS = ("run", "trace", "snapshot", "bench", "sweep", "analyze", "figures", "reproduce")
+COMMANDS = ("run", "trace", "snapshot", "bench", "sweep", "analyze", "figures", "reproduce",
+            "animate", "view")
 
 __all__ = ["COMMANDS", "UserError", "build_parser", "main"]
 
