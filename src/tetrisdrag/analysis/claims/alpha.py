@@ -17,12 +17,13 @@ class AlphaThresholds:
 
 def _fit_text(f):
     c = f.get("consistency")
-    return (f"D={int(round(f['depth'] / f['depth_D']))}"
+    D = int(round(f["depth"] / f["depth_D"]))
+    return (f"D={D}"
             + (f" H0={f['H0']}" if f.get("H0") else "")
             + (" (history-dependent)" if f.get("history_free") is False else "")
             + f" z/D={fmt(f['depth_D'], 0)}: alpha = {fmt(num(f['alpha']), 2)}"
-            + (f" [{fmt(num(f['alpha_r_min_D_plus_4']), 2)} from r > D + 3]"
-               if f.get("alpha_r_min_D_plus_4") is not None else "")
+            + (f" [{fmt(num(f['alpha_alt_r_min']), 2)} from r > D + "
+               f"{f['alt_r_min'] - D - 1:g}]" if f.get("alpha_alt_r_min") is not None else "")
             + (f" (1+1/alpha = {fmt(num(c['lambda_pred']), 2)} vs lambda "
                f"{fmt(num(c['lambda']), 2)}: {'consistent' if c['consistent'] else 'inconsistent'})"
                if c else ""))
@@ -31,7 +32,7 @@ def _fit_text(f):
 RULE = """
 poweroid z_I(r) = z0 - A r^alpha fitted to the mean interface at each depth (in the primary
 runs' history windows, and in the runs of a size's tallest fill height, flagged where no window
-is history-free there) (columns r > D lifted in >= 90 % of the steps; depths with fewer than
+is history-free there) (columns r > D lifted in >= {pct:g} % of the steps; depths with fewer than
 {cfg.min_interface_columns} such columns are shown but not used); 95 % bootstrap interval over
 runs; a depth resolves alpha if its interval is no wider than [{t.band[0]:g}, {t.band[1]:g}];
 supported if every resolving depth's interval lies in [{t.band[0]:g}, {t.band[1]:g}]; not
@@ -69,3 +70,6 @@ class AlphaClaim(Claim):
                              "resolves": f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9}
                             for f in fits]}
         return Decision(verdict, meas, interval, numbers)
+
+    def values(self, cfg):
+        return {"pct": 100 * cfg.interface_min_fraction}
