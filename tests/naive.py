@@ -27,6 +27,19 @@ def diamond_sites(xc: int, yc: int, D: int, W: int) -> set:
             if (x + y) % 2 == 0 and periodic_distance(x, xc, W) + abs(y - yc) <= D}
 
 
+#: MODEL.md section 3's shapes: whether an offset ``(|dx|, dy)`` is inside, for size D.
+SHAPES = {"diamond": lambda dx, dy, D: dx + abs(dy) <= D,
+          "disk": lambda dx, dy, D: dx * dx + dy * dy <= D * D,
+          "plate": lambda dx, dy, D: dx <= D and 0 <= dy <= 1}
+
+
+def shape_sites(shape: str, xc: int, yc: int, D: int, W: int) -> set:
+    """Every lattice site whose offset from ``(xc, yc)`` is inside ``shape`` (``dx``
+    periodic), by brute force over the rows near ``yc``."""
+    return {(x, y) for y in range(yc - D, yc + D + 1) for x in range(W)
+            if (x + y) % 2 == 0 and y >= 0 and SHAPES[shape](periodic_distance(x, xc, W), y - yc, D)}
+
+
 def start_xc(W: int) -> int:
     """MODEL.md section 3: ``W/2`` if even, else ``W/2 + 1``."""
     return W // 2 if (W // 2) % 2 == 0 else W // 2 + 1

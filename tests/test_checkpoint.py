@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from tetrisdrag.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
-from tetrisdrag.model import Params
+from tetrisdrag.model import Params, WrapWarning
 from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
 from tetrisdrag.simulation import Simulation
 
@@ -21,7 +21,7 @@ P = Params(W=32, H0=20, D=2, seed=3, p_right=0.4)
 @pytest.fixture(autouse=True)
 def _quiet_wrap_warning():
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=r"W=\d+ < H0 \+ 4D")
+        warnings.filterwarnings("ignore", category=WrapWarning)
         yield
 
 
@@ -42,6 +42,7 @@ def everything(sim) -> dict:
            "xc": st.xc, "yc": st.yc, "last_cluster": st.last_cluster,
            "last_moved": st.last_moved, "rng": sim.rng.bit_generator.state,
            "settled": sim.settled, "finished": sim.finished, "k": sim.k,
+           "drive_progress": sim.drive_progress,
            "observers": [(type(o).__name__, o.state_dict()) for o in sim.observers]}
     return out
 
@@ -85,6 +86,49 @@ def test_resume_continues_bit_for_bit(uninterrupted, K, tmp_path):
     assert_equal_trees(everything(resumed), before, "right after loading")
     resumed.run()
     assert_equal_trees(everything(resumed), want, f"resumed after step {K}")
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("shape,drive,K", [("plate", (-3, 2), 5), ("disk", (5, 1), 7),
+                                           ("diamond", (2, 3), 2), ("diamond", (0, 2), 3)])
+def test_resume_v2_continues_bit_for_bit(engine, shape, drive, K, tmp_path):
+    """Shapes and drives: the checkpoint holds the drive's progress (X, Y) and the
+    object's column, so the resumed run takes the same pushes (5:1 wraps around W)."""
+    params = P.replace(shape=shape, drive=drive, steps=24)
+    want = Simulation(params, engine=engine)
+    want.run()
+    sim = Simulation(params, engine=engine)
+    sim.settle()
+    for _ in range(K):
+        sim.step()
+    resumed = load_checkpoint(save_checkpoint(sim, tmp_path / "v2.h5"))
+    assert resumed.params == params and resumed.drive_progress == sim.drive_progress
+    assert_equal_trees(everything(resumed), everything(sim), "right after loading")
+    resumed.run()
+    assert_equal_trees(everything(resumed), everything(want), f"resumed after step {K}")
+    assert len(set(want.records.xc.tolist())) > 1 or drive[0] == 0
+
+
+def test_protocol_1_checkpoint_resumes(tmp_path):
+    """A checkpoint written before protocol 2 (no xc, no drive progress, no xc
+    records) resumes as the vertical run it was."""
+    want = new_sim("fast")
+    want.run()
+    sim = new_sim("fast")
+    for _ in range(3):
+        sim.step()
+    path = save_checkpoint(sim, tmp_path / "v1.h5")
+    with h5py.File(path, "a") as f:
+        for name in ("xc", "drive_X", "drive_Y"):
+            del f.attrs[name]
+        del f["records/xc"]
+        f.attrs["protocol"] = 1
+        params = json.loads(f.attrs["params"])
+        del params["shape"], params["drive"]
+        f.attrs["params"] = json.dumps(params)
+    resumed = load_checkpoint(path)
+    resumed.run()
+    assert_equal_trees(everything(resumed), everything(want))
 
 
 def test_resume_twice_and_with_checks(tmp_path):

@@ -69,6 +69,9 @@ def test_config_file_and_override(tmp_path, capsys):
     (["trace", "--resume", "/nonexistent.h5"], "checkpoint"),
     (["trace", *SMALL, "--checkpoint", "x.h5"], "--checkpoint-at"),
     (["run", "-o", "/nonexistent-dir/x.nc"], "does not exist"),
+    (["trace", *SMALL, "--shape", "square"], "shape must be one of diamond, disk, plate"),
+    (["trace", *SMALL, "--drive=1:0"], "drive 1:0 is not allowed"),
+    (["trace", *SMALL, "--drive", "up"], "--drive=1:2"),
 ])
 def test_user_errors_one_line_exit_2(argv, words, capsys):
     rc, out, err = run_cli(capsys, *argv)
@@ -97,9 +100,13 @@ def test_console_script_errors_have_no_traceback(tmp_path):
 
 
 OVERFLOWS = ["--W", "64", "--H0", "40", "--D", "4", "--seed", "0", "--H", "50"]
+#: The shared vector W32_H26_H0-20_D2_seed1_p0.5_drive1x1_minH: one row a step.
+OVERFLOWS_V2 = ["--W", "32", "--H0", "20", "--D", "2", "--seed", "1", "--drive=1:1",
+                "--H", "26"]
 
 
-def test_overflow_exit_3_says_how_tall(tmp_path, capsys):
+@pytest.mark.parametrize("OVERFLOWS", [OVERFLOWS, OVERFLOWS_V2])
+def test_overflow_exit_3_says_how_tall(tmp_path, capsys, OVERFLOWS):
     rc, out, err = run_cli(capsys, "trace", *OVERFLOWS)
     assert rc == 3
     last = trace_lines(out)[-1]
@@ -117,7 +124,7 @@ def test_overflow_exit_3_says_how_tall(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("engine", ["fast", "reference"])
-@pytest.mark.parametrize("extra", [[], ["--max-sweeps", "1"]])
+@pytest.mark.parametrize("extra", [[], ["--max-sweeps", "1"], ["--shape", "plate", "--drive=-1:2"]])
 def test_checkpoint_resume_trace_identical(tmp_path, capsys, engine, extra):
     argv = ["trace", "--W", "32", "--H0", "20", "--D", "2", "--seed", "4", "--engine", engine,
             *extra]

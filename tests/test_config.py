@@ -21,6 +21,8 @@ seed = 7
 p_right = 1
 max_sweeps = "none"
 steps = 50
+shape = "plate"
+drive = "-1:2"
 engine = "reference"
 check = true
 output = "out/run.nc"
@@ -41,8 +43,9 @@ def test_every_key(tmp_path):
     assert cfg["p_right"] == 1.0 and isinstance(cfg["p_right"], float)
     assert cfg["tracers"] == (6, 6) and cfg["output"] == "out/run.nc"
     params = Params(**{k: cfg[k] for k in ("W", "H", "H0", "D", "seed", "p_right",
-                                           "max_sweeps", "steps")})
+                                           "max_sweeps", "steps", "shape", "drive")})
     assert (params.W, params.H, params.max_sweeps) == (64, 120, None)
+    assert (params.shape, params.drive) == ("plate", (-1, 2))
 
 
 def test_run_table(tmp_path):
@@ -92,6 +95,8 @@ def test_unknown_table(tmp_path):
     ("output = 3", "output", "a path string"),
     ("tracers = [4, 0]", "tracers", "a positive integer or a list of two of them"),
     ("snapshot_every = 0", "snapshot_every", "a positive integer"),
+    ('shape = "square"', "shape", '"diamond" or "disk" or "plate"'),
+    ("drive = [1, 2]", "drive", 'a string "a:b"'),
     ("[run]\nquiet = \"yes\"", "quiet", "true or false"),
 ])
 def test_wrong_type(tmp_path, text, key, want):

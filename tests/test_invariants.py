@@ -16,7 +16,7 @@ import pytest
 from tetrisdrag import invariants
 from tetrisdrag.invariants import DIMER_COUNT, FORCE, MOVABLE_LEFT, OBJECT_SHAPE, \
     SITE_COVERED_TWICE, InvariantViolation
-from tetrisdrag.model import FREE, OBJECT, Params
+from tetrisdrag.model import FREE, OBJECT, Params, WrapWarning
 from tetrisdrag.simulation import Simulation
 
 ENGINES = ("fast", "reference")
@@ -26,7 +26,7 @@ P = Params(W=32, H0=20, D=2, seed=4)
 @pytest.fixture(autouse=True)
 def _quiet_wrap_warning():
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=r"W=\d+ < H0 \+ 4D")
+        warnings.filterwarnings("ignore", category=WrapWarning)
         yield
 
 
@@ -42,7 +42,7 @@ def stepped(engine, k=3, params=P):
 def reload(sim, x, y, s, yc=None):
     e = sim._engine
     e.load(np.asarray(x, np.int32), np.asarray(y, np.int32), np.asarray(s, np.int32),
-           e.yc if yc is None else yc, e.h_s)
+           e.xc, e.yc if yc is None else yc, e.X, e.Y, e.h_s)
 
 
 def violation(sim, **kw) -> InvariantViolation:
@@ -204,6 +204,35 @@ def test_yc_changed_without_the_occupancy(engine):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("shape", ["disk", "plate"])
+def test_object_moved_sideways_without_the_occupancy(engine, shape):
+    """Any shape: an object whose column changed behind the grid's back is caught."""
+    sim = stepped(engine, k=0, params=P.replace(shape=shape, drive=(1, 1)))
+    sim.run()  # the object ends above the bed, with free space around it
+    st = sim.state
+    occ = covered(st)
+    for delta in (2, -2, 4, -4, 6, -6):
+        sites = (st.object_sites() + np.array([delta, 0])) % np.array([st.W, st.H + 1])
+        if not any(tuple(v) in occ for v in sites.tolist()):
+            break
+    else:
+        pytest.fail("no free place for the object found: choose another case")
+    sim._engine.xc = (sim._engine.xc + delta) % P.W
+    assert_names(violation(sim), OBJECT_SHAPE)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("shape,drive", [("disk", (0, 1)), ("plate", (0, 1)), ("disk", (2, 1)),
+                                         ("plate", (-1, 3)), ("diamond", (-5, 1))])
+def test_checked_runs_pass_for_any_shape_and_drive(engine, shape, drive):
+    """Every invariant holds after every step of real runs, across the boundary too."""
+    p = P.replace(W=24, H0=20, D=5, shape=shape, drive=drive, steps=40)
+    sim = stepped(engine, k=0, params=p)
+    sim.run()
+    assert sim.k > 0 and sim.state.xc != p.xc or drive[0] == 0
+
+
+@pytest.mark.parametrize("engine", ENGINES)
 def test_object_value_written_into_a_free_site(engine):
     sim = stepped(engine)
     e, st = sim._engine, sim.state
@@ -253,8 +282,8 @@ def test_wrong_force_is_caught_by_a_checked_step(engine):
     real_step = sim._engine.step
 
     def lying_step(k, max_sweeps=None):
-        yc, z, F, moves, sweeps, done = real_step(k, max_sweeps)
-        return yc, z, F + 1, moves, sweeps, done
+        xc, yc, z, F, moves, sweeps, done = real_step(k, max_sweeps)
+        return xc, yc, z, F + 1, moves, sweeps, done
 
     sim._engine.step = lying_step
     with pytest.raises(InvariantViolation) as info:
@@ -264,14 +293,18 @@ def test_wrong_force_is_caught_by_a_checked_step(engine):
     assert sim.records.F[-1] == 1 and sim.finished
 
 
-def test_newly_occupied_all_free_matches_the_force():
-    """Real runs: F == 0 exactly when tagging starts from free sites only."""
-    sim = Simulation(P.replace(seed=9), engine="fast")
+@pytest.mark.parametrize("shape,drive,both", [("diamond", (0, 1), True), ("disk", (-1, 2), True),
+                                              ("plate", (1, 1), False), ("plate", (-3, 1), False)])
+def test_newly_occupied_all_free_matches_the_force(shape, drive, both):
+    """Real runs: F == 0 exactly when tagging starts from free sites only.  (A plate
+    carries a heap out of the bed on its flat top: its force never drops to 0.)"""
+    sim = Simulation(P.replace(seed=9, shape=shape, drive=drive), engine="fast")
     sim.settle()
     seen = set()
     while not sim.finished:
-        free = invariants.newly_occupied_all_free(sim.state, sim._engine.occupancy())
+        free = invariants.newly_occupied_all_free(sim.state, sim._engine.occupancy(),
+                                                  sim.next_push())
         rec = sim.step()
         assert (rec.F == 0) == free
         seen.add(free)
-    assert seen == {True, False}
+    assert seen == ({True, False} if both else {False})

@@ -41,7 +41,8 @@ def check_attrs(attrs, sim):
         assert attrs[name] == getattr(sim.params, name)
     assert attrs["max_sweeps"] == -1 and attrs["steps"] == -1
     assert attrs["none_is"] == NONE_IS
-    assert attrs["protocol"] == PROTOCOL
+    assert attrs["protocol"] == (1 if sim.params.is_v1 else PROTOCOL)
+    assert attrs["shape"] == sim.params.shape and attrs["drive"] == sim.params.drive_text
     assert attrs["h_s"] == sim.h_s
     assert attrs["n_dimers"] == sim.settled.n_dimers
     assert attrs["settle_moves"] == sim.settled.settle_moves
@@ -70,6 +71,33 @@ def test_round_trip_xarray(run, tmp_path, suffix):
         check_attrs(ds.attrs, sim)
         assert {"interface_y", "tracer_x", "snapshot_x"} <= set(ds.data_vars)
     assert os.listdir(tmp_path) == [path.name]
+
+
+def test_v2_run_round_trip(tmp_path):
+    """A slanted plate: protocol 2, its shape and drive, and xc per step, read back."""
+    sim = Simulation(Params(W=32, H0=20, D=2, seed=1, shape="plate", drive=(-1, 2)))
+    sim.run()
+    path = write_results(tmp_path / "v2.nc", sim, wall_time_s=1.5)
+    ds = read_results(path)
+    assert scalar(ds.attrs["protocol"]) == 2 and ds.attrs["drive"] == "-1:2"
+    assert ds.attrs["shape"] == "plate"
+    np.testing.assert_array_equal(ds["xc"].values, sim.records.xc)
+    assert len(set(sim.records.xc.tolist())) > 1
+    assert params_from_results(ds) == sim.params
+
+
+def test_v1_file_reads_as_the_default_shape_and_drive(run, tmp_path):
+    """A file written before protocol 2 (no shape, drive or xc) still reads."""
+    sim, _ = run
+    path = write_results(tmp_path / "v1.nc", sim, wall_time_s=1.5)
+    with h5py.File(path, "a") as f:
+        del f["xc"]
+        for name in ("shape", "drive"):
+            del f.attrs[name]
+    ds = read_results(path)
+    assert ds.attrs["shape"] == "diamond" and ds.attrs["drive"] == "0:1"
+    assert (ds["xc"].values == sim.params.xc).all() and len(ds["xc"]) == sim.k
+    assert params_from_results(ds) == sim.params
 
 
 @pytest.mark.parametrize("suffix", [".nc", ".h5"])

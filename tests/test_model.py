@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import re
 import sys
@@ -11,9 +12,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tetrisdrag.model import FALL_MOVES, PUSH, InvalidParameters, Params, WrapWarning, \
-    default_H, diamond_offsets, object_edges
+    default_H, diamond_offsets, drive_path, object_edges, shape_offsets
 from tetrisdrag.simulation import Simulation
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -223,3 +226,112 @@ def test_fall_moves_table():
         assert vectors == [(0, -2), (-s, -1), (s, -1)]
     assert [name for name, _, _ in FALL_MOVES][0] == "drop"
     assert PUSH == (0, 2)
+
+
+# -- protocol v2: shapes and drives (MODEL.md sections 3 and 7) ---------------------------
+
+@pytest.mark.parametrize("shape", ["square", "Disk", "", None, 3])
+def test_shape_must_be_known(shape):
+    msg = invalid("shape", shape=shape)
+    assert "diamond, disk, plate" in msg
+
+
+@pytest.mark.parametrize("drive", ["1:0", "-1:-1", (0, 0), (2, -1), (1001, 1), (-3001, 3),
+                                   "1:2:3", "a:b", "1", (1.5, 2), (True, 1), 7, "1/2"])
+def test_drive_must_be_two_integers_above_the_horizontal(drive):
+    msg = invalid("drive", drive=drive)
+    assert "--drive=" in msg  # says how to write one
+
+
+@pytest.mark.parametrize("given,drive", [("1:2", (1, 2)), ("-1:2", (-1, 2)), ([3, 1], (3, 1)),
+                                         ((1000, 1), (1000, 1)), ((-2000, 2), (-2000, 2)),
+                                         ("0:2", (0, 2)), (" 5:3 ", (5, 3))])
+def test_drive_forms(given, drive):
+    p = Params(**GOOD, drive=given)
+    assert p.drive == drive and p.drive_text == f"{drive[0]}:{drive[1]}"
+    assert not p.is_v1  # 0:2 too: MODEL.md section 10 counts it as not the default
+
+
+def test_defaults_are_v1():
+    p = Params(**GOOD)
+    assert p.shape == "diamond" and p.drive == (0, 1) and p.is_v1 and p.yc0 == p.D
+
+
+def test_sideways_drive_warns():
+    """``abs(a) H0 > b W/2`` warns (and names the drive and a W that avoids it)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Params(W=64, H0=30, D=3, drive=(1, 1)).warn_if_wrapping()  # 30 <= 32: quiet
+        Params(W=64, H0=30, D=3, drive=(-16, 15)).warn_if_wrapping()  # 32 <= 32: quiet
+    with pytest.warns(WrapWarning, match=r"drive 2:1 .*--W 120") as caught:
+        assert Params(W=64, H0=30, D=3, drive=(2, 1)).warn_if_wrapping()
+    assert len(caught) == 1  # W >= H0 + 4D here: only the drive's warning
+    with pytest.warns(WrapWarning, match=r"drive -33:32"):
+        Params(W=64, H0=32, D=3, drive=(-33, 32)).warn_if_wrapping()
+
+
+@pytest.mark.parametrize("shape", ["diamond", "disk", "plate"])
+@pytest.mark.parametrize("D", [1, 2, 4, 5, 6, 9])
+def test_shape_offsets_are_the_brute_force_shape(shape, D):
+    """Placed at the start: MODEL.md section 3's shape on the lattice, 2D + 1 columns
+    wide, lowest site on row 0 at the start column."""
+    p = Params(W=4 * D + 8, H0=2 * D + 2, D=D, shape=shape)
+    off = p.offsets()
+    placed = {((p.xc + dx) % p.W, p.yc0 + dy) for dx, dy in off.tolist()}
+    assert len(placed) == len(off)
+    assert placed == naive.shape_sites(shape, p.xc, p.yc0, D, p.W)
+    assert len({x for x, _ in placed}) == 2 * D + 1
+    assert min(y for _, y in placed) == 0 and (p.xc, 0) in placed
+    assert max(y for _, y in placed) == (1 if shape == "plate" else 2 * D)
+
+
+def test_shape_site_counts():
+    """The counts of MODEL.md's table; the disk is the diamond up to D = 4."""
+    for D in range(1, 12):
+        diamond, disk, plate = (shape_offsets(s, D) for s in ("diamond", "disk", "plate"))
+        assert len(diamond) == (D + 1) ** 2 and len(plate) == 2 * D + 1
+        same = {tuple(o) for o in disk.tolist()} == {tuple(o) for o in diamond.tolist()}
+        assert same == (D <= 4), D
+        assert abs(len(disk) - math.pi * D * D / 2) < 2 * D + 2
+
+
+@pytest.mark.parametrize("shape", ["diamond", "disk", "plate"])
+@pytest.mark.parametrize("v", [(0, 2), (1, 1), (-1, 1), (2, 0), (-2, 0)])
+def test_object_edges_any_shape_and_push(shape, v):
+    off = {tuple(o) for o in shape_offsets(shape, 5).tolist()}
+    moved = {(dx + v[0], dy + v[1]) for dx, dy in off}
+    freed, new = object_edges(shape_offsets(shape, 5), v)
+    assert sorted(map(tuple, freed.tolist())) == sorted(off - moved)
+    assert sorted(map(tuple, new.tolist())) == sorted(moved - off)
+
+
+def pushes(a, b, n):
+    return [(vx, vy) for vx, vy, _, _ in itertools.islice(drive_path(a, b), n)]
+
+
+def test_push_rule_examples():
+    """MODEL.md section 7's examples."""
+    assert pushes(0, 1, 5) == pushes(0, 7, 5) == [(0, 2)] * 5
+    assert pushes(1, 1, 5) == [(1, 1)] * 5
+    assert pushes(-1, 1, 3) == [(-1, 1)] * 3
+    assert pushes(1, 2, 6) == [(1, 1), (0, 2), (1, 1)] * 2
+    assert set(pushes(3, 1, 12)) == {(1, 1), (2, 0)}
+    assert pushes(1000, 1, 3) == [(2, 0)] * 3
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(-50, 50), st.integers(1, 20), st.integers(1, 6))
+def test_push_rule_follows_the_line(a, b, factor):
+    """Integers only, the same for (ka, kb), mirrored for -a, at or above the
+    horizontal, and never further from the line than one push."""
+    seq = pushes(a, b, 80)
+    assert pushes(factor * a, factor * b, 80) == seq
+    assert pushes(-a, b, 80) == [(-vx, vy) for vx, vy in seq]
+    X = Y = 0
+    for vx, vy in seq:
+        assert (vx, vy) in {(0, 2), (1, 1), (-1, 1), (2, 0), (-2, 0)}
+        assert vx * a >= 0  # never against the drive
+        X, Y = X + vx, Y + vy
+        # The chosen candidate is the closer one, so the displacement stays within
+        # one push (length <= 2 in each coordinate) of the line a y = b x.
+        assert abs(a * Y - b * X) <= 2 * (abs(a) + b)

@@ -43,11 +43,12 @@ def save_checkpoint(sim: Simulation, path) -> Path:
     if sim.settled is None:
         raise ValueError("checkpoint a settled simulation: call settle() first")
     st = sim.state
+    X, Y = sim.drive_progress
     with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
         f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
                        params=json.dumps(sim.params.as_dict()), engine=sim.engine_name,
-                       check=sim.check, rng_state=rng_state_json(sim.rng), yc=st.yc,
-                       finished=sim.finished,
+                       check=sim.check, rng_state=rng_state_json(sim.rng), xc=st.xc, yc=st.yc,
+                       drive_X=X, drive_Y=Y, finished=sim.finished,
                        settled=json.dumps(sim.settled.__dict__))
         for name in ("x", "y", "s", "last_cluster", "last_moved"):
             f.create_dataset(name, data=getattr(st, name), compression="gzip")
@@ -105,7 +106,7 @@ def load_checkpoint(path, check: bool | None = None) -> Simulation:
             if f.attrs.get("format") != FORMAT:
                 raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
                                       f"written by --checkpoint")
-            if int(f.attrs["protocol"]) != PROTOCOL:
+            if not 1 <= int(f.attrs["protocol"]) <= PROTOCOL:
                 raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
                                       f"tetrisdrag runs protocol {PROTOCOL}")
             saved = _read(f)
@@ -133,9 +134,14 @@ def _rebuild(attrs, data, records, observers, check):
     def restore(sim):
         sim.rng = rng_from_state_json(attrs["rng_state"])
         sim._engine = engine_class(str(attrs["engine"]))(params, sim.rng, deposit=False)
-        sim._engine.load(data["x"], data["y"], data["s"], int(attrs["yc"]), settled.h_s,
+        yc = int(attrs["yc"])
+        # A protocol-1 checkpoint moved straight up from the start.
+        xc, X, Y = (int(attrs.get(k, v)) for k, v in
+                    (("xc", params.xc), ("drive_X", 0), ("drive_Y", yc - params.yc0)))
+        sim._engine.load(data["x"], data["y"], data["s"], xc, yc, X, Y, settled.h_s,
                          data["last_cluster"], data["last_moved"])
         sim.settled = settled
+        records.setdefault("xc", np.full(len(records["k"]), params.xc, dtype=np.int64))
         sim.records = StepRecords.from_arrays(records)
         sim.finished = bool(attrs["finished"])
 

@@ -16,12 +16,12 @@ from pathlib import Path
 
 from .engines import ENGINE_NAMES
 from .invariants import InvariantViolation
-from .model import LatticeOverflow, Params, TetrisError
+from .model import SHAPES, LatticeOverflow, Params, TetrisError
 
 #: The default withdrawal of ``tetrisdrag run``: seconds on a laptop.
 RUN_DEFAULTS = dict(W=512, H0=200, D=8, seed=0)
 EXIT_BUG, EXIT_USER_ERROR, EXIT_OVERFLOW = 1, 2, 3
-PARAM_KEYS = ("W", "H", "H0", "D", "seed", "p_right", "max_sweeps", "steps")
+PARAM_KEYS = ("W", "H", "H0", "D", "seed", "p_right", "max_sweeps", "steps", "shape", "drive")
 
 
 class UserError(TetrisError):
@@ -63,6 +63,9 @@ def _add_params(p, *, engine=True):
     g.add_argument("--max-sweeps", dest="max_sweeps", type=_int_or_none,
                    help="sweep cap per step's relaxation (finite drive speed); default none")
     g.add_argument("--steps", type=_int_or_none, help="stop after this many steps (default none)")
+    g.add_argument("--shape", help=f"the object: {', '.join(SHAPES)} (default {SHAPES[0]})")
+    g.add_argument("--drive", metavar="A:B", help="direction of motion a:b, b >= 1 "
+                   "(default 0:1, straight up; a negative a as --drive=-1:2)")
     if engine:
         p.add_argument("--engine", choices=ENGINE_NAMES, help="default fast")
     p.add_argument("--check", action="store_true", default=None,
@@ -218,8 +221,11 @@ def cmd_trace(args) -> int:
         print(trace.settled_line(s.h_s, s.n_dimers, s.settle_moves, s.settle_sweeps,
                                  trace.config_sha256(st.x, st.y, st.s)), flush=True)
 
+    v2 = not sim.params.is_v1
+
     def on_step(r):
-        print(trace.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps), flush=True)
+        print(trace.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps, r.xc if v2 else None),
+              flush=True)
 
     try:
         _drive(sim, args, on_step)

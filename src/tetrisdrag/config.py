@@ -12,6 +12,8 @@ files and is not read here; any other table is an error.
     D = 4
     seed = 1
     max_sweeps = "none"     # or an integer; leaving it out also means none
+    shape = "disk"          # diamond (default), disk or plate
+    drive = "1:2"           # the direction a:b of the motion; default "0:1", straight up
     engine = "fast"
     output = "run.nc"       # paths are used as written (relative to the cwd)
     tracers = [8, 6]        # an nx by ny grid; a single n means n by n
@@ -29,7 +31,7 @@ import tomllib
 from pathlib import Path
 
 from .engines import ENGINE_NAMES
-from .model import TetrisError
+from .model import SHAPES, TetrisError
 
 RUN_TABLE = "run"
 OTHER_TABLES = ("sweep",)
@@ -71,6 +73,8 @@ KEYS = {
                 "0.5"),
     "max_sweeps": ('an integer or "none"', lambda v: _int(v) or v == "none", '3 (or "none")'),
     "steps": ('an integer or "none"', lambda v: _int(v) or v == "none", '100 (or "none")'),
+    "shape": (" or ".join(f'"{s}"' for s in SHAPES), lambda v: v in SHAPES, '"disk"'),
+    "drive": ('a string "a:b"', lambda v: isinstance(v, str), '"1:2"'),
     "engine": (" or ".join(f'"{e}"' for e in ENGINE_NAMES), lambda v: v in ENGINE_NAMES,
                f'"{ENGINE_NAMES[0]}"'),
     "check": _BOOL,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import FALL_MOVES, FREE, OBJECT, PUSH, TetrisError, diamond_offsets, object_edges
+from .model import FALL_MOVES, FREE, OBJECT, TetrisError, object_edges, shape_offsets
 
 
 class InvariantViolation(TetrisError, AssertionError):
@@ -24,7 +24,7 @@ class InvariantViolation(TetrisError, AssertionError):
 SITE_COVERED_TWICE = "no site is covered twice"
 DIMER_COUNT = "the dimer count never changes after deposition"
 MOVABLE_LEFT = "after an uncapped relaxation no dimer is movable"
-OBJECT_SHAPE = "the object is exactly the diamond at its current yc"
+OBJECT_SHAPE = "the object is exactly its shape at its current (xc, yc)"
 FORCE = "F >= 0, and F = 0 whenever the object's newly occupied sites are all free"
 
 
@@ -90,8 +90,8 @@ def _check_grid(state, grid):
     have = grid == OBJECT
     if not np.array_equal(want, have):
         ys, xs = np.nonzero(want != have)
-        raise InvariantViolation(OBJECT_SHAPE, f"object sites differ from the diamond at "
-                                 f"yc={state.yc} at ({xs[0]}, {ys[0]})")
+        raise InvariantViolation(OBJECT_SHAPE, f"object sites differ from the {state.shape} at "
+                                 f"(xc, yc) = ({state.xc}, {state.yc}) at ({xs[0]}, {ys[0]})")
     ids = np.arange(state.n_dimers)
     ok = (grid[state.y, state.x] == ids) & (grid[state.y + 1, (state.x + state.s) % W] == ids)
     n_cells = int((grid >= 0).sum())
@@ -122,8 +122,8 @@ def movable_mask(x, y, s, grid, W):
     return movable
 
 
-def newly_occupied_all_free(state, grid) -> bool:
-    """Whether the sites ``(O + PUSH) \\ O`` are all free in ``grid`` (the force invariant)."""
-    new = object_edges(diamond_offsets(state.D), PUSH)[1]
+def newly_occupied_all_free(state, grid, v) -> bool:
+    """Whether the sites ``(O + v) \\ O`` are all free in ``grid`` (the force invariant)."""
+    new = object_edges(shape_offsets(state.shape, state.D), v)[1]
     x, y = (state.xc + new[:, 0]) % state.W, state.yc + new[:, 1]
     return bool(np.all(y < state.H) and np.all(grid[y, x] == FREE))

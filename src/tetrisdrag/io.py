@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from .model import PROTOCOL, Params, TetrisError
+from .model import SHAPES, Params, TetrisError
 from .simulation import RECORD_FIELDS
 from .trace import config_sha256
 
@@ -43,6 +43,13 @@ NONE_IS = "-1 means none (max_sweeps: no cap; steps: no limit)"
 
 PARAM_ATTRS = ("W", "H", "H0", "D", "p_right", "seed", "max_sweeps", "steps")
 
+#: Protocol v2's parameters (MODEL.md section 3): the shape's name, the drive as "a:b".
+#: A file without them (protocol 1) is a diamond pulled straight up.
+V2_ATTRS = {"shape": SHAPES[0], "drive": "0:1"}
+
+#: The per-step variables every results file has; ``xc`` came with protocol 2.
+V1_RECORDS = ("k", "yc", "z", "F", "moves", "sweeps")
+
 REQUIRED_ATTRS = PARAM_ATTRS + (
     "none_is", "protocol", "h_s", "n_dimers", "settle_moves", "settle_sweeps",
     "packing_fraction", "engine", "n_steps", "finished", "xc0", "tetrisdrag_version",
@@ -51,6 +58,8 @@ REQUIRED_ATTRS = PARAM_ATTRS + (
 
 RECORD_ATTRS = {
     "k": {"long_name": "step index", "units": "1"},
+    "xc": {"long_name": "column of the object's centre before the step's move (periodic)",
+           "units": "lattice columns"},
     "yc": {"long_name": "row of the object's centre before the step's move",
            "units": "lattice rows"},
     "z": {"long_name": "depth of the object's top below the initial surface h_s",
@@ -115,7 +124,8 @@ def _attrs(sim, wall_time_s: float, error) -> dict:
     attrs = {name: NONE if getattr(p, name) is None else getattr(p, name)
              for name in PARAM_ATTRS}
     attrs.update(
-        none_is=NONE_IS, protocol=PROTOCOL, h_s=settled.h_s, n_dimers=settled.n_dimers,
+        shape=p.shape, drive=p.drive_text,
+        none_is=NONE_IS, protocol=1 if p.is_v1 else 2, h_s=settled.h_s, n_dimers=settled.n_dimers,
         settle_moves=settled.settle_moves, settle_sweeps=settled.settle_sweeps,
         packing_fraction=sim.packing_fraction, engine=sim.engine_name, n_steps=sim.k,
         finished=int(sim.finished), xc0=p.xc,
@@ -218,10 +228,21 @@ def read_results(path) -> xr.Dataset:
         raise ResultsFileError(f"{path}: HDF5 but not readable as netCDF4 ({e}); pass a "
                                f"file written by tetrisdrag") from e
     missing = [a for a in REQUIRED_ATTRS if a not in ds.attrs] + \
-              [v for v in RECORD_FIELDS if v not in ds.variables]
+              [v for v in V1_RECORDS if v not in ds.variables]
     if missing:
         raise ResultsFileError(f"{path}: not a tetrisdrag results file (missing "
                                f"{', '.join(missing)}); pass a file written by tetrisdrag")
+    return _as_v2(ds)
+
+
+def _as_v2(ds) -> xr.Dataset:
+    """A protocol-1 file read as protocol 2: the default shape and drive, and the
+    object's column, which never changed (``xc0``)."""
+    for name, default in V2_ATTRS.items():
+        ds.attrs.setdefault(name, default)
+    if "xc" not in ds.variables:
+        ds["xc"] = ("step", np.full(ds.sizes.get("step", 0), int(ds.attrs["xc0"]), np.int64),
+                    RECORD_ATTRS["xc"])
     return ds
 
 
@@ -230,4 +251,5 @@ def params_from_results(ds) -> Params:
     kw = {name: np.asarray(ds.attrs[name]).item() for name in PARAM_ATTRS}
     for name in ("max_sweeps", "steps"):
         kw[name] = None if kw[name] == NONE else kw[name]
+    kw.update({name: str(ds.attrs.get(name, default)) for name, default in V2_ATTRS.items()})
     return Params(**kw)

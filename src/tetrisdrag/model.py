@@ -9,9 +9,11 @@ Examples
 --------
 >>> p = Params(W=64, H0=40, D=4, seed=1)
 >>> p.H                     # default height: room for the object and the heave
-112
+82
 >>> p.xc, p.yc0
 (32, 4)
+>>> Params(W=64, H0=40, D=4, shape="plate", drive=(1, 2)).drive_text
+'1:2'
 """
 
 from __future__ import annotations
@@ -24,7 +26,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-PROTOCOL = 1
+PROTOCOL = 2
+
+#: The object's shapes (MODEL.md section 3); the first is the default (v1's).
+SHAPES = ("diamond", "disk", "plate")
+
+#: The default drive: straight up (MODEL.md section 7).
+VERTICAL = (0, 1)
+
+#: The largest ``abs(a) / b`` of a drive ``a:b`` (MODEL.md section 3).
+MAX_SLOPE = 1000
 
 #: Falling moves in priority order (MODEL.md section 2), as functions of s.
 #: Each entry: (name, dx factor of s, dy).  drop is (0, -2), slide along is
@@ -34,7 +45,7 @@ FALL_MOVES = (("drop", 0, -2), ("slide_along", -1, -1), ("slide_across", +1, -1)
 #: Values of an occupancy grid that are not dimer ids (ids are >= 0).
 FREE, OBJECT, NOT_A_SITE = -1, -2, -3
 
-#: The push vector of protocol v1 (MODEL.md section 2): one vertical lattice step.
+#: The vertical push vector (MODEL.md section 2): one vertical lattice step.
 PUSH = (0, 2)
 
 
@@ -70,7 +81,8 @@ class LatticeOverflow(TetrisError):
 
 
 class WrapWarning(UserWarning):
-    """``W < H0 + 4D``: the lifted wedge may reach around the periodic boundary."""
+    """``W < H0 + 4D``: the lifted wedge may reach around the periodic boundary;
+    or the drive carries the object more than ``W/2`` sideways: ``abs(a) H0 > b W/2``."""
 
 
 def default_H(H0: int, D: int) -> int:
@@ -98,7 +110,8 @@ class Params:
     H0 : int
         Fill rows of the deposition. ``>= 2D + 2``.
     D : int
-        Side of the diamond object, in links. ``>= 1``.
+        Size of the object (the diamond's side, the disk's radius, the plate's
+        half-width), in lattice units. ``>= 1``.
     seed : int
         Seed of ``numpy.random.default_rng``. ``>= 0``.
     H : int, optional
@@ -110,6 +123,12 @@ class Params:
         None relaxes fully. Settling is never capped.
     steps : int or None
         Stop after this many steps at most (a step count only shortens a run).
+    shape : {"diamond", "disk", "plate"}
+        The object's shape (MODEL.md section 3).
+    drive : (int, int) or str
+        The direction ``(a, b)`` of the object's motion, ``b >= 1`` and
+        ``abs(a) <= 1000 b`` (MODEL.md section 7); ``"a:b"`` is read too.
+        Kept as given: ``(0, 2)`` is the vertical drive, written otherwise.
 
     Raises
     ------
@@ -125,6 +144,8 @@ class Params:
     p_right: float = 0.5
     max_sweeps: int | None = None
     steps: int | None = None
+    shape: str = SHAPES[0]
+    drive: tuple[int, int] = VERTICAL
 
     def __post_init__(self):
         for name in ("W", "H0", "D", "seed") + (() if self.H is None else ("H",)):
@@ -134,6 +155,7 @@ class Params:
             object.__setattr__(self, "H", default_H(self.H0, self.D))
         for name in ("W", "H0", "D", "seed", "H"):
             object.__setattr__(self, name, int(getattr(self, name)))
+        object.__setattr__(self, "drive", parse_drive(self.drive))
         self._validate()
         object.__setattr__(self, "p_right", float(self.p_right))
 
@@ -163,16 +185,31 @@ class Params:
                                     f"got {self.max_sweeps!r}")
         if self.steps is not None and (not _is_int(self.steps) or self.steps < 0):
             raise InvalidParameters(f"steps must be none or an integer >= 0, got {self.steps!r}")
+        if self.shape not in SHAPES:
+            raise InvalidParameters(f"shape must be one of {', '.join(SHAPES)}, got "
+                                    f"{self.shape!r}; pass --shape {SHAPES[0]} (the default)")
 
     def warn_if_wrapping(self, stacklevel: int = 2) -> bool:
-        """Warn (:class:`WrapWarning`) if ``W < H0 + 4D``; return whether it did."""
+        """Warn (:class:`WrapWarning`) if ``W < H0 + 4D``, and if the drive travels
+        further sideways than ``W/2`` (``abs(a) H0 > b W/2``); return whether it did."""
+        warned = False
         if self.W < self.H0 + 4 * self.D:
             warnings.warn(
                 f"W={self.W} < H0 + 4D = {self.H0 + 4 * self.D}: the lifted wedge may reach "
                 f"around the periodic boundary; use --W {self.H0 + 4 * self.D} or more to avoid it",
                 WrapWarning, stacklevel=stacklevel)
-            return True
-        return False
+            warned = True
+        a, b = self.drive
+        if 2 * abs(a) * self.H0 > b * self.W:
+            need = -(-2 * abs(a) * self.H0 // b)
+            need += need % 2
+            warnings.warn(
+                f"drive {self.drive_text} carries the object about {abs(a) * self.H0 / b:g} "
+                f"columns sideways, more than W/2 = {self.W // 2}: it may meet its own wake "
+                f"across the periodic boundary; use --W {need} or more, or a steeper drive",
+                WrapWarning, stacklevel=stacklevel)
+            warned = True
+        return warned
 
     @property
     def xc(self) -> int:
@@ -182,8 +219,23 @@ class Params:
 
     @property
     def yc0(self) -> int:
-        """The object's starting centre row, ``D``: its bottom vertex on row 0."""
-        return self.D
+        """The object's starting centre row: its lowest site on row 0 (MODEL.md section 3)."""
+        return 0 if self.shape == "plate" else self.D
+
+    @property
+    def drive_text(self) -> str:
+        """The drive written ``"a:b"`` as given."""
+        return f"{self.drive[0]}:{self.drive[1]}"
+
+    @property
+    def is_v1(self) -> bool:
+        """Whether shape and drive are v1's, as written: ``drive = 0:2`` is not
+        (MODEL.md section 10 marks it as a v2 run)."""
+        return self.shape == SHAPES[0] and self.drive == VERTICAL
+
+    def offsets(self) -> np.ndarray:
+        """The object's site offsets from its centre (:func:`shape_offsets`)."""
+        return shape_offsets(self.shape, self.D)
 
     def as_dict(self) -> dict:
         """Every parameter, ``None`` for the unset optional ones."""
@@ -192,6 +244,94 @@ class Params:
     def replace(self, **changes) -> "Params":
         """A copy with some parameters changed (validated again)."""
         return dataclasses.replace(self, **changes)
+
+
+def parse_drive(drive) -> tuple[int, int]:
+    """``(a, b)`` from ``"a:b"`` or a pair of integers; validated (MODEL.md section 3).
+
+    Examples
+    --------
+    >>> parse_drive("-1:2"), parse_drive([3, 1])
+    ((-1, 2), (3, 1))
+    """
+    fix = "write the drive as a:b with integers b >= 1 and abs(a) <= 1000 b, e.g. --drive=1:2"
+    if isinstance(drive, str):
+        parts = drive.strip().split(":")
+        try:
+            drive = tuple(int(p) for p in parts)
+        except ValueError:
+            raise InvalidParameters(f"drive {drive!r} is not two integers a:b; {fix}") from None
+    if isinstance(drive, (str, bytes)) or not hasattr(drive, "__len__") or len(drive) != 2 \
+            or not all(_is_int(v) for v in drive):
+        raise InvalidParameters(f"drive must be two integers a:b, got {drive!r}; {fix}")
+    a, b = (int(v) for v in drive)
+    if b < 1 or abs(a) > MAX_SLOPE * b:
+        raise InvalidParameters(f"drive {a}:{b} is not allowed (the object moves at or above "
+                                f"the horizontal, never down); {fix}")
+    return a, b
+
+
+def push_vector(a: int, b: int, X: int, Y: int) -> tuple[int, int]:
+    """The push vector of the next step of drive ``a:b`` (MODEL.md section 7).
+
+    ``(X, Y)`` is the object's total displacement so far, ``X`` not reduced
+    mod ``W``.  The digital line of slope ``b/a`` through the start: of the two
+    candidates, the one that keeps the displacement closest to the line, in
+    ``abs(a y - b x)``; on a tie the first (the steeper).  Integers only.
+
+    Examples
+    --------
+    >>> X = Y = 0
+    >>> for _ in range(3):
+    ...     vx, vy = push_vector(1, 2, X, Y); X += vx; Y += vy; print((vx, vy), end=" ")
+    (1, 1) (0, 2) (1, 1) 
+    """
+    if a == 0:
+        return 0, 2
+    g = 1 if a > 0 else -1
+    if abs(a) <= b:
+        m0x, m0y, m1x, m1y = 0, 2, g, 1
+    else:
+        m0x, m0y, m1x, m1y = g, 1, 2 * g, 0
+    if abs(a * (Y + m1y) - b * (X + m1x)) < abs(a * (Y + m0y) - b * (X + m0x)):
+        return m1x, m1y
+    return m0x, m0y
+
+
+def drive_path(a: int, b: int, X: int = 0, Y: int = 0):
+    """The push vectors from displacement ``(X, Y)`` on, forever: ``(vx, vy, X, Y)``
+    each, ``(X, Y)`` the displacement before that push."""
+    while True:
+        vx, vy = push_vector(a, b, X, Y)
+        yield vx, vy, X, Y
+        X, Y = X + vx, Y + vy
+
+
+def shape_offsets(shape: str, D: int) -> np.ndarray:
+    """Site offsets ``(dx, dy)`` of ``shape`` of size ``D`` (MODEL.md section 3).
+
+    The centre column is even and the lowest site is on row 0 at the start, so
+    the offsets that are sites have ``dx + dy + yc0`` even.  Rows ascend, then
+    columns.
+
+    Examples
+    --------
+    >>> shape_offsets("plate", 2).tolist()
+    [[-2, 0], [0, 0], [2, 0], [-1, 1], [1, 1]]
+    >>> len(shape_offsets("disk", 5)), len(shape_offsets("diamond", 5))
+    (44, 36)
+    """
+    if shape == "diamond":
+        return diamond_offsets(D)
+    if shape == "disk":
+        inside, yc0 = (lambda dx, dy: dx * dx + dy * dy <= D * D), D
+    elif shape == "plate":
+        inside, yc0 = (lambda dx, dy: abs(dx) <= D and 0 <= dy <= 1), 0
+    else:
+        raise InvalidParameters(f"shape must be one of {', '.join(SHAPES)}, got {shape!r}")
+    out = [(dx, dy) for dy in range(-D, D + 1) for dx in range(-D, D + 1)
+           if inside(dx, dy) and (dx + dy + yc0) % 2 == 0]
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
 
 
 def diamond_offsets(D: int) -> np.ndarray:

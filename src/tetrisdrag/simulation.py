@@ -14,17 +14,18 @@ Examples
 
 from __future__ import annotations
 
-import math
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import invariants
 from .engines import engine_class
-from .model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, diamond_offsets
+from .model import FREE, NOT_A_SITE, OBJECT, SHAPES, LatticeOverflow, Params, drive_path, \
+    push_vector, shape_offsets
 from .rng import make_rng
 
-RECORD_FIELDS = ("k", "yc", "z", "F", "moves", "sweeps")
+RECORD_FIELDS = ("k", "xc", "yc", "z", "F", "moves", "sweeps")
 
 
 @dataclass(frozen=True)
@@ -42,6 +43,7 @@ class StepRecord:
     """What MODEL.md section 8 reports for one step."""
 
     k: int
+    xc: int
     yc: int
     z: float
     F: int
@@ -53,7 +55,8 @@ class StepRecords:
     """Per-step records, one growing column per field, read as NumPy arrays.
 
     ``records.F`` (and ``k, yc, z, moves, sweeps``) is an array over the steps
-    so far; ``records[i]`` is step ``i``'s :class:`StepRecord`.
+    so far; ``records[i]`` is step ``i``'s :class:`StepRecord`.  ``xc`` and
+    ``yc`` are the object's centre before the step's move.
     """
 
     def __init__(self):
@@ -75,7 +78,7 @@ class StepRecords:
         raise AttributeError(name)
 
     def as_arrays(self) -> dict[str, np.ndarray]:
-        """``{"k": ..., "yc": ..., "z": ..., "F": ..., "moves": ..., "sweeps": ...}``."""
+        """``{"k": ..., "xc": ..., "yc": ..., "z": ..., "F": ..., "moves": ..., "sweeps": ...}``."""
         return {name: getattr(self, name) for name in RECORD_FIELDS}
 
     @classmethod
@@ -97,6 +100,8 @@ class State:
     xc, yc : int
         The object's centre.
     D, W, H : int
+    shape : str
+        The object's shape (MODEL.md section 3).
     last_cluster : ndarray of int
         Ids of the dimers lifted in the last step.
     last_moved : ndarray of int
@@ -113,6 +118,7 @@ class State:
     H: int
     last_cluster: np.ndarray
     last_moved: np.ndarray
+    shape: str = SHAPES[0]
 
     @property
     def n_dimers(self) -> int:
@@ -120,7 +126,7 @@ class State:
 
     def object_sites(self) -> np.ndarray:
         """``(n, 2)`` array of the object's sites ``(x, y)``."""
-        off = diamond_offsets(self.D)
+        off = shape_offsets(self.shape, self.D)
         return np.stack([(self.xc + off[:, 0]) % self.W, self.yc + off[:, 1]], axis=1)
 
     def occupancy(self) -> np.ndarray:
@@ -201,13 +207,13 @@ class Simulation:
         if self.finished:
             raise RuntimeError("the run has ended; nothing more to step")
         k = self.k
-        free_before = invariants.newly_occupied_all_free(self.state, self._engine.occupancy()) \
-            if self.check else None
+        free_before = invariants.newly_occupied_all_free(
+            self.state, self._engine.occupancy(), self.next_push()) if self.check else None
         try:
-            yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
+            xc, yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
         except LatticeOverflow as e:
             raise LatticeOverflow(k, e.H, e.needed_H, self._safe_H(k, e.needed_H)) from None
-        rec = StepRecord(k, yc, z, F, moves, sweeps)
+        rec = StepRecord(k, xc, yc, z, F, moves, sweeps)
         self.records.append(rec)
         steps = self.params.steps
         self.finished = done or (steps is not None and self.k >= steps)
@@ -218,14 +224,33 @@ class Simulation:
             obs.update(self, rec)
         return rec
 
+    def next_push(self) -> tuple[int, int]:
+        """The push vector of the next step (MODEL.md section 7)."""
+        return push_vector(*self.params.drive, self._engine.X, self._engine.Y)
+
+    @property
+    def drive_progress(self) -> tuple[int, int]:
+        """The object's total displacement ``(X, Y)`` so far, ``X`` not reduced mod ``W``."""
+        return int(self._engine.X), int(self._engine.Y)
+
+    def _remaining_path(self, k: int):
+        """``(vy, y_bot)`` of steps ``k, k+1, ...`` to the run's end: each push's rise
+        and the object's lowest row after it (MODEL.md section 7's end rule)."""
+        p, e = self.params, self._engine
+        bot0 = p.yc0 + int(p.offsets()[:, 1].min())  # y_bot at the start
+        for i, (_, vy, _, Y) in enumerate(drive_path(*p.drive, e.X, e.Y)):
+            if p.steps is not None and k + i >= p.steps:
+                return
+            yield vy, bot0 + Y + vy
+            if bot0 + Y + vy > self.h_s:
+                return
+
     def _safe_H(self, k: int, needed_H: int) -> int:
-        """A height no step of this run can overflow (see LatticeOverflow.safe_H)."""
-        p = self.params
-        y_bot = self._engine.yc + 2 - p.D  # after step k's move
-        left = 0 if y_bot > self.h_s else math.floor((self.h_s - y_bot) / 2) + 1
-        if p.steps is not None:
-            left = min(left, p.steps - k - 1)
-        return max(needed_H, p.H) + 2 * left
+        """A height no step of this run can overflow (see LatticeOverflow.safe_H):
+        lifted material rises by each push's ``v_y``, nothing else rises."""
+        # Step k's own rise is in needed_H.
+        later = sum(vy for vy, _ in itertools.islice(self._remaining_path(k), 1, None))
+        return max(needed_H, self.params.H) + later
 
     def run(self, progress=None, on_step=None) -> StepRecords:
         """Settle if needed, then step until the run ends (MODEL.md section 7).
@@ -263,7 +288,7 @@ class Simulation:
         e = self._engine
         return State(x, y, s, int(e.xc), int(e.yc), self.params.D, self.params.W,
                      self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
-                     np.asarray(e.last_moved, dtype=np.int64))
+                     np.asarray(e.last_moved, dtype=np.int64), self.params.shape)
 
     # Cheap reads for observers: each costs what it returns, not the lattice.
 
@@ -312,16 +337,15 @@ class Simulation:
     def packing_fraction(self) -> float:
         """Covered sites over lattice sites below ``h_s``, the object's excluded.
 
-        ``2 n_dimers / (W h_s / 2 - (D + 1)**2)``, after settling.
+        ``2 n_dimers / (W h_s / 2 - n_object)``, after settling (``n_object``
+        is ``(D + 1)**2`` for the diamond).
         """
         s = self.settle() if self.settled is None else self.settled
-        return 2 * s.n_dimers / (self.params.W * s.h_s / 2 - (self.params.D + 1) ** 2)
+        return 2 * s.n_dimers / (self.params.W * s.h_s / 2 - len(self.params.offsets()))
 
     def expected_steps(self) -> int:
         """Steps until the object leaves the bed (for progress bars)."""
-        D = self.params.D
-        full = math.floor(self.h_s - (self.params.yc0 - D)) // 2 + 1
-        return full if self.params.steps is None else min(full, self.params.steps)
+        return self.k + sum(1 for _ in self._remaining_path(self.k))
 
     def check_invariants(self, uncapped: bool = True, F: int | None = None,
                          newly_free: bool | None = None):

@@ -29,9 +29,14 @@ def settled_line(h_s, n_dimers, settle_moves, settle_sweeps, sha) -> str:
                        "config_sha256": sha})
 
 
-def step_line(k, yc, z, F, moves, sweeps) -> str:
-    return json.dumps({"kind": "step", "k": int(k), "yc": int(yc), "z": float(z), "F": int(F),
-                       "moves": int(moves), "sweeps": int(sweeps)})
+def step_line(k, yc, z, F, moves, sweeps, xc=None) -> str:
+    """A ``step`` line; ``xc`` is written unless None (MODEL.md section 10: runs
+    whose shape or drive is not v1's carry it)."""
+    line = {"kind": "step", "k": int(k)}
+    if xc is not None:
+        line["xc"] = int(xc)
+    line.update(yc=int(yc), z=float(z), F=int(F), moves=int(moves), sweeps=int(sweeps))
+    return json.dumps(line)
 
 
 def final_line(sha, n_steps) -> str:

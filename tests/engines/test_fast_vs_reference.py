@@ -29,7 +29,8 @@ from hypothesis import strategies as st
 
 from tetrisdrag.engines import engine_class
 from tetrisdrag.engines.fast import kernels as K
-from tetrisdrag.model import FREE, OBJECT, LatticeOverflow, Params, default_H
+from tetrisdrag.model import FREE, OBJECT, SHAPES, LatticeOverflow, Params, WrapWarning, \
+    default_H
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import naive  # noqa: E402  (tests/naive.py)
@@ -44,7 +45,7 @@ def snapshot(e) -> dict:
     x, y, s = e.configuration()
     return {"x": np.asarray(x, dtype=np.int64), "y": np.asarray(y, dtype=np.int64),
             "s": np.asarray(s, dtype=np.int64), "yc": int(e.yc), "xc": int(e.xc),
-            "h_s": float(e.h_s),
+            "drive_progress": (int(e.X), int(e.Y)), "h_s": float(e.h_s),
             "last_cluster": np.sort(np.asarray(e.last_cluster, dtype=np.int64)),
             "last_moved": np.sort(np.asarray(e.last_moved, dtype=np.int64)),
             "occupancy": np.asarray(e.occupancy()), "rng": e.rng.bit_generator.state}
@@ -103,7 +104,7 @@ def lockstep(p: Params) -> dict:
             summary["overflow"] = (k, er.needed_H)
             break
         rf, rr = out["fast"], out["reference"]
-        # (yc, z, F, moves, sweeps, finished): equal values *and* kinds (z a float).
+        # (xc, yc, z, F, moves, sweeps, finished): equal values *and* kinds (z a float).
         assert [type(v) is float for v in rf] == [type(v) is float for v in rr]
         assert tuple(rf) == tuple(rr), f"step {k}: fast {rf} vs reference {rr}"
         assert_same(snapshot(fast), snapshot(ref), f"after step {k}")
@@ -136,10 +137,36 @@ def small_params(draw):
                   steps=draw(st.one_of(st.none(), st.integers(0, 15))))
 
 
+#: Drives whose first push is each of the five push vectors (MODEL.md section 2).
+FIRST_PUSH = {(0, 2): (0, 1), (1, 1): (1, 1), (-1, 1): (-1, 1), (2, 0): (1000, 1),
+              (-2, 0): (-1000, 1)}
+
+
+@st.composite
+def drives(draw):
+    """Drives ``a:b``: vertical, steep, along the axis, shallow, near-horizontal,
+    negative ``a``, ``b`` up to 10, and multiples of a direction (``2:2``)."""
+    b = draw(st.integers(1, 10))
+    a = draw(st.one_of(st.integers(-b, b), st.integers(-30 * b, 30 * b),
+                       st.sampled_from([0, 1000 * b, -1000 * b])))
+    return a, b
+
+
+@st.composite
+def v2_params(draw):
+    """Protocol v2 runs: any shape, any drive; small beds, small and minimal heights."""
+    p = draw(small_params())
+    a, b = drive = draw(drives())
+    steps = p.steps
+    if abs(a) > b and (steps is None or steps > 24):
+        steps = draw(st.integers(0, 24))  # shallow drives take many steps to leave the bed
+    return p.replace(shape=draw(st.sampled_from(SHAPES)), drive=drive, steps=steps)
+
+
 @pytest.fixture(autouse=True)
 def _quiet_wrap_warning():
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=r"W=\d+ < H0 \+ 4D")
+        warnings.filterwarnings("ignore", category=WrapWarning)
         yield
 
 
@@ -158,6 +185,27 @@ def _quiet_wrap_warning():
 @example(Params(W=8, H0=4, D=1, H=8, seed=2**32, p_right=0.0))         # smallest everything
 def test_engines_agree_step_by_step(p):
     lockstep(p)
+
+
+@settings(max_examples=500, deadline=None, derandomize=False, print_blob=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(v2_params())
+@example(Params(W=64, H0=30, D=3, H=58, seed=1, drive=(1, 2)))             # a v2 vector
+@example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30))   # wraps around W
+@example(Params(W=32, H0=20, D=2, H=26, seed=1, drive=(1, 1)))             # overflows
+@example(Params(W=12, H0=20, D=4, seed=5, shape="disk", drive=(-1, 1)))    # W = 2D + 4
+@example(Params(W=16, H0=14, D=6, seed=7, shape="plate", drive=(-7, 3), max_sweeps=1))
+@example(Params(W=8, H0=4, D=1, H=8, seed=2, shape="plate", drive=(1000, 1), steps=20))
+@example(Params(W=40, H0=20, D=5, seed=3, shape="disk", drive=(3, 10)))    # disk != diamond
+def test_engines_agree_on_shapes_and_drives(p):
+    lockstep(p)
+
+
+def test_lockstep_sees_the_drive():
+    """A drive moves the object sideways in both engines, and the run ends as the
+    shared vector W64_H58_H0-30_D3_seed1_p0.5_drive1x1 says (30 steps: one row a step)."""
+    s = lockstep(Params(W=64, H0=30, D=3, H=58, seed=1, drive=(1, 1)))
+    assert s["finished"] and s["n_steps"] == 30
 
 
 def test_lockstep_sees_overflow_and_end():
@@ -236,27 +284,44 @@ def test_engines_agree_on_a_larger_bed(W, H0, D, seed, max_sweeps):
 # -- unphysical configurations: both engines, and the kernels against brute force ----------
 
 @st.composite
-def packings(draw, max_half_W=20, max_H=30, start=False):
+def packings(draw, max_half_W=20, max_H=30, start=False, shapes=None):
     """A random unphysical configuration (lots of movable dimers) and the object.
 
     With ``start`` the object is at its start position (``yc = D``), else anywhere
-    on its lattice (``yc - D`` even, so that its bottom vertex is a site).
+    on its lattice (``yc - D`` even, so that its bottom vertex is a site).  Without
+    ``shapes`` it is the diamond at the start column; with ``shapes`` it is one of
+    them, anywhere on its sublattice (any column), and the case is returned as
+    ``(shape, xc, W, H, D, yc, obj, x, y, s)``.
     """
+    shape = "diamond" if shapes is None else draw(st.sampled_from(shapes))
     D = draw(st.integers(1, 4))
     W = 2 * draw(st.integers(max(4, D + 2), max_half_W))
     H = draw(st.integers(4 * D + 4, max(4 * D + 4, max_H)))
-    yc = D if start else D + 2 * draw(st.integers(0, (H - 2 * D - 1) // 2))
-    obj = naive.diamond_sites(naive.start_xc(W), yc, D, W)
+    xc0, yc0 = naive.start_xc(W), 0 if shape == "plate" else D
+    if shapes is None:
+        xc, yc = xc0, D if start else D + 2 * draw(st.integers(0, (H - 2 * D - 1) // 2))
+    else:
+        xc = xc0 if start else draw(st.integers(0, W - 1))
+        lift = (xc - xc0) % 2 + 2 * draw(st.integers(0, (H - 2 * D - 3) // 2))
+        yc = yc0 if start else yc0 + lift
+    obj = naive.shape_sites(shape, xc, yc, D, W)
     x, y, s = naive.random_packing(W, H, obj, draw(st.integers(0, W * H)),
                                    draw(st.integers(0, 2**32)))
-    return W, H, D, yc, obj, x, y, s
+    return (W, H, D, yc, obj, x, y, s) if shapes is None else \
+        (shape, xc, W, H, D, yc, obj, x, y, s)
 
 
-def loaded(engine, W, H, D, yc, x, y, s, seed=0):
-    """An engine holding the configuration ``x, y, s`` with the object at ``yc``."""
-    p = Params(W=W, H0=2 * D + 2, D=D, H=H, seed=seed)
+def loaded(engine, W, H, D, yc, x, y, s, seed=0, shape="diamond", xc=None, drive=(0, 1),
+           progress=None):
+    """An engine holding the configuration ``x, y, s`` with the object at ``(xc, yc)``
+    (``xc`` default: the start column), the drive's progress ``progress`` (default:
+    displaced from the start by ``(xc - xc0, yc - yc0)``)."""
+    p = Params(W=W, H0=2 * D + 2, D=D, H=H, seed=seed, shape=shape, drive=drive)
     e = engine_class(engine)(p, np.random.default_rng(seed), deposit=False)
-    e.load(np.array(x, np.int32), np.array(y, np.int32), np.array(s, np.int32), yc, 0.0)
+    xc = p.xc if xc is None else xc
+    X, Y = (xc - p.xc, yc - p.yc0) if progress is None else progress
+    e.load(np.array(x, np.int32), np.array(y, np.int32), np.array(s, np.int32), xc, yc,
+           X, Y, 0.0)
     return e
 
 
@@ -312,7 +377,23 @@ def test_engines_agree_on_unphysical_configurations(case, seed, cap):
     """From a random loose packing (many movable dimers, long rows): sweep by sweep,
     then a few steps, both engines agree; the fast one's candidates stay sound."""
     W, H, D, yc, obj, x, y, s = case
-    fast, ref = (loaded(name, W, H, D, yc, x, y, s, seed) for name in ENGINES)
+    unphysical_lockstep(loaded("fast", W, H, D, yc, x, y, s, seed),
+                        loaded("reference", W, H, D, yc, x, y, s, seed), obj, cap)
+
+
+@settings(max_examples=60, deadline=None, print_blob=True)
+@given(packings(max_half_W=32, max_H=20, shapes=SHAPES), st.integers(0, 2**32),
+       st.sampled_from([None, 1, 2]), drives())
+def test_engines_agree_on_unphysical_configurations_any_shape_and_drive(case, seed, cap, drive):
+    """The same from any shape anywhere (across the periodic boundary too), any drive."""
+    shape, xc, W, H, D, yc, obj, x, y, s = case
+    fast, ref = (loaded(name, W, H, D, yc, x, y, s, seed, shape, xc, drive) for name in ENGINES)
+    unphysical_lockstep(fast, ref, obj, cap)
+
+
+def unphysical_lockstep(fast, ref, obj, cap):
+    """Sweep by sweep, then three steps: both engines agree, the candidates stay sound."""
+    p = ref.p
     for sweep in range(60):
         mf, mr = fast.relax(1), ref.relax(1)
         assert tuple(map(int, mf)) == tuple(map(int, mr)), f"sweep {sweep}: {mf} vs {mr}"
@@ -331,7 +412,8 @@ def test_engines_agree_on_unphysical_configurations(case, seed, cap):
         if out[0][0] == "overflow":
             break
         assert_same(snapshot(fast), snapshot(ref), f"after step {k}")
-        assert_candidates_cover_movable(fast, naive.diamond_sites(fast.xc, fast.yc, D, W))
+        assert_candidates_cover_movable(fast, naive.shape_sites(p.shape, fast.xc, fast.yc,
+                                                                p.D, p.W))
 
 
 @pytest.mark.parametrize("W,s", [(64, 1), (128, -1), (100, 1)])
@@ -403,9 +485,24 @@ def test_tag_matches_brute_force(case, cap):
     want = naive.tag(naive.occupancy(x, y, s, W, obj), x, y, s, obj, W)
     for name in ENGINES:
         e = loaded(name, W, H + 2, D, yc, x, y, s)
-        F = e.step(0, cap)[2]
+        F = e.step(0, cap)[3]
         assert F == len(want), name
         assert np.asarray(e.last_cluster).tolist() == want, name
+
+
+@settings(max_examples=200, deadline=None, print_blob=True)
+@given(packings(shapes=SHAPES), st.sampled_from(sorted(FIRST_PUSH)))
+def test_tag_matches_brute_force_any_shape_and_push(case, push):
+    """Tagging for each of the five push vectors, from any shape anywhere: brute
+    force's cluster on both engines, and the object moves by the push."""
+    shape, xc, W, H, D, yc, obj, x, y, s = case
+    want = naive.tag(naive.occupancy(x, y, s, W, obj), x, y, s, obj, W, push)
+    for name in ENGINES:
+        e = loaded(name, W, H + 2, D, yc, x, y, s, shape=shape, xc=xc, drive=FIRST_PUSH[push],
+                   progress=(0, 0))
+        assert e.step(0, 1)[3] == len(want), name
+        assert np.asarray(e.last_cluster).tolist() == want, name
+        assert (e.xc, e.yc) == ((xc + push[0]) % W, yc + push[1]), name
 
 
 @settings(max_examples=100, deadline=None, print_blob=True)

@@ -1,4 +1,5 @@
-"""Both engines reproduce the shared reference traces (``shared/vectors``).
+"""Both engines reproduce the shared reference traces (``shared/vectors``, protocol
+v1, and ``shared/vectors-v2``: shapes and drives, whose step lines carry ``xc``).
 
 The vectors were made by an independent, literal implementation of MODEL.md.
 Each case is rebuilt here through the Python API and compared the way
@@ -23,13 +24,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tetrisdrag.model import InvalidParameters, LatticeOverflow, Params, WrapWarning, \
-    diamond_offsets
+from tetrisdrag.model import InvalidParameters, LatticeOverflow, Params, WrapWarning
 from tetrisdrag.simulation import Simulation
 from tetrisdrag.trace import config_sha256 as package_sha256
 
 REPO = Path(__file__).resolve().parents[2]
 VECTORS = (REPO / ".." / "shared" / "vectors").resolve()
+VECTORS_V2 = (REPO / ".." / "shared" / "vectors-v2").resolve()
 CONFORM = (REPO / ".." / "shared" / "tools" / "conform.py").resolve()
 REF_MAX_SECONDS = 1.5
 
@@ -42,19 +43,25 @@ REQUIRED = {
 }
 
 
-def _load_index():
-    path = VECTORS / "index.json"
+def _load_index(folder):
+    path = folder / "index.json"
     if not path.is_file():
         return None
     with open(path) as f:
-        return json.load(f)
+        index = json.load(f)
+    for case in index["cases"]:
+        case["folder"] = folder
+    return index
 
 
-INDEX = _load_index()
-CASES = INDEX["cases"] if INDEX else []
+INDEX, INDEX_V2 = _load_index(VECTORS), _load_index(VECTORS_V2)
+CASES_V1 = INDEX["cases"] if INDEX else []
+CASES_V2 = INDEX_V2["cases"] if INDEX_V2 else []
+CASES = CASES_V1 + CASES_V2
 needs_vectors = pytest.mark.skipif(
-    INDEX is None, reason=f"shared vectors not found at {VECTORS} (the repo is expected to be "
-                          f"cloned next to shared/)")
+    INDEX is None or INDEX_V2 is None,
+    reason=f"shared vectors not found at {VECTORS} and {VECTORS_V2} (the repo is expected to "
+           f"be cloned next to shared/)")
 
 
 def _ids(cases):
@@ -62,12 +69,14 @@ def _ids(cases):
 
 
 def _params(case) -> Params:
+    v2 = {"shape": case["shape"], "drive": tuple(case["drive"])} if "shape" in case else {}
     return Params(W=case["W"], H=case["H"], H0=case["H0"], D=case["D"], seed=case["seed"],
-                  p_right=case["p_right"], max_sweeps=case["max_sweeps"], steps=case["steps"])
+                  p_right=case["p_right"], max_sweeps=case["max_sweeps"], steps=case["steps"],
+                  **v2)
 
 
 def _expected(case) -> list[dict]:
-    with open(VECTORS / case["file"]) as f:
+    with open(case["folder"] / case["file"]) as f:
         return [json.loads(line) for line in f if line.strip()]
 
 
@@ -100,7 +109,8 @@ def api_trace(case, engine: str) -> list[dict]:
         while not sim.finished:
             r = sim.step()
             lines.append({"kind": "step", "k": r.k, "yc": r.yc, "z": r.z, "F": r.F,
-                          "moves": r.moves, "sweeps": r.sweeps})
+                          "moves": r.moves, "sweeps": r.sweeps}
+                         | ({} if params.is_v1 else {"xc": r.xc}))
     except LatticeOverflow as e:
         lines.append({"kind": "error", "error": "LatticeOverflow", "k": e.k, "message": str(e)})
         return [_json(line) for line in lines]
@@ -118,7 +128,10 @@ def compare(expected, got):
         have, kind = got[i], want.get("kind")
         if have.get("kind") != kind:
             return f"line {i + 1}: kind {have.get('kind')!r}, expected {kind!r}"
-        for key in REQUIRED.get(kind, ()):
+        keys = REQUIRED.get(kind, ())
+        if kind == "step" and "xc" in want:  # protocol v2: shape or drive not the default
+            keys = ("xc",) + keys
+        for key in keys:
             if key not in have:
                 return f"line {i + 1} ({kind}): missing key {key!r}"
             if have[key] != want[key]:
@@ -138,11 +151,13 @@ REF_CASES = [c for c in VALID if c["runtime_s"] <= REF_MAX_SECONDS]
 @needs_vectors
 def test_index_is_usable():
     """Guard against an empty or truncated index (which would make every test pass)."""
-    assert len(CASES) >= 50
-    assert {c["exit_code"] for c in CASES} == {0, 2, 3}
-    assert len(REF_CASES) >= 40
+    assert len(CASES_V1) >= 50 and len(CASES_V2) >= 30
+    for cases in (CASES_V1, CASES_V2):
+        assert {c["exit_code"] for c in cases} == {0, 2, 3}
+    assert len(REF_CASES) >= 60
     for c in CASES:
-        assert (VECTORS / c["file"]).is_file() or c["exit_code"] == 2, c["name"]
+        assert (c["folder"] / c["file"]).is_file() or c["exit_code"] == 2, c["name"]
+    assert all(not _params(c).is_v1 for c in CASES_V2 if c["exit_code"] != 2)
 
 
 @needs_vectors
@@ -156,14 +171,17 @@ def test_rng_matches_index():
 @needs_vectors
 @pytest.mark.parametrize("case", VALID, ids=_ids(VALID))
 def test_geometry_and_wrap_warning_match_index(case):
-    """xc, the object's site count and the W < H0 + 4D warning, as the index records."""
+    """xc, the object's site count and the W < H0 + 4D warning, as the index records
+    (the index's flag is that warning's only: the drive's own warning is not in it)."""
     p = _params(case)
     assert p.xc == case["xc"]
-    assert len(diamond_offsets(p.D)) == case["n_object_sites"]
+    assert len(p.offsets()) == case["n_object_sites"]
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         p.warn_if_wrapping()
-    assert any(issubclass(w.category, WrapWarning) for w in caught) == case["wrap_warning"]
+    wedge = [w for w in caught if issubclass(w.category, WrapWarning) and "H0 + 4D" in
+             str(w.message)]
+    assert bool(wedge) == case["wrap_warning"]
 
 
 # -- the Python API ----------------------------------------------------------------
@@ -235,6 +253,12 @@ def _cli_sample():
               "W64_H72_H0-40_D4_seed1_p0.5_steps5", "W32_H44_H0-20_D2_seed1_p1.0",
               "W32_H26_H0-20_D2_seed1_p0.5_minH", "W16_H40_H0-8_D4_seed1_p0.5",
               "W128_H108_H0-60_D8_seed2_p0.3_ms3"]
+    # Protocol v2: a slanted disk, a plate that overflows, a negative drive (--drive=-1:3),
+    # the vertical drive written 0:2 (xc printed), refused drive and shape.
+    wanted += ["W96_H70_H0-30_D6_seed2_p0.5_disk_drive1x2",
+               "W32_H26_H0-20_D2_seed1_p0.5_plate_minH", "W64_H58_H0-30_D3_seed1_p0.5_drivem1x3",
+               "W64_H58_H0-30_D3_seed1_p0.5_drive0x2", "W32_H44_H0-20_D2_seed1_p0.5_drive1x0",
+               "W32_H44_H0-20_D2_seed1_p0.5_square"]
     by_name = {c["name"]: c for c in CASES}
     return [by_name[n] for n in wanted if n in by_name]
 
@@ -259,6 +283,6 @@ def test_cli_trace_reproduces_vector(case, engine):
         pytest.skip("tetrisdrag.cli does not exist yet")
     if engine == "reference" and case["runtime_s"] > REF_MAX_SECONDS:
         pytest.skip("too slow for the reference engine")
-    problem = _conform().check_case(f"{cmd} trace --engine {engine}", str(VECTORS), case,
-                                    timeout=120)
+    problem = _conform().check_case(f"{cmd} trace --engine {engine}", str(case["folder"]),
+                                    case, timeout=120)
     assert problem is None, problem

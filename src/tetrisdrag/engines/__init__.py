@@ -7,11 +7,15 @@ bit for bit on either:
     places the object and deposits the bed;
 ``settle() -> (moves, sweeps)``
     relaxes without a cap and fixes ``h_s``;
-``step(k, max_sweeps) -> (yc, z, F, moves, sweeps, finished)``
-    one step of section 7 (raises :class:`~tetrisdrag.model.LatticeOverflow`);
-``configuration() -> (x, y, s)``, ``yc``, ``h_s``, ``last_cluster``, ``last_moved``
-    the state;
-``load(x, y, s, yc, h_s, last_cluster=(), last_moved=())``
+``step(k, max_sweeps) -> (xc, yc, z, F, moves, sweeps, finished)``
+    one step of section 7, the push chosen by the drive's rule
+    (:func:`~tetrisdrag.model.push_vector`; raises
+    :class:`~tetrisdrag.model.LatticeOverflow`);
+``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
+``last_moved``
+    the state; ``(X, Y)`` is the drive's progress, the object's total
+    displacement (``X`` not reduced mod ``W``);
+``load(x, y, s, xc, yc, X, Y, h_s, last_cluster=(), last_moved=())``
     replaces the configuration (checkpoints).
 ``occupancy(window=None) -> int32 grid``
     what covers each site, from the engine's own bookkeeping; ``window =

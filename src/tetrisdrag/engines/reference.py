@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import FALL_MOVES, FREE, NOT_A_SITE, OBJECT, PUSH, LatticeOverflow, Params, \
-    diamond_offsets
+from ..model import FALL_MOVES, FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, push_vector
 
 
 class ReferenceEngine:
@@ -34,7 +33,8 @@ class ReferenceEngine:
         self.rng = rng
         self.W, self.H = params.W, params.H
         self.xc, self.yc = params.xc, params.yc0
-        self.offsets = [tuple(o) for o in diamond_offsets(params.D).tolist()]
+        self.X = self.Y = 0  # the drive's progress: total displacement, X not mod W
+        self.offsets = [tuple(o) for o in params.offsets().tolist()]
         self.occ: dict[tuple[int, int], int] = {}
         self.dimers: list[list[int]] = []  # dimer id -> [x, y, s]
         self.h_s = 0.0
@@ -143,10 +143,10 @@ class ReferenceEngine:
 
     # -- one step (section 7) ------------------------------------------------
 
-    def tag(self):
-        """The lifted cluster C, grown from the object's newly occupied sites."""
+    def tag(self, v):
+        """The lifted cluster C for push ``v``, grown from the object's newly occupied sites."""
         obj = set(self.object_sites())
-        start = [((x + PUSH[0]) % self.W, y + PUSH[1]) for x, y in obj]
+        start = [((x + v[0]) % self.W, y + v[1]) for x, y in obj]
         tagged, frontier = set(), [site for site in start if site not in obj]
         while frontier:
             site = frontier.pop()
@@ -154,38 +154,40 @@ class ReferenceEngine:
             if d is None or d == OBJECT or d in tagged:
                 continue
             tagged.add(d)
-            frontier += [((x + PUSH[0]) % self.W, y + PUSH[1]) for x, y in self.dimer_sites(d)]
+            frontier += [((x + v[0]) % self.W, y + v[1]) for x, y in self.dimer_sites(d)]
         return sorted(tagged)
 
-    def lift(self, k, cluster):
-        """Move the object and the cluster up by PUSH at once, or raise."""
+    def lift(self, k, cluster, v):
+        """Move the object and the cluster by ``v`` at once, or raise."""
         sites = self.object_sites() + [st for d in cluster for st in self.dimer_sites(d)]
-        top = max(y for _, y in sites) + PUSH[1]
+        top = max(y for _, y in sites) + v[1]
         if top >= self.H:
             raise LatticeOverflow(k, self.H, top + 1)
         for site in sites:
             del self.occ[site]
-        self.yc += PUSH[1]
-        self.xc = (self.xc + PUSH[0]) % self.W
+        self.xc = (self.xc + v[0]) % self.W
+        self.yc += v[1]
+        self.X, self.Y = self.X + v[0], self.Y + v[1]
         for site in self.object_sites():
             self.occ[site] = OBJECT
         for d in cluster:
             x, y, s = self.dimers[d]
-            self.dimers[d] = [(x + PUSH[0]) % self.W, y + PUSH[1], s]
+            self.dimers[d] = [(x + v[0]) % self.W, y + v[1], s]
             for site in self.dimer_sites(d):
                 self.occ[site] = d
 
     def step(self, k, max_sweeps=None):
-        """Section 7: returns ``(yc, z, F, moves, sweeps, finished)``."""
-        yc = self.yc
-        z = self.h_s - (yc + self.p.D)
-        cluster = self.tag()
-        self.lift(k, cluster)
+        """Section 7: returns ``(xc, yc, z, F, moves, sweeps, finished)``."""
+        xc, yc = self.xc, self.yc
+        z = self.h_s - max(y for _, y in self.object_sites())
+        v = push_vector(*self.p.drive, self.X, self.Y)
+        cluster = self.tag(v)
+        self.lift(k, cluster, v)
         self.last_cluster = cluster
         self._lifted = [list(self.dimers[d]) for d in cluster]
         moves, sweeps = self.relax(max_sweeps)
-        finished = self.yc - self.p.D > self.h_s
-        return yc, z, len(cluster), moves, sweeps, finished
+        finished = min(y for _, y in self.object_sites()) > self.h_s
+        return xc, yc, z, len(cluster), moves, sweeps, finished
 
     # -- configuration -------------------------------------------------------
 
@@ -223,9 +225,10 @@ class ReferenceEngine:
                                if self.occ.get((x, y), OBJECT) >= 0), 0)
                          for x, st in zip(cols, start)], dtype=np.int64)
 
-    def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
-        """Replace the configuration (checkpoints; tests that corrupt a state)."""
-        self.yc = int(yc)
+    def load(self, x, y, s, xc, yc, X, Y, h_s, last_cluster=(), last_moved=()):
+        """Replace the configuration, the object's place and the drive's progress
+        ``(X, Y)`` (checkpoints; tests that corrupt a state)."""
+        self.xc, self.yc, self.X, self.Y = int(xc), int(yc), int(X), int(Y)
         self.h_s = float(h_s)
         self.dimers = [[int(a), int(b), int(c)] for a, b, c in zip(x, y, s)]
         self.occ = {site: OBJECT for site in self.object_sites()}

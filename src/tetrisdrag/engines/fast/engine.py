@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...model import FREE, NOT_A_SITE, OBJECT, PUSH, LatticeOverflow, Params, diamond_offsets, \
-    object_edges
+from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, object_edges, push_vector
 from . import kernels as K
 
 
@@ -30,9 +29,11 @@ class FastEngine:
         W, H = params.W, params.H
         self.W, self.H = W, H
         self.xc, self.yc = params.xc, params.yc0
-        self.obj_off = diamond_offsets(params.D)
-        self.freed_off, self.new_off = object_edges(self.obj_off, PUSH)
+        self.X = self.Y = 0  # the drive's progress: total displacement, X not mod W
+        self.obj_off = params.offsets()
+        self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
+        self.obj_bot = int(self.obj_off[:, 1].min())
         self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
@@ -94,23 +95,33 @@ class FastEngine:
             self.moved)
         return moves, sweeps
 
+    def edges(self, v):
+        """The object's edges ``(O \\ (O + v), (O + v) \\ O)`` for push ``v``, made once."""
+        e = self._edges.get(v)
+        if e is None:
+            e = self._edges[v] = object_edges(self.obj_off, v)
+        return e
+
     def step(self, k, max_sweeps=None):
-        yc, D = self.yc, self.p.D
-        z = self.h_s - (yc + D)
-        n, top = K.tag(self.owner, self.flat, self.W, self.H, self.xc, yc, self.new_off,
-                       PUSH[0], PUSH[1], k, self.tagged)
-        top = max(top, yc + self.obj_top + PUSH[1])
+        xc, yc = self.xc, self.yc
+        z = self.h_s - (yc + self.obj_top)
+        vx, vy = v = push_vector(*self.p.drive, self.X, self.Y)
+        freed_off, new_off = self.edges(v)
+        n, top = K.tag(self.owner, self.flat, self.W, self.H, xc, yc, new_off,
+                       vx, vy, k, self.tagged)
+        top = max(top, yc + self.obj_top + vy)
         if top >= self.H:
             self.dim[self.tagged[:n], K.STAMP] = -1  # the refused step leaves no trace
             raise LatticeOverflow(k, self.H, top + 1)
         self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
-        K.lift(self.owner, self.flat, self.rows, self.W, self.H, self.xc, yc,
-               self.freed_off, self.new_off, PUSH[0], PUSH[1], self.cluster, n)
+        K.lift(self.owner, self.flat, self.rows, self.W, self.H, xc, yc,
+               freed_off, new_off, vx, vy, self.cluster, n)
         if self.record_lifted:
             self._lifted = self.dim[self.cluster[:n]][:, [K.X, K.Y, K.S]]
-        self.xc, self.yc = (self.xc + PUSH[0]) % self.W, yc + PUSH[1]
+        self.xc, self.yc = (xc + vx) % self.W, yc + vy
+        self.X, self.Y = self.X + vx, self.Y + vy
         moves, sweeps = self.relax(max_sweeps)
-        return yc, z, n, moves, sweeps, self.yc - D > self.h_s
+        return xc, yc, z, n, moves, sweeps, self.yc + self.obj_bot > self.h_s
 
     @property
     def last_cluster(self):
@@ -150,8 +161,8 @@ class FastEngine:
         return K.column_tops_from(self.owner, self.W, np.asarray(cols, np.int64),
                                   np.asarray(start, np.int64))
 
-    def load(self, x, y, s, yc, h_s, last_cluster=(), last_moved=()):
-        self.yc, self.h_s = int(yc), float(h_s)
+    def load(self, x, y, s, xc, yc, X, Y, h_s, last_cluster=(), last_moved=()):
+        self.xc, self.yc, self.X, self.Y, self.h_s = int(xc), int(yc), int(X), int(Y), float(h_s)
         self.owner[:] = FREE
         self._place_object()
         self._build(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
