@@ -18,3 +18,7 @@ def test_table_and_ratios():
     assert "area: ns per processed dimer (b)/(a)" in text and "speed-up" in text
     # both engines did the same work on (d)
     assert results["d"][0].processed == results["d-fast"][0].processed
+    # (e) and (f) are (c) at 45 degrees: one row a step, twice the steps (or one more)
+    assert "ns per processed dimer (e)/(c)" in text and "ns per processed dimer (f)/(c)" in text
+    assert "(disk, drive 1:1)" in text
+    assert abs(results["e"][0].n_steps - 2 * results["c"][0].n_steps) <= 2

@@ -16,7 +16,7 @@ import pytest
 
 from tetrisdrag import cli
 from tetrisdrag.io import read_results
-from tetrisdrag.model import InvalidParameters, Params
+from tetrisdrag.model import InvalidParameters, Params, WrapWarning
 from tetrisdrag.sweep import (INDEX_COLUMNS, Sweep, SweepError, load_sweep, parse_seeds,
                               read_sweep_config, run_file_name)
 from tetrisdrag.sweep_cli import add_sweep_parser
@@ -269,3 +269,35 @@ def test_dask_cluster_results_identical_to_local_pool(reference, tmp_path, capsy
                        "--scheduler", cluster.scheduler_address, "-q"])
     assert rc == 0, capsys.readouterr().err
     assert results(out) == runs
+
+
+def test_sweep_over_shapes_and_drives(tmp_path):
+    """Shapes and drives are axes: index.csv has them (the drive as "a:b"), files are
+    named after them, and sweep.toml gives the same sweep back."""
+    out = tmp_path / "v2"
+    with pytest.warns(WrapWarning, match="drive 2:1"):  # once per combination
+        sweep = Sweep({"W": 32, "H0": 20, "D": 2, "steps": 6},
+                      {"shape": ["diamond", "plate"], "drive": ["0:1", "-1:2", (2, 1)]}, "0:2",
+                      out)
+    with ThreadPoolExecutor(2) as ex:
+        res = sweep.run(executor=ex, progress=False)
+    index = pd.read_csv(out / "index.csv")
+    assert (index.status == "done").all() and len(index) == 12
+    assert set(zip(index["shape"], index["drive"])) == {
+        (s, d) for s in ("diamond", "plate") for d in ("0:1", "-1:2", "2:1")}
+    names = set(index.file)
+    assert "W32_H0-20_H49_D2_p0.5_ms-none_seed1.nc" in names  # v1 runs keep v1 names
+    assert "W32_H0-20_H49_D2_p0.5_ms-none_plate_drivem1x2_seed0.nc" in names
+    for path in res.paths:
+        ds = read_results(path)
+        row = index[index.file == path.name].iloc[0]
+        assert (ds.attrs["shape"], ds.attrs["drive"]) == (row["shape"], row["drive"])
+    with pytest.warns(WrapWarning):
+        again = Sweep.from_config(read_sweep_config(out / "sweep.toml"), out)
+    assert [p for _, p in again.specs()] == [p for _, p in sweep.specs()]
+    assert again.pending() == []
+
+
+def test_sweep_refuses_a_bad_drive(tmp_path):
+    with pytest.raises(InvalidParameters, match="drive 1:0"):
+        Sweep({"W": 32, "H0": 20, "D": 2}, {"drive": ["0:1", "1:0"]}, "0:2", tmp_path)

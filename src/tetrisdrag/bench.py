@@ -35,10 +35,12 @@ class Workload:
     engine: str = "fast"
     seed: int = 1
     target_s: float | None = None  # for the steps alone, one core
+    shape: str = "diamond"
+    drive: tuple[int, int] = (0, 1)
 
     def params(self, H=None) -> Params:
         return Params(W=self.W, H0=self.H0, D=self.D, seed=self.seed,
-                      H=H or self.H0 + 4 * self.D + 16)
+                      H=H or self.H0 + 4 * self.D + 16, shape=self.shape, drive=self.drive)
 
 
 WORKLOADS = (
@@ -47,9 +49,15 @@ WORKLOADS = (
     Workload("c", 4096, 1600, 32, target_s=14.0),
     Workload("d", 64, 40, 4, engine="reference"),
     Workload("d-fast", 64, 40, 4),
+    Workload("e", 4096, 1600, 32, drive=(1, 1)),
+    Workload("f", 4096, 1600, 32, drive=(1, 1), shape="disk"),
 )
-QUICK = (Workload("a", 256, 100, 8), Workload("b", 1024, 100, 8),
-         Workload("d", 32, 20, 2, engine="reference"), Workload("d-fast", 32, 20, 2))
+#: Protocol v2's workloads, each compared per processed dimer with (c): at most this.
+V2_RATIO = 1.1
+QUICK = (Workload("a", 256, 100, 8), Workload("b", 1024, 100, 8), Workload("c", 256, 100, 8),
+         Workload("d", 32, 20, 2, engine="reference"), Workload("d-fast", 32, 20, 2),
+         Workload("e", 256, 100, 8, drive=(1, 1)),
+         Workload("f", 256, 100, 8, drive=(1, 1), shape="disk"))
 
 
 @dataclass(frozen=True)
@@ -117,14 +125,21 @@ def run_benchmarks(repeats: int = 3, only=None, quick: bool = False, out=sys.std
         cold, warm = startup_times()
         say(f"first run in a new process (W=16): {cold:.2f} s compiling, {warm:.2f} s from "
             f"numba's cache")
-    say(f"medians over {repeats} repeats; steps timed apart from deposit + settle")
+    say(f"medians over {repeats} repeats, interleaved (one repeat of every workload, then the "
+        f"next); steps timed apart from deposit + settle")
     say(f"{'':6} {'W':>5} {'H0':>5} {'D':>3} {'H':>5} {'engine':>9} {'build s':>8} "
         f"{'steps s':>8} {'steps':>6} {'steps/s':>8} {'processed':>10} {'Mdimer/s':>8} "
         f"{'ns/dimer':>8}")
     Simulation(Params(W=16, H0=8, D=1)).run()  # load the kernels before timing
+    # Interleaved, so that a slow spell of a shared machine hits every workload alike.
+    timings = {w.name: [] for w in chosen}
+    for rep in range(repeats):
+        for w in chosen:
+            if w.engine == "fast" or rep == 0:
+                timings[w.name].append(time_once(w))
     results = {}
     for w in chosen:
-        runs = [time_once(w) for _ in range(repeats if w.engine == "fast" else 1)]
+        runs = timings[w.name]
         med = Timing(statistics.median(r.build_s for r in runs),
                      statistics.median(r.steps_s for r in runs),
                      runs[0].n_steps, runs[0].processed, runs[0].H)
@@ -132,10 +147,12 @@ def run_benchmarks(repeats: int = 3, only=None, quick: bool = False, out=sys.std
         ns = med.steps_s / max(med.processed, 1) * 1e9
         target = "" if w.target_s is None else \
             f"  target {w.target_s:g} s: {'met' if med.steps_s <= w.target_s else 'MISSED'}"
+        v2 = "" if (w.shape, w.drive) == ("diamond", (0, 1)) else \
+            f"  ({w.shape}, drive {w.drive[0]}:{w.drive[1]})"
         say(f"{w.name:6} {w.W:5d} {w.H0:5d} {w.D:3d} {med.H:5d} {w.engine:>9} "
             f"{med.build_s:8.3f} {med.steps_s:8.3f} {med.n_steps:6d} "
             f"{med.n_steps / med.steps_s:8.1f} {med.processed:10d} "
-            f"{med.processed / med.steps_s / 1e6:8.2f} {ns:8.1f}{target}")
+            f"{med.processed / med.steps_s / 1e6:8.2f} {ns:8.1f}{target}{v2}")
     _ratios(results, say)
     return results
 
@@ -151,6 +168,11 @@ def _ratios(results, say):
     if "c" in results:
         say(f"vs C: {ns('c'):.0f} ns per processed dimer on (c), {ns('c') / C_NS_PER_DIMER:.2f}x "
             f"the {C_NS_PER_DIMER:.0f} ns of a careful C implementation")
+    for name in ("e", "f"):
+        if name in results and "c" in results:
+            r = ns(name) / ns("c")
+            say(f"protocol v2: ns per processed dimer ({name})/(c) = {r:.3f} (must be <= "
+                f"{V2_RATIO:g}: {'met' if r <= V2_RATIO else 'MISSED'})")
     if "d" in results and "d-fast" in results:
         ref, fast = results["d"][0], results["d-fast"][0]
         say(f"speed-up of the fast engine over the reference on (d): "

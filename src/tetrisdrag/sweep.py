@@ -58,12 +58,13 @@ import pandas as pd
 from .config import KEYS, ConfigError, _closest, read_toml
 from .engines import ENGINE_NAMES
 from .io import REQUIRED_ATTRS, atomic_write, params_from_results, read_results
-from .model import InvalidParameters, Params, TetrisError, WrapWarning
+from .model import SHAPES, VERTICAL, InvalidParameters, Params, TetrisError, WrapWarning, \
+    parse_drive
 from .progress import progress_bar
 from .runner import RunSpec, run_to_file
 
 #: Parameters a sweep can take several values of.
-AXES = ("W", "H", "H0", "D", "p_right", "max_sweeps")
+AXES = ("W", "H", "H0", "D", "p_right", "max_sweeps", "shape", "drive")
 #: What a run records besides its steps: runs in one directory must agree on it.
 RECORDING = ("interface", "tracers", "snapshot_every", "surface", "wake")
 OPTIONS = ("engine", "check") + RECORDING
@@ -152,18 +153,28 @@ def seed_ranges(seeds) -> list:
 def run_file_name(params: Params) -> str:
     """The results file of a run in a sweep, fixed by its parameters.
 
+    A shape other than the diamond and a drive other than ``0:1`` are in the
+    name (``m`` for a minus sign); v1 runs keep their v1 names.
+
     >>> run_file_name(Params(W=1024, H0=400, D=16, seed=3, max_sweeps=2))
     'W1024_H0-400_H580_D16_p0.5_ms-2_seed3.nc'
+    >>> run_file_name(Params(W=1024, H0=400, D=16, seed=3, shape="disk", drive=(-1, 2)))
+    'W1024_H0-400_H580_D16_p0.5_ms-none_disk_drivem1x2_seed3.nc'
     """
     ms = "none" if params.max_sweeps is None else params.max_sweeps
+    shape = "" if params.shape == SHAPES[0] else f"_{params.shape}"
+    a, b = params.drive
+    drive = "" if params.drive == VERTICAL else f"_drive{'m' * (a < 0)}{abs(a)}x{b}"
     return (f"W{params.W}_H0-{params.H0}_H{params.H}_D{params.D}_p{params.p_right!r}_ms-{ms}"
-            f"_seed{params.seed}.nc")
+            f"{shape}{drive}_seed{params.seed}.nc")
 
 
 def _value(key, value):
-    """A parameter's value as Params and sweep.toml take it."""
+    """A parameter's value as Params and sweep.toml take it (a drive as "a:b")."""
     if isinstance(value, np.generic):
         return value.item()
+    if key == "drive":
+        return "{}:{}".format(*parse_drive(value))
     return None if key in ("max_sweeps", "steps") and value == "none" else value
 
 
@@ -394,6 +405,7 @@ class Sweep:
         for i, (spec, path) in enumerate(self._specs):
             row = dict.fromkeys(INDEX_COLUMNS)
             row.update(file=path.name, **spec.params.as_dict(), status="pending")
+            row["drive"] = spec.params.drive_text
             if path.exists():
                 found = _read_finished(path, spec.params)
                 if isinstance(found, str):
