@@ -46,8 +46,9 @@ def summary(sim, wall: float) -> str:
     """The lines ``tetrisdrag run`` prints after a run."""
     p, s, rec = sim.params, sim.settled, sim.records
     cap = "none" if p.max_sweeps is None else p.max_sweeps
+    v2 = "" if p.is_v1 else f" shape={p.shape} drive={p.drive_text}"
     lines = [f"tetrisdrag run: W={p.W} H={p.H} H0={p.H0} D={p.D} seed={p.seed} "
-             f"p_right={p.p_right} max_sweeps={cap} ({sim.engine_name} engine)",
+             f"p_right={p.p_right} max_sweeps={cap}{v2} ({sim.engine_name} engine)",
              f"bed: h_s = {s.h_s:.2f} rows, {s.n_dimers} dimers, packing fraction "
              f"{sim.packing_fraction:.4f} (settled in {s.settle_moves} moves, "
              f"{s.settle_sweeps} sweeps)",

@@ -21,6 +21,10 @@ class InterfaceProfile:
     which lifted dimers beside the object can slide into its wake, which is
     not the interface); -1 where no lifted dimer covers the column.
 
+    ``xc`` is the object's column after the lift: with a slanted drive the
+    profile follows the object sideways, still column by column (vertical
+    distances under the object's current place, not distances across its path).
+
     Parameters
     ----------
     half_width : int, optional

@@ -18,8 +18,10 @@ class SurfaceProfile:
     (the observer keeps every dimer's position to know where they were).
 
     Also records ``surface_above_object``: the mean height of the columns the
-    object spans, which gives a second depth measure, the immersion depth
-    below the current surface, ``surface_above_object - (yc + D)``.
+    object spans now (``|x - xc| <= D``, every shape's width, wherever a drive
+    has taken it), which gives a second depth measure, the immersion depth
+    below the current surface, ``surface_above_object - y_top`` (``y_top =
+    yc + D`` but for the plate, ``yc + 1``).
     """
 
     def start(self, sim):

@@ -2,27 +2,36 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import xarray as xr
 from scipy import ndimage
 
 from ..model import FREE, OBJECT
+from ._path import path_coordinates, rear_extent
 
 
 class WakeVoid:
-    """Per step, the open cavity under the object, in its path.
+    """Per step, the open cavity behind the object, in its path.
 
-    ``wake_void`` counts the free sites in the object's path (columns
-    ``|x - xc| <= D``), below its centre, that are connected to the object
-    through free sites of the path (lattice neighbours ``(x±1, y±1)``).  The
-    cavity opens as the object rises and collapses when the bed slips into it.
-    ``wake_depth`` is how far below the object's bottom vertex it reaches.
+    The path behind the object is the band of sites within ``D`` of the line
+    through its centre in the drive's direction (``|across| <= D``, see
+    :mod:`._path`), behind the centre (``along <= 0``): for the vertical drive,
+    the columns ``|x - xc| <= D`` below the centre.  ``wake_void`` counts the
+    free sites of that band connected to the object through free sites of the
+    band (lattice neighbours ``(x±1, y±1)``).  The cavity opens as the object
+    moves and collapses when the bed slips into it.  ``wake_depth`` is how far
+    behind the object's rear it reaches, along the path (rounded down; rows
+    below the bottom vertex for the vertical drive).
 
     Parameters
     ----------
     depth : int, optional
-        How many rows below the bottom vertex to look (default ``8 D + 16``);
-        ``wake_truncated`` says when the cavity reached that limit.
+        How far behind the object's rear to look, along the path (default
+        ``8 D + 16``, at most what keeps the band narrower than the lattice,
+        which limits shallow drives on narrow lattices); ``wake_truncated`` says
+        when the cavity reached that limit.
     """
 
     def __init__(self, depth: int | None = None):
@@ -31,35 +40,71 @@ class WakeVoid:
         self.depth = depth
 
     def start(self, sim):
-        self.D = sim.params.D
-        self.reach = 8 * self.D + 16 if self.depth is None else int(self.depth)
+        p = sim.params
+        self.D, self.W, self.drive = p.D, p.W, p.drive
+        self.rear = rear_extent(p.offsets(), p.drive)
+        self.reach = min(8 * self.D + 16 if self.depth is None else int(self.depth),
+                         self._widest_reach())
+        self.box = self._box()
         self._void, self._depth, self._cut = [], [], []
+
+    def _widest_reach(self):
+        """The largest reach whose band spans at most W columns (so that the window
+        holds each site once); unlimited when pulled straight up.  (With W >= 2D + 4
+        it is always >= 1.)"""
+        a, b = self.drive
+        ux, nx = abs(a) / np.hypot(a, b), b / np.hypot(a, b)
+        room = self.W - 2 - 2 * self.D * nx  # columns left for the band's length
+        return math.inf if ux == 0 else int(np.floor(room / ux - self.rear))
+
+    def _box(self):
+        """``(dx0, dx1, dy0, dy1)``: the band's bounding box from the centre, columns
+        ``dx0 <= dx <= dx1`` and rows ``dy0 <= dy <= dy1`` (``dy1 = 0`` when pulled
+        straight up)."""
+        a, b = self.drive
+        norm = np.hypot(a, b)
+        ux, uy, nx, ny = a / norm, b / norm, b / norm, -a / norm  # along, across
+        corners = [(t * ux + c * nx, t * uy + c * ny) for t in (0.0, -(self.rear + self.reach))
+                   for c in (-self.D, self.D)]
+        xs, ys = zip(*corners)
+        return (int(np.floor(min(xs))), int(np.ceil(max(xs))), int(np.floor(min(ys))),
+                int(np.ceil(max(ys))))
 
     def update(self, sim, record):
         xc, yc = sim.object_center
-        D = self.D
-        y_bot = yc - D
-        y0 = max(0, y_bot - self.reach)
-        grid = sim.window(xc - D, xc + D + 1, y0, yc + 1)  # rows y0..yc, the path's columns
-        free = grid == FREE
+        dx0, dx1, dy0, dy1 = self.box
+        y0, y1 = max(0, yc + dy0), min(sim.params.H, yc + dy1 + 1)
+        grid = sim.window(xc + dx0, xc + dx1 + 1, y0, y1)  # the band's bounding box
+        xs, ys = np.meshgrid(np.arange(xc + dx0, xc + dx1 + 1), np.arange(y0, y1))
+        across, along = path_coordinates(xs, ys, xc, yc, self.drive, self.W)
+        band = (np.abs(across) <= self.D) & (along <= 0) & (along >= -(self.rear + self.reach))
+        free = (grid == FREE) & band
         labels, _ = ndimage.label(free, structure=np.ones((3, 3), dtype=bool))
         touching = ndimage.binary_dilation(grid == OBJECT, structure=np.ones((3, 3), bool))
         ids = np.unique(labels[touching & free])
         cavity = np.isin(labels, ids[ids > 0])
-        rows = np.nonzero(cavity.any(axis=1))[0]
         self._void.append(int(cavity.sum()))
-        self._depth.append(int(y_bot - (y0 + rows[0])) if len(rows) else 0)
-        self._cut.append(bool(len(rows) and rows[0] == 0 and y0 > 0))
+        if not cavity.any():
+            self._depth.append(0)
+            self._cut.append(False)
+            return
+        behind = -along[cavity]
+        deepest = int(np.argmax(behind))
+        self._depth.append(int(np.floor(behind[deepest] - self.rear)))
+        # Reached the search limit (not the floor): the cavity may go deeper.
+        self._cut.append(bool(behind[deepest] > self.rear + self.reach - 1
+                              and ys[cavity][deepest] > 0))
 
     def to_dataset(self) -> xr.Dataset:
         rows = {"units": "lattice rows"}
         return xr.Dataset({
             "wake_void": ("step", np.array(self._void, dtype=np.int32), {
-                "long_name": "free sites in the object's path below its centre, connected "
+                "long_name": "free sites in the object's path behind its centre, connected "
                              "to the object", "units": "sites"}),
             "wake_depth": ("step", np.array(self._depth, dtype=np.int32), {
-                "long_name": "rows from the object's bottom vertex down to the cavity's "
-                             "lowest site", **rows}),
+                "long_name": "distance along the path from the object's rear (the bottom "
+                             "vertex when pulled straight up) to the cavity's deepest site, "
+                             "rounded down", **rows}),
             "wake_truncated": ("step", np.array(self._cut, dtype=np.int8), {
                 "long_name": "1 if the cavity reached the search depth",
                 "search_depth": self.reach})})
