@@ -2,7 +2,9 @@
 
 import dataclasses
 import math
+import sys
 import time
+from pathlib import Path
 
 import matplotlib
 
@@ -18,6 +20,9 @@ from matplotlib.figure import Figure  # noqa: E402
 from tetrisdrag.model import Params  # noqa: E402
 from tetrisdrag.plot import COLORS, RASTER_THRESHOLD, draw_bed, save_snapshot  # noqa: E402
 from tetrisdrag.simulation import Simulation, State  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import naive  # noqa: E402  (tests/naive.py)
 
 
 @pytest.fixture(scope="module")
@@ -265,3 +270,30 @@ def test_big_bed_snapshot(tmp_path):
     save_snapshot(st, tmp_path / "big.png")
     assert time.perf_counter() - t < 30
     assert (tmp_path / "big.png").stat().st_size > 1000
+
+
+# -- shapes and drives (protocol v2) ---------------------------------------------------
+
+@pytest.mark.filterwarnings("ignore::tetrisdrag.model.WrapWarning")
+@pytest.mark.parametrize("shape", ["diamond", "disk", "plate"])
+def test_each_shape_is_drawn_where_it_is_across_the_seam(shape):
+    """A slanted run's object, moved onto the periodic boundary: every one of its
+    sites is black in both halves of the whole-lattice picture, and the sites just
+    outside its shape are not."""
+    sim = Simulation(Params(W=64, H0=40, D=6, seed=2, shape=shape, drive=(1, 2), steps=6))
+    sim.run()
+    st = shifted(sim.state, -sim.state.xc + 1)  # xc = 1: the object spans the seam
+    ax = draw_bed(st, new_ax(dpi=200), crop=None, mode="vector")
+    img = rendered(ax)
+    sites = {tuple(v) for v in st.object_sites().tolist()}
+    assert {x for x, _ in sites} >= {st.W - 1, 0, 1, 2}
+    for x, y in sites:
+        assert pixel(img, ax, x, y) == pytest.approx((0, 0, 0), abs=0.02), (x, y)
+    # Sites two columns out, and clear of the shape grown by one (the drawing's
+    # outline lies half a bar beyond the outermost sites).
+    ring = {((x + dx) % st.W, y) for x, y in sites for dx in (2, -2)} - sites
+    clear = [(x, y) for x, y in ring if not naive.SHAPES[shape](
+        naive.periodic_distance(x, st.xc, st.W), y - st.yc, st.D + 1)]
+    assert clear
+    for x, y in clear:
+        assert not np.allclose(pixel(img, ax, x, y), 0, atol=0.02), (x, y)

@@ -24,7 +24,7 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch, Polygon
+from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 from matplotlib.ticker import MaxNLocator
 
 #: Colours of the picture; ``void`` is the dot drawn on a free site below the surface.
@@ -129,13 +129,9 @@ def draw_bed(state, ax=None, *, crop="auto", mode="auto", show_lifted=True, show
             ax.add_collection(EllipseCollection(
                 VOID_DOT, VOID_DOT, 0, units="xy", offsets=_voids(_site_grid(state, code), window),
                 offset_transform=ax.transData, facecolors=COLORS["void"], zorder=1))
-    # Vertices half a bar beyond the corner sites, so the diamond looks as solid as a bar.
-    r = state.D + BAR_WIDTH / 2
     xc = (x0 + x1) // 2 + _periodic_dx(state.xc, (x0 + x1) // 2, state.W)
-    for shift in (-state.W, 0, state.W):
-        c = xc + shift
-        ax.add_patch(Polygon([(c - r, state.yc), (c, state.yc - r), (c + r, state.yc),
-                              (c, state.yc + r)], color=COLORS["object"], zorder=3))
+    for shift in (-state.W, 0, state.W):  # every periodic image that may show
+        ax.add_patch(_object_patch(state.shape, xc + shift, state.yc, state.D))
 
     ax.set_xlim(x0 - 0.5, x1 - 0.5)
     ax.set_ylim(y0 - 1, y1)
@@ -149,6 +145,19 @@ def draw_bed(state, ax=None, *, crop="auto", mode="auto", show_lifted=True, show
     if legend:
         _legend(ax, state, show_lifted, show_moved)
     return ax
+
+
+def _object_patch(shape, xc, yc, D):
+    """The object drawn as its shape, half a bar beyond its outermost sites so that
+    it looks as solid as a bar: a diamond, a disk, or the plate's band (its sites
+    zigzag between rows ``yc`` and ``yc + 1``)."""
+    h, style = BAR_WIDTH / 2, dict(color=COLORS["object"], zorder=3)
+    if shape == "disk":
+        return Circle((xc, yc), D + h, **style)
+    if shape == "plate":
+        return Rectangle((xc - D - h, yc - h), 2 * (D + h), 1 + 2 * h, **style)
+    r = D + h
+    return Polygon([(xc - r, yc), (xc, yc - r), (xc + r, yc), (xc, yc + r)], **style)
 
 
 def save_snapshot(state, path, *, dpi=150, **kw):
@@ -222,7 +231,7 @@ def _auto_window(state):
     def top(half):
         inside = np.abs(dx) <= half
         highest = int(state.y[inside].max()) + 1 if inside.any() else 0
-        return max(highest, state.yc + D)
+        return max(highest, int(state.object_sites()[:, 1].max()))
 
     # Wider than half the height, else a deep bed becomes an unreadable sliver.
     half = min(max(half, top(half) // 4), W // 2)
