@@ -45,7 +45,15 @@ class WakeVoid:
         self.rear = rear_extent(p.offsets(), p.drive)
         self.reach = min(8 * self.D + 16 if self.depth is None else int(self.depth),
                          self._widest_reach())
-        self.box = self._box()
+        self.box = dx0, dx1, dy0, dy1 = self._box()
+        # The band and the distances behind the centre over the box, once: they
+        # move with the object.  In the box's own columns, not wrapped: the band
+        # is the one behind this object, not an image of it.
+        dx, dy = np.meshgrid(np.arange(dx0, dx1 + 1), np.arange(dy0, dy1 + 1))
+        across, along = path_coordinates(dx, dy, 0, 0, self.drive, 1 << 40)
+        self._band = (np.abs(across) <= self.D) & (along <= 0) & \
+            (along >= -(self.rear + self.reach))
+        self._behind = -along
         self._void, self._depth, self._cut = [], [], []
 
     def _widest_reach(self):
@@ -75,10 +83,8 @@ class WakeVoid:
         dx0, dx1, dy0, dy1 = self.box
         y0, y1 = max(0, yc + dy0), min(sim.params.H, yc + dy1 + 1)
         grid = sim.window(xc + dx0, xc + dx1 + 1, y0, y1)  # the band's bounding box
-        xs, ys = np.meshgrid(np.arange(xc + dx0, xc + dx1 + 1), np.arange(y0, y1))
-        across, along = path_coordinates(xs, ys, xc, yc, self.drive, self.W)
-        band = (np.abs(across) <= self.D) & (along <= 0) & (along >= -(self.rear + self.reach))
-        free = (grid == FREE) & band
+        rows = slice(y0 - yc - dy0, y1 - yc - dy0)  # the box's rows on the lattice
+        free = (grid == FREE) & self._band[rows]
         labels, _ = ndimage.label(free, structure=np.ones((3, 3), dtype=bool))
         touching = ndimage.binary_dilation(grid == OBJECT, structure=np.ones((3, 3), bool))
         ids = np.unique(labels[touching & free])
@@ -88,12 +94,12 @@ class WakeVoid:
             self._depth.append(0)
             self._cut.append(False)
             return
-        behind = -along[cavity]
+        behind = self._behind[rows][cavity]
         deepest = int(np.argmax(behind))
         self._depth.append(int(np.floor(behind[deepest] - self.rear)))
         # Reached the search limit (not the floor): the cavity may go deeper.
-        self._cut.append(bool(behind[deepest] > self.rear + self.reach - 1
-                              and ys[cavity][deepest] > 0))
+        row = y0 + np.nonzero(cavity)[0][deepest]
+        self._cut.append(bool(behind[deepest] > self.rear + self.reach - 1 and row > 0))
 
     def to_dataset(self) -> xr.Dataset:
         rows = {"units": "lattice rows"}
