@@ -45,6 +45,10 @@ FALL_MOVES = (("drop", 0, -2), ("slide_along", -1, -1), ("slide_across", +1, -1)
 #: Values of an occupancy grid that are not dimer ids (ids are >= 0).
 FREE, OBJECT, NOT_A_SITE = -1, -2, -3
 
+#: The fields of a step's record (MODEL.md section 8), in the trace's order; ``xc``
+#: came with protocol 2.
+RECORD_FIELDS = ("k", "xc", "yc", "z", "F", "moves", "sweeps")
+
 #: The vertical push vector (MODEL.md section 2): one vertical lattice step.
 PUSH = (0, 2)
 
@@ -232,6 +236,20 @@ class Params:
         """Whether shape and drive are v1's, as written: ``drive = 0:2`` is not
         (MODEL.md section 10 marks it as a v2 run)."""
         return self.shape == SHAPES[0] and self.drive == VERTICAL
+
+    @property
+    def v2_tag(self) -> str:
+        """What file names add for a shape or a drive that is not v1's, e.g.
+        ``"_disk_drivem1x2"`` (``m`` for a minus sign); ``""`` for a v1 run."""
+        a, b = self.drive
+        return ("" if self.shape == SHAPES[0] else f"_{self.shape}") + \
+            ("" if self.drive == VERTICAL else f"_drive{'m' * (a < 0)}{abs(a)}x{b}")
+
+    @property
+    def v2_text(self) -> str:
+        """What titles add for a shape or a drive that is not v1's, e.g.
+        ``" disk, drive 1:2"``; ``""`` for a v1 run."""
+        return "" if self.is_v1 else f" {self.shape}, drive {self.drive_text}"
 
     def offsets(self) -> np.ndarray:
         """The object's site offsets from its centre (:func:`shape_offsets`)."""

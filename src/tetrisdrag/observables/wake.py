@@ -5,14 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import xarray as xr
-from scipy import ndimage
 
 from ..model import FREE, OBJECT
 from ._path import path_coordinates, rear_extent
+from .base import Observer, Option
 
 
-class WakeVoid:
+class WakeVoid(Observer):
     """Per step, the open cavity behind the object, in its path.
 
     The path behind the object is the band of sites within ``D`` of the line
@@ -34,10 +33,20 @@ class WakeVoid:
         when the cavity reached that limit.
     """
 
+    option = Option("wake", "record the void in the object's wake every step (stick-slip)")
+
     def __init__(self, depth: int | None = None):
         if depth is not None and depth < 1:
             raise ValueError(f"depth must be none or >= 1, got {depth}")
         self.depth = depth
+
+    @classmethod
+    def from_option(cls, value, sim) -> "WakeVoid":
+        return cls()
+
+    @classmethod
+    def from_state(cls, state: dict) -> "WakeVoid":
+        return cls(int(state["depth"]))
 
     def start(self, sim):
         p = sim.params
@@ -79,6 +88,7 @@ class WakeVoid:
                 int(np.ceil(max(ys))))
 
     def update(self, sim, record):
+        from scipy import ndimage
         xc, yc = sim.object_center
         dx0, dx1, dy0, dy1 = self.box
         y0, y1 = max(0, yc + dy0), min(sim.params.H, yc + dy1 + 1)
@@ -101,7 +111,9 @@ class WakeVoid:
         row = y0 + np.nonzero(cavity)[0][deepest]
         self._cut.append(bool(behind[deepest] > self.rear + self.reach - 1 and row > 0))
 
-    def to_dataset(self) -> xr.Dataset:
+    def to_dataset(self):
+        import xarray as xr  # here, not above: see base
+
         rows = {"units": "lattice rows"}
         return xr.Dataset({
             "wake_void": ("step", np.array(self._void, dtype=np.int32), {
@@ -121,7 +133,6 @@ class WakeVoid:
                 "cut": np.array(self._cut, dtype=bool)}
 
     def load_state_dict(self, d: dict):
-        """Restore what :meth:`state_dict` gave; call after ``sim.attach``."""
         self.reach = int(d["depth"])
         self._void = [int(v) for v in d["void"]]
         self._depth = [int(v) for v in d["wake_depth"]]
