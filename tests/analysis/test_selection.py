@@ -23,8 +23,25 @@ def test_family_fill_heights_and_duplicates(make_runs):
     assert len(sel.primary) == 4 and any("extra" in ds for ds in sel.primary)
     assert sel.n_runs == 7 and sel.ignored == 3
     assert sel.notes == ["1 run(s) that stopped early were left out",
-                         "1 run(s) of other (W, p_right, max_sweeps, steps) were left out",
+                         "1 run(s) of other (W, p_right, max_sweeps, steps, shape, drive) were "
+                         "left out",
                          "1 duplicate run(s) (same H0, D, seed) counted once"]
+
+
+def test_shapes_and_drives_are_other_families(make_runs):
+    """Runs of another shape or drive are never mixed in; files without them (protocol
+    1) are the diamond pulled straight up."""
+    v1 = make_runs((2, 4), 2, _quadratic, H0=40, W=64)
+    disk = make_runs((2, 4), 1, _quadratic, H0=40, W=64, seed=5)
+    slanted = make_runs((2,), 1, _quadratic, H0=40, W=64, seed=7)
+    for ds in disk:
+        ds.attrs.update(shape="disk", drive="0:1")
+    for ds in slanted:
+        ds.attrs.update(shape="diamond", drive="1:2")
+    v1[0].attrs.update(shape="diamond", drive="0:1")  # written by protocol 2, same family
+    sel = select_runs(v1 + disk + slanted)
+    assert (sel.family["shape"], sel.family["drive"]) == ("diamond", "0:1")
+    assert len(sel.primary) == 4 and sel.ignored == 3
 
 
 def test_nothing_to_select(make_runs):

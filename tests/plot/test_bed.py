@@ -28,10 +28,16 @@ def _bars(ax):
     return [tuple(np.round(c, 3)) for c in lc.get_colors()]
 
 
-def test_lifted_state_is_the_bed_between_lift_and_relaxation():
-    sim = Simulation(Params(W=W, H0=H0, D=4, seed=3))
+@pytest.mark.filterwarnings("ignore::tetrisdrag.model.WrapWarning")
+@pytest.mark.parametrize("shape,drive,k", [("diamond", (0, 1), 5), ("disk", (1, 1), 5),
+                                           ("plate", (-3, 1), 9), ("diamond", (2, 5), 12)])
+def test_lifted_state_is_the_bed_between_lift_and_relaxation(shape, drive, k):
+    """Also for slanted pushes and across the periodic boundary (-3:1 wraps): the
+    lifted dimers are where the engine put them before relaxing."""
+    sim = Simulation(Params(W=W, H0=H0, D=4, seed=3, shape=shape, drive=drive))
     sim.settle()
-    for _ in range(5):
+    sim._engine.record_lifted = True  # the engine's own positions, to compare with
+    for _ in range(k):
         sim.step()
     before = sim.state
     sim.step()
@@ -40,10 +46,13 @@ def test_lifted_state_is_the_bed_between_lift_and_relaxation():
     grid = lifted.occupancy()  # raises or miscounts if two things cover a site
     covered = np.sum(grid >= 0)
     assert covered == 2 * lifted.n_dimers
-    assert np.sum(grid == -2) == (lifted.D + 1) ** 2
+    assert np.sum(grid == -2) == len(sim.params.offsets())
     C = after.last_cluster
-    np.testing.assert_array_equal(lifted.y[C], before.y[C] + 2)
-    assert lifted.yc == after.yc and len(lifted.last_moved) == 0
+    assert len(C) > 0
+    x, y, _ = sim.lifted_positions()
+    np.testing.assert_array_equal(lifted.x[C], x)
+    np.testing.assert_array_equal(lifted.y[C], y)
+    assert (lifted.xc, lifted.yc) == (after.xc, after.yc) and len(lifted.last_moved) == 0
 
 
 def test_snapshot_panels_three_panels_one_legend():

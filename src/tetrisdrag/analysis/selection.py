@@ -1,8 +1,9 @@
 """Which runs an analysis uses: the one selection rule of the report, the figures and
 ``reproduce``.
 
-Runs are grouped into *families* of equal ``(W, p_right, max_sweeps, steps)``;
-the largest family is analysed (the others are counted in ``ignored``).
+Runs are grouped into *families* of equal ``(W, p_right, max_sweeps, steps,
+shape, drive)`` (a file without the last two, protocol 1, is the diamond pulled
+straight up); the largest family is analysed (the others are counted in ``ignored``).
 Within it the *primary* fill height ``H0`` is the one with the most sizes
 (then the most runs): every per-size analysis and figure uses the primary
 runs; the other fill heights feed the history comparison. Runs that stopped
@@ -20,7 +21,9 @@ from pathlib import Path
 import numpy as np
 
 #: The parameters that make a family.
-FAMILY = ("W", "p_right", "max_sweeps", "steps")
+FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
+#: What a family key reads for a parameter a file lacks.
+_MISSING = {"shape": "diamond", "drive": "0:1"}
 
 
 def attr(ds, name, default=None):
@@ -127,7 +130,7 @@ class Selection:
 
 
 def family_key(ds) -> tuple:
-    return tuple(attr(ds, k, -1) for k in FAMILY)
+    return tuple(attr(ds, k, _MISSING.get(k, -1)) for k in FAMILY)
 
 
 def _finished(dss, notes):
@@ -171,7 +174,7 @@ def select_runs(data) -> Selection:
     family = fams.most_common(1)[0][0]
     other = sum(n for k, n in fams.items() if k != family)
     if other:
-        notes.append(f"{other} run(s) of other (W, p_right, max_sweeps, steps) were left out")
+        notes.append(f"{other} run(s) of other ({', '.join(FAMILY)}) were left out")
     chosen = _dedup([ds for ds in good if family_key(ds) == family], notes)
     by_h0 = {}
     for ds in chosen:

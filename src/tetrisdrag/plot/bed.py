@@ -28,7 +28,8 @@ def _common_crop(states, margin=6):
     for s in states:
         dx = (s.x - xc + W // 2) % W - W // 2
         inside = np.abs(dx) <= half
-        top = max(top, int(s.y[inside].max()) + 2 if inside.any() else 0, s.yc + D + 1)
+        top = max(top, int(s.y[inside].max()) + 2 if inside.any() else 0,
+                  int(s.object_sites()[:, 1].max()) + 1)
     return xc - half, xc - half + min(2 * half, W), 0, min(st.H, top + 3)
 
 
@@ -36,9 +37,10 @@ def lifted_state(before, after):
     """The bed right after the lift of a step, before its relaxation.
 
     MODEL.md section 7 moves the object and exactly the tagged cluster ``C``
-    up by ``(0, 2)`` and changes nothing else before relaxing, so that bed
-    is ``before`` (the state after the previous step, or the settled bed)
-    with the dimers ``C = after.last_cluster`` and the object two rows up.
+    by the step's push ``v`` and changes nothing else before relaxing, so that
+    bed is ``before`` (the state after the previous step, or the settled bed)
+    with the dimers ``C = after.last_cluster`` and the object moved by ``v``,
+    which is where the object went (``(0, 2)`` when pulled straight up).
 
     Parameters
     ----------
@@ -51,9 +53,12 @@ def lifted_state(before, after):
         With ``last_cluster = C`` and no ``last_moved``.
     """
     C = np.asarray(after.last_cluster, dtype=np.int64)
-    y = np.array(before.y, copy=True)
-    y[C] += 2
-    return dataclasses.replace(before, y=y, yc=before.yc + 2, last_cluster=C,
+    W = before.W
+    vx = (after.xc - before.xc + W // 2) % W - W // 2  # a push moves at most 2 columns
+    x, y = np.array(before.x, copy=True), np.array(before.y, copy=True)
+    x[C] = (x[C] + vx) % W
+    y[C] += after.yc - before.yc
+    return dataclasses.replace(before, x=x, y=y, xc=after.xc, yc=after.yc, last_cluster=C,
                                last_moved=np.zeros(0, dtype=np.int64))
 
 
@@ -141,11 +146,12 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
                Line2D([], [], color=COLORS["right"], lw=4, label="right-leaning")]
     fig.legend(handles=handles, loc="outside lower center", ncol=5, frameon=False)
     p = sim.params
-    head = (f"Lifting an object (black diamond, D = {p.D}) through a bed of dimers (red: "
+    way = "up" if p.drive[0] == 0 else f"along {p.drive_text} (dx:dy)"
+    head = (f"Lifting an object (black {p.shape}, D = {p.D}) {way} through a bed of dimers (red: "
             f"left-leaning, blue: right-leaning; W = {p.W}, H0 = {p.H0}, seed {p.seed}); voids "
             f"show as gaps (grey dots in small pictures). ")
     if exact:
-        body = (f"(a) Step {k}: the object has moved up one lattice spacing and pushed the "
+        body = (f"(a) Step {k}: the object has moved one lattice step and pushed the "
                 f"{rec_a.F} green dimers up with it (the force F = {rec_a.F}); bed before the "
                 f"relaxation. (b) After the relaxation of step {k}: orange, the "
                 f"{len(s1.last_moved)} dimers that moved. (c) Step {k + 1}: the cluster of "

@@ -3,7 +3,8 @@
 Each dimer is a bar along its link, from its lower site ``(x, y)`` to its
 upper site ``(x + s, y + 1)``: red leans left (``s = -1``), blue leans right
 (``s = +1``), green was lifted in the last step, orange moved in the last
-relaxation (green wins when both), and the object is a black diamond. Free
+relaxation (green wins when both), and the object is black, drawn as its shape
+(diamond, disk or plate) in every periodic image that shows. Free
 sites are white, so voids show as gaps between the bars.
 
 Examples
