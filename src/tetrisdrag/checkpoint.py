@@ -37,28 +37,44 @@ class CheckpointError(TetrisError):
 def save_checkpoint(sim, path) -> Path:
     """Write ``sim``'s whole state to ``path`` (HDF5), atomically."""
     path = Path(path)
+    saved = saved_run(sim)
+    with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
+                       params=json.dumps(saved.params.as_dict()), engine=saved.engine,
+                       check=saved.check, rng_state=saved.rng_state, xc=saved.xc, yc=saved.yc,
+                       drive_X=saved.drive_progress[0], drive_Y=saved.drive_progress[1],
+                       finished=saved.finished, settled=json.dumps(saved.settled))
+        for name, arr in saved.arrays.items():
+            f.create_dataset(name, data=arr, compression="gzip")
+        rec = f.create_group("records")
+        for name, arr in saved.records.items():
+            rec.create_dataset(name, data=arr)
+        obs = f.create_group("observers")
+        for i, (name, state) in enumerate(saved.observers):
+            g = obs.create_group(f"{i}")
+            g.attrs["class"] = name
+            for key, value in state.items():
+                g.create_dataset(key, data=np.asarray(value))
+    return path
+
+
+def saved_run(sim) -> "SavedRun":
+    """What :func:`save_checkpoint` writes, in memory.
+
+    :meth:`Simulation.from_saved <tetrisdrag.simulation.Simulation.from_saved>`
+    continues it bit for bit (a viewer seeks with these, without the disk).
+    """
     if sim.settled is None:
         raise ValueError("checkpoint a settled simulation: call settle() first")
     st = sim.state
-    X, Y = sim.drive_progress
-    with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
-        f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
-                       params=json.dumps(sim.params.as_dict()), engine=sim.engine_name,
-                       check=sim.check, rng_state=rng_state_json(sim.rng), xc=st.xc, yc=st.yc,
-                       drive_X=X, drive_Y=Y, finished=sim.finished,
-                       settled=json.dumps(sim.settled.__dict__))
-        for name in ("x", "y", "s", "last_cluster", "last_moved"):
-            f.create_dataset(name, data=getattr(st, name), compression="gzip")
-        rec = f.create_group("records")
-        for name, arr in sim.records.as_arrays().items():
-            rec.create_dataset(name, data=arr)
-        obs = f.create_group("observers")
-        for i, o in enumerate(sim.observers):
-            g = obs.create_group(f"{i}")
-            g.attrs["class"] = type(o).__name__
-            for key, value in o.state_dict().items():
-                g.create_dataset(key, data=np.asarray(value))
-    return path
+    return SavedRun(
+        params=sim.params, engine=sim.engine_name, check=sim.check,
+        rng_state=rng_state_json(sim.rng), xc=st.xc, yc=st.yc,
+        drive_progress=sim.drive_progress, finished=sim.finished,
+        settled=dict(sim.settled.__dict__),
+        arrays={name: getattr(st, name) for name in ("x", "y", "s", "last_cluster", "last_moved")},
+        records=sim.records.as_arrays(),
+        observers=[(type(o).__name__, o.state_dict()) for o in sim.observers])
 
 
 @dataclass(frozen=True)
