@@ -154,5 +154,6 @@ def test_make_figures_selects_runs_as_the_analysis_does(full_dir, tmp_path, capl
                                 effective=False, n_boot=5)
     # The analysis's selection rule: one family, each (H0, D, seed) once.
     assert "1 duplicate run(s) (same H0, D, seed) counted once" in caplog.text
-    assert "1 run(s) of other (W, p_right, max_sweeps, steps) were left out" in caplog.text
+    assert ("1 run(s) of other (W, p_right, max_sweeps, steps, shape, drive) were left out"
+            in caplog.text)
     assert {p.stem for p in paths} >= {"fig3_force_collapse", "lambda_eff"}
