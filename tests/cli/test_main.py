@@ -16,6 +16,12 @@ import pytest
     (["trace", "--W", "64", "--H0", "40", "--D", "4", "--checkpoint", "x.h5"],
      "--checkpoint-at"),
     (["run", "-o", "/nonexistent-dir/x.nc"], "does not exist"),
+    (["trace", "--W", "64", "--H0", "40", "--D", "4", "--shape", "square"],
+     "shape must be one of diamond, disk, plate"),
+    (["trace", "--W", "64", "--H0", "40", "--D", "4", "--drive=1:0"], "drive 1:0 is not allowed"),
+    (["run", "--drive", "up"], "--drive=1:2"),
+    (["sweep", "--W", "64", "--H0", "40", "--D", "4", "--drive", "0:1", "--drive=1:0", "-o", "x"],
+     "drive 1:0 is not allowed"),
 ])
 def test_user_errors_one_line_exit_2(argv, words, cli):
     rc, out, err = cli(*argv)

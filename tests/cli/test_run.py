@@ -1,6 +1,7 @@
 """``tetrisdrag run`` as a user meets it."""
 
 import h5py
+import pytest
 import xarray as xr
 
 
@@ -49,9 +50,13 @@ def test_unknown_config_key_suggests(tmp_path, cli):
 
 
 OVERFLOWS = ["--W", "64", "--H0", "40", "--D", "4", "--seed", "0", "--H", "50"]
+#: The shared vector W32_H26_H0-20_D2_seed1_p0.5_drive1x1_minH: one row a step.
+OVERFLOWS_V2 = ["--W", "32", "--H0", "20", "--D", "2", "--seed", "1", "--drive=1:1",
+                "--H", "26"]
 
 
-def test_overflow_exit_3_says_how_tall(tmp_path, cli, trace_lines):
+@pytest.mark.parametrize("OVERFLOWS", [OVERFLOWS, OVERFLOWS_V2])
+def test_overflow_exit_3_says_how_tall(tmp_path, cli, trace_lines, OVERFLOWS):
     rc, out, err = cli("trace", *OVERFLOWS)
     assert rc == 3
     last = trace_lines(out)[-1]

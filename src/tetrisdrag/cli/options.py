@@ -12,7 +12,7 @@ import sys
 
 from .. import observables
 from ..engines import ENGINE_NAMES
-from ..model import Params
+from ..model import SHAPES, Params
 from .errors import EXIT_USER_ERROR, UserError
 
 #: The default withdrawal of ``tetrisdrag run``: seconds on a laptop.
@@ -51,6 +51,9 @@ PARAMETERS = {
     "max_sweeps": (int_or_none, "sweep cap{s} per step's relaxation (finite drive speed), an "
                                 "integer or 'none' (default none)"),
     "steps": (int_or_none, "stop after this many steps (default none)"),
+    "shape": (str, f"the object{{s}}: {', '.join(SHAPES)} (default {SHAPES[0]})"),
+    "drive": (str, "direction{s} of motion a:b, b >= 1, abs(a) <= 1000 b (default 0:1, "
+                   "straight up; a negative a as --drive=-1:2)"),
 }
 PARAM_KEYS = tuple(PARAMETERS)
 #: The parameters a sweep takes several values of (all but the seed and the step limit).
@@ -65,10 +68,12 @@ def flag(key: str) -> str:
 
 
 def add_params(group, keys=PARAM_KEYS, *, many: bool = False):
-    """Add the flags of the parameters ``keys``; ``many``: each takes one or more values."""
+    """Add the flags of the parameters ``keys``; ``many``: each takes one or more values,
+    and a flag given again adds to them (``--drive 0:1 1:2 --drive=-1:2``)."""
     for key in keys:
         kind, text = PARAMETERS[key]
         group.add_argument(flag(key), dest=key, type=kind, nargs="+" if many else None,
+                           action="extend" if many else "store",
                            help=text.format(s="s" if many else "",
                                             d="default" if many else "run default"))
 

@@ -35,7 +35,7 @@ def add_parser(subparsers):
 
 
 def _output_paths(opts, params, no_png):
-    stem = f"run_W{params.W}_H0-{params.H0}_D{params.D}_seed{params.seed}"
+    stem = f"run_W{params.W}_H0-{params.H0}_D{params.D}{params.v2_tag}_seed{params.seed}"
     out = Path(opts.get("output") or ".")
     if out.suffix not in (".nc", ".h5"):
         if out.exists() and not out.is_dir():
@@ -82,7 +82,7 @@ class _Picture(Hook):
         from ..plot import save_snapshot
         state, k = (self.state, self.k) if self.state is not None else (sim.state, sim.k - 1)
         p = sim.params
-        save_snapshot(state, path, title=f"W={p.W} H0={p.H0} D={p.D} seed={p.seed}: "
+        save_snapshot(state, path, title=f"W={p.W} H0={p.H0} D={p.D}{p.v2_text} seed={p.seed}: "
                                          f"after step {k}")
 
 

@@ -53,7 +53,8 @@ def cmd_snapshot(args) -> int:
     if error is not None:
         raise UserError(str(error))
     save_snapshot(sim.state, args.output, crop=crop, mode=args.mode, dpi=args.dpi,
-                  title=f"W={sim.params.W} D={sim.params.D} seed={sim.params.seed}, "
+                  title=f"W={sim.params.W} D={sim.params.D}{sim.params.v2_text} "
+                        f"seed={sim.params.seed}, "
                         f"after step {sim.k - 1}")
     print(f"wrote {args.output} (after step {sim.k - 1})")
     return 0

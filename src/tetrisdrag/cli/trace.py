@@ -21,7 +21,8 @@ def add_parser(subparsers):
 
 class _PrintSteps(Hook):
     def update(self, sim, r):
-        print(lines.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps), flush=True)
+        xc = None if sim.params.is_v1 else r.xc  # MODEL.md section 10: v2 runs carry xc
+        print(lines.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps, xc), flush=True)
 
 
 def cmd_trace(args) -> int:
