@@ -41,7 +41,8 @@ def save_checkpoint(sim, path) -> Path:
     with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
         f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
                        params=json.dumps(saved.params.as_dict()), engine=saved.engine,
-                       check=saved.check, rng_state=saved.rng_state, yc=saved.yc,
+                       check=saved.check, rng_state=saved.rng_state, xc=saved.xc, yc=saved.yc,
+                       drive_X=saved.drive_progress[0], drive_Y=saved.drive_progress[1],
                        finished=saved.finished, settled=json.dumps(saved.settled))
         for name, arr in saved.arrays.items():
             f.create_dataset(name, data=arr, compression="gzip")
@@ -68,7 +69,8 @@ def saved_run(sim) -> "SavedRun":
     st = sim.state
     return SavedRun(
         params=sim.params, engine=sim.engine_name, check=sim.check,
-        rng_state=rng_state_json(sim.rng), yc=st.yc, finished=sim.finished,
+        rng_state=rng_state_json(sim.rng), xc=st.xc, yc=st.yc,
+        drive_progress=sim.drive_progress, finished=sim.finished,
         settled=dict(sim.settled.__dict__),
         arrays={name: getattr(st, name) for name in ("x", "y", "s", "last_cluster", "last_moved")},
         records=sim.records.as_arrays(),
@@ -81,14 +83,17 @@ class SavedRun:
 
     ``arrays`` has ``x, y, s, last_cluster, last_moved``; ``records`` the
     per-step columns; ``observers`` ``(class name, state_dict)`` pairs in
-    the order they were attached.
+    the order they were attached.  ``xc, yc`` is the object's centre and
+    ``drive_progress`` its total displacement ``(X, Y)`` (MODEL.md section 7).
     """
 
     params: Params
     engine: str
     check: bool
     rng_state: str
+    xc: int
     yc: int
+    drive_progress: tuple[int, int]
     finished: bool
     settled: dict
     arrays: dict
@@ -120,7 +125,7 @@ def read_checkpoint(path) -> SavedRun:
         if f.attrs.get("format") != FORMAT:
             raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
                                   f"written by --checkpoint")
-        if int(f.attrs["protocol"]) != PROTOCOL:
+        if not 1 <= int(f.attrs["protocol"]) <= PROTOCOL:
             raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
                                   f"tetrisdrag runs protocol {PROTOCOL}")
         try:
@@ -132,10 +137,16 @@ def read_checkpoint(path) -> SavedRun:
 def _read(f) -> SavedRun:
     attrs = f.attrs
     groups = [f["observers"][k] for k in sorted(f["observers"], key=int)]
+    params, yc = Params(**json.loads(attrs["params"])), int(attrs["yc"])
+    # A protocol-1 checkpoint moved straight up from the start column.
+    xc, X, Y = (int(attrs.get(k, v)) for k, v in
+                (("xc", params.xc), ("drive_X", 0), ("drive_Y", yc - params.yc0)))
+    records = {k: f["records"][k][()] for k in f["records"]}
+    records.setdefault("xc", np.full(len(records["k"]), params.xc, dtype=np.int64))
     return SavedRun(
-        params=Params(**json.loads(attrs["params"])), engine=str(attrs["engine"]),
-        check=bool(attrs["check"]), rng_state=str(attrs["rng_state"]), yc=int(attrs["yc"]),
+        params=params, engine=str(attrs["engine"]), check=bool(attrs["check"]),
+        rng_state=str(attrs["rng_state"]), xc=xc, yc=yc, drive_progress=(X, Y),
         finished=bool(attrs["finished"]), settled=json.loads(attrs["settled"]),
         arrays={k: f[k][()] for k in ("x", "y", "s", "last_cluster", "last_moved")},
-        records={k: f["records"][k][()] for k in f["records"]},
+        records=records,
         observers=[(str(g.attrs["class"]), {k: g[k][()] for k in g}) for g in groups])
