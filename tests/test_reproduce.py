@@ -44,12 +44,15 @@ def test_tiny_end_to_end(tiny):
     for claim, row in zip(CLAIMS, rows):
         assert row.startswith(f"| {claim} |")
         verdict = re.search(r"\*\*(.+?)\*\*", row).group(1)
-        assert verdict.split(" (")[0].split(" with")[0] in (
+        short = verdict.split(" (")[0].split(" with")[0]
+        assert short in (
             "supported", "partly supported", "not supported", "inconclusive",
             "comparison: model shallower than the experiment",
             "comparison: model steeper than the experiment",
             "comparison: mixed: some sizes consistent with 1.6 or on either side",
-            "comparison: n/a")
+            "comparison: n/a", "comparison: mirrored drives agree",
+            "comparison: mirrored drives differ") or re.fullmatch(
+                r"comparison: (diamond|disk|plate) nearest 1\.6", short), verdict
     # every claim's rule is written down
     for claim in CLAIMS:
         assert f"- **{claim}**:" in text
@@ -74,6 +77,7 @@ def test_tiny_end_to_end(tiny):
     assert len(by_key["fluctuations"]["numbers"]["dFF_acf"]) >= 5
     assert by_key["speed"]["numbers"]["caps"] == [1, -1]
     assert by_key["collapse"]["numbers"]["H0_over_D"] == 12
+    assert by_key["shape"]["numbers"]["shapes"] == ["diamond", "disk"]
     for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
         assert f"{stem}.png" in links
     meta = json.loads((out / "reproduce.json").read_text())
@@ -181,6 +185,9 @@ def test_the_presets_hold_every_study():
                                                                          "wake": True}
         # every cap's runs are counted
         assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
+        angle = next(s for s in p.sweeps() if s[0] == "angle")
+        assert angle[2]["drive"] == list(rp.DRIVES) and angle[1]["H"] > 2 * angle[1]["H0"]
+        assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(rp.SHAPES)
 
 
 # -- the command -------------------------------------------------------------------------

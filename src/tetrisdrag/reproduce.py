@@ -129,10 +129,30 @@ def similar_sweeps(c: int, W: int, sizes, seeds: int) -> tuple:
 
 
 def study_sweep(name: str, W: int, H0: int, D: int, seeds: int, seed0: int = 0, grid=None,
-                **options) -> tuple:
-    """One study's sweep of one ``(W, H0, D)`` over ``grid`` (e.g. ``{"max_sweeps": [...]}``)."""
-    return (name, {"W": W, "H0": H0}, {"D": [D], **(grid or {})},
-            f"{seed0}:{seed0 + seeds}", options)
+                H: int | None = None, **options) -> tuple:
+    """One study's sweep of one ``(W, H0, D)`` over ``grid`` (e.g. ``{"max_sweeps": [...]}``),
+    on a lattice of height ``H`` (default: the runs' default)."""
+    base = {"W": W, "H0": H0} if H is None else {"W": W, "H0": H0, "H": H}
+    return (name, base, {"D": [D], **(grid or {})}, f"{seed0}:{seed0 + seeds}", options)
+
+
+#: The drives of the angle study (90 degrees down to 27, and their mirrors) and the shapes.
+DRIVES = ("0:1", "1:4", "-1:4", "1:2", "-1:2", "1:1", "-1:1", "2:1", "-2:1")
+SHAPES = ("diamond", "disk", "plate")
+
+
+def geometry_sweeps(W: int, angle: tuple, shape: tuple, seeds: int) -> tuple:
+    """The angle sweep at ``angle = (H0, D)`` and the shape sweep at ``shape = (H0, D)``.
+
+    A slanted drive heaps the lifted material higher than a vertical one
+    (the 1:1 drive overflows the default height at H0 = 200, D = 4), so the
+    angle sweep's lattice is ``2 H0 + 4 D + 16`` rows high; the height
+    changes nothing else in a run.
+    """
+    (H0a, Da), (H0s, Ds) = angle, shape
+    return (study_sweep("angle", W, H0a, Da, seeds, grid={"drive": list(DRIVES)},
+                        H=2 * H0a + 4 * Da + 16),
+            study_sweep("shape", W, H0s, Ds, seeds, grid={"shape": list(SHAPES)}))
 
 
 def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) -> tuple:
@@ -156,7 +176,8 @@ PRESETS = {
                     studies=similar_sweeps(50, 1024, (2, 4, 8, 16), 40)
                     + start_sweeps(1024, (200, 800), 4, 8)
                     + (study_sweep("speed", 512, 200, 4, 12, grid={"max_sweeps": list(CAPS)},
-                                   surface=True, wake=True),)),
+                                   surface=True, wake=True),)
+                    + geometry_sweeps(1024, (200, 4), (400, 8), 8)),
     # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
     # at every size, a third for D = 2 (z/D >= 100 inside the window where H0 = 800 and
     # 1600 agree; W = 2048 holds its wedge), and 64 seeds with extras at D = 4 and 16.
@@ -168,14 +189,16 @@ PRESETS = {
                    studies=similar_sweeps(50, 2048, (2, 4, 8, 16, 32), 40)
                    + start_sweeps(2048, (200, 800, 1600), 4, 16)
                    + (study_sweep("speed", 1024, 400, 4, 32, grid={"max_sweeps": list(CAPS)},
-                                  surface=True, wake=True),)),
+                                  surface=True, wake=True),)
+                   + geometry_sweeps(2048, (400, 4), (800, 8), 16)),
     # For the tests: seconds.
     "tiny": Preset("tiny", W=64, H0=40, sizes=(2, 4), seeds=3, history_H0=56,
                    history_sizes=(2,), history_seeds=3, extras_sizes=(2, 4), extras_seeds=3,
                    tracers=(16, 6), n_boot=20, n_boot_exponents=3,
                    studies=similar_sweeps(12, 64, (1, 2, 3), 3)
                    + (study_sweep("speed", 64, 40, 2, 3, grid={"max_sweeps": [1, "none"]},
-                                  surface=True, wake=True),)),
+                                  surface=True, wake=True),
+                      study_sweep("shape", 64, 40, 5, 2, grid={"shape": ["diamond", "disk"]}))),
 }
 
 
