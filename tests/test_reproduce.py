@@ -17,8 +17,12 @@ from tetrisdrag.cli.reproduce import add_parser as add_reproduce_parser
 from tetrisdrag.cli.reproduce import cmd_reproduce
 
 CLAIMS = ["F/D^2 collapses as a function of z/D", "lambda slightly above 2 (asymptotically)",
-          "near-linear interface (alpha near 1)", "uncorrelated force fluctuations",
-          "stick-slip in the wake", "convective zone near the track",
+          "near-linear interface (alpha near 1)",
+          "uncorrelated changes dF/F between consecutive moves",
+          "F depends on the depth z alone", "stick-slip in the wake",
+          "convective zone near the track", "a cap on the relaxation is a finite drive speed",
+          "motion at an angle above the horizontal",
+          "object shape (diamond, disk, plate) at equal width",
           "experiment's withdrawal exponent (for comparison)"]
 
 
@@ -40,10 +44,15 @@ def test_tiny_end_to_end(tiny):
     for claim, row in zip(CLAIMS, rows):
         assert row.startswith(f"| {claim} |")
         verdict = re.search(r"\*\*(.+?)\*\*", row).group(1)
-        assert verdict.split(" (")[0].split(" with")[0] in (
-            "supported", "not supported", "inconclusive", "comparison: model shallower than "
-            "the experiment", "comparison: model steeper than the experiment",
-            "comparison: mixed: some sizes consistent with 1.6 or on either side")
+        short = verdict.split(" (")[0].split(" with")[0]
+        assert short in (
+            "supported", "partly supported", "not supported", "inconclusive",
+            "comparison: model shallower than the experiment",
+            "comparison: model steeper than the experiment",
+            "comparison: mixed: some sizes consistent with 1.6 or on either side",
+            "comparison: n/a", "comparison: mirrored drives agree",
+            "comparison: mirrored drives differ") or re.fullmatch(
+                r"comparison: (diamond|disk|plate) nearest 1\.6", short), verdict
     # every claim's rule is written down
     for claim in CLAIMS:
         assert f"- **{claim}**:" in text
@@ -64,6 +73,13 @@ def test_tiny_end_to_end(tiny):
     assert data["ensemble"]["primary_H0"] == 40
     claims = json.loads((out / "claims.json").read_text())
     assert [c["claim"] for c in claims] == CLAIMS
+    by_key = {c["key"]: c for c in claims}
+    assert len(by_key["fluctuations"]["numbers"]["dFF_acf"]) >= 5
+    assert by_key["speed"]["numbers"]["caps"] == [1, -1]
+    assert by_key["collapse"]["numbers"]["H0_over_D"] == 12
+    assert by_key["shape"]["numbers"]["shapes"] == ["diamond", "disk"]
+    for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
+        assert f"{stem}.png" in links
     meta = json.loads((out / "reproduce.json").read_text())
     assert meta["sweeps"]["force"]["ran"] == 6 and meta["estimate"]["total_s"] > 0
 
@@ -154,6 +170,24 @@ def test_presets_reach_the_depths_they_promise():
     assert full.W >= full.deep_H0 + 4 * max(full.deep_sizes)
     assert full.deep_H0 > full.history_H0 and min(full.sizes) in full.deep_sizes
     assert full.seeds >= 5 * quick.seeds // 2 and set(full.history_sizes) == set(full.sizes)
+
+
+def test_the_presets_hold_every_study():
+    for p in (rp.PRESETS["full"], rp.PRESETS["quick"]):
+        names = [s[0] for s in p.sweeps()]
+        similar = [s for s in p.sweeps() if s[0].startswith("similar-D")]
+        # H0 = c D for one c, three sizes or more, no wrap-around warning
+        assert len({s[1]["H0"] // s[2]["D"][0] for s in similar}) == 1 and len(similar) >= 3
+        assert all(s[1]["W"] >= s[1]["H0"] + 4 * s[2]["D"][0] for s in similar)
+        assert sum(n.startswith("starts-H0-") for n in names) >= 2
+        speed = next(s for s in p.sweeps() if s[0] == "speed")
+        assert speed[2]["max_sweeps"] == list(rp.CAPS) and speed[4] == {"surface": True,
+                                                                         "wake": True}
+        # every cap's runs are counted
+        assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
+        angle = next(s for s in p.sweeps() if s[0] == "angle")
+        assert angle[2]["drive"] == list(rp.DRIVES) and angle[1]["H"] > 2 * angle[1]["H0"]
+        assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(rp.SHAPES)
 
 
 # -- the command -------------------------------------------------------------------------

@@ -85,6 +85,18 @@ class AnalysisConfig:
         passes under them).
     collapse_chi2 : float
         Collapse quality that sets the size it holds from.
+    dff_max_lag : int
+        Lags ``1..L`` of the autocorrelation of ``dF/F``.
+    slow_lags, noise_lags, noise_smooth : int
+        The force decomposition's lags (slow part, noise) and the width
+        (steps, odd) of the running mean that estimates the slow part.
+    similar_z_D : tuple of float
+        Depths (z/D) of the similar design's collapse (those beyond a size's
+        window are dropped).
+    study_at_D : tuple of float
+        Depths (z/D) of the history, speed, angle and shape comparisons.
+    experiment_lambda : float
+        The experiment's withdrawal exponent the shapes are compared with.
     """
 
     n_boot: int = 200
@@ -116,6 +128,13 @@ class AnalysisConfig:
     tracer_bins_D: tuple = (0.0, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 64.0)
     tracer_y0_min_D: float = 2.0
     collapse_chi2: float = COLLAPSE_CHI2
+    dff_max_lag: int = 10
+    slow_lags: int = 60
+    noise_lags: int = 10
+    noise_smooth: int = 9
+    similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
+    study_at_D: tuple = (10.0, 20.0, 40.0)
+    experiment_lambda: float = 1.6
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "AnalysisConfig":

@@ -1,0 +1,204 @@
+"""The studies' sections: one function per claim row beyond the paper's figures.
+
+Each function takes the results files (every finished run of the input,
+of any family: it finds its own ensemble with :mod:`..designs`) or, for
+the fluctuations, the primary sweep's runs, and returns a dict of plain
+values, or ``None`` when the data hold no such ensemble; :func:`studies`
+runs them all on an analysis's context. The settings are those of the analysis's
+:class:`~tetrisdrag.analysis.config.AnalysisConfig`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..config import AnalysisConfig
+from ..designs import cap_series, drive_series, shape_series, similar_design, start_series
+from ..geometry import DriveComparison, ShapeComparison
+from ..grouping import runs_by_attr
+from ..history import VARIABLES, StartDependence, by_start_depth_D
+from ..runs import Run, as_runs, by_size
+from ..similarity import SizeSpread, start_depths_D
+from ..speed import CapResponse
+from ..stepnoise import ForceDecomposition, RelativeChangeACF
+
+
+def _acf_dict(a: RelativeChangeACF) -> dict:
+    return {"acf": a.acf, "ci": [a.ci_low, a.ci_high], "band": a.band, "n_pairs": a.n_pairs,
+            "n_runs": a.n_runs}
+
+
+def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
+    """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition.
+
+    ``None`` when no run has two steps in the depth window; sizes whose runs
+    are too short for a measure are left out of it.
+    """
+    runs = as_runs(primary)
+    kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
+              n_boot=cfg.n_boot, seed=cfg.seed)
+    try:
+        pooled = RelativeChangeACF(**kw).compute(runs)
+    except ValueError:
+        return None
+    out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled),
+           "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
+           "per_size": {}, "decomposition": {}}
+    ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
+    for D, group in ensembles.items():
+        try:
+            out["per_size"][str(D)] = _acf_dict(RelativeChangeACF(**kw).compute(group))
+        except ValueError:
+            continue
+    fd = ForceDecomposition(cfg.slow_lags, cfg.noise_lags, cfg.noise_smooth, cfg.z_min_D,
+                            cfg.floor_D).compute([r for g in ensembles.values() for r in g])
+    for D, s in fd.sizes.items():
+        out["decomposition"][str(D)] = {
+            "residual_acf": s.residual_acf, "slow_fraction": s.slow_fraction,
+            "xi_steps": s.xi_steps, "xi_z_D": s.xi_z_D, "noise_acf": s.noise_acf,
+            "noise_band": s.noise_band, "noise_white": s.noise_white,
+            "noise_excess_max": float(np.nanmax(s.noise_excess)), "n_runs": s.n_runs}
+    return out
+
+
+def _spread_dict(sp: SizeSpread) -> dict:
+    return {"d0": sp.d0, "value": sp.value, "value_ci": sp.value_ci, "spread": sp.spread,
+            "spread_ci": sp.spread_ci, "deviation": sp.deviation,
+            "deviation_ci": sp.deviation_ci, "step": sp.step, "step_ci": sp.step_ci}
+
+
+def _size_spread(runs, cfg, z_D):
+    """Plain and effective-size spreads of ``runs`` at the depths inside every size's window."""
+    top = min(r.h_s / r.D for r in runs) - 2 - cfg.floor_D
+    q = tuple(x for x in z_D if x <= top)
+    if not q:
+        return None
+    sp = SizeSpread(q, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                    floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(runs)
+    out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp)}
+    try:
+        sp.fit_d0()
+        out["effective"] = _spread_dict(sp)
+    except ValueError:
+        out["effective"] = None
+    return out
+
+
+def similar_collapse(datasets, cfg: AnalysisConfig) -> dict | None:
+    """The collapse of the design ``H0 = c D``: spreads, deviations, ``D + d0``."""
+    c, dss = similar_design(datasets)
+    if c is None:
+        return None
+    runs = [Run.from_dataset(ds) for ds in dss]
+    out = _size_spread(runs, cfg, cfg.similar_z_D)
+    if out is None:
+        return None
+    out.update(H0_over_D=c, z0_D=start_depths_D(runs),
+               n_runs={str(D): len(g) for D, g in by_size(runs).items()})
+    return out
+
+
+def _start_dict(sd: StartDependence) -> dict:
+    return {str(D): {"H0": sd.fill_heights[D], "z0_D": sd.starts[D],
+                     **{k: getattr(sd, k)[D] for k in ("value", "ratio", "slope", "mismatch")},
+                     **{k + "_ci": getattr(sd, k + "_ci")[D]
+                        for k in ("value", "ratio", "slope", "mismatch")}}
+            for D in sd.starts}
+
+
+def history_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """``<F>`` from several start depths in each depth variable, and ``f(z/D, z0/D)``."""
+    series = start_series(datasets)
+    if not series:
+        return None
+    runs = [Run.from_dataset(ds) for dss in series.values() for ds in dss]
+    out = {"at_D": cfg.study_at_D, "variables": {}}
+    for var in VARIABLES:
+        use = [r for r in runs if var != "immersion" or "surface_y" in r.extras]
+        sd = StartDependence(var, cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                             floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(use)
+        out["variables"][var] = _start_dict(sd) or None
+    scaling = {}
+    for c, group in by_start_depth_D(runs).items():
+        if len(by_size(group)) >= 2:
+            sp = _size_spread(group, cfg, cfg.similar_z_D)
+            if sp is not None:
+                scaling[str(c)] = {k: sp[k] for k in ("sizes", "z_D", "value", "spread",
+                                                       "spread_ci")}
+    out["scaling"] = scaling
+    return out
+
+
+def _fields(obj, names) -> dict:
+    return {n: getattr(obj, n) for n in names}
+
+
+def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """The response to the relaxation cap ``max_sweeps`` (see :class:`~tetrisdrag.analysis.speed.CapResponse`)."""
+    dss = cap_series(datasets)
+    if not dss:
+        return None
+    cr = CapResponse(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                     floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
+        runs_by_attr(dss, "max_sweeps"))
+    out = _fields(cr, ("D", "speed", "force", "force_ci", "relative_force", "relative_force_ci",
+                       "exponent", "exponent_ci", "wake_void", "wake_void_ci", "heave",
+                       "heave_ci", "capped_fraction", "sweeps_median", "sweeps_p90"))
+    out.update(caps=[-1 if c is None else c for c in cr.caps], at_D=cfg.study_at_D,
+               H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    return out
+
+
+def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Drives at several angles (see :class:`~tetrisdrag.analysis.geometry.DriveComparison`)."""
+    dss = drive_series(datasets)
+    if not dss:
+        return None
+    dc = DriveComparison(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                         floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
+        runs_by_attr(dss, "drive", "0:1"))
+    out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
+                       "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    return out
+
+
+def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Shapes at one width (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
+    dss = shape_series(datasets)
+    if not dss:
+        return None
+    sc = ShapeComparison(cfg.experiment_lambda, at_D=cfg.study_at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                         floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
+        runs_by_attr(dss, "shape", "diamond"))
+    out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
+                       "prefactor", "distance", "nearest", "separated", "target"))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    return out
+
+#: ``(results field, progress label, function of (ctx))``, in the order they run.
+STUDIES = (
+    ("step_changes", "dF/F and the force decomposition",
+     lambda ctx: step_changes(ctx.primary, ctx.cfg)),
+    ("similar", "collapse at H0 = c D", lambda ctx: similar_collapse(_all(ctx), ctx.cfg)),
+    ("history_study", "start depth", lambda ctx: history_study(_all(ctx), ctx.cfg)),
+    ("speed", "relaxation cap", lambda ctx: speed_study(_all(ctx), ctx.cfg)),
+    ("angle", "drive angle", lambda ctx: angle_study(_all(ctx), ctx.cfg)),
+    ("shape", "object shape", lambda ctx: shape_study(_all(ctx), ctx.cfg)),
+)
+
+
+def _all(ctx):
+    return ctx.selection.finished
+
+
+def studies(ctx, say=lambda s: None) -> dict:
+    """``{results field: section}`` of every study (``None`` where its ensemble is missing)."""
+    out = {}
+    for name, label, fn in STUDIES:
+        say(label)
+        out[name] = fn(ctx)
+        if out[name] is None:
+            ctx.notes.append(f"{label}: no such ensemble among the runs; the {name} section is "
+                             f"empty")
+    return out
