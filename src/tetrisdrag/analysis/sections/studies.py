@@ -115,8 +115,7 @@ def history_study(datasets, cfg: AnalysisConfig) -> dict | None:
     out = {"at_D": cfg.study_at_D, "variables": {}}
     for var in VARIABLES:
         use = [r for r in runs if var != "immersion" or "surface_y" in r.extras]
-        sd = StartDependence(var, cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                             floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(use)
+        sd = StartDependence(var, **_grouped(cfg)).compute(use)
         out["variables"][var] = _start_dict(sd) or None
     scaling = {}
     for c, group in by_start_depth_D(runs).items():
@@ -133,14 +132,18 @@ def _fields(obj, names) -> dict:
     return {n: getattr(obj, n) for n in names}
 
 
+def _grouped(cfg: AnalysisConfig) -> dict:
+    """The settings every per-group study shares: depths, bootstrap, depth window, bins."""
+    return dict(at_D=cfg.study_at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                floor_D=cfg.floor_D, bin_width=cfg.bin_width)
+
+
 def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
     """The response to the relaxation cap ``max_sweeps`` (see :class:`~tetrisdrag.analysis.speed.CapResponse`)."""
     dss = cap_series(datasets)
     if not dss:
         return None
-    cr = CapResponse(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                     floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
-        runs_by_attr(dss, "max_sweeps"))
+    cr = CapResponse(**_grouped(cfg)).compute(runs_by_attr(dss, "max_sweeps"))
     out = _fields(cr, ("D", "speed", "force", "force_ci", "relative_force", "relative_force_ci",
                        "exponent", "exponent_ci", "wake_void", "wake_void_ci", "heave",
                        "heave_ci", "capped_fraction", "sweeps_median", "sweeps_p90"))
@@ -154,9 +157,7 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dss = drive_series(datasets)
     if not dss:
         return None
-    dc = DriveComparison(cfg.study_at_D, cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                         floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
-        runs_by_attr(dss, "drive", "0:1"))
+    dc = DriveComparison(**_grouped(cfg)).compute(runs_by_attr(dss, "drive", "0:1"))
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
@@ -168,8 +169,7 @@ def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dss = shape_series(datasets)
     if not dss:
         return None
-    sc = ShapeComparison(cfg.experiment_lambda, at_D=cfg.study_at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                         floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(
+    sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(
         runs_by_attr(dss, "shape", "diamond"))
     out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
                        "prefactor", "distance", "nearest", "separated", "target"))
