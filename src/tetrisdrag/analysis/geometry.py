@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .grouping import ForceByGroup, percentile_interval
+from .grouping import ForceByGroup, GroupSettings, percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, select
 
 #: The experiment's withdrawal exponent (Hill, Yeung & Koehler, EPL 72, 137 (2005)).
@@ -81,7 +81,7 @@ def _per_row_curve(sums, rows=None):
     return z[ok] / n[ok], F[ok] / dy[ok]
 
 
-class DriveComparison:
+class DriveComparison(GroupSettings):
     """Force per row of vertical progress, its exponent and the path of each drive, one size.
 
     A slanted drive rises by fewer rows a step than ``0:1`` (and by none in
@@ -118,11 +118,6 @@ class DriveComparison:
         and ``exponent_difference``.
     """
 
-    def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
-                 floor_D=FLOOR_D, bin_width=2.0):
-        self.at_D = np.asarray(at_D, float)
-        self.n_boot, self.ci, self.seed = n_boot, ci, seed
-        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
 
     def compute(self, groups: dict) -> "DriveComparison":
         """``groups``: ``{"a:b": runs}`` of one size; returns self."""

@@ -88,7 +88,24 @@ def percentile_interval(samples, ci: float) -> np.ndarray:
                          np.nanpercentile(samples, 100 - q, axis=0)])
 
 
-class ForceByGroup:
+class GroupSettings:
+    """The settings every group study shares: the depths ``at_D`` (in ``z/D``)
+    it reports, the bootstrap (``n_boot``, ``ci``, ``seed``), the depth window
+    (``z_min_D``, ``floor_D``) and the bin width in rows."""
+
+    def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
+                 floor_D=FLOOR_D, bin_width=2.0):
+        self.at_D = np.asarray(at_D, float)
+        self.n_boot, self.ci, self.seed = n_boot, ci, seed
+        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
+
+    def settings(self) -> dict:
+        """These settings as keywords, to hand to another study."""
+        return dict(at_D=self.at_D, n_boot=self.n_boot, ci=self.ci, seed=self.seed,
+                    z_min_D=self.z_min_D, floor_D=self.floor_D, bin_width=self.bin_width)
+
+
+class ForceByGroup(GroupSettings):
     """``<F>`` at depths and the exponent ``lambda`` of each group of one size.
 
     Parameters
@@ -117,11 +134,6 @@ class ForceByGroup:
         Each group's runs inside the window.
     """
 
-    def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
-                 floor_D=FLOOR_D, bin_width=2.0):
-        self.at_D = np.asarray(at_D, float)
-        self.n_boot, self.ci, self.seed = n_boot, ci, seed
-        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
 
     def compute(self, groups: dict) -> "ForceByGroup":
         """``groups``: ``{label: runs}`` (e.g. :func:`runs_by_attr`), one size; returns self."""

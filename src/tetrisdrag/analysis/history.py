@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from .force import BinnedRuns
-from .grouping import percentile_interval
+from .grouping import GroupSettings, percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
 
 VARIABLES = ("z", "travelled", "immersion")
@@ -85,7 +85,7 @@ def _mismatch(b1: BinnedRuns, b2: BinnedRuns, rows1, rows2):
     return float(np.sqrt(np.mean((2 * (f1 - f2)[ok] / (f1 + f2)[ok]) ** 2)))
 
 
-class StartDependence:
+class StartDependence(GroupSettings):
     """``<F>`` from several start depths, per size, in one depth variable.
 
     Parameters
@@ -122,9 +122,8 @@ class StartDependence:
                  z_min_D=Z_MIN_D, floor_D=FLOOR_D, bin_width=2.0):
         if variable not in VARIABLES:
             raise ValueError(f"variable must be one of {VARIABLES}, got {variable!r}")
-        self.variable, self.at_D = variable, np.asarray(at_D, float)
-        self.n_boot, self.ci, self.seed = n_boot, ci, seed
-        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
+        super().__init__(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width)
+        self.variable = variable
 
     def compute(self, runs) -> "StartDependence":
         """Compare the starts of every size with at least two; returns self."""

@@ -34,8 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .grouping import ForceByGroup, percentile_interval
-from .runs import FLOOR_D, Z_MIN_D
+from .grouping import ForceByGroup, GroupSettings, percentile_interval
 
 
 def _run_means(runs, key, reduce):
@@ -50,7 +49,7 @@ def _heave(run):
     return np.nan if cols is None else float(np.max(cols) - run.h_s)
 
 
-class CapResponse:
+class CapResponse(GroupSettings):
     """``<F>``, the exponent, the wake void and the heave for each ``max_sweeps`` cap.
 
     Parameters
@@ -86,17 +85,11 @@ class CapResponse:
         Sweeps per step in the window: what the uncapped relaxation needs.
     """
 
-    def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
-                 floor_D=FLOOR_D, bin_width=2.0):
-        self.at_D = np.asarray(at_D, float)
-        self.n_boot, self.ci, self.seed = n_boot, ci, seed
-        self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
 
     def compute(self, groups: dict) -> "CapResponse":
         """``groups``: ``{cap: runs}`` of one size (``None`` for no cap); returns self."""
         ordered = {c: groups[c] for c in sorted(groups, key=lambda c: np.inf if c is None else c)}
-        fg = ForceByGroup(self.at_D, self.n_boot, self.ci, self.seed, self.z_min_D,
-                          self.floor_D, self.bin_width).compute(ordered)
+        fg = ForceByGroup(**self.settings()).compute(ordered)
         self.D, self.caps = fg.D, fg.labels
         self.force, self.force_ci = fg.force, fg.force_ci
         self.exponent, self.exponent_ci = fg.exponent, fg.exponent_ci
