@@ -117,14 +117,15 @@ class Preset:
         return out
 
 
-def similar_sweeps(c: int, W: int, sizes, seeds: int) -> tuple:
-    """The design ``H0 = c D``: one sweep per size (``similar-D{D}``), seeds ``0..seeds-1``.
+def similar_sweeps(c: int, W: int, sizes, seeds: int, tag: str = "similar") -> tuple:
+    """The design ``H0 = c D``: one sweep per size (``{tag}-D{D}``), seeds ``0..seeds-1``.
 
     Every size starts at the same depth in units of D, so sizes compare at
-    one ``z0 / D``. The seeds are the force sweep's: where a size's ``c D`` is
-    another sweep's fill height, the runs are the same ones.
+    one ``z0 / D``; designs at two or more ``c`` test ``F / D^2 = f(z / D, z0 / D)``.
+    The seeds are the force sweep's: where a size's ``c D`` is another
+    sweep's fill height, the runs are the same ones.
     """
-    return tuple((f"similar-D{D}", {"W": W, "H0": c * D}, {"D": [D]}, f"0:{seeds}", {})
+    return tuple((f"{tag}-D{D}", {"W": W, "H0": c * D}, {"D": [D]}, f"0:{seeds}", {})
                  for D in sizes)
 
 
@@ -147,11 +148,12 @@ def geometry_sweeps(W: int, angle: tuple, shape: tuple, seeds: int) -> tuple:
     A slanted drive heaps the lifted material higher than a vertical one
     (the 1:1 drive overflows the default height at H0 = 200, D = 4), so the
     angle sweep's lattice is ``2 H0 + 4 D + 16`` rows high; the height
-    changes nothing else in a run.
+    changes nothing else in a run. The angle runs record the lifted
+    cluster's interface, for its shape at each angle.
     """
     (H0a, Da), (H0s, Ds) = angle, shape
     return (study_sweep("angle", W, H0a, Da, seeds, grid={"drive": list(DRIVES)},
-                        H=2 * H0a + 4 * Da + 16),
+                        H=2 * H0a + 4 * Da + 16, interface=True),
             study_sweep("shape", W, H0s, Ds, seeds, grid={"shape": list(SHAPES)}))
 
 
@@ -180,13 +182,16 @@ PRESETS = {
                     + geometry_sweeps(1024, (200, 4), (400, 8), 8)),
     # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
     # at every size, a third for D = 2 (z/D >= 100 inside the window where H0 = 800 and
-    # 1600 agree; W = 2048 holds its wedge), and 64 seeds with extras at D = 4 and 16.
+    # 1600 agree; W = 2048 holds its wedge), 64 seeds with extras at D = 4 and 16, and the
+    # H0 = c D designs at c = 50 (the collapse), 25 and 100 (F/D^2 = f(z/D, z0/D)).
     "full": Preset("full", W=2048, H0=420, sizes=(2, 4, 8, 16, 32), seeds=200,
                    history_H0=800, history_sizes=(2, 4, 8, 16, 32), history_seeds=100,
                    deep_H0=1600, deep_sizes=(2,), deep_seeds=64,
                    extras_sizes=(4, 16), extras_seeds=64, tracers=(512, 24),
                    n_boot=500, n_boot_exponents=100, formats=("png", "pdf"),
                    studies=similar_sweeps(50, 2048, (2, 4, 8, 16, 32), 40)
+                   + similar_sweeps(25, 2048, (4, 8, 16, 32), 24, tag="similar25")
+                   + similar_sweeps(100, 2048, (2, 4, 8, 16), 24, tag="similar100")
                    + start_sweeps(2048, (200, 800, 1600), 4, 16)
                    + (study_sweep("speed", 1024, 400, 4, 32, grid={"max_sweeps": list(CAPS)},
                                   surface=True, wake=True),)
@@ -209,16 +214,31 @@ class ReproduceError(ValueError):
 # -- sweeps ----------------------------------------------------------------------------
 
 def run_sweeps(preset: Preset, runs_dir, workers: int = 2, progress: bool = True) -> dict:
-    """Run (or resume) the preset's sweeps; ``{name: {"wall_s", "ran", "index"}}``."""
+    """Run (or resume) the preset's sweeps; ``{name: {"wall_s", "ran", "index", "ledger"}}``.
+
+    ``ledger`` is the sweep's wall time and runs summed over every call that
+    ran some of its runs, kept in ``runs_dir/timings.json``: a resumed or
+    repeated call reports the time the runs took when they ran, not ~0.
+    """
+    from .io import atomic_write
     from .sweep import Sweep
     runs_dir = Path(runs_dir)
+    ledger_path = runs_dir / "timings.json"
+    ledger = json.loads(ledger_path.read_text()) if ledger_path.is_file() else {}
     out = {}
     for name, base, grid, seeds, options in preset.sweeps():
         sweep = Sweep(base, grid, seeds, runs_dir / name, **options)
         t0 = time.perf_counter()
         result = sweep.run(workers=workers, progress=progress)
         wall = time.perf_counter() - t0
-        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index}
+        entry = ledger.setdefault(name, {"wall_s": 0.0, "ran": 0, "workers": workers})
+        if result.ran:
+            entry.update(wall_s=entry["wall_s"] + wall, ran=entry["ran"] + result.ran,
+                         workers=workers)
+            with atomic_write(ledger_path) as tmp:
+                tmp.write_text(json.dumps(ledger, indent=1) + "\n")
+        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index,
+                     "ledger": dict(entry)}
         log.info("sweep %s: %d runs ran in %.1f s", name, result.ran, wall)
     return out
 
@@ -425,13 +445,19 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     # runtime
     L.append("## Runtime")
     L.append("")
-    L.append("| phase | wall time |")
-    L.append("|---|---|")
+    L.append("| phase | wall time now | runs run now | when the runs ran (all calls) |")
+    L.append("|---|---|---|---|")
     for name, s in (sweeps or {}).items():
-        L.append(f"| sweep {name} ({s['ran']} runs run now) | {_hms(s['wall_s'])} |")
+        led = s.get("ledger") or {}
+        L.append(f"| sweep {name} | {_hms(s['wall_s'])} | {s['ran']} | "
+                 f"{_hms(led.get('wall_s', float('nan')))} for {led.get('ran', '?')} runs |")
     for k in ("load_s", "analysis_s", "figures_s", "total_s"):
         if k in timings:
-            L.append(f"| {k[:-2]} | {_hms(timings[k])} |")
+            L.append(f"| {k[:-2]} | {_hms(timings[k])} | | |")
+    if sweeps:
+        ran = sum((s.get("ledger") or {}).get("wall_s", 0.0) for s in sweeps.values())
+        rest = sum(timings.get(k, 0.0) for k in ("load_s", "analysis_s", "figures_s"))
+        L.append(f"| sweeps when they ran, plus this analysis | | | {_hms(ran + rest)} |")
     L.append("")
     if sweeps:
         L.append("Mean wall time per run (from each sweep's `index.csv`):")
@@ -566,7 +592,8 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     with atomic_write(out / "report.md") as tmp:
         tmp.write_text(text + "\n")
     meta = {"preset": dataclasses.asdict(preset), "timings": timings,
-            "sweeps": {k: {"wall_s": v["wall_s"], "ran": v["ran"]} for k, v in sweeps.items()},
+            "sweeps": {k: {"wall_s": v["wall_s"], "ran": v["ran"], "ledger": v["ledger"]}
+                       for k, v in sweeps.items()},
             "estimate": estimate, "versions": versions(),
             "figures": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out) else str(p)
                         for p in figures]}
