@@ -82,3 +82,24 @@ def test_angle_and_shape_sections(make_runs):
     out = studies.shape_study(runs + disks, CFG)
     assert out["shapes"] == ["diamond", "disk"] and out["nearest"] in out["shapes"]
     json.dumps(plain(out))
+
+
+def test_angle_section_holds_the_cluster_shape_of_real_runs(tmp_path):
+    from tetrisdrag.model import Params
+    from tetrisdrag.runner import RunSpec, run_to_file
+    for drive in ("0:1", "1:2", "-1:2"):
+        for seed in range(2):
+            run_to_file(RunSpec(Params(W=96, H0=48, H=120, D=3, seed=seed, drive=drive),
+                                interface=True), tmp_path / f"{drive.replace(':', '_')}{seed}.nc")
+    dss = [xr.open_dataset(p).load() for p in sorted(tmp_path.glob("*.nc"))]
+    out = studies.angle_study(dss, AnalysisConfig(n_boot=10, study_at_D=(4, 6, 8)))
+    cl = out["cluster"]
+    assert cl["drives"] == out["drives"] and list(cl["n_runs"]) == [2, 2, 2]
+    profile = np.asarray(cl["profile"])
+    assert profile.shape == (3, 3, len(cl["r_D"])) and np.isfinite(profile).any()
+    assert set(out["curves"]) == set(out["drives"])
+    json.dumps(plain(out))
+    # without the interface recorded there is no cluster, and the rest stays
+    for ds in dss:
+        del ds["interface_y"]
+    assert studies.angle_study(dss, AnalysisConfig(n_boot=10))["cluster"] is None

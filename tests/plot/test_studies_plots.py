@@ -84,3 +84,22 @@ def test_speed_angle_shape_plots(make_runs):
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
     ax1, _ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
     assert len(ax1.texts) == 2
+
+
+def test_angle_detail_plot_draws_each_drive_and_the_cluster():
+    r = [-1.0, 0.0, 1.0]
+    sec = {"D": 2, "H0": 100, "drives": ["0:1", "1:1", "-1:1"], "at_D": [10, 20],
+           "curves": {d: {"z": [10.0, 20.0, 40.0], "per_row": [1.0, 4.0, 16.0]}
+                      for d in ("0:1", "1:1", "-1:1")},
+           "cluster": {"drives": ["0:1", "1:1", "-1:1"], "r_D": r,
+                       "profile": np.ones((3, 2, 3)).tolist(),
+                       "fraction": np.full((3, 2, 3), 0.9).tolist()}}
+    ax1, ax2 = ps.angle_detail_plot(as_json(sec))
+    assert [line.get_label() for line in ax1.get_lines()] == sec["drives"]
+    assert len(ax2.get_lines()) == 3
+    # a mirrored drive is dashed in its partner's colour
+    lines = {line.get_label(): line for line in ax1.get_lines()}
+    assert lines["-1:1"].get_color() == lines["1:1"].get_color()
+    assert lines["-1:1"].get_linestyle() == "--"
+    sec.pop("cluster")
+    assert len(ps.angle_detail_plot(as_json(sec))) == 1

@@ -112,6 +112,9 @@ class DriveComparison(GroupSettings):
     path_slope : ndarray
         Columns moved per row risen, from ``xc`` (NaN without it); the
         drive's ``a / b`` in the long run.
+    curves : list of (ndarray, ndarray)
+        Per drive, the bins' mean depth ``z`` and the force per row risen
+        there, over all its runs.
     mirror : dict of str to dict
         For each ``a:b`` (``a > 0``) whose mirror ``-a:b`` is present:
         ``force_ratio`` (mirror over it, per depth) with ``force_ratio_ci``,
@@ -130,6 +133,7 @@ class DriveComparison(GroupSettings):
         runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]
                 for d in groups]
         parts = [self._one(rs, i) for i, rs in enumerate(runs)]
+        self.curves = [_per_row_curve(_rise_sums(rs, 2 * self.bin_width)) for rs in runs]
         for k, name in enumerate(("force", "force_ci", "exponent", "exponent_ci", "per_row",
                                   "per_row_ci")):
             vals = np.array([p[k] for p in parts])

@@ -10,6 +10,7 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
 :func:`speed_plot`          force, exponent, wake void and heave against the cap
 :func:`angle_plot`          force per row risen and exponent against the drive's angle
+:func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
 ==========================  ==========================================================
 
@@ -225,6 +226,51 @@ def angle_plot(sec: dict, axes=None):
     return [ax1, ax2]
 
 
+def _drive_colors(drives):
+    """One colour per angle; a mirrored drive (``-a:b``) dashed in its partner's colour."""
+    angles = sorted({abs(int(d.split(":")[0])) / int(d.split(":")[1]) for d in drives})
+    cols = dict(zip(angles, _depth_colors(len(angles))))
+    return {d: (cols[abs(int(d.split(":")[0])) / int(d.split(":")[1])],
+                "--" if d.startswith("-") else "-") for d in drives}
+
+
+@styled
+def angle_detail_plot(sec: dict, axes=None):
+    """Force per row risen against ``z / D`` per drive, and the cluster's lower boundary.
+
+    The second panel (drawn when the runs recorded the interface) shows the
+    height of the cluster's lower boundary above the object's top, ``u / D``,
+    against the column offset ``r / D`` at the middle depth of ``at_D``, the
+    leading side (the way the drive moves) to the right.
+    """
+    cl = sec.get("cluster")
+    panels = _panels(axes, 2 if cl else 1)
+    ax1, D = panels[0], sec["D"]
+    style = _drive_colors(sec["drives"])
+    for d in sec["drives"]:
+        c = sec["curves"][d]
+        z, f = _arr(c["z"]), _arr(c["per_row"])
+        ok = (z > 0) & (f > 0)
+        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=d)
+    ax1.set_xlabel("depth $z/D$")
+    ax1.set_ylabel("force per row of vertical progress")
+    ax1.set_title(f"D = {D}, H0 = {sec['H0']}")
+    ax1.legend(ncol=2, fontsize=6)
+    if not cl:
+        return panels
+    ax2 = panels[1]
+    j = len(sec["at_D"]) // 2
+    r = _arr(cl["r_D"])
+    for i, d in enumerate(cl["drives"]):
+        u = _arr(cl["profile"])[i, j]
+        inside = _arr(cl["fraction"])[i, j] >= 0.5
+        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0], label=d)
+    ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
+    ax2.set_ylabel("lower boundary of the lifted cluster above the object's top, $u/D$")
+    ax2.set_title(f"at $z/D$ = {sec['at_D'][j]:g} (columns lifted in half the steps or more)")
+    return panels
+
+
 @styled
 def shape_plot(sec: dict, ax=None):
     """Exponent of each shape with its interval, beside the experiment's."""
@@ -251,6 +297,7 @@ STUDY_FIGURES = (
     ("history_study", "study_history", history_study_plot),
     ("speed", "study_speed", speed_plot),
     ("angle", "study_angle", angle_plot),
+    ("angle", "study_angle_detail", angle_detail_plot),
     ("shape", "study_shape", shape_plot),
 )
 

@@ -100,6 +100,16 @@ def test_angle_and_shape_are_comparisons(row):
                                 "exponent_difference": 0.0}}}
     r = row("angle", angle=angle)
     assert r.verdict == "comparison: mirrored drives agree" and r.numbers["mirror_agree"] == [True]
+    assert "cluster" not in r.measured and "cluster" not in r.numbers
+    angle.update(at_D=[10, 20, 40], cluster={
+        "drives": angle["drives"], "lead_extent": [[5, 6, 7], [8, 9.5, 11], [8, 9.4, 11]],
+        "trail_extent": [[5, 6, 7], [0, 0, 0], [0, 0, 0]], "lead_extent_ci": None,
+        "trail_extent_ci": None, "lead_slope": None, "trail_slope": None})
+    r = row("angle", angle=angle)
+    # the middle depth's reach, each drive's own
+    assert "1:1 (45 deg)" in r.measured and "reaches 9.5 D ahead and 0.0 D behind" in r.measured
+    assert "reaches 6.0 D ahead and 6.0 D behind" in r.measured
+    assert r.numbers["cluster"]["at_z_D"] == [10, 20, 40]
     angle["mirror"]["1:1"]["force_ratio_ci"] = [[1.2, 1.2], [1.3, 1.3]]
     assert row("angle", angle=angle).verdict.endswith("mirrored drives differ (a symmetry is broken)")
     shape = {"D": 8, "H0": 400, "shapes": ["diamond", "disk", "plate"],

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._format import fmt, fmt_ci, num
+from ..cluster import MIN_FRACTION
 from .base import Claim, Decision, Verdict
 
 
@@ -20,7 +21,9 @@ class AngleThresholds:
 RULE = """
 one size and fill height driven along a:b (angle atan2(b, a) above the horizontal): <F>(z), the
 exponent lambda over the window, and the force per row of vertical progress (sum F / sum dy)
-relative to straight up, with 95 % bootstrap intervals over runs; a comparison, with a symmetry
+relative to straight up, and the lifted cluster's reach ahead of and behind the object (columns
+lifted in >= {pct:g} % of the steps, at z/D = {mid}), with 95 % bootstrap intervals over runs; a
+comparison, with a symmetry
 check: mirrored drives a:b and -a:b agree if the intervals of their force ratio at z/D = {at}
 all reach into 1 +- {t.mirror_tolerance:g}
 """
@@ -35,7 +38,8 @@ class AngleClaim(Claim):
     section, template, Thresholds = "angle", RULE, AngleThresholds
 
     def values(self, cfg):
-        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
+        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D), "pct": 100 * MIN_FRACTION,
+                "mid": f"{cfg.study_at_D[len(cfg.study_at_D) // 2]:g}"}
 
     def missing(self):
         return Decision(Verdict.COMPARISON, detail=": n/a (no runs at several angles)")
@@ -47,6 +51,14 @@ class AngleClaim(Claim):
                  for d, ang, lam, ci, rel in zip(a["drives"], a["angle"], a["exponent"],
                                                  np.array(a["exponent_ci"], dtype=object).T,
                                                  a["relative_per_row"])]
+        cl = a.get("cluster")
+        if cl:
+            j = len(a["at_D"]) // 2
+            reach = {d: (cl["lead_extent"][i][j], cl["trail_extent"][i][j])
+                     for i, d in enumerate(cl["drives"])}
+            parts = [p + (f", cluster reaches {fmt(num(reach[d][0]), 1)} D ahead and "
+                          f"{fmt(num(reach[d][1]), 1)} D behind" if d in reach else "")
+                     for p, d in zip(parts, a["drives"])]
         agree = []
         for d, m in a["mirror"].items():
             lo, hi = (np.array([np.nan if v is None else v for v in side], float)
@@ -59,5 +71,10 @@ class AngleClaim(Claim):
                                      "per_row_ci", "relative_per_row", "path_slope", "mirror",
                                      "D", "H0")}
         numbers["mirror_agree"] = agree
+        if cl:
+            numbers["cluster"] = {k: cl[k] for k in ("drives", "lead_extent", "lead_extent_ci",
+                                                     "trail_extent", "trail_extent_ci",
+                                                     "lead_slope", "trail_slope")}
+            numbers["cluster"]["at_z_D"] = a["at_D"]
         return Decision(Verdict.COMPARISON, f"D={a['D']}, H0={a['H0']}: " + "; ".join(parts),
                         "95 % bootstrap over runs", numbers, detail)

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..config import AnalysisConfig
 from ..designs import cap_series, drive_series, shape_series, similar_design, start_series
+from ..cluster import ClusterShape
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
@@ -157,11 +158,28 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dss = drive_series(datasets)
     if not dss:
         return None
-    dc = DriveComparison(**_grouped(cfg)).compute(runs_by_attr(dss, "drive", "0:1"))
+    groups = runs_by_attr(dss, "drive", "0:1")
+    dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
-    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
+               curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
+               cluster=_cluster(groups, cfg))
     return out
+
+
+def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
+    """The lifted cluster's shape per drive, where every run recorded its interface."""
+    if not all("interface_y" in r.extras for runs in groups.values() for r in runs):
+        return None
+    cs = ClusterShape(**_grouped(cfg)).compute(groups)
+    names = ("lead_extent", "trail_extent", "lead_slope", "trail_slope")
+    # only the columns the cluster ever reaches: the rest of the lattice is empty
+    used = np.flatnonzero(cs.fraction.max(axis=(0, 1)) > 0)
+    cols = slice(used.min(), used.max() + 1) if len(used) else slice(0, 0)
+    return {"drives": cs.drives, "r_D": cs.r[cols] / cs.D, "profile": cs.profile[..., cols],
+            "fraction": cs.fraction[..., cols], "n_runs": cs.n_runs,
+            **_fields(cs, names + tuple(n + "_ci" for n in names))}
 
 
 def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
