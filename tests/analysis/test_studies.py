@@ -103,3 +103,13 @@ def test_angle_section_holds_the_cluster_shape_of_real_runs(tmp_path):
     for ds in dss:
         del ds["interface_y"]
     assert studies.angle_study(dss, AnalysisConfig(n_boot=10))["cluster"] is None
+
+
+def test_step_changes_pool_the_force_sweep_not_the_extras_runs(make_runs):
+    plain = make_runs((2,), 6, lambda z, D: 10 * law(z, D))
+    extras = make_runs((2,), 4, lambda z, D: 10 * law(z, D), seed=9)
+    for ds in extras:
+        ds["surface_above_object"] = ("step", np.zeros(ds.sizes["step"]))
+    out = studies.step_changes(plain + extras, CFG)
+    assert out["n_runs"] == 6 and out["pool"] == "runs without extras"
+    assert studies.step_changes(extras, CFG)["n_runs"] == 4

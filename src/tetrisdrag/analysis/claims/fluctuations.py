@@ -19,7 +19,8 @@ class FluctuationsThresholds:
 
 
 RULE = """
-pooled autocorrelation of dF/F = (F_(k+1) - F_k) / F_k over the primary sweep's runs (each run's
+pooled autocorrelation of dF/F = (F_(k+1) - F_k) / F_k over the primary force sweep's runs (the primary
+ensemble's runs that recorded no extras; each run's
 steps with {cfg.z_min_D:g} D <= z <= h_s - {top:g} D and F_k > 0, the pool's mean removed), lags 1-{L},
 95 % bootstrap intervals over runs; uncorrelated step-to-step noise on a smooth trend gives -1/2
 at lag 1 and 0 beyond, so lag 1 is expected negative; supported if |ACF| <= {t.tolerance:g} at

@@ -36,13 +36,19 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
     are too short for a measure are left out of it.
     """
     runs = as_runs(primary)
+    # The claim is decided on the force sweep: where the primary ensemble also holds the
+    # extras sweep's runs (same parameters, other seeds, interface etc. recorded), pool
+    # the runs that recorded nothing else.
+    plain = [r for r in runs if not set(r.extras) - {"xc"}]     # xc is a record
+    pool = "runs without extras" if plain and len(plain) < len(runs) else "every run"
+    runs = plain if pool == "runs without extras" else runs
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
               n_boot=cfg.n_boot, seed=cfg.seed)
     try:
         pooled = RelativeChangeACF(**kw).compute(runs)
     except ValueError:
         return None
-    out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled),
+    out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled), "pool": pool,
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
            "per_size": {}, "decomposition": {}}
     ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
