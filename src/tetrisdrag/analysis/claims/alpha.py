@@ -24,8 +24,8 @@ def _fit_text(f):
             + f" z/D={fmt(f['depth_D'], 0)}: alpha = {fmt(num(f['alpha']), 2)}"
             + (f" [{fmt(num(f['alpha_alt_r_min']), 2)} from r > D + "
                f"{f['alt_r_min'] - D - 1:g}]" if f.get("alpha_alt_r_min") is not None else "")
-            + (f" (1+1/alpha = {fmt(num(c['lambda_pred']), 2)} vs lambda "
-               f"{fmt(num(c['lambda']), 2)}: {'consistent' if c['consistent'] else 'inconsistent'})"
+            + (f" (relation lambda = 1 + 1/alpha: {fmt(num(c['lambda_pred']), 2)} vs measured "
+               f"{fmt(num(c['lambda']), 2)}, {'holds' if c['consistent'] else 'fails'})"
                if c else ""))
 
 
@@ -63,6 +63,9 @@ class AlphaClaim(Claim):
                    else Verdict.INCONCLUSIVE)
         Ds = sorted({int(D) for D in itf})
         meas = "; ".join(_fit_text(f) for f in fits) + f" (D = {', '.join(map(str, Ds))})"
+        if any(f.get("consistency") for f in fits):
+            meas += ("; the verdict is on alpha alone, the relation lambda = 1 + 1/alpha is "
+                     "reported beside it")
         interval = "; ".join(f"{fmt_ci(f['alpha_ci'], 2)}" for f in fits) + " (95 %)"
         numbers = {"fits": [{"D": int(round(f["depth"] / f["depth_D"])), "H0": f.get("H0"),
                              "depth_D": f["depth_D"], "alpha": f["alpha"],
