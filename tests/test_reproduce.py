@@ -44,7 +44,7 @@ def test_tiny_end_to_end(tiny):
     for claim, row in zip(CLAIMS, rows):
         assert row.startswith(f"| {claim} |")
         verdict = re.search(r"\*\*(.+?)\*\*", row).group(1)
-        short = verdict.split(" (")[0].split(" with")[0]
+        short = verdict.split(" (")[0].split(" with")[0].split(";")[0]
         assert short in (
             "supported", "partly supported", "not supported", "inconclusive",
             "comparison: model shallower than the experiment",
@@ -187,6 +187,10 @@ def test_the_presets_hold_every_study():
         assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
         angle = next(s for s in p.sweeps() if s[0] == "angle")
         assert angle[2]["drive"] == list(rp.DRIVES) and angle[1]["H"] > 2 * angle[1]["H0"]
+        assert angle[4] == {"interface": True}
+        width = next(s for s in p.sweeps() if s[0] == "angle-width")
+        assert width[1] == {**angle[1], "W": angle[1]["W"] // 2}
+        assert set(width[2]["drive"]) <= set(angle[2]["drive"])
         assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(rp.SHAPES)
 
 

@@ -140,6 +140,9 @@ def study_sweep(name: str, W: int, H0: int, D: int, seeds: int, seed0: int = 0, 
 #: The drives of the angle study (90 degrees down to 27, and their mirrors) and the shapes.
 DRIVES = ("0:1", "1:4", "-1:4", "1:2", "-1:2", "1:1", "-1:1", "2:1", "-2:1")
 SHAPES = ("diamond", "disk", "plate")
+#: The drives repeated at half the width: straight up, along the lattice axis, and one with
+#: sideways steps (2, 0).
+WIDTH_DRIVES = ("0:1", "1:1", "2:1")
 
 
 def geometry_sweeps(W: int, angle: tuple, shape: tuple, seeds: int) -> tuple:
@@ -149,11 +152,15 @@ def geometry_sweeps(W: int, angle: tuple, shape: tuple, seeds: int) -> tuple:
     (the 1:1 drive overflows the default height at H0 = 200, D = 4), so the
     angle sweep's lattice is ``2 H0 + 4 D + 16`` rows high; the height
     changes nothing else in a run. The angle runs record the lifted
-    cluster's interface, for its shape at each angle.
+    cluster's interface, for its shape at each angle; ``angle-width`` repeats
+    three drives at half the width, half the seeds: a force that halves with the
+    width is rows pushed around the periodic boundary, not drag.
     """
     (H0a, Da), (H0s, Ds) = angle, shape
     return (study_sweep("angle", W, H0a, Da, seeds, grid={"drive": list(DRIVES)},
                         H=2 * H0a + 4 * Da + 16, interface=True),
+            study_sweep("angle-width", W // 2, H0a, Da, max(2, seeds // 2),
+                        grid={"drive": list(WIDTH_DRIVES)}, H=2 * H0a + 4 * Da + 16),
             study_sweep("shape", W, H0s, Ds, seeds, grid={"shape": list(SHAPES)}))
 
 

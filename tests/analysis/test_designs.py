@@ -1,7 +1,8 @@
 import numpy as np
 import xarray as xr
 
-from tetrisdrag.analysis.designs import (cap_series, drive_series, finished, shape_series,
+from tetrisdrag.analysis.designs import (cap_series, drive_series, finished, other_widths,
+                                         shape_series,
                                          similar_design, start_series, value)
 
 
@@ -48,3 +49,14 @@ def test_series_of_one_varied_parameter():
     assert len(shape_series(shapes)) == 3
     assert cap_series(shapes) == [] and shape_series(caps) == []
     np.testing.assert_equal(len(drive_series(shapes)), 2)  # disk at 0:1 and 1:1
+
+
+def test_other_widths_finds_the_series_drives_at_another_width():
+    series = [ds(drive=d, seed=s) for d in ("0:1", "1:1", "2:1") for s in range(2)]
+    narrow = [ds(W=512, drive=d, seed=s) for d in ("0:1", "2:1") for s in range(2)]
+    others = [ds(W=256, drive="0:1"), ds(W=512, drive="2:1", H0=100),     # one W, other H0
+              ds(W=512, drive="1:1", max_sweeps=4), ds(W=512, drive="3:1")]
+    got = other_widths(series + narrow + others, series)
+    assert sorted((value(d, "drive"), value(d, "seed")) for d in got) == [
+        ("0:1", 0), ("0:1", 1), ("2:1", 0), ("2:1", 1)]
+    assert other_widths(series, series) == [] and other_widths(narrow, []) == []

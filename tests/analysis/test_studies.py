@@ -113,3 +113,23 @@ def test_step_changes_pool_the_force_sweep_not_the_extras_runs(make_runs):
     out = studies.step_changes(plain + extras, CFG)
     assert out["n_runs"] == 6 and out["pool"] == "runs without extras"
     assert studies.step_changes(extras, CFG)["n_runs"] == 4
+
+
+def test_the_width_check_sees_sideways_steps_push_rows_around_the_boundary(tmp_path):
+    """A (2, 0) step tags rows of dimers until a free site: in a settled bed that is the
+    whole periodic width, so the 2:1 drive's force doubles with W; 0:1's does not."""
+    from tetrisdrag.model import Params
+    from tetrisdrag.runner import RunSpec, run_to_file
+    import warnings
+    for W in (64, 128):
+        for drive in ("0:1", "2:1"):
+            for seed in range(3):
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")          # 2:1 at W = 64 goes around
+                    run_to_file(RunSpec(Params(W=W, H0=40, H=100, D=2, seed=seed, drive=drive)),
+                                tmp_path / f"W{W}_{drive.replace(':', '_')}_{seed}.nc")
+    dss = [xr.open_dataset(p).load() for p in sorted(tmp_path.glob("*.nc"))]
+    wide = studies.angle_study(dss, AnalysisConfig(n_boot=20, study_at_D=(4, 8)))["width"]
+    assert wide["W"] in (64, 128) and {wide["W"], wide["other_W"]} == {64, 128}
+    ratio = dict(zip(wide["drives"], np.asarray(wide["ratio"]) ** (1 if wide["W"] == 128 else -1)))
+    assert 1.6 < ratio["2:1"] < 2.4 and 0.7 < ratio["0:1"] < 1.3

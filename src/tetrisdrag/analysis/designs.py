@@ -9,7 +9,8 @@ least two values of it:
   ``z0 / D`` for every size), at least three sizes;
 - :func:`start_series`: per size, several fill heights;
 - :func:`cap_series`, :func:`drive_series`, :func:`shape_series`: one
-  ``(W, H0, D)`` with several ``max_sweeps``, drives or shapes.
+  ``(W, H0, D)`` with several ``max_sweeps``, drives or shapes;
+- :func:`other_widths`: the runs of a drive series' drives at another ``W``.
 
 Protocol v1 files have no ``shape`` or ``drive``: they read as the
 defaults, ``diamond`` and ``0:1``. Runs that stopped early are left out.
@@ -136,3 +137,23 @@ def shape_series(datasets) -> list:
     """Runs of one ``(W, H0, D)``, uncapped and straight up, with several shapes."""
     return _series([d for d in datasets if value(d, "max_sweeps") == -1 and _default_drive(d)],
                    "shape", ("W", "H0", "D", "p_right"))
+
+
+def other_widths(datasets, series) -> list:
+    """Runs like ``series``' (one ``H0, D, shape``, uncapped) at the most common other ``W``.
+
+    A drive whose force changes with the lattice's width is pushing rows around
+    the periodic boundary, not dragging through the bed.
+    """
+    if not series:
+        return []
+    ref = {k: value(series[0], k) for k in ("H0", "D", "p_right", "shape", "W")}
+    drives = {value(d, "drive") for d in series}
+    like = [d for d in finished(datasets)
+            if all(value(d, k) == ref[k] for k in ("H0", "D", "p_right", "shape"))
+            and value(d, "max_sweeps") == -1 and value(d, "W") != ref["W"]
+            and value(d, "drive") in drives]
+    by_W: dict = {}
+    for d in _dedup(like, ("W", "drive", "seed")):
+        by_W.setdefault(value(d, "W"), []).append(d)
+    return max(by_W.values(), key=len) if by_W else []

@@ -110,6 +110,15 @@ def test_angle_and_shape_are_comparisons(row):
     assert "1:1 (45 deg)" in r.measured and "reaches 9.5 D ahead and 0.0 D behind" in r.measured
     assert "reaches 6.0 D ahead and 6.0 D behind" in r.measured
     assert r.numbers["cluster"]["at_z_D"] == [10, 20, 40]
+    angle["width"] = {"W": 2048, "other_W": 1024, "drives": ["0:1", "1:1"], "ratio": [1.01, 1.98],
+                      "ratio_ci": [[0.95, 1.9], [1.06, 2.05]], "n_runs": {"0:1": 4, "1:1": 4}}
+    r = row("angle", angle=angle)
+    assert r.verdict == ("comparison: mirrored drives agree; 1:1 scale with the width (rows "
+                         "pushed around the periodic boundary)")
+    assert "F per row at W = 2048 over W = 1024: 0:1 1.01 [0.95, 1.06], 1:1 1.98" in r.measured
+    assert r.numbers["width"]["other_W"] == 1024
+    angle["width"]["ratio_ci"][0][1] = 1.05         # reaches into 1 + 0.1: not shown to scale
+    assert row("angle", angle=angle).verdict == "comparison: mirrored drives agree"
     angle["mirror"]["1:1"]["force_ratio_ci"] = [[1.2, 1.2], [1.3, 1.3]]
     assert row("angle", angle=angle).verdict.endswith("mirrored drives differ (a symmetry is broken)")
     shape = {"D": 8, "H0": 400, "shapes": ["diamond", "disk", "plate"],

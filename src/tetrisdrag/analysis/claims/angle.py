@@ -13,9 +13,12 @@ from .base import Claim, Decision, Verdict
 
 @dataclass(frozen=True)
 class AngleThresholds:
-    """``mirror_tolerance``: how far mirrored drives' forces may differ and still agree."""
+    """``mirror_tolerance``: how far mirrored drives' forces may differ and still agree;
+    ``width_tolerance``: how far the force per row may change with the lattice's width
+    before a drive counts as pushing rows around the periodic boundary."""
 
     mirror_tolerance: float = 0.05
+    width_tolerance: float = 0.1
 
 
 RULE = """
@@ -25,7 +28,9 @@ relative to straight up, and the lifted cluster's reach ahead of and behind the 
 lifted in >= {pct:g} % of the steps, at z/D = {mid}), with 95 % bootstrap intervals over runs; a
 comparison, with a symmetry
 check: mirrored drives a:b and -a:b agree if the intervals of their force ratio at z/D = {at}
-all reach into 1 +- {t.mirror_tolerance:g}
+all reach into 1 +- {t.mirror_tolerance:g}; where runs at a second width W' exist, a drive whose
+force per row at W over that at W' has its interval above 1 + {t.width_tolerance:g} scales with the
+width: it pushes rows around the periodic boundary (a finite-size artefact, not drag)
 """
 
 
@@ -67,10 +72,22 @@ class AngleClaim(Claim):
             agree.append(bool(np.all((lo[ok] <= 1 + tol) & (hi[ok] >= 1 - tol))))
         detail = ("" if not agree else ": mirrored drives agree" if all(agree)
                   else ": mirrored drives differ (a symmetry is broken)")
+        wide = a.get("width")
+        if wide:
+            lo = np.array([np.nan if v is None else v for v in wide["ratio_ci"][0]], float)
+            spans = [d for d, x in zip(wide["drives"], lo) if x > 1 + self.thresholds.width_tolerance]
+            parts.append(f"width check, F per row at W = {wide['W']} over W = {wide['other_W']}: "
+                         + ", ".join(f"{d} {fmt(num(r), 2)} {fmt_ci(ci, 2)}" for d, r, ci in
+                                     zip(wide["drives"], wide["ratio"],
+                                         np.array(wide["ratio_ci"], dtype=object).T)))
+            if spans:
+                detail += (f"; {', '.join(spans)} scale with the width (rows pushed around the "
+                           f"periodic boundary)")
         numbers = {k: a[k] for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
                                      "per_row_ci", "relative_per_row", "path_slope", "mirror",
                                      "D", "H0")}
         numbers["mirror_agree"] = agree
+        numbers["width"] = wide
         if cl:
             numbers["cluster"] = {k: cl[k] for k in ("drives", "lead_extent", "lead_extent_ci",
                                                      "trail_extent", "trail_extent_ci",

@@ -13,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import AnalysisConfig
-from ..designs import cap_series, drive_series, shape_series, similar_design, start_series
+from ..designs import (cap_series, drive_series, other_widths, shape_series, similar_design,
+                       start_series)
 from ..cluster import ClusterShape
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
@@ -170,8 +171,26 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
                curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
-               cluster=_cluster(groups, cfg))
+               cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
     return out
+
+
+def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
+    """Force per row risen at the series' width over that at another width, per drive."""
+    other = other_widths(datasets, dss)
+    if not other:
+        return None
+    groups = runs_by_attr(other, "drive", "0:1")
+    oc = DriveComparison(**_grouped(cfg)).compute(groups)
+    i = {d: k for k, d in enumerate(dc.drives)}
+    common = [d for d in oc.drives if d in i]
+    main = np.array([dc.per_row[i[d]] for d in common])
+    lo, hi = (np.array([dc.per_row_ci[s, i[d]] for d in common]) for s in (0, 1))
+    ref = oc.per_row[[oc.drives.index(d) for d in common]]
+    rlo, rhi = (oc.per_row_ci[s, [oc.drives.index(d) for d in common]] for s in (0, 1))
+    return {"W": int(dss[0].attrs["W"]), "other_W": int(other[0].attrs["W"]), "drives": common,
+            "ratio": main / ref, "ratio_ci": [lo / rhi, hi / rlo],
+            "n_runs": {str(d): len(groups[d]) for d in common}}
 
 
 def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
