@@ -103,3 +103,18 @@ def test_angle_detail_plot_draws_each_drive_and_the_cluster():
     assert lines["-1:1"].get_linestyle() == "--"
     sec.pop("cluster")
     assert len(ps.angle_detail_plot(as_json(sec))) == 1
+
+
+def test_history_study_plot_tests_the_start_depth_scaling(make_runs):
+    runs = []
+    for c in (25, 50):                      # two sizes at each of two z0/D
+        for D in (2, 4):
+            runs += make_runs((D,), 3, law, H0=c * D, seed=c + D)
+    sec = as_json(studies.history_study(runs, CFG))
+    assert set(sec["scaling"]) == {"25", "50"}
+    _, _, ax3 = ps.history_study_plot(sec)
+    labels = [t.get_text() for t in ax3.get_legend().get_texts()]
+    assert labels == ["D=2", "D=4", "z0/D = 25", "z0/D = 50"]
+    # F = 5 z^2 whatever the start: F/D^2 = 5 (z/D)^2 on every curve
+    line = next(l for l in ax3.get_lines() if l.get_label() == "z0/D = 50")
+    np.testing.assert_allclose(line.get_ydata(), 5 * line.get_xdata() ** 2, rtol=0.05)

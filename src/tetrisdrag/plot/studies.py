@@ -133,9 +133,13 @@ def similar_collapse_plot(sec: dict, axes=None):
 
 @styled
 def history_study_plot(sec: dict, axes=None):
-    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; right: the mismatch
-    between consecutive starts' curves in each depth variable."""
-    ax1, ax2 = _panels(axes, 2)
+    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; middle: the mismatch
+    between consecutive starts' curves in each depth variable; right (where two or more
+    sizes share a start depth ``z0/D``): ``F/D^2`` against ``z/D`` at each shared ``z0/D``,
+    one marker per size, the test of ``F/D^2 = f(z/D, z0/D)``."""
+    scaling = sec.get("scaling") or {}
+    panels = _panels(axes, 3 if scaling else 2)
+    ax1, ax2 = panels[:2]
     z = sec["variables"]["z"] or {}
     colors = size_colors([int(D) for D in z])
     markers = "osd^v"
@@ -170,7 +174,26 @@ def history_study_plot(sec: dict, axes=None):
     ax2.set_xlabel("size, fill heights compared")
     ax2.set_ylim(bottom=0)
     ax2.legend(title="depth variable")
-    return [ax1, ax2]
+    if scaling:
+        _scaling_panel(panels[2], scaling)
+    return panels
+
+
+def _scaling_panel(ax, scaling: dict):
+    colors = _depth_colors(len(scaling))
+    markers = "osd^v<>"
+    for (c, sc), color in zip(sorted(scaling.items(), key=lambda kv: float(kv[0])), colors):
+        value, q = _arr(sc["value"]), np.asarray(sc["z_D"], float)
+        for i, D in enumerate(sc["sizes"]):
+            ax.plot(q, value[:, i], markers[i % len(markers)], color=color, ms=STYLE["ms"] + 1,
+                    mfc="none", label=f"D={D}" if c == min(scaling, key=float) else None)
+        ax.plot(q, np.nanmean(value, axis=1), "-", color=color, label=f"z0/D = {c}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("depth $z/D$")
+    ax.set_ylabel(r"$\langle F\rangle / D^2$")
+    ax.set_title("per start depth $z_0/D$ (markers: sizes)")
+    ax.legend(fontsize=6, ncol=2)
 
 
 def _cap_axis(ax, caps):
