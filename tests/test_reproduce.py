@@ -222,3 +222,17 @@ def test_reproduce_command_errors(tmp_path):
         cmd_reproduce(_parse("reproduce", "--quick", "--preset", "tiny"))
     with pytest.raises(UserError, match="workers"):
         cmd_reproduce(_parse("reproduce", "--workers", "0", "-o", str(tmp_path / "r")))
+
+
+def test_a_second_call_reports_the_time_the_sweeps_took_when_they_ran(tiny):
+    out, path, _ = tiny
+    first = json.loads((out / "runs" / "timings.json").read_text())
+    assert set(first) == {s[0] for s in rp.PRESETS["tiny"].sweeps()}
+    assert all(v["wall_s"] > 0 and v["ran"] > 0 for v in first.values())
+    rp.reproduce(out, "tiny", workers=1, progress=False)
+    meta = json.loads((out / "reproduce.json").read_text())
+    assert all(v["ran"] == 0 for v in meta["sweeps"].values())       # everything resumed
+    assert {k: v["ledger"]["wall_s"] for k, v in meta["sweeps"].items()} == {
+        k: v["wall_s"] for k, v in first.items()}
+    assert json.loads((out / "runs" / "timings.json").read_text()) == first
+    assert "the sweeps took" in path.read_text()

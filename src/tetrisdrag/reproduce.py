@@ -382,11 +382,15 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     out_dir = Path(out_dir) if out_dir else None
     r = res.to_dict()
     L = [f"# Tetris model for granular drag: the paper's claims, reproduced ({preset.name})", ""]
+    ran = sum((s.get("ledger") or {}).get("wall_s", 0.0) for s in (sweeps or {}).values())
+    rest = sum(timings.get(k, 0.0) for k in ("load_s", "analysis_s", "figures_s"))
     L.append(f"Generated {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} "
              f"by `tetrisdrag reproduce{' --quick' if preset.name == 'quick' else ''}`; "
-             f"total wall time {_hms(timings.get('total_s', float('nan')))} on "
-             f"{timings.get('workers', '?')} worker(s). Data: `runs/` (one sweep directory "
-             f"each; rerunning resumes them); numbers: `analysis.json`, `claims.json`.")
+             f"wall time of this call {_hms(timings.get('total_s', float('nan')))} on "
+             f"{timings.get('workers', '?')} worker(s); the sweeps took {_hms(ran)} when "
+             f"they ran, so sweeps and this analysis come to {_hms(ran + rest)}. Data: "
+             f"`runs/` (one sweep directory each; rerunning resumes them); numbers: "
+             f"`analysis.json`, `claims.json`.")
     L.append("")
     L.append("## Claims")
     L.append("")
@@ -462,8 +466,6 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
         if k in timings:
             L.append(f"| {k[:-2]} | {_hms(timings[k])} | | |")
     if sweeps:
-        ran = sum((s.get("ledger") or {}).get("wall_s", 0.0) for s in sweeps.values())
-        rest = sum(timings.get(k, 0.0) for k in ("load_s", "analysis_s", "figures_s"))
         L.append(f"| sweeps when they ran, plus this analysis | | | {_hms(ran + rest)} |")
     L.append("")
     if sweeps:
