@@ -64,3 +64,17 @@ def test_shapes_nearest_the_experiment():
     np.testing.assert_allclose(sc.prefactor, 0.1, rtol=0.2)
     assert sc.nearest == "plate" and sc.separated
     assert sc.distance[sc.shapes.index("diamond")] == pytest.approx(0.4, abs=0.03)
+
+
+def test_breakout_is_where_the_object_stops_lifting():
+    rng = np.random.default_rng(3)
+    up = [v2_dataset(rng, "0:1", seed=s) for s in range(6)]
+    crater = [v2_dataset(rng, "1:2", seed=s) for s in range(6)]
+    for ds in crater:                         # nothing lifted above z = 40 (= 10 D)
+        ds["F"] = ds["F"].where(ds["z"] >= 40, 0)
+    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(up + crater, "drive", "0:1"))
+    i = {d: dc.drives.index(d) for d in ("0:1", "1:2")}
+    assert 0 <= dc.breakout[i["0:1"]] < 1
+    assert 10 <= dc.breakout[i["1:2"]] < 10.5
+    lo, hi = dc.breakout_ci[:, i["1:2"]]
+    assert lo <= dc.breakout[i["1:2"]] <= hi

@@ -112,6 +112,11 @@ class DriveComparison(GroupSettings):
     path_slope : ndarray
         Columns moved per row risen, from ``xc`` (NaN without it); the
         drive's ``a / b`` in the long run.
+    breakout, breakout_ci : ndarray, shape (n,), (2, n)
+        Mean over runs of the depth ``z / D`` of the last step that lifted
+        anything: where the object comes out into the open. A slanted object
+        digs a crater ahead of its rise and leaves the bed below the initial
+        surface; straight up it lifts dimers until about ``z = 0``.
     curves : list of (ndarray, ndarray)
         Per drive, the bins' mean depth ``z`` and the force per row risen
         there, over all its runs.
@@ -134,6 +139,9 @@ class DriveComparison(GroupSettings):
                 for d in groups]
         parts = [self._one(rs, i) for i, rs in enumerate(runs)]
         self.curves = [_per_row_curve(_rise_sums(rs, 2 * self.bin_width)) for rs in runs]
+        out = [self._breakout(groups[d], i) for i, d in enumerate(groups)]
+        self.breakout = np.array([b[0] for b in out])
+        self.breakout_ci = np.array([b[1] for b in out]).T
         for k, name in enumerate(("force", "force_ci", "exponent", "exponent_ci", "per_row",
                                   "per_row_ci")):
             vals = np.array([p[k] for p in parts])
@@ -167,6 +175,14 @@ class DriveComparison(GroupSettings):
         at, lam, whole = measure(None)
         ci = [percentile_interval(np.array([b[k] for b in boot]), self.ci) for k in range(3)]
         return at, ci[0], lam, ci[1], whole, ci[2]
+
+    def _breakout(self, runs, i):
+        last = np.array([r.z[np.flatnonzero(r.F > 0)[-1]] / r.D if np.any(r.F > 0) else np.nan
+                         for r in runs])
+        rng = np.random.default_rng(self.seed + i)
+        boot = [np.nanmean(last[rng.integers(len(last), size=len(last))])
+                for _ in range(self.n_boot)]
+        return np.nanmean(last), percentile_interval(np.array(boot), self.ci)
 
     @staticmethod
     def _slope(runs):

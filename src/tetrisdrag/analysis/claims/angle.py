@@ -23,8 +23,9 @@ class AngleThresholds:
 
 RULE = """
 one size and fill height driven along a:b (angle atan2(b, a) above the horizontal): <F>(z), the
-exponent lambda over the window, and the force per row of vertical progress (sum F / sum dy)
-relative to straight up, and the lifted cluster's reach ahead of and behind the object (columns
+exponent lambda over the window, the force per row of vertical progress (sum F / sum dy)
+relative to straight up, the depth z/D of the last step that lifts anything (where the object
+comes out into the open), and the lifted cluster's reach ahead of and behind the object (columns
 lifted in >= {pct:g} % of the steps, at z/D = {mid}), with 95 % bootstrap intervals over runs; a
 comparison, with a symmetry
 check: mirrored drives a:b and -a:b agree if the intervals of their force ratio at z/D = {at}
@@ -51,11 +52,13 @@ class AngleClaim(Claim):
 
     def decide(self, a, res, cfg):
         tol = self.thresholds.mirror_tolerance
+        out = a.get("breakout") or [None] * len(a["drives"])
         parts = [f"{d} ({fmt(num(ang), 0)} deg): lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, "
                  f"F per row {fmt(num(rel), 2)} x straight up"
-                 for d, ang, lam, ci, rel in zip(a["drives"], a["angle"], a["exponent"],
-                                                 np.array(a["exponent_ci"], dtype=object).T,
-                                                 a["relative_per_row"])]
+                 + (f", out in the open from z/D = {fmt(num(b), 1)}" if b is not None else "")
+                 for d, ang, lam, ci, rel, b in zip(a["drives"], a["angle"], a["exponent"],
+                                                    np.array(a["exponent_ci"], dtype=object).T,
+                                                    a["relative_per_row"], out)]
         cl = a.get("cluster")
         if cl:
             j = len(a["at_D"]) // 2
@@ -83,9 +86,9 @@ class AngleClaim(Claim):
             if spans:
                 detail += (f"; {', '.join(spans)} scale with the width (rows pushed around the "
                            f"periodic boundary)")
-        numbers = {k: a[k] for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
-                                     "per_row_ci", "relative_per_row", "path_slope", "mirror",
-                                     "D", "H0")}
+        numbers = {k: a.get(k) for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
+                                         "per_row_ci", "relative_per_row", "path_slope", "mirror",
+                                         "breakout", "breakout_ci", "D", "H0")}
         numbers["mirror_agree"] = agree
         numbers["width"] = wide
         if cl:

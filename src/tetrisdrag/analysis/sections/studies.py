@@ -168,7 +168,8 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     groups = runs_by_attr(dss, "drive", "0:1")
     dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
-                       "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
+                       "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
+                       "breakout", "breakout_ci"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
                curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
                cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
