@@ -196,10 +196,12 @@ class DriveComparison(GroupSettings):
         for (a, b), i in index.items():
             j = index.get((-a, b))
             if a > 0 and j is not None:
+                with np.errstate(divide="ignore", invalid="ignore"):  # 0 out in the open
+                    ratio = self.force[j] / self.force[i]
+                    ratio_ci = self.force_ci[:, j] / self.force[i]
                 out[self.drives[i]] = {
                     "mirror": self.drives[j],
-                    "force_ratio": self.force[j] / self.force[i],
-                    "force_ratio_ci": self.force_ci[:, j] / self.force[i],
+                    "force_ratio": ratio, "force_ratio_ci": ratio_ci,
                     "exponent_difference": float(self.exponent[j] - self.exponent[i]),
                 }
         return out

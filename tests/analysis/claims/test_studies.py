@@ -94,6 +94,7 @@ def test_angle_and_shape_are_comparisons(row):
     angle = {"D": 4, "H0": 200, "drives": ["0:1", "1:1", "-1:1"], "angle": [90.0, 45.0, 135.0],
              "exponent": [1.6, 1.7, 1.7], "exponent_ci": [[1.5, 1.6, 1.6], [1.7, 1.8, 1.8]],
              "per_row": [10.0, 12.0, 12.1], "per_row_ci": [[9, 11, 11], [11, 13, 13]],
+             "force": [[100.0, 120.0], [110.0, 125.0], [111.0, 124.0]],
              "relative_per_row": [1.0, 1.2, 1.21], "path_slope": [0.0, 1.0, -1.0],
              "mirror": {"1:1": {"mirror": "-1:1", "force_ratio": [1.0, 1.01],
                                 "force_ratio_ci": [[0.97, 0.98], [1.03, 1.04]],
@@ -121,6 +122,9 @@ def test_angle_and_shape_are_comparisons(row):
     assert row("angle", angle=angle).verdict == "comparison: mirrored drives agree"
     angle["mirror"]["1:1"]["force_ratio_ci"] = [[1.2, 1.2], [1.3, 1.3]]
     assert row("angle", angle=angle).verdict.endswith("mirrored drives differ (a symmetry is broken)")
+    # out in the open (no force at a depth) the ratio is not compared
+    angle["force"] = [[100.0, 120.0], [0.0, 0.0], [3.0, 0.0]]
+    assert row("angle", angle=angle).verdict == "comparison: mirrored drives agree"
     shape = {"D": 8, "H0": 400, "shapes": ["diamond", "disk", "plate"],
              "exponent": [1.9, 1.8, 1.62], "exponent_ci": [[1.85, 1.75, 1.55], [1.95, 1.85, 1.7]],
              "prefactor": [0.1, 0.1, 0.2], "distance": [0.3, 0.2, 0.02], "nearest": "plate",

@@ -29,7 +29,7 @@ comes out into the open), and the lifted cluster's reach ahead of and behind the
 lifted in >= {pct:g} % of the steps, at z/D = {mid}), with 95 % bootstrap intervals over runs; a
 comparison, with a symmetry
 check: mirrored drives a:b and -a:b agree if the intervals of their force ratio at z/D = {at}
-all reach into 1 +- {t.mirror_tolerance:g}; where runs at a second width W' exist, a drive whose
+all reach into 1 +- {t.mirror_tolerance:g} (at the depths where both lift something); where runs at a second width W' exist, a drive whose
 force per row at W over that at W' has its interval above 1 + {t.width_tolerance:g} scales with the
 width: it pushes rows around the periodic boundary (a finite-size artefact, not drag)
 """
@@ -68,10 +68,13 @@ class AngleClaim(Claim):
                           f"{fmt(num(reach[d][1]), 1)} D behind" if d in reach else "")
                      for p, d in zip(parts, a["drives"])]
         agree = []
+        force = {d: np.array([np.nan if v is None else v for v in f], float)
+                 for d, f in zip(a["drives"], a["force"])}
         for d, m in a["mirror"].items():
             lo, hi = (np.array([np.nan if v is None else v for v in side], float)
                       for side in m["force_ratio_ci"])
-            ok = np.isfinite(lo) & np.isfinite(hi)
+            # only where both drives lift something: out in the open a ratio says nothing
+            ok = np.isfinite(lo) & np.isfinite(hi) & (force[d] > 0) & (force[m["mirror"]] > 0)
             agree.append(bool(np.all((lo[ok] <= 1 + tol) & (hi[ok] >= 1 - tol))))
         detail = ("" if not agree else ": mirrored drives agree" if all(agree)
                   else ": mirrored drives differ (a symmetry is broken)")
