@@ -99,8 +99,12 @@ def test_angle_section_holds_the_cluster_shape_of_real_runs(tmp_path):
     assert profile.shape == (3, 3, len(cl["r_D"])) and np.isfinite(profile).any()
     assert set(out["curves"]) == set(out["drives"])
     json.dumps(plain(out))
+    # a run of the series without the interface (another sweep's) is left out of the shape
+    del dss[0]["interface_y"]
+    cl = studies.angle_study(dss, AnalysisConfig(n_boot=10, study_at_D=(4, 6, 8)))["cluster"]
+    assert sorted(cl["n_runs"]) == [1, 2, 2]
     # without the interface recorded there is no cluster, and the rest stays
-    for ds in dss:
+    for ds in dss[1:]:
         del ds["interface_y"]
     assert studies.angle_study(dss, AnalysisConfig(n_boot=10))["cluster"] is None
 

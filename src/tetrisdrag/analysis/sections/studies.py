@@ -195,8 +195,11 @@ def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dic
 
 
 def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
-    """The lifted cluster's shape per drive, where every run recorded its interface."""
-    if not all("interface_y" in r.extras for runs in groups.values() for r in runs):
+    """The lifted cluster's shape per drive, from the runs that recorded the interface
+    (another sweep's runs of the same parameters may be in the series without it)."""
+    groups = {d: kept for d, runs in groups.items()
+              if (kept := [r for r in runs if "interface_y" in r.extras])}
+    if not groups:
         return None
     cs = ClusterShape(**_grouped(cfg)).compute(groups)
     names = ("lead_extent", "trail_extent", "lead_slope", "trail_slope")
