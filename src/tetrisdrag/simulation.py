@@ -156,6 +156,12 @@ class Simulation:
     check : bool
         Verify the invariants of MODEL.md section 9 after settling and after
         every step; raise :class:`~tetrisdrag.invariants.InvariantViolation`.
+    ids : bool
+        Keep every dimer's persistent id (the default).  Without them the fast
+        engine relaxes on its bitmaps alone and is faster, but only the
+        records, :meth:`config_sha256`, ``h_s`` and the column tops can be read:
+        no :attr:`state`, no observers, no checkpoints (``tetrisdrag trace``
+        runs so).  The run itself is the same.
 
     Notes
     -----
@@ -165,11 +171,15 @@ class Simulation:
     :meth:`from_checkpoint` continues a saved run.
     """
 
-    def __init__(self, params: Params, engine: str = "fast", check: bool = False):
+    def __init__(self, params: Params, engine: str = "fast", check: bool = False,
+                 ids: bool = True):
+        if check and not ids:
+            raise ValueError("check=True reads the dimers' ids: it needs ids=True")
         params.warn_if_wrapping(stacklevel=3)
         self._setup(params, engine, check)
         self.rng = make_rng(params.seed)
-        self._engine = engine_class(engine)(params, self.rng)
+        extra = {} if ids or engine != "fast" else {"ids": False}
+        self._engine = engine_class(engine)(params, self.rng, **extra)
         self.settled: Settled | None = None
         self.records = StepRecords()
         self.finished = params.steps == 0
@@ -250,8 +260,7 @@ class Simulation:
         if self.settled is not None:
             return self.settled
         moves, sweeps = self._engine.settle()
-        self.settled = Settled(self._engine.h_s, len(self._engine.configuration()[0]),
-                               moves, sweeps)
+        self.settled = Settled(self._engine.h_s, self._engine.n, moves, sweeps)
         if self.check:
             self.check_invariants(uncapped=True)
         return self.settled
@@ -330,6 +339,8 @@ class Simulation:
 
     def attach(self, observer):
         """Call ``observer.update(sim, record)`` after every step; returns it."""
+        if not getattr(self._engine, "track", True):
+            raise ValueError("observers read the dimers' ids: make the Simulation with ids=True")
         self.observers.append(observer)
         if getattr(observer, "needs_lifted_positions", False):
             self._engine.record_lifted = True
@@ -346,6 +357,13 @@ class Simulation:
         return State(x, y, s, int(e.xc), int(e.yc), self.params.D, self.params.W,
                      self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
                      np.asarray(e.last_moved, dtype=np.int64), self.params.shape)
+
+    def config_sha256(self) -> str:
+        """MODEL.md section 10's ``config_sha256`` of the configuration now."""
+        if hasattr(self._engine, "config_sha256"):
+            return self._engine.config_sha256()
+        from .trace import config_sha256
+        return config_sha256(*self._engine.configuration())
 
     # Cheap reads for observers: each costs what it returns, not the lattice.
 

@@ -161,13 +161,14 @@ def checkpoint_hooks(args) -> list:
     return [SaveCheckpoint(args.checkpoint, args.checkpoint_at)]
 
 
-def start_run(args, defaults: dict):
-    """The Simulation of ``run``-like flags: resumed from ``--resume``, or new (not settled)."""
+def start_run(args, defaults: dict, ids: bool = True):
+    """The Simulation of ``run``-like flags: resumed from ``--resume``, or new (not settled);
+    ``ids=False``: without the dimers' ids (:class:`~tetrisdrag.simulation.Simulation`)."""
     from ..simulation import Simulation
     if args.resume:
         return Simulation.from_checkpoint(args.resume, check=args.check)
     params = params_from(given(args, PARAM_KEYS), defaults)
-    return Simulation(params, engine=args.engine or "fast", check=bool(args.check))
+    return Simulation(params, engine=args.engine or "fast", check=bool(args.check), ids=ids)
 
 
 def show_warning(message, category, filename, lineno, file=None, line=None):

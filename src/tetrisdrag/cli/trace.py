@@ -27,17 +27,17 @@ class _PrintSteps(Hook):
 
 def cmd_trace(args) -> int:
     check_checkpoint_args(args)
-    sim = start_run(args, {})
+    # A trace reads no dimer ids, unless a checkpoint or the checks need them.
+    ids = bool(args.checkpoint or args.check)
+    sim = start_run(args, {}, ids=ids)
     if not args.resume:
         s = sim.settle()
-        st = sim.state
         print(lines.settled_line(s.h_s, s.n_dimers, s.settle_moves, s.settle_sweeps,
-                                 lines.config_sha256(st.x, st.y, st.s)), flush=True)
+                                 sim.config_sha256()), flush=True)
     error = drive(sim, [_PrintSteps(), *checkpoint_hooks(args)])
     if error is not None:
         print(lines.error_line(error.k, str(error)), flush=True)
         print(f"tetrisdrag: LatticeOverflow: {error}", file=sys.stderr)
         return EXIT_OVERFLOW
-    st = sim.state
-    print(lines.final_line(lines.config_sha256(st.x, st.y, st.s), sim.k), flush=True)
+    print(lines.final_line(sim.config_sha256(), sim.k), flush=True)
     return 0

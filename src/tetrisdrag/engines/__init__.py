@@ -11,7 +11,7 @@ bit for bit on either:
     one step of section 7, the push chosen by the drive's rule
     (:func:`~tetrisdrag.model.push_vector`; raises
     :class:`~tetrisdrag.model.LatticeOverflow`);
-``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
+``n``, ``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
 ``last_moved``
     the state; ``(X, Y)`` is the drive's progress, the object's total
     displacement (``X`` not reduced mod ``W``);

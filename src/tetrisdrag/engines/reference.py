@@ -46,6 +46,10 @@ class ReferenceEngine:
         if deposit:
             self._deposit()
 
+    @property
+    def n(self) -> int:
+        return len(self.dimers)
+
     # -- geometry -----------------------------------------------------------
 
     def object_sites(self):

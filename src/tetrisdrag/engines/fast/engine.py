@@ -2,31 +2,48 @@
 
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 
 from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, object_edges, push_vector
 from . import kernels as K
 
+#: Bytes of configuration text hashed at a time (a large bed's is far larger).
+HASH_CHUNK = 1 << 20
+
 
 class FastEngine:
-    """Event-driven engine over flat arrays; same runs as the reference, bit for bit.
+    """Event-driven engine over bitmaps; same runs as the reference, bit for bit.
 
-    Memory: 4 bytes and a bit a site (``owner``, the candidates) and 36 bytes a
-    dimer (its record, its two ids, three per-step lists).
+    The moves, taggings and lifts read and write three bits a site (covered;
+    the lower site of a right- or left-leaning dimer) and the candidates' bit.
+    With ``ids`` (the default) the engine also keeps every dimer's persistent
+    identity, which observers, snapshots and checkpoints need; a run that only
+    reports its records and configuration (``tetrisdrag trace``) does without,
+    and then :meth:`configuration` lists the dimers by position and
+    ``last_cluster``, ``last_moved``, :meth:`positions` and :meth:`occupancy`
+    are not available.
 
-    Inside, dimers are numbered by their position after deposition (rows, then
-    columns), so that neighbours on the lattice are neighbours in memory: the
-    deposition's own order is shuffled within each row, which would spread a
-    step's work over memory in proportion to the width.  ``ext[i]`` is the
-    persistent id (deposition order, as in MODEL.md) of internal dimer ``i``;
-    everything this class returns speaks persistent ids.
+    Memory: about 1/2 byte a site (the bitmaps, the candidates) and 4 bytes a
+    dimer (the tagged cluster); with ``ids``, 4 bytes more a site (``owner``)
+    and 32 bytes more a dimer (its record, its two ids, two per-step lists).
+
+    With ``ids``, dimers are numbered inside by their position after
+    deposition (rows, then columns), so that neighbours on the lattice are
+    neighbours in memory: the deposition's own order is shuffled within each
+    row, which would spread a step's work over memory in proportion to the
+    width.  ``ext[i]`` is the persistent id (deposition order, as in MODEL.md)
+    of internal dimer ``i``; everything this class returns speaks persistent ids.
     """
 
     name = "fast"
 
-    def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True):
+    def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True,
+                 ids: bool = True):
         self.p = params
         self.rng = rng
+        self.track = ids
         W, H = params.W, params.H
         self.W, self.H = W, H
         self.xc, self.yc = params.xc, params.yc0
@@ -35,12 +52,15 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        self.owner = np.full(H * (W // 2), FREE, dtype=np.int32)
+        n_words = (H * (W // 2) + 63) // 64
+        self.bits = tuple(np.zeros(n_words, np.uint64) for _ in range(3))
+        # Untracked, the kernels get empty id arrays they never touch.
+        self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
         self.record_lifted = False  # keep lifted_positions(): costs a copy of the cluster
         self._lifted = np.zeros((0, 3), np.int32)
-        self.event = 0  # the last id handed to a tagging or a relaxation
+        self.event = 0  # the last id handed to a relaxation
         if deposit:
             self._deposit()
         else:
@@ -49,46 +69,59 @@ class FastEngine:
     def _place_object(self):
         W2 = self.W // 2
         x = (self.xc + self.obj_off[:, 0]) % self.W
-        y = self.yc + self.obj_off[:, 1]
-        self.owner[y * W2 + x // 2] = OBJECT
+        i = (self.yc + self.obj_off[:, 1]) * W2 + x // 2
+        occ = self.bits[0]
+        np.bitwise_or.at(occ, i // 64, np.uint64(1) << (i % 64).astype(np.uint64))
+        if self.track:
+            self.owner[i] = OBJECT
 
     def _deposit(self):
-        """MODEL.md section 5's deposition, numbered by position in the kernel."""
+        """MODEL.md section 5's deposition; with ids, numbered by position in the kernel."""
         W2 = self.W // 2
-        cap = (self.p.H0 + 1) * W2 // 2  # each covers 2 of the sites of rows <= H0
+        cap = (self.p.H0 + 1) * W2 // 2 if self.track else 0  # each covers 2 sites of rows <= H0
         # np.empty: pages the bed does not fill are never touched, so never resident.
         dim = np.empty(cap * K.N_FIELDS, np.int32)
         ext, int_of = np.empty(cap, np.int32), np.empty(cap, np.int32)
-        n = K.deposit(self.owner, self.W, self.p.H0, self.p.p_right, self.rng, dim, ext, int_of,
-                      np.empty(W2, np.int64), np.empty(W2, np.int8))
-        self._index(dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
+        n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, self.rng,
+                      np.empty(W2, np.int64), self.track, self.owner, dim, ext, int_of,
+                      np.empty(W2, np.int32))
+        self._index(n, dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
 
     def _records(self, x, y, s):
-        """The dimer records of ``x, y, s`` (by persistent id), numbered by position."""
+        """Take the dimers ``x, y, s`` (by persistent id), numbered by position."""
         n = len(x)
+        K.load_dimers(self.bits, x, y, s, self.W)
+        if not self.track:
+            return self._index(n, *(np.zeros(0, np.int32) for _ in range(3)))
         order = np.lexsort((x, y))
         int_of = np.empty(n, np.int32)
         int_of[order] = np.arange(n, dtype=np.int32)
         dim = np.full((n, K.N_FIELDS), -1, dtype=np.int32)
         dim[:, K.X], dim[:, K.Y], dim[:, K.S] = x[order], y[order], s[order]
         K.cover_all(self.owner, dim.reshape(-1), n, self.W)
-        self._index(dim.reshape(-1), order.astype(np.int32), int_of)
+        self._index(n, dim.reshape(-1), order.astype(np.int32), int_of)
 
-    def _index(self, flat, ext, int_of):
-        """Adopt the records ``flat`` (ids ``ext``, inverse ``int_of``); find the movable."""
-        n, H = len(ext), self.H
+    def _index(self, n, flat, ext, int_of):
+        """Adopt ``n`` dimers (records ``flat``, ids ``ext``, inverse ``int_of``);
+        find the movable."""
+        H, m = self.H, n if self.track else 0
+        self._n = n
         self.flat, self.ext, self.int_of = flat, ext, int_of
-        self.dim = flat.reshape(n, K.N_FIELDS)
+        self.dim = flat.reshape(m, K.N_FIELDS)
         NW, NS = K.words(self.W)
         self.cands = (np.zeros(H * NW, np.uint64), np.zeros(H * NS, np.uint64),
                       np.zeros((H + 63) // 64, np.uint64))
-        self.cluster = np.zeros(n, np.int32)
-        self.tagged = np.zeros(n, np.int32)  # where a step tags, until it is sure to stand
+        self.tagged = np.zeros(n, np.int32)  # the cluster's lower sites, while a step runs
+        self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0
-        self.moved = np.zeros(n, np.int32)
+        self.moved = np.zeros(m, np.int32)
         self.n_moved = 0
         self.buf = np.zeros(self.W // 2, np.int32)
-        K.add_movable(n, self.owner, self.flat, self.cands, self.W)
+        K.add_movable(self.bits, self.cands, self.W)
+
+    @property
+    def ids(self):
+        return self.owner, self.flat, self.moved
 
     def _next_event(self) -> int:
         self.event += 1
@@ -96,20 +129,23 @@ class FastEngine:
 
     @property
     def n(self) -> int:
-        return self.dim.shape[0]
+        return self._n
+
+    def _need_ids(self, what):
+        if not self.track:
+            raise RuntimeError(f"{what} needs the dimers' ids: make the engine with ids=True")
 
     # -- the engine interface ----------------------------------------------
 
     def settle(self):
         moves, sweeps = self.relax(None)
-        self.h_s = int(K.column_tops(self.flat, self.W).sum()) / self.W
+        self.h_s = int(K.column_tops(self.bits, self.W).sum()) / self.W
         return moves, sweeps
 
     def relax(self, max_sweeps):
         moves, sweeps, self.n_moved = K.relax(
-            self.owner, self.flat, self.cands, self.W, self.H,
-            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self._next_event(),
-            self.moved)
+            self.bits, self.cands, self.track, self.ids, self.W, self.H,
+            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self._next_event())
         return moves, sweeps
 
     def edges(self, v):
@@ -124,14 +160,14 @@ class FastEngine:
         z = self.h_s - (yc + self.obj_top)
         vx, vy = v = push_vector(*self.p.drive, self.X, self.Y)
         freed_off, new_off = self.edges(v)
-        n, top = K.tag(self.owner, self.flat, self.W, self.H, xc, yc, new_off,
-                       vx, vy, self._next_event(), self.tagged)
+        n, top = K.tag(self.bits, self.W, self.H, xc, yc, new_off, vx, vy, self.tagged)
         top = max(top, yc + self.obj_top + vy)
         if top >= self.H:
+            K.untag(self.bits, self.tagged, n)
             raise LatticeOverflow(k, self.H, top + 1)
-        self.cluster, self.tagged, self.n_cluster = self.tagged, self.cluster, n
-        K.lift(self.owner, self.flat, self.cands, self.W, self.H, xc, yc,
-               freed_off, new_off, vx, vy, self.cluster, n)
+        K.lift(self.bits, self.cands, self.track, self.ids, self.cluster, self.W, self.H,
+               xc, yc, freed_off, new_off, vx, vy, self.tagged, n)
+        self.n_cluster = n
         if self.record_lifted:
             self._lifted = self.dim[self.cluster[:n]][:, [K.X, K.Y, K.S]]
         self.xc, self.yc = (xc + vx) % self.W, yc + vy
@@ -141,6 +177,7 @@ class FastEngine:
 
     @property
     def last_cluster(self):
+        self._need_ids("last_cluster")
         return np.sort(self.ext[self.cluster[:self.n_cluster]])
 
     def lifted_positions(self):
@@ -150,19 +187,36 @@ class FastEngine:
 
     @property
     def last_moved(self):
+        self._need_ids("last_moved")
         return np.sort(self.ext[self.moved[:self.n_moved]])
 
     def configuration(self):
+        """``x, y, s`` by persistent id (with ids), else by row, then column."""
+        if not self.track:
+            return K.lower_sites(self.bits, self.W, self.n)
         out = tuple(np.empty(self.n, np.int32) for _ in range(3))
         for a, field in zip(out, (K.X, K.Y, K.S)):
             a[self.ext] = self.dim[:, field]
         return out
 
+    def config_sha256(self) -> str:
+        """MODEL.md section 10's ``config_sha256``, written from the bitmaps in
+        ``(y, x)`` order (no sort), :data:`HASH_CHUNK` bytes at a time."""
+        h = hashlib.sha256()
+        buf = np.empty(HASH_CHUNK, np.uint8)
+        w = 0
+        while w < len(self.bits[1]):
+            w, nbytes = K.config_text_bits(self.bits, self.W, w, buf)
+            h.update(buf[:nbytes])
+        return h.hexdigest()
+
     def positions(self, ids):
+        self._need_ids("positions")
         rec = self.dim[self.int_of[ids]]
         return rec[:, K.X], rec[:, K.Y], rec[:, K.S]
 
     def occupancy(self, window=None):
+        self._need_ids("occupancy")
         W, H = self.W, self.H
         x0, x1, y0, y1 = (0, W, 0, H) if window is None else window
         ys = np.arange(y0, y1)[:, None]
@@ -174,14 +228,18 @@ class FastEngine:
         return grid
 
     def column_tops(self, cols, start):
-        return K.column_tops_from(self.owner, self.W, np.asarray(cols, np.int64),
+        return K.column_tops_from(self.bits, self.W, np.asarray(cols, np.int64),
                                   np.asarray(start, np.int64))
 
     def load(self, x, y, s, xc, yc, X, Y, h_s, last_cluster=(), last_moved=()):
         self.xc, self.yc, self.X, self.Y, self.h_s = int(xc), int(yc), int(X), int(Y), float(h_s)
         self.owner[:] = FREE
+        for b in self.bits:
+            b[:] = 0
         self._place_object()
         self._records(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
+        if not self.track:
+            return
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
         self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]
         self.moved[:self.n_moved] = self.int_of[np.asarray(last_moved, dtype=np.int64)]

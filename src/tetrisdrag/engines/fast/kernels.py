@@ -1,16 +1,21 @@
 """Numba kernels of the fast engine: flat arrays and scalars in, nothing else.
 
-Layout (shared by every kernel):
+Layout (shared by every kernel).  Sites are numbered ``y * W2 + (x >> 1)``
+with ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``).
 
-- ``owner``: int32 over the lattice's sites, ``y * W2 + (x >> 1)`` with
-  ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``):
-  ``FREE``, ``OBJECT``, or for a dimer ``d`` covering the site
-  ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`).  Which site of which
-  leaning a site is, is then known without reading the dimer's record.
-- ``dim``: one int32 record of ``N_FIELDS`` fields per dimer, flat: field ``F``
-  of dimer ``d`` is ``dim[d * N_FIELDS + F]``: its lower site, its leaning, and
-  the last event (a step's tagging, a relaxation's move) that touched it.
-  Four records share a cache line.
+- ``bits = (occ, rgt, lft)``: three bitmaps over the sites, flat (site ``i``
+  is bit ``i & 63`` of word ``i >> 6``): covered (by a dimer or the object),
+  the lower site of a right-leaning dimer, of a left-leaning one.  They
+  alone decide every move, every tagging and every lift, so the hot loops
+  work on 3 bits a site, which stay in cache where a word a site does not.
+- the dimers' identities, kept only when ``track`` is set (observers,
+  snapshots and checkpoints speak persistent ids; a trace does not):
+  ``owner``, int32 per site: ``FREE``, ``OBJECT``, or for a dimer ``d``
+  covering it ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`); ``dim``, one
+  int32 record of ``N_FIELDS`` fields per dimer, flat (field ``F`` of ``d`` is
+  ``dim[d * N_FIELDS + F]``): its lower site, its leaning, and the last
+  relaxation that moved it; ``moved``, the dimers moved by the last
+  relaxation.  ``ids = (owner, dim, moved)``; untracked runs pass empty ones.
 - the candidates, ``cands = (cand, csum, rowbits)``: a superset of the
   movable dimers, as one bit per site at each candidate's lower site
   (``cand``: ``NW = ceil(W2 / 64)`` words a row), a summary bit per non-zero
@@ -38,8 +43,8 @@ ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
 NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3
 
 # Fields of a dimer's record: lower site (X, Y), leaning S; EVENT, the id of
-# the last tagging or relaxation that touched it (ids are never reused, so
-# one field marks both what a step tagged and what a relaxation moved).
+# the last relaxation that moved it (ids are never reused, so the moved list
+# needs no clearing).
 X, Y, S, EVENT = range(4)
 N_FIELDS = 4
 
@@ -64,22 +69,84 @@ def site(x, y, W, W2):
 
 
 @nogc
-def is_free(owner, x, y, W, W2):
-    """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
-    return y >= 0 and owner[site(x, y, W, W2)] == FREE
+def has(bits, i):
+    """Bit ``i`` of the bitmap ``bits``."""
+    return bits[i >> 6] & (U1 << np.uint64(i & 63)) != 0
 
 
 @nogc
-def first_move(owner, x, y, s, W, W2):
+def put(bits, i):
+    bits[i >> 6] |= U1 << np.uint64(i & 63)
+
+
+@nogc
+def drop(bits, i):
+    bits[i >> 6] &= ~(U1 << np.uint64(i & 63))
+
+
+@nogc
+def lean(bits, i):
+    """The leaning of the dimer whose lower site is site ``i``; 0 if none."""
+    if has(bits[1], i):
+        return 1
+    if has(bits[2], i):
+        return -1
+    return 0
+
+
+@nogc
+def is_free(occ, x, y, W, W2):
+    """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
+    return y >= 0 and not has(occ, site(x, y, W, W2))
+
+
+@nogc
+def first_move(occ, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
-    diag = is_free(owner, x + s, y - 1, W, W2)  # needed by drop and by slide across
-    if diag and is_free(owner, x, y - 2, W, W2):
+    diag = is_free(occ, x + s, y - 1, W, W2)  # needed by drop and by slide across
+    if diag and is_free(occ, x, y - 2, W, W2):
         return DROP
-    if is_free(owner, x - s, y - 1, W, W2):
+    if is_free(occ, x - s, y - 1, W, W2):
         return ALONG
-    if diag and is_free(owner, x + 2 * s, y, W, W2):
+    if diag and is_free(occ, x + 2 * s, y, W, W2):
         return ACROSS
     return NO_MOVE
+
+
+@nogc
+def dimer_at(bits, x, y, W, W2):
+    """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
+    if none does (a free site or the object's)."""
+    x = wrap(x, W)
+    i = site(x, y, W, W2)
+    if not has(bits[0], i):
+        return x, y, 0
+    s = lean(bits, i)
+    if s != 0:
+        return x, y, s
+    if y > 0:  # the upper site of the dimer leaning onto it, if any (else the object)
+        if has(bits[1], site(x - 1, y - 1, W, W2)):
+            return wrap(x - 1, W), y - 1, 1
+        if has(bits[2], site(x + 1, y - 1, W, W2)):
+            return wrap(x + 1, W), y - 1, -1
+    return x, y, 0
+
+
+@nogc
+def place(x, y, s, bits, W, W2):
+    """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
+    lo = site(x, y, W, W2)
+    put(bits[0], lo)
+    put(bits[0], site(x + s, y + 1, W, W2))
+    put(bits[1] if s > 0 else bits[2], lo)
+
+
+@nogc
+def remove(x, y, s, bits, W, W2):
+    lo = site(x, y, W, W2)
+    drop(bits[0], lo)
+    drop(bits[0], site(x + s, y + 1, W, W2))
+    drop(bits[1] if s > 0 else bits[2], lo)
 
 
 @nogc
@@ -89,8 +156,10 @@ def cover(d, upper, s):
 
 
 @nogc
-def move_of(owner, dim, d, W, W2):
-    return first_move(owner, dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], W, W2)
+def set_ids(x, y, s, d, owner, W, W2):
+    """Write dimer ``d`` on its sites in ``owner``, or free them if ``d`` is FREE."""
+    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
+    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
 
 
 # -- random numbers (MODEL.md section 4) --------------------------------------
@@ -145,9 +214,10 @@ def remove_candidate(xi, y, cands, NW, NS):
 
 
 @nogc
-def take_row(y, cands, NW, NS, owner, W, W2, buf):
+def take_row(y, cands, NW, NS, bits, W, W2, buf):
     """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
-    ``d << 2 | first move``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
+    ``xi << 3 | (s > 0) << 2 | first move``, by ascending ``x`` (MODEL.md's
+    ``M``); return how many."""
     cand, csum, rowbits = cands
     rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
     m = 0
@@ -162,50 +232,47 @@ def take_row(y, cands, NW, NS, owner, W, W2, buf):
             while cw != 0:
                 xi = w * 64 + np.int64(trailing_zeros(cw))
                 cw &= cw - U1
-                o = owner[np.uintp(y * W2 + xi)]
-                s = 1 if o & 1 else -1
-                code = first_move(owner, 2 * xi + (y & 1), y, s, W, W2)
+                right = has(bits[1], np.uintp(y * W2 + xi))
+                code = first_move(bits[0], 2 * xi + (y & 1), y, 1 if right else -1, W, W2)
                 if code != NO_MOVE:
-                    buf[m] = (o >> 2) << 2 | code
+                    buf[m] = xi << 3 | (4 if right else 0) | code
                     m += 1
     return m
 
 
 @nogc
-def add_if_movable(xi, y, s, owner, cands, W, W2, NW, NS):
+def add_if_movable(xi, y, s, occ, cands, W, W2, NW, NS):
     """Add the dimer at lower site ``(xi, y)`` if it can move now; if it cannot,
     only a site it needs becoming free (or its own move) can change that, and
     either adds it again."""
     if not is_candidate(xi, y, cands[0], NW) and \
-            first_move(owner, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+            first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
         add_candidate(xi, y, cands, NW, NS)
 
 
 @inline_once
-def _wake(x, y, need_s, owner, cands, W, W2, NW, NS, H):
+def _wake(x, y, need_s, bits, cands, W, W2, NW, NS, H):
     """Add the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
     unless that is 0), should it be able to move now."""
     if y < H:
         x = wrap(x, W)
-        o = owner[site(x, y, W, W2)]
-        if o >= 0 and o & 2 == 0:  # a dimer's lower site
-            s = 1 if o & 1 else -1
-            if need_s == 0 or s == need_s:
-                add_if_movable(x >> 1, y, s, owner, cands, W, W2, NW, NS)
+        s = lean(bits, site(x, y, W, W2))
+        if s != 0 and (need_s == 0 or s == need_s):
+            add_if_movable(x >> 1, y, s, bits[0], cands, W, W2, NW, NS)
 
 
-def _freed(a, b, owner, cands, W, W2, NW, NS, H):
+def _freed(a, b, bits, cands, W, W2, NW, NS, H):
     """Site ``(a, b)`` became free: every dimer that needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
     ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.
     """
-    _wake(a, b + 2, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a - 1, b + 1, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a + 1, b + 1, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a - 2, b, 1, owner, cands, W, W2, NW, NS, H)
-    _wake(a + 2, b, -1, owner, cands, W, W2, NW, NS, H)
+    _wake(a, b + 2, 0, bits, cands, W, W2, NW, NS, H)
+    _wake(a - 1, b + 1, 0, bits, cands, W, W2, NW, NS, H)
+    _wake(a + 1, b + 1, 0, bits, cands, W, W2, NW, NS, H)
+    _wake(a - 2, b, 1, bits, cands, W, W2, NW, NS, H)
+    _wake(a + 2, b, -1, bits, cands, W, W2, NW, NS, H)
 
 
 freed = nogc(_freed)
@@ -213,14 +280,18 @@ freed_inline = inline_once(_freed)  # for apply_move, the hot path
 
 
 @nogc
-def add_movable(n, owner, dim, cands, W):
-    """Add every movable dimer of ``0..n-1``."""
+def add_movable(bits, cands, W):
+    """Add every movable dimer."""
     W2 = W // 2
     NW, NS = words(W)
-    for d in range(n):
-        y = dim[d * N_FIELDS + Y]
-        add_if_movable(dim[d * N_FIELDS + X] >> 1, y, dim[d * N_FIELDS + S], owner, cands,
-                       W, W2, NW, NS)
+    occ, rgt, lft = bits
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            add_if_movable(i - y * W2, y, 1 if has(rgt, i) else -1, occ, cands, W, W2, NW, NS)
 
 
 @nogc
@@ -241,78 +312,89 @@ def next_row(rowbits, y, H):
 # -- deposition (MODEL.md section 5) --------------------------------------------
 
 @nogc
-def deposit(owner, W, H0, p_right, rng, dim, ext, int_of, row, row_s):
+def deposit(bits, W, H0, p_right, rng, row, track, owner, dim, ext, int_of, pid):
     """Fill rows ``0..H0-1``; return the number of dimers placed.
 
-    Dimers are numbered internally by position (rows, then columns), so that
-    neighbours on the lattice are neighbours in memory: the deposition's own
-    order is shuffled within each row.  ``ext[i]`` is the persistent id
-    (deposition order) of internal dimer ``i``, ``int_of`` the inverse.  While
-    its row is walked, a dimer's sites hold ``-3 - persistent id``; ``row`` and
-    ``row_s`` (``W2`` entries each) are scratch.
+    ``row`` (``W2`` entries) is scratch.  With ``track``, the dimers are
+    numbered internally by position (rows, then columns), so that neighbours
+    on the lattice are neighbours in memory (the deposition's own order is
+    shuffled within each row): ``ext[i]`` is the persistent id (deposition
+    order) of internal dimer ``i``, ``int_of`` the inverse, ``dim`` their
+    records and ``owner`` their sites; ``pid`` (``W2`` entries) is scratch.
     """
     W2 = W // 2
     n = 0
+    c = 0
     for y in range(H0):
         for i in range(W2):
             row[i] = (y & 1) + 2 * i
         shuffle(row, W2, rng)
-        first = n
         for i in range(W2):
             x = row[i]
-            if owner[y * W2 + (x >> 1)] != FREE:
+            if has(bits[0], site(x, y, W, W2)):
                 continue
             s = 1 if rng.random() < p_right else -1
-            up = site(x + s, y + 1, W, W2)
-            if owner[up] == FREE:
-                owner[y * W2 + (x >> 1)] = -3 - n
-                owner[up] = -3 - n
-                row_s[n - first] = s
+            if not has(bits[0], site(x + s, y + 1, W, W2)):
+                place(x, y, s, bits, W, W2)
+                if track:
+                    pid[x >> 1] = n
                 n += 1
-        i = first
-        for xi in range(W2):  # the row's new dimers, by ascending x
-            o = owner[y * W2 + xi]
-            if o <= -3:
-                p = -3 - o
-                s = row_s[p - first]
-                x = 2 * xi + (y & 1)
-                owner[y * W2 + xi] = cover(i, 0, s)
-                owner[site(x + s, y + 1, W, W2)] = cover(i, 1, s)
-                dim[i * N_FIELDS + X] = x
-                dim[i * N_FIELDS + Y] = y
-                dim[i * N_FIELDS + S] = s
-                dim[i * N_FIELDS + EVENT] = -1
-                ext[i] = p
-                int_of[p] = i
-                i += 1
+        if track:  # the row's new dimers (the only lower sites on it yet), by ascending x
+            for xi in range(W2):
+                s = lean(bits, np.uintp(y * W2 + xi))
+                if s != 0:
+                    x = 2 * xi + (y & 1)
+                    set_ids(x, y, s, c, owner, W, W2)
+                    dim[c * N_FIELDS + X] = x
+                    dim[c * N_FIELDS + Y] = y
+                    dim[c * N_FIELDS + S] = s
+                    dim[c * N_FIELDS + EVENT] = -1
+                    ext[c] = pid[xi]
+                    int_of[pid[xi]] = c
+                    c += 1
     return n
 
 
 @nogc
+def load_dimers(bits, x, y, s, W):
+    """Cover the sites of the dimers ``x, y, s`` in ``bits``."""
+    W2 = W // 2
+    for d in range(x.shape[0]):
+        place(x[d], y[d], s[d], bits, W, W2)
+
+
+@nogc
 def cover_all(owner, dim, n, W):
-    """Cover the sites of dimers ``0..n-1`` (records already filled)."""
+    """Write dimers ``0..n-1`` (records already filled) on their sites in ``owner``."""
     W2 = W // 2
     for d in range(n):
-        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
-                   owner, W, W2)
+        set_ids(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
+                owner, W, W2)
 
 
 @kernel
-def column_tops(dim, W):
+def column_tops(bits, W):
     """Per column, 1 + the highest row covered by a dimer (0 if none)."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
     top = np.zeros(W, np.int64)
-    for d in range(dim.shape[0] // N_FIELDS):
-        x, y = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y]
-        if y + 1 > top[x]:
-            top[x] = y + 1
-        xu = wrap(x + dim[d * N_FIELDS + S], W)
-        if y + 2 > top[xu]:
-            top[xu] = y + 2
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            x = 2 * (i - y * W2) + (y & 1)
+            if y + 1 > top[x]:
+                top[x] = y + 1
+            xu = wrap(x + (1 if has(rgt, i) else -1), W)
+            if y + 2 > top[xu]:
+                top[xu] = y + 2
     return top
 
 
 @kernel
-def column_tops_from(owner, W, cols, start):
+def column_tops_from(bits, W, cols, start):
     """Per column in ``cols``: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
     W2 = W // 2
     out = np.zeros(cols.shape[0], np.int64)
@@ -321,50 +403,74 @@ def column_tops_from(owner, W, cols, start):
         y = start[i]
         if (x + y) & 1:
             y -= 1
-        while y >= 0 and owner[y * W2 + (x >> 1)] < 0:
+        while y >= 0 and dimer_at(bits, x, y, W, W2)[2] == 0:
             y -= 2
         out[i] = y + 1 if y >= 0 else 0
     return out
 
 
+@kernel
+def lower_sites(bits, W, n):
+    """``x, y, s`` of every dimer, by row, then column."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    x, y, s = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.int32)
+    d = 0
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y[d] = i // W2
+            x[d] = 2 * (i - y[d] * W2) + (y[d] & 1)
+            s[d] = 1 if has(rgt, i) else -1
+            d += 1
+    return x, y, s
+
+
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
-@nogc
-def _set_dimer(x, y, s, d, owner, W, W2):
-    """Cover dimer ``d``'s sites, or free them if ``d`` is FREE."""
-    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
-    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
-
-
 @inline_once
-def apply_move(d, code, owner, dim, cands, W, W2, NW, NS, H):
-    """Move dimer ``d`` by its first allowed move ``code``."""
-    x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
-    if is_candidate(x >> 1, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
-        remove_candidate(x >> 1, y, cands, NW, NS)
-    _set_dimer(x, y, s, FREE, owner, W, W2)
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS, H):
+    """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
+    return the number of dimers in ``moved``."""
+    x = 2 * xi + (y & 1)
+    if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
+        remove_candidate(xi, y, cands, NW, NS)
+    remove(x, y, s, bits, W, W2)
     if code == DROP:
         nx, ny = x, y - 2
     elif code == ALONG:
         nx, ny = wrap(x - s, W), y - 1
     else:
         nx, ny = wrap(x + s, W), y - 1
-    dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
-    _set_dimer(nx, ny, s, d, owner, W, W2)
+    place(nx, ny, s, bits, W, W2)
+    if track:
+        owner, dim, moved = ids
+        d = owner[site(x, y, W, W2)] >> 2
+        set_ids(x, y, s, FREE, owner, W, W2)
+        dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
+        set_ids(nx, ny, s, d, owner, W, W2)
+        if dim[d * N_FIELDS + EVENT] != event:
+            dim[d * N_FIELDS + EVENT] = event
+            moved[n_moved] = d
+            n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.  A loop, so that numba inlines one copy of freed.
     for j in range(1 if code == ALONG else 2):
-        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, owner, cands, W, W2,
+        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, bits, cands, W, W2,
                      NW, NS, H)
-    add_if_movable(nx >> 1, ny, s, owner, cands, W, W2, NW, NS)
+    add_if_movable(nx >> 1, ny, s, bits[0], cands, W, W2, NW, NS)
+    return n_moved
 
 
 @nogc
-def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
+def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
     """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
-    Returns ``(moves, sweeps, n_moved)``; ``moved[:n_moved]`` lists the dimers
-    moved at least once, each once (their EVENT field is set to ``event``).
+    Returns ``(moves, sweeps, n_moved)``; with ``track``, ``moved[:n_moved]``
+    lists the dimers moved at least once, each once (their EVENT field set to
+    ``event``).
     """
     W2 = W // 2
     NW, NS = words(W)
@@ -376,19 +482,19 @@ def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
         applied = 0
         y = next_row(rowbits, 0, H)
         while y >= 0:
-            m = take_row(y, cands, NW, NS, owner, W, W2, buf)
+            m = take_row(y, cands, NW, NS, bits, W, W2, buf)
             shuffle(buf, m, rng)
             for i in range(m):
-                d = buf[i] >> 2
-                # Until the row's first move, nothing has changed since take_row.
-                code = buf[i] & 3 if i == 0 else move_of(owner, dim, d, W, W2)
+                xi = buf[i] >> 3
+                s = 1 if buf[i] & 4 else -1
+                # Until the row's first move, nothing has changed since take_row; a
+                # move lands below the row, so each entry's dimer is still there.
+                code = buf[i] & 3 if i == 0 else first_move(bits[0], 2 * xi + (y & 1), y, s,
+                                                            W, W2)
                 if code != NO_MOVE:
-                    apply_move(d, code, owner, dim, cands, W, W2, NW, NS, H)
+                    n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
+                                         n_moved, W, W2, NW, NS, H)
                     applied += 1
-                    if dim[d * N_FIELDS + EVENT] != event:
-                        dim[d * N_FIELDS + EVENT] = event
-                        moved[n_moved] = d
-                        n_moved += 1
             y = next_row(rowbits, y + 1, H)
         if applied == 0:
             break
@@ -400,79 +506,124 @@ def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
 # -- one step (MODEL.md section 7) ------------------------------------------------
 
 @nogc
-def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, event, cluster):
+def _lower_of(e, W2):
+    """``(x, y, s)`` of a cluster entry (a lower site ``i``: ``i`` if leaning
+    right, ``~i`` if left)."""
+    s = 1 if e >= 0 else -1
+    i = e if e >= 0 else ~e
+    y = i // W2
+    return 2 * (i - y * W2) + (y & 1), y, s
+
+
+@nogc
+def _tag_site(x, y, bits, W, W2, cluster, n):
+    """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
+
+    A tagged dimer's leaning bit is cleared (its sites stay covered), so that
+    its sites no longer name it: that is its mark.
+    """
+    x0, y0, s = dimer_at(bits, x, y, W, W2)
+    if s == 0:
+        return n
+    lo = site(x0, y0, W, W2)
+    drop(bits[1] if s > 0 else bits[2], lo)
+    cluster[n] = np.int32(lo) if s > 0 else ~np.int32(lo)
+    return n + 1
+
+
+@nogc
+def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
     """Tag the lifted cluster into ``cluster``; return its size and its top.
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
-    follows ``site + push`` from every tagged dimer (its EVENT field set to
-    ``event``).  The top is the highest row a lifted dimer would reach.
+    follows ``site + push`` from every tagged dimer.  The top is the highest
+    row a lifted dimer would reach.  The tagged dimers' leaning bits are
+    cleared: :func:`lift` moves them, :func:`untag` puts them back.
     """
     W2 = W // 2
     n = 0
     for i in range(new_off.shape[0]):
         y = yc + new_off[i, 1]
         if y < H:
-            o = owner[site(xc + new_off[i, 0], y, W, W2)] >> 2
-            if o >= 0 and dim[o * N_FIELDS + EVENT] != event:
-                dim[o * N_FIELDS + EVENT] = event
-                cluster[n] = o
-                n += 1
+            n = _tag_site(xc + new_off[i, 0], y, bits, W, W2, cluster, n)
     head = 0
     top = -1
     while head < n:
-        d = cluster[head]
+        x, y, s = _lower_of(cluster[head], W2)
         head += 1
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
         if y + 1 + push_y > top:
             top = y + 1 + push_y
         for k in range(2):
             ty = y + k + push_y
             if ty < H:
-                o = owner[site(x + k * s + push_x, ty, W, W2)] >> 2
-                if o >= 0 and dim[o * N_FIELDS + EVENT] != event:
-                    dim[o * N_FIELDS + EVENT] = event
-                    cluster[n] = o
-                    n += 1
+                n = _tag_site(x + k * s + push_x, ty, bits, W, W2, cluster, n)
     return n, top
 
 
 @nogc
-def lift(owner, dim, cands, W, H, xc, yc, freed_off, new_off, push_x, push_y, cluster, n):
+def untag(bits, cluster, n):
+    """Undo :func:`tag` (a refused step changes nothing)."""
+    for i in range(n):
+        e = cluster[i]
+        if e >= 0:
+            put(bits[1], np.uintp(e))
+        else:
+            put(bits[2], np.uintp(~e))
+
+
+@nogc
+def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x, push_y,
+         cluster, n):
     """Move the object and the tagged cluster by the push vector, all at once.
 
     The object is kept as its edges: ``freed_off`` (``O \\ (O + push)``) and
-    ``new_off`` (``(O + push) \\ O``), offsets from the old centre.
+    ``new_off`` (``(O + push) \\ O``), offsets from the old centre.  With
+    ``track``, ``lifted[:n]`` gets the lifted dimers' ids.
     """
     W2 = W // 2
     NW, NS = words(W)
+    owner, dim = ids[0], ids[1]
     for i in range(n):  # their rows change: leave the candidates first
-        d = cluster[i]
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
+        x, y, s = _lower_of(cluster[i], W2)
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
-        _set_dimer(x, y, s, FREE, owner, W, W2)
+        drop(bits[0], site(x, y, W, W2))
+        drop(bits[0], site(x + s, y + 1, W, W2))
+        if track:
+            lifted[i] = owner[site(x, y, W, W2)] >> 2
+            set_ids(x, y, s, FREE, owner, W, W2)
     for i in range(freed_off.shape[0]):
-        owner[site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)] = FREE
+        fs = site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)
+        drop(bits[0], fs)
+        if track:
+            owner[fs] = FREE
     for i in range(n):
-        d = cluster[i]
-        dim[d * N_FIELDS + X] = wrap(dim[d * N_FIELDS + X] + push_x, W)
-        dim[d * N_FIELDS + Y] += push_y
-        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d, owner, W, W2)
+        x, y, s = _lower_of(cluster[i], W2)
+        x, y = wrap(x + push_x, W), y + push_y
+        place(x, y, s, bits, W, W2)
+        lo = np.int32(site(x, y, W, W2))
+        cluster[i] = lo if s > 0 else ~lo
+        if track:
+            d = lifted[i]
+            dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = x, y
+            set_ids(x, y, s, d, owner, W, W2)
     for i in range(new_off.shape[0]):
-        owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
+        ns = site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)
+        put(bits[0], ns)
+        if track:
+            owner[ns] = OBJECT
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
-        d = cluster[i]
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
-        add_if_movable(x >> 1, y, s, owner, cands, W, W2, NW, NS)
+        x, y, s = _lower_of(cluster[i], W2)
+        add_if_movable(x >> 1, y, s, bits[0], cands, W, W2, NW, NS)
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
-            if owner[site(fx, fy, W, W2)] == FREE:
-                freed(fx, fy, owner, cands, W, W2, NW, NS, H)
+            if not has(bits[0], site(fx, fy, W, W2)):
+                freed(fx, fy, bits, cands, W, W2, NW, NS, H)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
-        if owner[site(x, y, W, W2)] == FREE:
-            freed(x, y, owner, cands, W, W2, NW, NS, H)
+        if not has(bits[0], site(x, y, W, W2)):
+            freed(x, y, bits, cands, W, W2, NW, NS, H)
 
 
 # -- the configuration's text (MODEL.md section 10) ---------------------------------
@@ -541,3 +692,30 @@ def config_text(x, y, s, order, start, buf):
         at += 1
         i += 1
     return i, at
+
+
+@nogc
+def config_text_bits(bits, W, start, buf):
+    """Write the lines ``"{x} {y} {s}\\n"`` of the dimers whose lower sites are in
+    words ``start, start + 1, ...`` of the leaning bitmaps into ``buf``, in
+    ``(y, x)`` order (site order is that order), while they surely fit; return
+    ``(next word, bytes written)``."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    at = 0
+    w = start
+    while w < rgt.shape[0] and at + 64 * MAX_LINE <= buf.shape[0]:
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            at = _write_int(buf, at, 2 * (i - y * W2) + (y & 1))
+            buf[at] = 32
+            at = _write_int(buf, at + 1, y)
+            buf[at] = 32
+            at = _write_int(buf, at + 1, 1 if has(rgt, i) else -1)
+            buf[at] = 10
+            at += 1
+        w += 1
+    return w, at
