@@ -31,6 +31,7 @@ from tetrisdrag.engines import engine_class
 from tetrisdrag.engines.fast import kernels as K
 from tetrisdrag.model import FREE, OBJECT, SHAPES, LatticeOverflow, Params, WrapWarning, \
     default_H
+from tetrisdrag.trace import config_sha256
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import naive  # noqa: E402  (tests/naive.py)
@@ -199,6 +200,74 @@ def test_engines_agree_step_by_step(p):
 @example(Params(W=40, H0=20, D=5, seed=3, shape="disk", drive=(3, 10)))    # disk != diamond
 def test_engines_agree_on_shapes_and_drives(p):
     lockstep(p)
+
+
+def untracked_lockstep(p: Params) -> int:
+    """The fast engine without ids (``tetrisdrag trace``'s) against the reference:
+    after settling and after every step the same records, the same dimers (by
+    row, then column), the same hash and the same generator state; a refused
+    step changes nothing.  Returns the number of steps made."""
+    fast = engine_class("fast")(p, np.random.default_rng(p.seed), ids=False)
+    ref = engine_class("reference")(p, np.random.default_rng(p.seed))
+
+    def same_bed(where):
+        x, y, s = (np.asarray(a, dtype=np.int64) for a in ref.configuration())
+        order = np.lexsort((x, y))
+        got = [np.asarray(a, dtype=np.int64) for a in fast.configuration()]
+        for name, a, b in zip("xys", got, (x[order], y[order], s[order])):
+            assert np.array_equal(a, b), f"{where}: {name} differs"
+        assert fast.n == ref.n == len(x)
+        assert fast.config_sha256() == config_sha256(x, y, s), f"{where}: hash"
+        assert fast.rng.bit_generator.state == ref.rng.bit_generator.state, f"{where}: rng"
+        assert (fast.xc, fast.yc, fast.X, fast.Y) == (ref.xc, ref.yc, ref.X, ref.Y), where
+
+    assert tuple(map(int, fast.settle())) == tuple(map(int, ref.settle()))
+    assert fast.h_s == ref.h_s
+    same_bed("after settling")
+    k = 0
+    while p.steps is None or k < p.steps:
+        out = []
+        for e in (fast, ref):
+            try:
+                out.append(e.step(k, p.max_sweeps))
+            except LatticeOverflow as exc:
+                out.append(("overflow", exc.k, exc.needed_H))
+        assert out[0] == out[1], f"step {k}: fast {out[0]} vs reference {out[1]}"
+        same_bed(f"after step {k}")
+        if out[0][0] == "overflow" or out[0][-1]:
+            break
+        k += 1
+    return k
+
+
+@settings(max_examples=600, deadline=None, derandomize=False, print_blob=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(small_params())
+@example(Params(W=16, H0=8, D=1, H=12, seed=1))                        # overflow at step 1
+@example(Params(W=8, H0=4, D=1, H=8, seed=2**32, p_right=0.0))         # smallest everything
+def test_engine_without_ids_agrees(p):
+    untracked_lockstep(p)
+
+
+@settings(max_examples=300, deadline=None, derandomize=False, print_blob=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(v2_params())
+@example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30))   # wraps around W
+@example(Params(W=32, H0=20, D=2, H=26, seed=1, drive=(1, 1)))             # overflows
+def test_engine_without_ids_agrees_on_shapes_and_drives(p):
+    untracked_lockstep(p)
+
+
+def test_engine_without_ids_refuses_id_reads():
+    """What needs ids says so, rather than answering in another numbering."""
+    p = Params(W=32, H0=20, D=2, seed=1)
+    e = engine_class("fast")(p, np.random.default_rng(1), ids=False)
+    e.settle()
+    e.step(0)
+    for read in (lambda: e.last_cluster, lambda: e.last_moved, lambda: e.occupancy(),
+                 lambda: e.positions(np.arange(3))):
+        with pytest.raises(RuntimeError, match="ids=True"):
+            read()
 
 
 def test_lockstep_sees_the_drive():

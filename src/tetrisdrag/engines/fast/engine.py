@@ -111,7 +111,7 @@ class FastEngine:
         NW, NS = K.words(self.W)
         self.cands = (np.zeros(H * NW, np.uint64), np.zeros(H * NS, np.uint64),
                       np.zeros((H + 63) // 64, np.uint64))
-        self.tagged = np.zeros(n, np.int32)  # the cluster's lower sites, while a step runs
+        self.tagged = np.empty(1024, np.int64)  # the cluster's dimers (K.tag), while a step runs
         self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0
         self.moved = np.zeros(m, np.int32)
@@ -161,9 +161,13 @@ class FastEngine:
         vx, vy = v = push_vector(*self.p.drive, self.X, self.Y)
         freed_off, new_off = self.edges(v)
         n, top = K.tag(self.bits, self.W, self.H, xc, yc, new_off, vx, vy, self.tagged)
+        while n > len(self.tagged):  # grown as clusters grow, not sized for the whole bed
+            K.untag(self.bits, self.W, self.tagged, n)
+            self.tagged = np.empty(2 * n, np.int64)
+            n, top = K.tag(self.bits, self.W, self.H, xc, yc, new_off, vx, vy, self.tagged)
         top = max(top, yc + self.obj_top + vy)
         if top >= self.H:
-            K.untag(self.bits, self.tagged, n)
+            K.untag(self.bits, self.W, self.tagged, n)
             raise LatticeOverflow(k, self.H, top + 1)
         K.lift(self.bits, self.cands, self.track, self.ids, self.cluster, self.W, self.H,
                xc, yc, freed_off, new_off, vx, vy, self.tagged, n)

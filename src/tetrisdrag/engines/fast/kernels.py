@@ -101,30 +101,43 @@ def is_free(occ, x, y, W, W2):
 
 
 @nogc
+def _free(occ, x, y, W, W2):
+    """:func:`is_free` as 0 or 1, for arithmetic without branches."""
+    if y < 0:
+        return 0
+    i = site(x, y, W, W2)
+    return np.int64(((occ[i >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
+
+
+@nogc
 def first_move(occ, x, y, s, W, W2):
-    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
-    diag = is_free(occ, x + s, y - 1, W, W2)  # needed by drop and by slide across
-    if diag and is_free(occ, x, y - 2, W, W2):
-        return DROP
-    if is_free(occ, x - s, y - 1, W, W2):
-        return ALONG
-    if diag and is_free(occ, x + 2 * s, y, W, W2):
-        return ACROSS
-    return NO_MOVE
+    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
+
+    All four sites are read and the move is selected without branching on
+    them: the sites are random, so branches on them mispredict often.
+    """
+    diag = _free(occ, x + s, y - 1, W, W2)  # needed by drop and by slide across
+    below = _free(occ, x, y - 2, W, W2)
+    along = _free(occ, x - s, y - 1, W, W2)
+    side = _free(occ, x + 2 * s, y, W, W2)
+    code = ACROSS if diag & side else NO_MOVE
+    code = ALONG if along else code
+    return DROP if diag & below else code
 
 
 @nogc
 def dimer_at(bits, x, y, W, W2):
     """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
-    if none does (a free site or the object's)."""
+    if none does (a free site or the object's).  Only the leaning bits are read:
+    a site is a dimer's lower site, or the upper site of the dimer leaning onto
+    it from below, or neither."""
     x = wrap(x, W)
     i = site(x, y, W, W2)
-    if not has(bits[0], i):
-        return x, y, 0
-    s = lean(bits, i)
-    if s != 0:
-        return x, y, s
-    if y > 0:  # the upper site of the dimer leaning onto it, if any (else the object)
+    if has(bits[1], i):
+        return x, y, 1
+    if has(bits[2], i):
+        return x, y, -1
+    if y > 0:
         if has(bits[1], site(x - 1, y - 1, W, W2)):
             return wrap(x - 1, W), y - 1, 1
         if has(bits[2], site(x + 1, y - 1, W, W2)):
@@ -192,9 +205,11 @@ def add_candidate(xi, y, cands, NW, NS):
     """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate."""
     cand, csum, rowbits = cands
     w = xi >> 6
-    cand[y * NW + w] |= U1 << np.uint64(xi & 63)
-    csum[y * NS + (w >> 6)] |= U1 << np.uint64(w & 63)
-    rowbits[y >> 6] |= U1 << np.uint64(y & 63)
+    old = cand[y * NW + w]
+    cand[y * NW + w] = old | U1 << np.uint64(xi & 63)
+    if old == 0:  # else the word's summary bit and the row's bit are set already
+        csum[y * NS + (w >> 6)] |= U1 << np.uint64(w & 63)
+        rowbits[y >> 6] |= U1 << np.uint64(y & 63)
 
 
 @nogc
@@ -252,13 +267,18 @@ def add_if_movable(xi, y, s, occ, cands, W, W2, NW, NS):
 
 @inline_once
 def _wake(x, y, need_s, bits, cands, W, W2, NW, NS, H):
-    """Add the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
-    unless that is 0), should it be able to move now."""
+    """Make the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
+    unless that is 0), a candidate: whether it can move is left to the sweep
+    that reaches its row, which checks anyway."""
     if y < H:
         x = wrap(x, W)
-        s = lean(bits, site(x, y, W, W2))
-        if s != 0 and (need_s == 0 or s == need_s):
-            add_if_movable(x >> 1, y, s, bits[0], cands, W, W2, NW, NS)
+        i = site(x, y, W, W2)
+        if need_s == 0:
+            present = has(bits[1], i) or has(bits[2], i)
+        else:
+            present = has(bits[1] if need_s > 0 else bits[2], i)
+        if present:
+            add_candidate(x >> 1, y, cands, NW, NS)
 
 
 def _freed(a, b, bits, cands, W, W2, NW, NS, H):
@@ -506,13 +526,15 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
 # -- one step (MODEL.md section 7) ------------------------------------------------
 
 @nogc
-def _lower_of(e, W2):
-    """``(x, y, s)`` of a cluster entry (a lower site ``i``: ``i`` if leaning
-    right, ``~i`` if left)."""
-    s = 1 if e >= 0 else -1
-    i = e if e >= 0 else ~e
-    y = i // W2
-    return 2 * (i - y * W2) + (y & 1), y, s
+def _entry(x, y, s):
+    """A cluster entry: dimer ``(x, y, s)`` packed in an int64 (no division to unpack)."""
+    return np.int64(y) << 32 | np.int64(x) << 1 | (1 if s > 0 else 0)
+
+
+@nogc
+def _lower_of(e):
+    """``(x, y, s)`` of a cluster entry."""
+    return (e >> 1) & 0x7FFFFFFF, e >> 32, 1 if e & 1 else -1
 
 
 @nogc
@@ -525,9 +547,9 @@ def _tag_site(x, y, bits, W, W2, cluster, n):
     x0, y0, s = dimer_at(bits, x, y, W, W2)
     if s == 0:
         return n
-    lo = site(x0, y0, W, W2)
-    drop(bits[1] if s > 0 else bits[2], lo)
-    cluster[n] = np.int32(lo) if s > 0 else ~np.int32(lo)
+    if n < cluster.shape[0]:  # else the caller grows ``cluster`` and tags again
+        drop(bits[1] if s > 0 else bits[2], site(x0, y0, W, W2))
+        cluster[n] = _entry(x0, y0, s)
     return n + 1
 
 
@@ -538,7 +560,9 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
     follows ``site + push`` from every tagged dimer.  The top is the highest
     row a lifted dimer would reach.  The tagged dimers' leaning bits are
-    cleared: :func:`lift` moves them, :func:`untag` puts them back.
+    cleared: :func:`lift` moves them, :func:`untag` puts them back.  A size
+    beyond ``len(cluster)`` says that ``cluster`` was too short: untag, grow
+    it, tag again.
     """
     W2 = W // 2
     n = 0
@@ -548,8 +572,8 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
             n = _tag_site(xc + new_off[i, 0], y, bits, W, W2, cluster, n)
     head = 0
     top = -1
-    while head < n:
-        x, y, s = _lower_of(cluster[head], W2)
+    while head < min(n, cluster.shape[0]):
+        x, y, s = _lower_of(cluster[head])
         head += 1
         if y + 1 + push_y > top:
             top = y + 1 + push_y
@@ -561,14 +585,12 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
 
 
 @nogc
-def untag(bits, cluster, n):
+def untag(bits, W, cluster, n):
     """Undo :func:`tag` (a refused step changes nothing)."""
-    for i in range(n):
-        e = cluster[i]
-        if e >= 0:
-            put(bits[1], np.uintp(e))
-        else:
-            put(bits[2], np.uintp(~e))
+    W2 = W // 2
+    for i in range(min(n, cluster.shape[0])):
+        x, y, s = _lower_of(cluster[i])
+        put(bits[1] if s > 0 else bits[2], site(x, y, W, W2))
 
 
 @nogc
@@ -584,7 +606,7 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
     NW, NS = words(W)
     owner, dim = ids[0], ids[1]
     for i in range(n):  # their rows change: leave the candidates first
-        x, y, s = _lower_of(cluster[i], W2)
+        x, y, s = _lower_of(cluster[i])
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
         drop(bits[0], site(x, y, W, W2))
@@ -598,11 +620,10 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
         if track:
             owner[fs] = FREE
     for i in range(n):
-        x, y, s = _lower_of(cluster[i], W2)
+        x, y, s = _lower_of(cluster[i])
         x, y = wrap(x + push_x, W), y + push_y
         place(x, y, s, bits, W, W2)
-        lo = np.int32(site(x, y, W, W2))
-        cluster[i] = lo if s > 0 else ~lo
+        cluster[i] = _entry(x, y, s)
         if track:
             d = lifted[i]
             dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = x, y
@@ -614,7 +635,7 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
             owner[ns] = OBJECT
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
-        x, y, s = _lower_of(cluster[i], W2)
+        x, y, s = _lower_of(cluster[i])
         add_if_movable(x >> 1, y, s, bits[0], cands, W, W2, NW, NS)
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
