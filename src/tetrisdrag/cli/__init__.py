@@ -37,9 +37,32 @@ def build_parser() -> Parser:
     return top
 
 
+def _import_numba_without_scipy():
+    """Import numba while SciPy is hidden, then unhide it.
+
+    Numba imports SciPy, to check its version (on ``import numba``) and
+    whether SciPy's BLAS is there for ``np.dot`` and the like in compiled code
+    (``numba.np.arraymath``, imported when the first compiled function
+    loads): 0.2 s of CPU, a quarter of a small ``trace``'s start, for what no
+    kernel here uses.
+    Numba then just counts BLAS as missing; a command that needs SciPy
+    imports it as usual later.  Not done on ``import tetrisdrag``: a library
+    must not change what numba offers its other users.
+    """
+    if "numba" in sys.modules or "scipy" in sys.modules:
+        return
+    sys.modules["scipy"] = None  # makes "import scipy" raise ImportError
+    try:
+        import numba  # noqa: F401
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules["scipy"]
+
+
 def main(argv=None) -> int:
     """Entry point of the ``tetrisdrag`` console script; returns the exit status."""
     warnings.showwarning = show_warning
+    _import_numba_without_scipy()
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
