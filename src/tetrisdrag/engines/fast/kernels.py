@@ -109,7 +109,7 @@ def _free(occ, x, y, W, W2):
     return np.int64(((occ[i >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
 
 
-@nogc
+@inline_once
 def first_move(occ, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
 
@@ -197,19 +197,21 @@ def words(W):
 
 @nogc
 def is_candidate(xi, y, cand, NW):
-    return cand[y * NW + (xi >> 6)] & (U1 << np.uint64(xi & 63)) != 0
+    return cand[np.uintp(y * NW + (xi >> 6))] & (U1 << np.uint64(xi & 63)) != 0
 
 
 @nogc
 def add_candidate(xi, y, cands, NW, NS):
     """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate."""
     cand, csum, rowbits = cands
+    # Indices are unsigned, so that numba skips its check for negative ones.
     w = xi >> 6
-    old = cand[y * NW + w]
-    cand[y * NW + w] = old | U1 << np.uint64(xi & 63)
+    cw = np.uintp(y * NW + w)
+    old = cand[cw]
+    cand[cw] = old | U1 << np.uint64(xi & 63)
     if old == 0:  # else the word's summary bit and the row's bit are set already
-        csum[y * NS + (w >> 6)] |= U1 << np.uint64(w & 63)
-        rowbits[y >> 6] |= U1 << np.uint64(y & 63)
+        csum[np.uintp(y * NS + (w >> 6))] |= U1 << np.uint64(w & 63)
+        rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
 @nogc
@@ -234,23 +236,23 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
     ``xi << 3 | (s > 0) << 2 | first move``, by ascending ``x`` (MODEL.md's
     ``M``); return how many."""
     cand, csum, rowbits = cands
-    rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
+    rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
     m = 0
     for si in range(y * NS, y * NS + NS):
-        sw = csum[si]
-        csum[si] = 0
+        sw = csum[np.uintp(si)]
+        csum[np.uintp(si)] = 0
         while sw != 0:
             w = (si - y * NS) * 64 + np.int64(trailing_zeros(sw))
             sw &= sw - U1
-            cw = cand[y * NW + w]
-            cand[y * NW + w] = 0
+            cw = cand[np.uintp(y * NW + w)]
+            cand[np.uintp(y * NW + w)] = 0
             while cw != 0:
                 xi = w * 64 + np.int64(trailing_zeros(cw))
                 cw &= cw - U1
                 right = has(bits[1], np.uintp(y * W2 + xi))
                 code = first_move(bits[0], 2 * xi + (y & 1), y, 1 if right else -1, W, W2)
                 if code != NO_MOVE:
-                    buf[m] = xi << 3 | (4 if right else 0) | code
+                    buf[np.uintp(m)] = xi << 3 | (4 if right else 0) | code
                     m += 1
     return m
 
@@ -676,19 +678,25 @@ def row_major_order(x, y):
 
 @nogc
 def _write_int(buf, at, v):
-    """Write ``v`` in decimal at ``buf[at:]``; return the position after it."""
+    """Write ``v`` in decimal at ``buf[at:]``; return the position after it.
+
+    Unsigned division by 10, which LLVM turns into a multiplication (signed
+    floor division keeps a sign fix-up per digit): hashing a large bed
+    writes tens of millions of numbers.
+    """
     if v < 0:
         buf[at] = 45  # '-'
         at += 1
         v = -v
+    u = np.uint64(v)
     digits = 1
-    t = v
+    t = u
     while t >= 10:
-        t //= 10
+        t //= np.uint64(10)
         digits += 1
     for k in range(digits - 1, -1, -1):
-        buf[at + k] = 48 + v % 10
-        v //= 10
+        buf[at + k] = 48 + u % np.uint64(10)
+        u //= np.uint64(10)
     return at + digits
 
 
