@@ -273,14 +273,14 @@ def _wake(x, y, need_s, bits, cands, W, W2, NW, NS, H):
     unless that is 0), a candidate: whether it can move is left to the sweep
     that reaches its row, which checks anyway."""
     if y < H:
-        x = wrap(x, W)
-        i = site(x, y, W, W2)
+        xi = wrap(x, W) >> 1
+        i = np.uintp(y * W2 + xi)
         if need_s == 0:
-            present = has(bits[1], i) or has(bits[2], i)
+            word = bits[1][i >> 6] | bits[2][i >> 6]
         else:
-            present = has(bits[1] if need_s > 0 else bits[2], i)
-        if present:
-            add_candidate(x >> 1, y, cands, NW, NS)
+            word = (bits[1] if need_s > 0 else bits[2])[i >> 6]
+        if word & (U1 << np.uint64(i & 63)) != 0:
+            add_candidate(xi, y, cands, NW, NS)
 
 
 def _freed(a, b, bits, cands, W, W2, NW, NS, H):
