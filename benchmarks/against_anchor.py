@@ -16,7 +16,7 @@ Per phase it prints the median wall time of each side, the spread (min-max)
 and the ratio tetrisdrag / anchor; the same for CPU time (user + system), which
 other work on the machine disturbs less.  The anchor's phases come from its
 ``--bench`` line; tetrisdrag's from a process that times the API's calls
-(``Simulation(...)`` deposits, ``settle()``, ``run()``).  Whole processes are
+(``Simulation(..., ids=False)`` deposits, ``settle()``, ``run()``).  Whole processes are
 ``run.sh`` (with ``TETRIS_C_SEED=1``, no Python) and ``tetrisdrag trace``,
 their traces compared line for line.
 """
@@ -48,14 +48,15 @@ QUICK = {
 
 #: Times one run through the API, phase by phase, in a fresh process, after a
 #: tiny run has loaded every kernel from numba's cache (start-up is the
-#: ``start`` workload's business, not deposition's).
+#: ``start`` workload's business, not deposition's).  Without dimer ids, as
+#: ``tetrisdrag trace`` runs (the anchor keeps none either).
 PHASES = r"""
 import json, sys, time
 from tetrisdrag import Params, Simulation
-Simulation(Params(W=64, H0=40, D=4, seed=0)).run()
+Simulation(Params(W=64, H0=40, D=4, seed=0), ids=False).run()
 p = Params(**json.loads(sys.argv[1]))
 t1 = time.perf_counter(); c1 = time.process_time()
-sim = Simulation(p)
+sim = Simulation(p, ids=False)
 t2 = time.perf_counter(); c2 = time.process_time()
 sim.settle()
 t3 = time.perf_counter(); c3 = time.process_time()

@@ -266,7 +266,7 @@ def test_engine_without_ids_refuses_id_reads():
     e.step(0)
     for read in (lambda: e.last_cluster, lambda: e.last_moved, lambda: e.occupancy(),
                  lambda: e.positions(np.arange(3))):
-        with pytest.raises(RuntimeError, match="ids=True"):
+        with pytest.raises(RuntimeError, match="ids=False"):
             read()
 
 

@@ -133,7 +133,8 @@ class FastEngine:
 
     def _need_ids(self, what):
         if not self.track:
-            raise RuntimeError(f"{what} needs the dimers' ids: make the engine with ids=True")
+            raise RuntimeError(f"{what} needs the dimers' ids, which this run does not keep "
+                               f"(made with ids=False)")
 
     # -- the engine interface ----------------------------------------------
 
@@ -203,11 +204,11 @@ class FastEngine:
             a[self.ext] = self.dim[:, field]
         return out
 
-    def config_sha256(self) -> str:
+    def config_sha256(self, chunk: int = HASH_CHUNK) -> str:
         """MODEL.md section 10's ``config_sha256``, written from the bitmaps in
-        ``(y, x)`` order (no sort), :data:`HASH_CHUNK` bytes at a time."""
+        ``(y, x)`` order (no sort), about ``chunk`` bytes at a time."""
         h = hashlib.sha256()
-        buf = np.empty(HASH_CHUNK, np.uint8)
+        buf = np.empty(max(chunk, 64 * K.MAX_LINE), np.uint8)  # a word's lines at least
         w = 0
         while w < len(self.bits[1]):
             w, nbytes = K.config_text_bits(self.bits, self.W, w, buf)
