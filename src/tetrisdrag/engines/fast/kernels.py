@@ -95,31 +95,29 @@ def lean(bits, i):
 
 
 @nogc
-def is_free(occ, x, y, W, W2):
-    """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
-    return y >= 0 and not has(occ, site(x, y, W, W2))
-
-
-@nogc
-def _free(occ, x, y, W, W2):
-    """:func:`is_free` as 0 or 1, for arithmetic without branches."""
-    if y < 0:
-        return 0
-    i = site(x, y, W, W2)
-    return np.int64(((occ[i >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
+def _free_at(occ, i):
+    """Site ``i`` is free, as 0 or 1 (for arithmetic without branches)."""
+    return np.int64(((occ[np.uintp(i) >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
 
 
 @inline_once
 def first_move(occ, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
 
-    All four sites are read and the move is selected without branching on
-    them: the sites are random, so branches on them mispredict often.
+    Sites are indexed within their rows (``x >> 1``; a row's parity is
+    ``y & 1``), and all four are read and the move selected without
+    branching on them: the sites are random, so such branches mispredict.
     """
-    diag = _free(occ, x + s, y - 1, W, W2)  # needed by drop and by slide across
-    below = _free(occ, x, y - 2, W, W2)
-    along = _free(occ, x - s, y - 1, W, W2)
-    side = _free(occ, x + 2 * s, y, W, W2)
+    xi = x >> 1
+    row = y * W2
+    side = _free_at(occ, row + wrap(xi + s, W2))  # (x + 2s, y)
+    diag = along = below = 0
+    if y >= 1:  # (x +- 1, y - 1) has index xi + (y & 1) - (1 if leftwards else 0)
+        up = (y & 1) - (1 if s < 0 else 0)
+        diag = _free_at(occ, row - W2 + wrap(xi + up, W2))             # (x + s, y - 1)
+        along = _free_at(occ, row - W2 + wrap(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2))
+        if y >= 2:
+            below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
     code = ACROSS if diag & side else NO_MOVE
     code = ALONG if along else code
     return DROP if diag & below else code
@@ -268,12 +266,11 @@ def add_if_movable(xi, y, s, occ, cands, W, W2, NW, NS):
 
 
 @inline_once
-def _wake(x, y, need_s, bits, cands, W, W2, NW, NS, H):
-    """Make the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
-    unless that is 0), a candidate: whether it can move is left to the sweep
-    that reaches its row, which checks anyway."""
+def _wake(xi, y, need_s, bits, cands, W2, NW, NS, H):
+    """Make the dimer with lower site ``(xi, y)`` (index in its row), if any (of
+    leaning ``need_s`` unless that is 0), a candidate: whether it can move is
+    left to the sweep that reaches its row, which checks anyway."""
     if y < H:
-        xi = wrap(x, W) >> 1
         i = np.uintp(y * W2 + xi)
         if need_s == 0:
             word = bits[1][i >> 6] | bits[2][i >> 6]
@@ -288,13 +285,17 @@ def _freed(a, b, bits, cands, W, W2, NW, NS, H):
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
-    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.
+    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.  In row
+    ``b + 1`` the columns ``a - 1`` and ``a + 1`` have the indices
+    ``ai + (b & 1) - 1`` and ``ai + (b & 1)``, where ``ai`` is ``a``'s in row ``b``.
     """
-    _wake(a, b + 2, 0, bits, cands, W, W2, NW, NS, H)
-    _wake(a - 1, b + 1, 0, bits, cands, W, W2, NW, NS, H)
-    _wake(a + 1, b + 1, 0, bits, cands, W, W2, NW, NS, H)
-    _wake(a - 2, b, 1, bits, cands, W, W2, NW, NS, H)
-    _wake(a + 2, b, -1, bits, cands, W, W2, NW, NS, H)
+    ai = wrap(a, W) >> 1
+    p = b & 1
+    _wake(ai, b + 2, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + p - 1, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + p, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai - 1, W2), b, 1, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + 1, W2), b, -1, bits, cands, W2, NW, NS, H)
 
 
 freed = nogc(_freed)
@@ -482,7 +483,7 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
     for j in range(1 if code == ALONG else 2):
         freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, bits, cands, W, W2,
                      NW, NS, H)
-    add_if_movable(nx >> 1, ny, s, bits[0], cands, W, W2, NW, NS)
+    add_candidate(nx >> 1, ny, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
 
