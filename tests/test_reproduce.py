@@ -44,7 +44,7 @@ def test_tiny_end_to_end(tiny):
     for claim, row in zip(CLAIMS, rows):
         assert row.startswith(f"| {claim} |")
         verdict = re.search(r"\*\*(.+?)\*\*", row).group(1)
-        short = verdict.split(" (")[0].split(" with")[0]
+        short = verdict.split(" (")[0].split(" with")[0].split(";")[0]
         assert short in (
             "supported", "partly supported", "not supported", "inconclusive",
             "comparison: model shallower than the experiment",
@@ -187,6 +187,10 @@ def test_the_presets_hold_every_study():
         assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
         angle = next(s for s in p.sweeps() if s[0] == "angle")
         assert angle[2]["drive"] == list(rp.DRIVES) and angle[1]["H"] > 2 * angle[1]["H0"]
+        assert angle[4] == {"interface": True}
+        width = next(s for s in p.sweeps() if s[0] == "angle-width")
+        assert width[1] == {**angle[1], "W": angle[1]["W"] // 2}
+        assert set(width[2]["drive"]) <= set(angle[2]["drive"])
         assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(rp.SHAPES)
 
 
@@ -218,3 +222,17 @@ def test_reproduce_command_errors(tmp_path):
         cmd_reproduce(_parse("reproduce", "--quick", "--preset", "tiny"))
     with pytest.raises(UserError, match="workers"):
         cmd_reproduce(_parse("reproduce", "--workers", "0", "-o", str(tmp_path / "r")))
+
+
+def test_a_second_call_reports_the_time_the_sweeps_took_when_they_ran(tiny):
+    out, path, _ = tiny
+    first = json.loads((out / "runs" / "timings.json").read_text())
+    assert set(first) == {s[0] for s in rp.PRESETS["tiny"].sweeps()}
+    assert all(v["wall_s"] > 0 and v["ran"] > 0 for v in first.values())
+    rp.reproduce(out, "tiny", workers=1, progress=False)
+    meta = json.loads((out / "reproduce.json").read_text())
+    assert all(v["ran"] == 0 for v in meta["sweeps"].values())       # everything resumed
+    assert {k: v["ledger"]["wall_s"] for k, v in meta["sweeps"].items()} == {
+        k: v["wall_s"] for k, v in first.items()}
+    assert json.loads((out / "runs" / "timings.json").read_text()) == first
+    assert "the sweeps took" in path.read_text()

@@ -84,3 +84,37 @@ def test_speed_angle_shape_plots(make_runs):
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
     ax1, _ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
     assert len(ax1.texts) == 2
+
+
+def test_angle_detail_plot_draws_each_drive_and_the_cluster():
+    r = [-1.0, 0.0, 1.0]
+    sec = {"D": 2, "H0": 100, "drives": ["0:1", "1:1", "-1:1"], "at_D": [10, 20],
+           "curves": {d: {"z": [10.0, 20.0, 40.0], "per_row": [1.0, 4.0, 16.0]}
+                      for d in ("0:1", "1:1", "-1:1")},
+           "cluster": {"drives": ["0:1", "1:1", "-1:1"], "r_D": r,
+                       "profile": np.ones((3, 2, 3)).tolist(),
+                       "fraction": np.full((3, 2, 3), 0.9).tolist()}}
+    ax1, ax2 = ps.angle_detail_plot(as_json(sec))
+    assert [line.get_label() for line in ax1.get_lines()] == sec["drives"]
+    assert len(ax2.get_lines()) == 3
+    # a mirrored drive is dashed in its partner's colour
+    lines = {line.get_label(): line for line in ax1.get_lines()}
+    assert lines["-1:1"].get_color() == lines["1:1"].get_color()
+    assert lines["-1:1"].get_linestyle() == "--"
+    sec.pop("cluster")
+    assert len(ps.angle_detail_plot(as_json(sec))) == 1
+
+
+def test_history_study_plot_tests_the_start_depth_scaling(make_runs):
+    runs = []
+    for c in (25, 50):                      # two sizes at each of two z0/D
+        for D in (2, 4):
+            runs += make_runs((D,), 3, law, H0=c * D, seed=c + D)
+    sec = as_json(studies.history_study(runs, CFG))
+    assert set(sec["scaling"]) == {"25", "50"}
+    _, _, ax3 = ps.history_study_plot(sec)
+    labels = [t.get_text() for t in ax3.get_legend().get_texts()]
+    assert labels == ["D=2", "D=4", "z0/D = 25", "z0/D = 50"]
+    # F = 5 z^2 whatever the start: F/D^2 = 5 (z/D)^2 on every curve
+    line = next(l for l in ax3.get_lines() if l.get_label() == "z0/D = 50")
+    np.testing.assert_allclose(line.get_ydata(), 5 * line.get_xdata() ** 2, rtol=0.05)

@@ -10,6 +10,7 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
 :func:`speed_plot`          force, exponent, wake void and heave against the cap
 :func:`angle_plot`          force per row risen and exponent against the drive's angle
+:func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
 ==========================  ==========================================================
 
@@ -132,9 +133,13 @@ def similar_collapse_plot(sec: dict, axes=None):
 
 @styled
 def history_study_plot(sec: dict, axes=None):
-    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; right: the mismatch
-    between consecutive starts' curves in each depth variable."""
-    ax1, ax2 = _panels(axes, 2)
+    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; middle: the mismatch
+    between consecutive starts' curves in each depth variable; right (where two or more
+    sizes share a start depth ``z0/D``): ``F/D^2`` against ``z/D`` at each shared ``z0/D``,
+    one marker per size, the test of ``F/D^2 = f(z/D, z0/D)``."""
+    scaling = sec.get("scaling") or {}
+    panels = _panels(axes, 3 if scaling else 2)
+    ax1, ax2 = panels[:2]
     z = sec["variables"]["z"] or {}
     colors = size_colors([int(D) for D in z])
     markers = "osd^v"
@@ -169,7 +174,26 @@ def history_study_plot(sec: dict, axes=None):
     ax2.set_xlabel("size, fill heights compared")
     ax2.set_ylim(bottom=0)
     ax2.legend(title="depth variable")
-    return [ax1, ax2]
+    if scaling:
+        _scaling_panel(panels[2], scaling)
+    return panels
+
+
+def _scaling_panel(ax, scaling: dict):
+    colors = _depth_colors(len(scaling))
+    markers = "osd^v<>"
+    for (c, sc), color in zip(sorted(scaling.items(), key=lambda kv: float(kv[0])), colors):
+        value, q = _arr(sc["value"]), np.asarray(sc["z_D"], float)
+        for i, D in enumerate(sc["sizes"]):
+            ax.plot(q, value[:, i], markers[i % len(markers)], color=color, ms=STYLE["ms"] + 1,
+                    mfc="none", label=f"D={D}" if c == min(scaling, key=float) else None)
+        ax.plot(q, np.nanmean(value, axis=1), "-", color=color, label=f"z0/D = {c}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("depth $z/D$")
+    ax.set_ylabel(r"$\langle F\rangle / D^2$")
+    ax.set_title("per start depth $z_0/D$ (markers: sizes)")
+    ax.legend(fontsize=6, ncol=2)
 
 
 def _cap_axis(ax, caps):
@@ -225,6 +249,51 @@ def angle_plot(sec: dict, axes=None):
     return [ax1, ax2]
 
 
+def _drive_colors(drives):
+    """One colour per angle; a mirrored drive (``-a:b``) dashed in its partner's colour."""
+    angles = sorted({abs(int(d.split(":")[0])) / int(d.split(":")[1]) for d in drives})
+    cols = dict(zip(angles, _depth_colors(len(angles))))
+    return {d: (cols[abs(int(d.split(":")[0])) / int(d.split(":")[1])],
+                "--" if d.startswith("-") else "-") for d in drives}
+
+
+@styled
+def angle_detail_plot(sec: dict, axes=None):
+    """Force per row risen against ``z / D`` per drive, and the cluster's lower boundary.
+
+    The second panel (drawn when the runs recorded the interface) shows the
+    height of the cluster's lower boundary above the object's top, ``u / D``,
+    against the column offset ``r / D`` at the middle depth of ``at_D``, the
+    leading side (the way the drive moves) to the right.
+    """
+    cl = sec.get("cluster")
+    panels = _panels(axes, 2 if cl else 1)
+    ax1, D = panels[0], sec["D"]
+    style = _drive_colors(sec["drives"])
+    for d in sec["drives"]:
+        c = sec["curves"][d]
+        z, f = _arr(c["z"]), _arr(c["per_row"])
+        ok = (z > 0) & (f > 0)
+        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=d)
+    ax1.set_xlabel("depth $z/D$")
+    ax1.set_ylabel("force per row of vertical progress")
+    ax1.set_title(f"D = {D}, H0 = {sec['H0']}")
+    ax1.legend(ncol=2, fontsize=6)
+    if not cl:
+        return panels
+    ax2 = panels[1]
+    j = len(sec["at_D"]) // 2
+    r = _arr(cl["r_D"])
+    for i, d in enumerate(cl["drives"]):
+        u = _arr(cl["profile"])[i, j]
+        inside = _arr(cl["fraction"])[i, j] >= 0.5
+        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0], label=d)
+    ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
+    ax2.set_ylabel("lower boundary of the lifted cluster above the object's top, $u/D$")
+    ax2.set_title(f"at $z/D$ = {sec['at_D'][j]:g} (columns lifted in half the steps or more)")
+    return panels
+
+
 @styled
 def shape_plot(sec: dict, ax=None):
     """Exponent of each shape with its interval, beside the experiment's."""
@@ -251,6 +320,7 @@ STUDY_FIGURES = (
     ("history_study", "study_history", history_study_plot),
     ("speed", "study_speed", speed_plot),
     ("angle", "study_angle", angle_plot),
+    ("angle", "study_angle_detail", angle_detail_plot),
     ("shape", "study_shape", shape_plot),
 )
 

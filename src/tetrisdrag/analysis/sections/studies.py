@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import AnalysisConfig
-from ..designs import cap_series, drive_series, shape_series, similar_design, start_series
+from ..designs import (cap_series, drive_series, other_widths, shape_series, similar_design,
+                       start_series)
+from ..cluster import ClusterShape
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
@@ -35,13 +37,19 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
     are too short for a measure are left out of it.
     """
     runs = as_runs(primary)
+    # The claim is decided on the force sweep: where the primary ensemble also holds the
+    # extras sweep's runs (same parameters, other seeds, interface etc. recorded), pool
+    # the runs that recorded nothing else.
+    plain = [r for r in runs if not set(r.extras) - {"xc"}]     # xc is a record
+    pool = "runs without extras" if plain and len(plain) < len(runs) else "every run"
+    runs = plain if pool == "runs without extras" else runs
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
               n_boot=cfg.n_boot, seed=cfg.seed)
     try:
         pooled = RelativeChangeACF(**kw).compute(runs)
     except ValueError:
         return None
-    out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled),
+    out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled), "pool": pool,
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
            "per_size": {}, "decomposition": {}}
     ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
@@ -157,11 +165,47 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dss = drive_series(datasets)
     if not dss:
         return None
-    dc = DriveComparison(**_grouped(cfg)).compute(runs_by_attr(dss, "drive", "0:1"))
+    groups = runs_by_attr(dss, "drive", "0:1")
+    dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
-                       "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror"))
-    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+                       "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
+                       "breakout", "breakout_ci"))
+    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
+               curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
+               cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
     return out
+
+
+def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
+    """Force per row risen at the series' width over that at another width, per drive."""
+    other = other_widths(datasets, dss)
+    if not other:
+        return None
+    groups = runs_by_attr(other, "drive", "0:1")
+    oc = DriveComparison(**_grouped(cfg)).compute(groups)
+    i = {d: k for k, d in enumerate(dc.drives)}
+    common = [d for d in oc.drives if d in i]
+    main = np.array([dc.per_row[i[d]] for d in common])
+    lo, hi = (np.array([dc.per_row_ci[s, i[d]] for d in common]) for s in (0, 1))
+    ref = oc.per_row[[oc.drives.index(d) for d in common]]
+    rlo, rhi = (oc.per_row_ci[s, [oc.drives.index(d) for d in common]] for s in (0, 1))
+    return {"W": int(dss[0].attrs["W"]), "other_W": int(other[0].attrs["W"]), "drives": common,
+            "ratio": main / ref, "ratio_ci": [lo / rhi, hi / rlo],
+            "n_runs": {str(d): len(groups[d]) for d in common}}
+
+
+def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
+    """The lifted cluster's shape per drive, where every run recorded its interface."""
+    if not all("interface_y" in r.extras for runs in groups.values() for r in runs):
+        return None
+    cs = ClusterShape(**_grouped(cfg)).compute(groups)
+    names = ("lead_extent", "trail_extent", "lead_slope", "trail_slope")
+    # only the columns the cluster ever reaches: the rest of the lattice is empty
+    used = np.flatnonzero(cs.fraction.max(axis=(0, 1)) > 0)
+    cols = slice(used.min(), used.max() + 1) if len(used) else slice(0, 0)
+    return {"drives": cs.drives, "r_D": cs.r[cols] / cs.D, "profile": cs.profile[..., cols],
+            "fraction": cs.fraction[..., cols], "n_runs": cs.n_runs,
+            **_fields(cs, names + tuple(n + "_ci" for n in names))}
 
 
 def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
