@@ -228,7 +228,7 @@ def remove_candidate(xi, y, cands, NW, NS):
     rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
 
 
-@nogc
+@inline_once
 def take_row(y, cands, NW, NS, bits, W, W2, buf):
     """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
     ``xi << 3 | (s > 0) << 2 | first move``, by ascending ``x`` (MODEL.md's
