@@ -228,11 +228,64 @@ def remove_candidate(xi, y, cands, NW, NS):
     rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
 
 
+@nogc
+def _chunk(bits, at):
+    """Bits ``at .. at + 63`` of the bitmap ``bits`` as one word (``at >= -1``;
+    bits before the first and past the last word read as 0)."""
+    if at < 0:  # -1: bit 0 of the word is before the first
+        return bits[0] << U1
+    w = at >> 6
+    if w >= bits.shape[0]:
+        return np.uint64(0)
+    r = np.uint64(at & 63)
+    lo = bits[w] >> r
+    if r == 0 or w + 1 >= bits.shape[0]:
+        return lo
+    return lo | bits[w + 1] << (np.uint64(64) - r)
+
+
+@inline_once
+def _movable_word(y, c, cw, bits, W, W2):
+    """Which of the candidates ``cw`` (a word of row ``y``'s candidate bits, the
+    sites ``xi = 64 c ...``) can move now, 64 at a time.
+
+    A dimer at ``(xi, y)`` can move iff ``diag & (below | side) | along``
+    (MODEL.md section 2's table) over the sites' freedom, and each of those
+    is a word of ``occ`` read at an offset: ``(x + 2s, y)`` is ``xi + s``,
+    ``(x + s, y - 1)`` and ``(x - s, y - 1)`` are ``xi + (y & 1) - 1`` and
+    ``xi + (y & 1)`` (by leaning), ``(x, y - 2)`` is ``xi``.  Only the row's
+    first and last sites have neighbours across the periodic boundary, where
+    the offsets read the next or previous row: those two are decided one by one.
+    """
+    occ = bits[0]
+    at = y * W2 + 64 * c
+    right = _chunk(bits[1], at) & cw
+    left = _chunk(bits[2], at) & cw
+    side_r = ~_chunk(occ, at + 1)
+    side_l = ~_chunk(occ, at - 1)
+    lo = hi = below = np.uint64(0)
+    if y >= 1:
+        p = y & 1
+        lo = ~_chunk(occ, at - W2 + p - 1)   # xi + p - 1: diag of the left-leaning
+        hi = ~_chunk(occ, at - W2 + p)       # xi + p: diag of the right-leaning
+        if y >= 2:
+            below = ~_chunk(occ, at - 2 * W2)
+    mov = right & ((hi & (below | side_r)) | lo) | left & ((lo & (below | side_l)) | hi)
+    for xi in (0, W2 - 1):  # across the boundary: one by one
+        b = xi - 64 * c
+        if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
+            s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
+            if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+                mov |= U1 << np.uint64(b)
+            else:
+                mov &= ~(U1 << np.uint64(b))
+    return mov, right
+
+
 @inline_once
 def take_row(y, cands, NW, NS, bits, W, W2, buf):
     """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
-    ``xi << 3 | (s > 0) << 2 | first move``, by ascending ``x`` (MODEL.md's
-    ``M``); return how many."""
+    ``xi << 1 | (s > 0)``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
     cand, csum, rowbits = cands
     rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
     m = 0
@@ -244,14 +297,12 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
             sw &= sw - U1
             cw = cand[np.uintp(y * NW + w)]
             cand[np.uintp(y * NW + w)] = 0
-            while cw != 0:
-                xi = w * 64 + np.int64(trailing_zeros(cw))
-                cw &= cw - U1
-                right = has(bits[1], np.uintp(y * W2 + xi))
-                code = first_move(bits[0], 2 * xi + (y & 1), y, 1 if right else -1, W, W2)
-                if code != NO_MOVE:
-                    buf[np.uintp(m)] = xi << 3 | (4 if right else 0) | code
-                    m += 1
+            mov, right = _movable_word(y, w, cw, bits, W, W2)
+            while mov != 0:
+                b = np.int64(trailing_zeros(mov))
+                mov &= mov - U1
+                buf[np.uintp(m)] = (w * 64 + b) << 1 | (1 if right & (U1 << np.uint64(b)) else 0)
+                m += 1
     return m
 
 
@@ -508,12 +559,10 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
             m = take_row(y, cands, NW, NS, bits, W, W2, buf)
             shuffle(buf, m, rng)
             for i in range(m):
-                xi = buf[i] >> 3
-                s = 1 if buf[i] & 4 else -1
-                # Until the row's first move, nothing has changed since take_row; a
-                # move lands below the row, so each entry's dimer is still there.
-                code = buf[i] & 3 if i == 0 else first_move(bits[0], 2 * xi + (y & 1), y, s,
-                                                            W, W2)
+                xi = buf[i] >> 1
+                s = 1 if buf[i] & 1 else -1
+                # A move lands below the row, so each entry's dimer is still there.
+                code = first_move(bits[0], 2 * xi + (y & 1), y, s, W, W2)
                 if code != NO_MOVE:
                     n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
                                          n_moved, W, W2, NW, NS, H)
