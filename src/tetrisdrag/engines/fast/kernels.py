@@ -23,9 +23,9 @@ with ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``).
   has any (``rowbits``).  A row's candidates so come in ascending ``x``, as
   MODEL.md's ``M`` is listed, at the cost of the words that hold them.  A
   dimer can only become movable when one of the sites it needs becomes free
-  or when it moves itself, so only those dimers are checked, and added if
-  movable then; a sweep checks a row's candidates again when it reaches the
-  row (other moves may have blocked them) and drops those that cannot move.
+  or when it moves itself (or is lifted), so only those dimers become
+  candidates, untested; a sweep tests a row's candidates when it reaches the
+  row, 64 at a time with word operations, and drops those that cannot move.
   A relaxation so costs what it moves, not what the lattice holds.
 
 Semantics are MODEL.md's to the last random draw; see
@@ -306,16 +306,6 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
     return m
 
 
-@nogc
-def add_if_movable(xi, y, s, occ, cands, W, W2, NW, NS):
-    """Add the dimer at lower site ``(xi, y)`` if it can move now; if it cannot,
-    only a site it needs becoming free (or its own move) can change that, and
-    either adds it again."""
-    if not is_candidate(xi, y, cands[0], NW) and \
-            first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
-        add_candidate(xi, y, cands, NW, NS)
-
-
 @inline_once
 def _wake(xi, y, need_s, bits, cands, W2, NW, NS, H):
     """Make the dimer with lower site ``(xi, y)`` (index in its row), if any (of
@@ -355,17 +345,17 @@ freed_inline = inline_once(_freed)  # for apply_move, the hot path
 
 @nogc
 def add_movable(bits, cands, W):
-    """Add every movable dimer."""
+    """Make every dimer a candidate (the first sweep tests them, 64 at a time)."""
     W2 = W // 2
     NW, NS = words(W)
-    occ, rgt, lft = bits
+    rgt, lft = bits[1], bits[2]
     for w in range(rgt.shape[0]):
         word = rgt[w] | lft[w]
         while word != 0:
             i = w * 64 + np.int64(trailing_zeros(word))
             word &= word - U1
             y = i // W2
-            add_if_movable(i - y * W2, y, 1 if has(rgt, i) else -1, occ, cands, W, W2, NW, NS)
+            add_candidate(i - y * W2, y, cands, NW, NS)
 
 
 @nogc
@@ -688,7 +678,7 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
         x, y, s = _lower_of(cluster[i])
-        add_if_movable(x >> 1, y, s, bits[0], cands, W, W2, NW, NS)
+        add_candidate(x >> 1, y, cands, NW, NS)  # tested by the sweep, 64 at a time
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
             if not has(bits[0], site(fx, fy, W, W2)):
