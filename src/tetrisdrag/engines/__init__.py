@@ -4,7 +4,10 @@ Both engines have the same interface, and the same seed gives the same run
 bit for bit on either:
 
 ``Engine(params, rng)``
-    places the object and deposits the bed;
+    places the object and deposits the bed (the fast engine also takes
+    ``ids=False``: no dimer identities, so no ``last_cluster``,
+    ``last_moved``, ``positions`` or ``occupancy``, and ``configuration``
+    by position; it then hashes the configuration itself, ``config_sha256()``);
 ``settle() -> (moves, sweeps)``
     relaxes without a cap and fixes ``h_s``;
 ``step(k, max_sweeps) -> (xc, yc, z, F, moves, sweeps, finished)``
