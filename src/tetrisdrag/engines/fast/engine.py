@@ -25,9 +25,10 @@ class FastEngine:
     ``last_cluster``, ``last_moved``, :meth:`positions` and :meth:`occupancy`
     are not available.
 
-    Memory: about 1/2 byte a site (the bitmaps, the candidates) and 4 bytes a
-    dimer (the tagged cluster); with ``ids``, 4 bytes more a site (``owner``)
-    and 32 bytes more a dimer (its record, its two ids, two per-step lists).
+    Memory: about 1/2 byte a site (the bitmaps, the candidates) and 8-16 bytes
+    for each dimer of the largest cluster (the tagging list, grown by
+    doubling); with ``ids``, 4 bytes more a site (``owner``) and 32 bytes a
+    dimer (its record, its two ids, two per-step lists).
 
     With ``ids``, dimers are numbered inside by their position after
     deposition (rows, then columns), so that neighbours on the lattice are
