@@ -258,6 +258,27 @@ def test_engine_without_ids_agrees_on_shapes_and_drives(p):
     untracked_lockstep(p)
 
 
+@pytest.mark.parametrize("ids", [True, False])
+def test_tagging_list_grows(ids):
+    """The list a step tags into starts short and doubles when a cluster outgrows
+    it (untag, grow, tag again): from one entry, every step is still the
+    reference's, and so is every bed after it."""
+    p = Params(W=64, H0=40, D=4, seed=3, drive=(1, 2))
+    fast = engine_class("fast")(p, np.random.default_rng(p.seed), ids=ids)
+    ref = engine_class("reference")(p, np.random.default_rng(p.seed))
+    fast.settle(), ref.settle()
+    fast.tagged = np.empty(1, np.int64)
+    for k in range(60):
+        out = fast.step(k, None)
+        assert out == ref.step(k, None), f"step {k}"
+        assert fast.config_sha256() == config_sha256(*ref.configuration()), f"step {k}"
+        if ids:
+            assert np.array_equal(fast.last_cluster, np.sort(ref.last_cluster)), f"step {k}"
+        if out[-1]:
+            break
+    assert len(fast.tagged) > 1
+
+
 def test_engine_without_ids_refuses_id_reads():
     """What needs ids says so, rather than answering in another numbering."""
     p = Params(W=32, H0=20, D=2, seed=1)
