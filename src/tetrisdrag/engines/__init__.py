@@ -4,14 +4,17 @@ Both engines have the same interface, and the same seed gives the same run
 bit for bit on either:
 
 ``Engine(params, rng)``
-    places the object and deposits the bed;
+    places the object and deposits the bed (the fast engine also takes
+    ``ids=False``: no dimer identities, so no ``last_cluster``,
+    ``last_moved``, ``positions`` or ``occupancy``, and ``configuration``
+    by position; it then hashes the configuration itself, ``config_sha256()``);
 ``settle() -> (moves, sweeps)``
     relaxes without a cap and fixes ``h_s``;
 ``step(k, max_sweeps) -> (xc, yc, z, F, moves, sweeps, finished)``
     one step of section 7, the push chosen by the drive's rule
     (:func:`~tetrisdrag.model.push_vector`; raises
     :class:`~tetrisdrag.model.LatticeOverflow`);
-``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
+``n``, ``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
 ``last_moved``
     the state; ``(X, Y)`` is the drive's progress, the object's total
     displacement (``X`` not reduced mod ``W``);

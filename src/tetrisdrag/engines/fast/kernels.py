@@ -1,16 +1,21 @@
 """Numba kernels of the fast engine: flat arrays and scalars in, nothing else.
 
-Layout (shared by every kernel):
+Layout (shared by every kernel).  Sites are numbered ``y * W2 + (x >> 1)``
+with ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``).
 
-- ``owner``: int32 over the lattice's sites, ``y * W2 + (x >> 1)`` with
-  ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``):
-  ``FREE``, ``OBJECT``, or for a dimer ``d`` covering the site
-  ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`).  Which site of which
-  leaning a site is, is then known without reading the dimer's record.
-- ``dim``: one int32 record of ``N_FIELDS`` fields per dimer, flat: field ``F``
-  of dimer ``d`` is ``dim[d * N_FIELDS + F]``: its lower site, its leaning, and
-  the last event (a step's tagging, a relaxation's move) that touched it.
-  Four records share a cache line.
+- ``bits = (occ, rgt, lft)``: three bitmaps over the sites, flat (site ``i``
+  is bit ``i & 63`` of word ``i >> 6``): covered (by a dimer or the object),
+  the lower site of a right-leaning dimer, of a left-leaning one.  They
+  alone decide every move, every tagging and every lift, so the hot loops
+  work on 3 bits a site, which stay in cache where a word a site does not.
+- the dimers' identities, kept only when ``track`` is set (observers,
+  snapshots and checkpoints speak persistent ids; a trace does not):
+  ``owner``, int32 per site: ``FREE``, ``OBJECT``, or for a dimer ``d``
+  covering it ``d << 2 | upper << 1 | (s > 0)`` (:func:`cover`); ``dim``, one
+  int32 record of ``N_FIELDS`` fields per dimer, flat (field ``F`` of ``d`` is
+  ``dim[d * N_FIELDS + F]``): its lower site, its leaning, and the last
+  relaxation that moved it; ``moved``, the dimers moved by the last
+  relaxation.  ``ids = (owner, dim, moved)``; untracked runs pass empty ones.
 - the candidates, ``cands = (cand, csum, rowbits)``: a superset of the
   movable dimers, as one bit per site at each candidate's lower site
   (``cand``: ``NW = ceil(W2 / 64)`` words a row), a summary bit per non-zero
@@ -18,9 +23,9 @@ Layout (shared by every kernel):
   has any (``rowbits``).  A row's candidates so come in ascending ``x``, as
   MODEL.md's ``M`` is listed, at the cost of the words that hold them.  A
   dimer can only become movable when one of the sites it needs becomes free
-  or when it moves itself, so only those dimers are checked, and added if
-  movable then; a sweep checks a row's candidates again when it reaches the
-  row (other moves may have blocked them) and drops those that cannot move.
+  or when it moves itself (or is lifted), so only those dimers become
+  candidates, untested; a sweep tests a row's candidates when it reaches the
+  row, 64 at a time with word operations, and drops those that cannot move.
   A relaxation so costs what it moves, not what the lattice holds.
 
 Semantics are MODEL.md's to the last random draw; see
@@ -38,8 +43,8 @@ ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
 NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3
 
 # Fields of a dimer's record: lower site (X, Y), leaning S; EVENT, the id of
-# the last tagging or relaxation that touched it (ids are never reused, so
-# one field marks both what a step tagged and what a relaxation moved).
+# the last relaxation that moved it (ids are never reused, so the moved list
+# needs no clearing).
 X, Y, S, EVENT = range(4)
 N_FIELDS = 4
 
@@ -64,22 +69,95 @@ def site(x, y, W, W2):
 
 
 @nogc
-def is_free(owner, x, y, W, W2):
-    """Free: not a dimer, not the object, not the floor (MODEL.md 1-2)."""
-    return y >= 0 and owner[site(x, y, W, W2)] == FREE
+def has(bits, i):
+    """Bit ``i`` of the bitmap ``bits``."""
+    return bits[i >> 6] & (U1 << np.uint64(i & 63)) != 0
 
 
 @nogc
-def first_move(owner, x, y, s, W, W2):
-    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
-    diag = is_free(owner, x + s, y - 1, W, W2)  # needed by drop and by slide across
-    if diag and is_free(owner, x, y - 2, W, W2):
-        return DROP
-    if is_free(owner, x - s, y - 1, W, W2):
-        return ALONG
-    if diag and is_free(owner, x + 2 * s, y, W, W2):
-        return ACROSS
-    return NO_MOVE
+def put(bits, i):
+    bits[i >> 6] |= U1 << np.uint64(i & 63)
+
+
+@nogc
+def drop(bits, i):
+    bits[i >> 6] &= ~(U1 << np.uint64(i & 63))
+
+
+@nogc
+def lean(bits, i):
+    """The leaning of the dimer whose lower site is site ``i``; 0 if none."""
+    if has(bits[1], i):
+        return 1
+    if has(bits[2], i):
+        return -1
+    return 0
+
+
+@nogc
+def _free_at(occ, i):
+    """Site ``i`` is free, as 0 or 1 (for arithmetic without branches)."""
+    return np.int64(((occ[np.uintp(i) >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
+
+
+@inline_once
+def first_move(occ, x, y, s, W, W2):
+    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
+
+    Sites are indexed within their rows (``x >> 1``; a row's parity is
+    ``y & 1``), and all four are read and the move selected without
+    branching on them: the sites are random, so such branches mispredict.
+    """
+    xi = x >> 1
+    row = y * W2
+    side = _free_at(occ, row + wrap(xi + s, W2))  # (x + 2s, y)
+    diag = along = below = 0
+    if y >= 1:  # (x +- 1, y - 1) has index xi + (y & 1) - (1 if leftwards else 0)
+        up = (y & 1) - (1 if s < 0 else 0)
+        diag = _free_at(occ, row - W2 + wrap(xi + up, W2))             # (x + s, y - 1)
+        along = _free_at(occ, row - W2 + wrap(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2))
+        if y >= 2:
+            below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
+    code = ACROSS if diag & side else NO_MOVE
+    code = ALONG if along else code
+    return DROP if diag & below else code
+
+
+@nogc
+def dimer_at(bits, x, y, W, W2):
+    """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
+    if none does (a free site or the object's).  Only the leaning bits are read:
+    a site is a dimer's lower site, or the upper site of the dimer leaning onto
+    it from below, or neither."""
+    x = wrap(x, W)
+    i = site(x, y, W, W2)
+    if has(bits[1], i):
+        return x, y, 1
+    if has(bits[2], i):
+        return x, y, -1
+    if y > 0:
+        if has(bits[1], site(x - 1, y - 1, W, W2)):
+            return wrap(x - 1, W), y - 1, 1
+        if has(bits[2], site(x + 1, y - 1, W, W2)):
+            return wrap(x + 1, W), y - 1, -1
+    return x, y, 0
+
+
+@nogc
+def place(x, y, s, bits, W, W2):
+    """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
+    lo = site(x, y, W, W2)
+    put(bits[0], lo)
+    put(bits[0], site(x + s, y + 1, W, W2))
+    put(bits[1] if s > 0 else bits[2], lo)
+
+
+@nogc
+def remove(x, y, s, bits, W, W2):
+    lo = site(x, y, W, W2)
+    drop(bits[0], lo)
+    drop(bits[0], site(x + s, y + 1, W, W2))
+    drop(bits[1] if s > 0 else bits[2], lo)
 
 
 @nogc
@@ -89,8 +167,10 @@ def cover(d, upper, s):
 
 
 @nogc
-def move_of(owner, dim, d, W, W2):
-    return first_move(owner, dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], W, W2)
+def set_ids(x, y, s, d, owner, W, W2):
+    """Write dimer ``d`` on its sites in ``owner``, or free them if ``d`` is FREE."""
+    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
+    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
 
 
 # -- random numbers (MODEL.md section 4) --------------------------------------
@@ -115,17 +195,21 @@ def words(W):
 
 @nogc
 def is_candidate(xi, y, cand, NW):
-    return cand[y * NW + (xi >> 6)] & (U1 << np.uint64(xi & 63)) != 0
+    return cand[np.uintp(y * NW + (xi >> 6))] & (U1 << np.uint64(xi & 63)) != 0
 
 
 @nogc
 def add_candidate(xi, y, cands, NW, NS):
     """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate."""
     cand, csum, rowbits = cands
+    # Indices are unsigned, so that numba skips its check for negative ones.
     w = xi >> 6
-    cand[y * NW + w] |= U1 << np.uint64(xi & 63)
-    csum[y * NS + (w >> 6)] |= U1 << np.uint64(w & 63)
-    rowbits[y >> 6] |= U1 << np.uint64(y & 63)
+    cw = np.uintp(y * NW + w)
+    old = cand[cw]
+    cand[cw] = old | U1 << np.uint64(xi & 63)
+    if old == 0:  # else the word's summary bit and the row's bit are set already
+        csum[np.uintp(y * NS + (w >> 6))] |= U1 << np.uint64(w & 63)
+        rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
 @nogc
@@ -145,67 +229,114 @@ def remove_candidate(xi, y, cands, NW, NS):
 
 
 @nogc
-def take_row(y, cands, NW, NS, owner, W, W2, buf):
-    """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
-    ``d << 2 | first move``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
-    cand, csum, rowbits = cands
-    rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
-    m = 0
-    for si in range(y * NS, y * NS + NS):
-        sw = csum[si]
-        csum[si] = 0
-        while sw != 0:
-            w = (si - y * NS) * 64 + np.int64(trailing_zeros(sw))
-            sw &= sw - U1
-            cw = cand[y * NW + w]
-            cand[y * NW + w] = 0
-            while cw != 0:
-                xi = w * 64 + np.int64(trailing_zeros(cw))
-                cw &= cw - U1
-                o = owner[np.uintp(y * W2 + xi)]
-                s = 1 if o & 1 else -1
-                code = first_move(owner, 2 * xi + (y & 1), y, s, W, W2)
-                if code != NO_MOVE:
-                    buf[m] = (o >> 2) << 2 | code
-                    m += 1
-    return m
-
-
-@nogc
-def add_if_movable(xi, y, s, owner, cands, W, W2, NW, NS):
-    """Add the dimer at lower site ``(xi, y)`` if it can move now; if it cannot,
-    only a site it needs becoming free (or its own move) can change that, and
-    either adds it again."""
-    if not is_candidate(xi, y, cands[0], NW) and \
-            first_move(owner, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
-        add_candidate(xi, y, cands, NW, NS)
+def _chunk(bits, at):
+    """Bits ``at .. at + 63`` of the bitmap ``bits`` as one word (``at >= -1``;
+    bits before the first and past the last word read as 0)."""
+    if at < 0:  # -1: bit 0 of the word is before the first
+        return bits[0] << U1
+    w = at >> 6
+    if w >= bits.shape[0]:
+        return np.uint64(0)
+    r = np.uint64(at & 63)
+    lo = bits[w] >> r
+    if r == 0 or w + 1 >= bits.shape[0]:
+        return lo
+    return lo | bits[w + 1] << (np.uint64(64) - r)
 
 
 @inline_once
-def _wake(x, y, need_s, owner, cands, W, W2, NW, NS, H):
-    """Add the dimer with lower site ``(x, y)``, if any (of leaning ``need_s``
-    unless that is 0), should it be able to move now."""
+def _movable_word(y, c, cw, bits, W, W2):
+    """Which of the candidates ``cw`` (a word of row ``y``'s candidate bits, the
+    sites ``xi = 64 c ...``) can move now, 64 at a time.
+
+    A dimer at ``(xi, y)`` can move iff ``diag & (below | side) | along``
+    (MODEL.md section 2's table) over the sites' freedom, and each of those
+    is a word of ``occ`` read at an offset: ``(x + 2s, y)`` is ``xi + s``,
+    ``(x + s, y - 1)`` and ``(x - s, y - 1)`` are ``xi + (y & 1) - 1`` and
+    ``xi + (y & 1)`` (by leaning), ``(x, y - 2)`` is ``xi``.  Only the row's
+    first and last sites have neighbours across the periodic boundary, where
+    the offsets read the next or previous row: those two are decided one by one.
+    """
+    occ = bits[0]
+    at = y * W2 + 64 * c
+    right = _chunk(bits[1], at) & cw
+    left = _chunk(bits[2], at) & cw
+    side_r = ~_chunk(occ, at + 1)
+    side_l = ~_chunk(occ, at - 1)
+    lo = hi = below = np.uint64(0)
+    if y >= 1:
+        p = y & 1
+        lo = ~_chunk(occ, at - W2 + p - 1)   # xi + p - 1: diag of the left-leaning
+        hi = ~_chunk(occ, at - W2 + p)       # xi + p: diag of the right-leaning
+        if y >= 2:
+            below = ~_chunk(occ, at - 2 * W2)
+    mov = right & ((hi & (below | side_r)) | lo) | left & ((lo & (below | side_l)) | hi)
+    for xi in (0, W2 - 1):  # across the boundary: one by one
+        b = xi - 64 * c
+        if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
+            s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
+            if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+                mov |= U1 << np.uint64(b)
+            else:
+                mov &= ~(U1 << np.uint64(b))
+    return mov, right
+
+
+@inline_once
+def take_row(y, cands, NW, NS, bits, W, W2, buf):
+    """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
+    ``xi << 1 | (s > 0)``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
+    cand, csum, rowbits = cands
+    rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
+    m = 0
+    for si in range(y * NS, y * NS + NS):
+        sw = csum[np.uintp(si)]
+        csum[np.uintp(si)] = 0
+        while sw != 0:
+            w = (si - y * NS) * 64 + np.int64(trailing_zeros(sw))
+            sw &= sw - U1
+            cw = cand[np.uintp(y * NW + w)]
+            cand[np.uintp(y * NW + w)] = 0
+            mov, right = _movable_word(y, w, cw, bits, W, W2)
+            while mov != 0:
+                b = np.int64(trailing_zeros(mov))
+                mov &= mov - U1
+                buf[np.uintp(m)] = (w * 64 + b) << 1 | (1 if right & (U1 << np.uint64(b)) else 0)
+                m += 1
+    return m
+
+
+@inline_once
+def _wake(xi, y, need_s, bits, cands, W2, NW, NS, H):
+    """Make the dimer with lower site ``(xi, y)`` (index in its row), if any (of
+    leaning ``need_s`` unless that is 0), a candidate: whether it can move is
+    left to the sweep that reaches its row, which checks anyway."""
     if y < H:
-        x = wrap(x, W)
-        o = owner[site(x, y, W, W2)]
-        if o >= 0 and o & 2 == 0:  # a dimer's lower site
-            s = 1 if o & 1 else -1
-            if need_s == 0 or s == need_s:
-                add_if_movable(x >> 1, y, s, owner, cands, W, W2, NW, NS)
+        i = np.uintp(y * W2 + xi)
+        if need_s == 0:
+            word = bits[1][i >> 6] | bits[2][i >> 6]
+        else:
+            word = (bits[1] if need_s > 0 else bits[2])[i >> 6]
+        if word & (U1 << np.uint64(i & 63)) != 0:
+            add_candidate(xi, y, cands, NW, NS)
 
 
-def _freed(a, b, owner, cands, W, W2, NW, NS, H):
+def _freed(a, b, bits, cands, W, W2, NW, NS, H):
     """Site ``(a, b)`` became free: every dimer that needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
-    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.
+    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.  In row
+    ``b + 1`` the columns ``a - 1`` and ``a + 1`` have the indices
+    ``ai + (b & 1) - 1`` and ``ai + (b & 1)``, where ``ai`` is ``a``'s in row ``b``.
     """
-    _wake(a, b + 2, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a - 1, b + 1, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a + 1, b + 1, 0, owner, cands, W, W2, NW, NS, H)
-    _wake(a - 2, b, 1, owner, cands, W, W2, NW, NS, H)
-    _wake(a + 2, b, -1, owner, cands, W, W2, NW, NS, H)
+    ai = wrap(a, W) >> 1
+    p = b & 1
+    _wake(ai, b + 2, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + p - 1, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + p, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai - 1, W2), b, 1, bits, cands, W2, NW, NS, H)
+    _wake(wrap(ai + 1, W2), b, -1, bits, cands, W2, NW, NS, H)
 
 
 freed = nogc(_freed)
@@ -213,14 +344,18 @@ freed_inline = inline_once(_freed)  # for apply_move, the hot path
 
 
 @nogc
-def add_movable(n, owner, dim, cands, W):
-    """Add every movable dimer of ``0..n-1``."""
+def add_movable(bits, cands, W):
+    """Make every dimer a candidate (the first sweep tests them, 64 at a time)."""
     W2 = W // 2
     NW, NS = words(W)
-    for d in range(n):
-        y = dim[d * N_FIELDS + Y]
-        add_if_movable(dim[d * N_FIELDS + X] >> 1, y, dim[d * N_FIELDS + S], owner, cands,
-                       W, W2, NW, NS)
+    rgt, lft = bits[1], bits[2]
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            add_candidate(i - y * W2, y, cands, NW, NS)
 
 
 @nogc
@@ -241,78 +376,89 @@ def next_row(rowbits, y, H):
 # -- deposition (MODEL.md section 5) --------------------------------------------
 
 @nogc
-def deposit(owner, W, H0, p_right, rng, dim, ext, int_of, row, row_s):
+def deposit(bits, W, H0, p_right, rng, row, track, owner, dim, ext, int_of, pid):
     """Fill rows ``0..H0-1``; return the number of dimers placed.
 
-    Dimers are numbered internally by position (rows, then columns), so that
-    neighbours on the lattice are neighbours in memory: the deposition's own
-    order is shuffled within each row.  ``ext[i]`` is the persistent id
-    (deposition order) of internal dimer ``i``, ``int_of`` the inverse.  While
-    its row is walked, a dimer's sites hold ``-3 - persistent id``; ``row`` and
-    ``row_s`` (``W2`` entries each) are scratch.
+    ``row`` (``W2`` entries) is scratch.  With ``track``, the dimers are
+    numbered internally by position (rows, then columns), so that neighbours
+    on the lattice are neighbours in memory (the deposition's own order is
+    shuffled within each row): ``ext[i]`` is the persistent id (deposition
+    order) of internal dimer ``i``, ``int_of`` the inverse, ``dim`` their
+    records and ``owner`` their sites; ``pid`` (``W2`` entries) is scratch.
     """
     W2 = W // 2
     n = 0
+    c = 0
     for y in range(H0):
         for i in range(W2):
             row[i] = (y & 1) + 2 * i
         shuffle(row, W2, rng)
-        first = n
         for i in range(W2):
             x = row[i]
-            if owner[y * W2 + (x >> 1)] != FREE:
+            if has(bits[0], site(x, y, W, W2)):
                 continue
             s = 1 if rng.random() < p_right else -1
-            up = site(x + s, y + 1, W, W2)
-            if owner[up] == FREE:
-                owner[y * W2 + (x >> 1)] = -3 - n
-                owner[up] = -3 - n
-                row_s[n - first] = s
+            if not has(bits[0], site(x + s, y + 1, W, W2)):
+                place(x, y, s, bits, W, W2)
+                if track:
+                    pid[x >> 1] = n
                 n += 1
-        i = first
-        for xi in range(W2):  # the row's new dimers, by ascending x
-            o = owner[y * W2 + xi]
-            if o <= -3:
-                p = -3 - o
-                s = row_s[p - first]
-                x = 2 * xi + (y & 1)
-                owner[y * W2 + xi] = cover(i, 0, s)
-                owner[site(x + s, y + 1, W, W2)] = cover(i, 1, s)
-                dim[i * N_FIELDS + X] = x
-                dim[i * N_FIELDS + Y] = y
-                dim[i * N_FIELDS + S] = s
-                dim[i * N_FIELDS + EVENT] = -1
-                ext[i] = p
-                int_of[p] = i
-                i += 1
+        if track:  # the row's new dimers (the only lower sites on it yet), by ascending x
+            for xi in range(W2):
+                s = lean(bits, np.uintp(y * W2 + xi))
+                if s != 0:
+                    x = 2 * xi + (y & 1)
+                    set_ids(x, y, s, c, owner, W, W2)
+                    dim[c * N_FIELDS + X] = x
+                    dim[c * N_FIELDS + Y] = y
+                    dim[c * N_FIELDS + S] = s
+                    dim[c * N_FIELDS + EVENT] = -1
+                    ext[c] = pid[xi]
+                    int_of[pid[xi]] = c
+                    c += 1
     return n
 
 
 @nogc
+def load_dimers(bits, x, y, s, W):
+    """Cover the sites of the dimers ``x, y, s`` in ``bits``."""
+    W2 = W // 2
+    for d in range(x.shape[0]):
+        place(x[d], y[d], s[d], bits, W, W2)
+
+
+@nogc
 def cover_all(owner, dim, n, W):
-    """Cover the sites of dimers ``0..n-1`` (records already filled)."""
+    """Write dimers ``0..n-1`` (records already filled) on their sites in ``owner``."""
     W2 = W // 2
     for d in range(n):
-        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
-                   owner, W, W2)
+        set_ids(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
+                owner, W, W2)
 
 
 @kernel
-def column_tops(dim, W):
+def column_tops(bits, W):
     """Per column, 1 + the highest row covered by a dimer (0 if none)."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
     top = np.zeros(W, np.int64)
-    for d in range(dim.shape[0] // N_FIELDS):
-        x, y = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y]
-        if y + 1 > top[x]:
-            top[x] = y + 1
-        xu = wrap(x + dim[d * N_FIELDS + S], W)
-        if y + 2 > top[xu]:
-            top[xu] = y + 2
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            x = 2 * (i - y * W2) + (y & 1)
+            if y + 1 > top[x]:
+                top[x] = y + 1
+            xu = wrap(x + (1 if has(rgt, i) else -1), W)
+            if y + 2 > top[xu]:
+                top[xu] = y + 2
     return top
 
 
 @kernel
-def column_tops_from(owner, W, cols, start):
+def column_tops_from(bits, W, cols, start):
     """Per column in ``cols``: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
     W2 = W // 2
     out = np.zeros(cols.shape[0], np.int64)
@@ -321,50 +467,74 @@ def column_tops_from(owner, W, cols, start):
         y = start[i]
         if (x + y) & 1:
             y -= 1
-        while y >= 0 and owner[y * W2 + (x >> 1)] < 0:
+        while y >= 0 and dimer_at(bits, x, y, W, W2)[2] == 0:
             y -= 2
         out[i] = y + 1 if y >= 0 else 0
     return out
 
 
+@kernel
+def lower_sites(bits, W, n):
+    """``x, y, s`` of every dimer, by row, then column."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    x, y, s = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.int32)
+    d = 0
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y[d] = i // W2
+            x[d] = 2 * (i - y[d] * W2) + (y[d] & 1)
+            s[d] = 1 if has(rgt, i) else -1
+            d += 1
+    return x, y, s
+
+
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
-@nogc
-def _set_dimer(x, y, s, d, owner, W, W2):
-    """Cover dimer ``d``'s sites, or free them if ``d`` is FREE."""
-    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
-    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
-
-
 @inline_once
-def apply_move(d, code, owner, dim, cands, W, W2, NW, NS, H):
-    """Move dimer ``d`` by its first allowed move ``code``."""
-    x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
-    if is_candidate(x >> 1, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
-        remove_candidate(x >> 1, y, cands, NW, NS)
-    _set_dimer(x, y, s, FREE, owner, W, W2)
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS, H):
+    """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
+    return the number of dimers in ``moved``."""
+    x = 2 * xi + (y & 1)
+    if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
+        remove_candidate(xi, y, cands, NW, NS)
+    remove(x, y, s, bits, W, W2)
     if code == DROP:
         nx, ny = x, y - 2
     elif code == ALONG:
         nx, ny = wrap(x - s, W), y - 1
     else:
         nx, ny = wrap(x + s, W), y - 1
-    dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
-    _set_dimer(nx, ny, s, d, owner, W, W2)
+    place(nx, ny, s, bits, W, W2)
+    if track:
+        owner, dim, moved = ids
+        d = owner[site(x, y, W, W2)] >> 2
+        set_ids(x, y, s, FREE, owner, W, W2)
+        dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
+        set_ids(nx, ny, s, d, owner, W, W2)
+        if dim[d * N_FIELDS + EVENT] != event:
+            dim[d * N_FIELDS + EVENT] = event
+            moved[n_moved] = d
+            n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.  A loop, so that numba inlines one copy of freed.
     for j in range(1 if code == ALONG else 2):
-        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, owner, cands, W, W2,
+        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, bits, cands, W, W2,
                      NW, NS, H)
-    add_if_movable(nx >> 1, ny, s, owner, cands, W, W2, NW, NS)
+    add_candidate(nx >> 1, ny, cands, NW, NS)  # the sweep that reaches its row tests it
+    return n_moved
 
 
 @nogc
-def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
+def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
     """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
-    Returns ``(moves, sweeps, n_moved)``; ``moved[:n_moved]`` lists the dimers
-    moved at least once, each once (their EVENT field is set to ``event``).
+    Returns ``(moves, sweeps, n_moved)``; with ``track``, ``moved[:n_moved]``
+    lists the dimers moved at least once, each once (their EVENT field set to
+    ``event``).
     """
     W2 = W // 2
     NW, NS = words(W)
@@ -376,19 +546,17 @@ def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
         applied = 0
         y = next_row(rowbits, 0, H)
         while y >= 0:
-            m = take_row(y, cands, NW, NS, owner, W, W2, buf)
+            m = take_row(y, cands, NW, NS, bits, W, W2, buf)
             shuffle(buf, m, rng)
             for i in range(m):
-                d = buf[i] >> 2
-                # Until the row's first move, nothing has changed since take_row.
-                code = buf[i] & 3 if i == 0 else move_of(owner, dim, d, W, W2)
+                xi = buf[i] >> 1
+                s = 1 if buf[i] & 1 else -1
+                # A move lands below the row, so each entry's dimer is still there.
+                code = first_move(bits[0], 2 * xi + (y & 1), y, s, W, W2)
                 if code != NO_MOVE:
-                    apply_move(d, code, owner, dim, cands, W, W2, NW, NS, H)
+                    n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
+                                         n_moved, W, W2, NW, NS, H)
                     applied += 1
-                    if dim[d * N_FIELDS + EVENT] != event:
-                        dim[d * N_FIELDS + EVENT] = event
-                        moved[n_moved] = d
-                        n_moved += 1
             y = next_row(rowbits, y + 1, H)
         if applied == 0:
             break
@@ -400,79 +568,125 @@ def relax(owner, dim, cands, W, H, max_sweeps, rng, buf, event, moved):
 # -- one step (MODEL.md section 7) ------------------------------------------------
 
 @nogc
-def tag(owner, dim, W, H, xc, yc, new_off, push_x, push_y, event, cluster):
+def _entry(x, y, s):
+    """A cluster entry: dimer ``(x, y, s)`` packed in an int64 (no division to unpack)."""
+    return np.int64(y) << 32 | np.int64(x) << 1 | (1 if s > 0 else 0)
+
+
+@nogc
+def _lower_of(e):
+    """``(x, y, s)`` of a cluster entry."""
+    return (e >> 1) & 0x7FFFFFFF, e >> 32, 1 if e & 1 else -1
+
+
+@nogc
+def _tag_site(x, y, bits, W, W2, cluster, n):
+    """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
+
+    A tagged dimer's leaning bit is cleared (its sites stay covered), so that
+    its sites no longer name it: that is its mark.
+    """
+    x0, y0, s = dimer_at(bits, x, y, W, W2)
+    if s == 0:
+        return n
+    if n < cluster.shape[0]:  # else the caller grows ``cluster`` and tags again
+        drop(bits[1] if s > 0 else bits[2], site(x0, y0, W, W2))
+        cluster[n] = _entry(x0, y0, s)
+    return n + 1
+
+
+@nogc
+def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
     """Tag the lifted cluster into ``cluster``; return its size and its top.
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
-    follows ``site + push`` from every tagged dimer (its EVENT field set to
-    ``event``).  The top is the highest row a lifted dimer would reach.
+    follows ``site + push`` from every tagged dimer.  The top is the highest
+    row a lifted dimer would reach.  The tagged dimers' leaning bits are
+    cleared: :func:`lift` moves them, :func:`untag` puts them back.  A size
+    beyond ``len(cluster)`` says that ``cluster`` was too short: untag, grow
+    it, tag again.
     """
     W2 = W // 2
     n = 0
     for i in range(new_off.shape[0]):
         y = yc + new_off[i, 1]
         if y < H:
-            o = owner[site(xc + new_off[i, 0], y, W, W2)] >> 2
-            if o >= 0 and dim[o * N_FIELDS + EVENT] != event:
-                dim[o * N_FIELDS + EVENT] = event
-                cluster[n] = o
-                n += 1
+            n = _tag_site(xc + new_off[i, 0], y, bits, W, W2, cluster, n)
     head = 0
     top = -1
-    while head < n:
-        d = cluster[head]
+    while head < min(n, cluster.shape[0]):
+        x, y, s = _lower_of(cluster[head])
         head += 1
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
         if y + 1 + push_y > top:
             top = y + 1 + push_y
         for k in range(2):
             ty = y + k + push_y
             if ty < H:
-                o = owner[site(x + k * s + push_x, ty, W, W2)] >> 2
-                if o >= 0 and dim[o * N_FIELDS + EVENT] != event:
-                    dim[o * N_FIELDS + EVENT] = event
-                    cluster[n] = o
-                    n += 1
+                n = _tag_site(x + k * s + push_x, ty, bits, W, W2, cluster, n)
     return n, top
 
 
 @nogc
-def lift(owner, dim, cands, W, H, xc, yc, freed_off, new_off, push_x, push_y, cluster, n):
+def untag(bits, W, cluster, n):
+    """Undo :func:`tag` (a refused step changes nothing)."""
+    W2 = W // 2
+    for i in range(min(n, cluster.shape[0])):
+        x, y, s = _lower_of(cluster[i])
+        put(bits[1] if s > 0 else bits[2], site(x, y, W, W2))
+
+
+@nogc
+def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x, push_y,
+         cluster, n):
     """Move the object and the tagged cluster by the push vector, all at once.
 
     The object is kept as its edges: ``freed_off`` (``O \\ (O + push)``) and
-    ``new_off`` (``(O + push) \\ O``), offsets from the old centre.
+    ``new_off`` (``(O + push) \\ O``), offsets from the old centre.  With
+    ``track``, ``lifted[:n]`` gets the lifted dimers' ids.
     """
     W2 = W // 2
     NW, NS = words(W)
+    owner, dim = ids[0], ids[1]
     for i in range(n):  # their rows change: leave the candidates first
-        d = cluster[i]
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
+        x, y, s = _lower_of(cluster[i])
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
-        _set_dimer(x, y, s, FREE, owner, W, W2)
+        drop(bits[0], site(x, y, W, W2))
+        drop(bits[0], site(x + s, y + 1, W, W2))
+        if track:
+            lifted[i] = owner[site(x, y, W, W2)] >> 2
+            set_ids(x, y, s, FREE, owner, W, W2)
     for i in range(freed_off.shape[0]):
-        owner[site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)] = FREE
+        fs = site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)
+        drop(bits[0], fs)
+        if track:
+            owner[fs] = FREE
     for i in range(n):
-        d = cluster[i]
-        dim[d * N_FIELDS + X] = wrap(dim[d * N_FIELDS + X] + push_x, W)
-        dim[d * N_FIELDS + Y] += push_y
-        _set_dimer(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d, owner, W, W2)
+        x, y, s = _lower_of(cluster[i])
+        x, y = wrap(x + push_x, W), y + push_y
+        place(x, y, s, bits, W, W2)
+        cluster[i] = _entry(x, y, s)
+        if track:
+            d = lifted[i]
+            dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = x, y
+            set_ids(x, y, s, d, owner, W, W2)
     for i in range(new_off.shape[0]):
-        owner[site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)] = OBJECT
+        ns = site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)
+        put(bits[0], ns)
+        if track:
+            owner[ns] = OBJECT
     # Only sites left behind can free anyone; most are covered again at once.
     for i in range(n):
-        d = cluster[i]
-        x, y, s = dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S]
-        add_if_movable(x >> 1, y, s, owner, cands, W, W2, NW, NS)
+        x, y, s = _lower_of(cluster[i])
+        add_candidate(x >> 1, y, cands, NW, NS)  # tested by the sweep, 64 at a time
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
-            if owner[site(fx, fy, W, W2)] == FREE:
-                freed(fx, fy, owner, cands, W, W2, NW, NS, H)
+            if not has(bits[0], site(fx, fy, W, W2)):
+                freed(fx, fy, bits, cands, W, W2, NW, NS, H)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
-        if owner[site(x, y, W, W2)] == FREE:
-            freed(x, y, owner, cands, W, W2, NW, NS, H)
+        if not has(bits[0], site(x, y, W, W2)):
+            freed(x, y, bits, cands, W, W2, NW, NS, H)
 
 
 # -- the configuration's text (MODEL.md section 10) ---------------------------------
@@ -504,19 +718,25 @@ def row_major_order(x, y):
 
 @nogc
 def _write_int(buf, at, v):
-    """Write ``v`` in decimal at ``buf[at:]``; return the position after it."""
+    """Write ``v`` in decimal at ``buf[at:]``; return the position after it.
+
+    Unsigned division by 10, which LLVM turns into a multiplication (signed
+    floor division keeps a sign fix-up per digit): hashing a large bed
+    writes tens of millions of numbers.
+    """
     if v < 0:
         buf[at] = 45  # '-'
         at += 1
         v = -v
+    u = np.uint64(v)
     digits = 1
-    t = v
+    t = u
     while t >= 10:
-        t //= 10
+        t //= np.uint64(10)
         digits += 1
     for k in range(digits - 1, -1, -1):
-        buf[at + k] = 48 + v % 10
-        v //= 10
+        buf[at + k] = 48 + u % np.uint64(10)
+        u //= np.uint64(10)
     return at + digits
 
 
@@ -541,3 +761,30 @@ def config_text(x, y, s, order, start, buf):
         at += 1
         i += 1
     return i, at
+
+
+@nogc
+def config_text_bits(bits, W, start, buf):
+    """Write the lines ``"{x} {y} {s}\\n"`` of the dimers whose lower sites are in
+    words ``start, start + 1, ...`` of the leaning bitmaps into ``buf``, in
+    ``(y, x)`` order (site order is that order), while they surely fit; return
+    ``(next word, bytes written)``."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    at = 0
+    w = start
+    while w < rgt.shape[0] and at + 64 * MAX_LINE <= buf.shape[0]:
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            at = _write_int(buf, at, 2 * (i - y * W2) + (y & 1))
+            buf[at] = 32
+            at = _write_int(buf, at + 1, y)
+            buf[at] = 32
+            at = _write_int(buf, at + 1, 1 if has(rgt, i) else -1)
+            buf[at] = 10
+            at += 1
+        w += 1
+    return w, at
