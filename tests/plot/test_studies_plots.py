@@ -67,6 +67,9 @@ def test_history_study_plot(make_runs):
     sec = as_json(studies.history_study(runs, CFG))
     ax1, ax2 = ps.history_study_plot(sec)
     assert [t.get_text() for t in ax2.get_legend().get_texts()] == ["z", "travelled"]
+    # one slot per (size, pair of fill heights), both variables' points beside it
+    assert [t.get_text() for t in ax2.get_xticklabels()] == ["D=2\n100-200"]
+    assert [c.lines[0].get_xdata()[0] for c in ax2.containers] == [-0.2, 0.2]
 
 
 def test_speed_angle_shape_plots(make_runs):

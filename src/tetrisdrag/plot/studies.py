@@ -153,23 +153,29 @@ def history_study_plot(sec: dict, axes=None):
                           label=f"D={D}, z/D={q:g}")
     ax1.set_xscale("log")
     ax1.set_yscale("log")
+    ax1.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
     ax1.set_xlabel("start depth $z_0/D$")
     ax1.set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
     ax1.legend(fontsize=6, ncol=2)
     names = [v for v in sec["variables"] if sec["variables"][v]]
     width = 0.8 / max(len(names), 1)
+    # one slot per (size, pair of fill heights), shared by the variables that have it
+    pairs = sorted({(int(D), e["H0"][k], e["H0"][k + 1]) for v in names
+                    for D, e in sec["variables"][v].items() for k in range(len(e["mismatch"]))})
+    slot = {p: i for i, p in enumerate(pairs)}
     for j, var in enumerate(names):
-        xs, ys, cis = [], [], []
+        pos, ys, cis = [], [], []
         for D, e in sec["variables"][var].items():
             for k, m in enumerate(e["mismatch"]):
-                xs.append(f"D={D}\n{e['H0'][k]}-{e['H0'][k + 1]}")
+                pos.append(slot[(int(D), e["H0"][k], e["H0"][k + 1])])
                 ys.append(m)
                 cis.append(np.asarray(e["mismatch_ci"])[:, k])
-        if xs:
-            pos = np.arange(len(xs)) + (j - (len(names) - 1) / 2) * width
+        if pos:
             cis = _arr(np.array(cis, dtype=object).T.tolist())
-            _errorbar(ax2, pos, ys, cis, fmt="o", label=var)
-            ax2.set_xticks(np.arange(len(xs)), xs, fontsize=6)
+            _errorbar(ax2, np.asarray(pos) + (j - (len(names) - 1) / 2) * width, ys, cis,
+                      fmt="o", label=var)
+    ax2.set_xticks(np.arange(len(pairs)), [f"D={D}\n{a}-{b}" for D, a, b in pairs],
+                   fontsize=5, rotation=90)
     ax2.set_ylabel("rms relative difference of consecutive starts")
     ax2.set_xlabel("size, fill heights compared")
     ax2.set_ylim(bottom=0)
@@ -181,12 +187,15 @@ def history_study_plot(sec: dict, axes=None):
 
 def _scaling_panel(ax, scaling: dict):
     colors = _depth_colors(len(scaling))
-    markers = "osd^v<>"
+    sizes = sorted({int(D) for sc in scaling.values() for D in sc["sizes"]})
+    marker = dict(zip(sizes, "osd^v<>ph"))
+    shown = set()
     for (c, sc), color in zip(sorted(scaling.items(), key=lambda kv: float(kv[0])), colors):
         value, q = _arr(sc["value"]), np.asarray(sc["z_D"], float)
         for i, D in enumerate(sc["sizes"]):
-            ax.plot(q, value[:, i], markers[i % len(markers)], color=color, ms=STYLE["ms"] + 1,
-                    mfc="none", label=f"D={D}" if c == min(scaling, key=float) else None)
+            ax.plot(q, value[:, i], marker[int(D)], color=color, ms=STYLE["ms"] + 1,
+                    mfc="none", label=None if D in shown else f"D={D}")
+            shown.add(D)
         ax.plot(q, np.nanmean(value, axis=1), "-", color=color, label=f"z0/D = {c}")
     ax.set_xscale("log")
     ax.set_yscale("log")
