@@ -26,8 +26,8 @@ def add_parser(subparsers):
         description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
                     "them, draw the figures and write OUT/report.md with the claims table, "
                     "parameters, seeds, runtime and versions. Without --quick: the full "
-                    "ensemble (sized for about an hour on 2 cores, not yet timed with the "
-                    "studies; the quick report states the estimate).")
+                    "ensemble, 2572 runs (1 h 15 min measured on 2 cores shared with another "
+                    "job; about 55 min of its CPU time on 2 idle cores; peak 5.7 GB).")
     p.add_argument("--quick", action="store_true",
                    help="the quick ensemble (sized for 8 minutes on 2 idle cores)")
     p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
