@@ -178,7 +178,7 @@ def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) 
 CAPS = (1, 2, 4, 8, 16, 64, "none")
 
 PRESETS = {
-    # Every claim at a glance, sized for 8 minutes on 2 idle cores (measured: see the report).
+    # Every claim at a glance: 3 min 56 s measured on 2 idle cores (the limit is 8 minutes).
     "quick": Preset("quick", W=1024, H0=420, sizes=(2, 4, 8, 16, 32), seeds=40,
                     history_H0=800, history_sizes=(2, 4), history_seeds=24,
                     extras_sizes=(4, 16), extras_seeds=6, n_boot=200, n_boot_exponents=20,

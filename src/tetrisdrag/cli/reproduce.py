@@ -29,7 +29,7 @@ def add_parser(subparsers):
                     "ensemble, 2572 runs (1 h 15 min measured on 2 cores shared with another "
                     "job; about 55 min of its CPU time on 2 idle cores; peak 5.7 GB).")
     p.add_argument("--quick", action="store_true",
-                   help="the quick ensemble (sized for 8 minutes on 2 idle cores)")
+                   help="the quick ensemble (every row; 4 minutes measured on 2 idle cores)")
     p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
     p.add_argument("-o", "--output", metavar="OUT", default="report",
                    help="the report's directory (default report/)")
