@@ -177,7 +177,12 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
 
 
 def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
-    """Force per row risen at the series' width over that at another width, per drive."""
+    """Force per row risen at the series' width over that at another width, per drive.
+
+    The ratio's interval is the widest the two drives' own intervals allow
+    (lower over upper, upper over lower): conservative, and no joint resampling
+    of two independent ensembles is needed.
+    """
     other = other_widths(datasets, dss)
     if not other:
         return None
