@@ -138,7 +138,7 @@ class DriveComparison(GroupSettings):
         runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]
                 for d in groups]
         parts = [self._one(rs, i) for i, rs in enumerate(runs)]
-        self.curves = [_per_row_curve(_rise_sums(rs, 2 * self.bin_width)) for rs in runs]
+        self.curves = [p[6] for p in parts]
         out = [self._breakout(groups[d], i) for i, d in enumerate(groups)]
         self.breakout = np.array([b[0] for b in out])
         self.breakout_ci = np.array([b[1] for b in out]).T
@@ -174,7 +174,7 @@ class DriveComparison(GroupSettings):
         boot = [measure(rng.integers(n, size=n)) for _ in range(self.n_boot)]
         at, lam, whole = measure(None)
         ci = [percentile_interval(np.array([b[k] for b in boot]), self.ci) for k in range(3)]
-        return at, ci[0], lam, ci[1], whole, ci[2]
+        return at, ci[0], lam, ci[1], whole, ci[2], _per_row_curve(sums)
 
     def _breakout(self, runs, i):
         last = np.array([r.z[np.flatnonzero(r.F > 0)[-1]] / r.D if np.any(r.F > 0) else np.nan

@@ -41,8 +41,9 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
     # extras sweep's runs (same parameters, other seeds, interface etc. recorded), pool
     # the runs that recorded nothing else.
     plain = [r for r in runs if not set(r.extras) - {"xc"}]     # xc is a record
-    pool = "runs without extras" if plain and len(plain) < len(runs) else "every run"
-    runs = plain if pool == "runs without extras" else runs
+    pool = "every run"
+    if plain and len(plain) < len(runs):
+        runs, pool = plain, "runs without extras"
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
               n_boot=cfg.n_boot, seed=cfg.seed)
     try:
