@@ -53,7 +53,7 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        n_words = (H * (W // 2) + 63) // 64
+        n_words = (K.rows_allocated(H) * (W // 2) + 63) // 64
         self.bits = tuple(np.zeros(n_words, np.uint64) for _ in range(3))
         # Untracked, the kernels get empty id arrays they never touch.
         self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
@@ -110,8 +110,9 @@ class FastEngine:
         self.flat, self.ext, self.int_of = flat, ext, int_of
         self.dim = flat.reshape(m, K.N_FIELDS)
         NW, NS = K.words(self.W)
-        self.cands = (np.zeros(H * NW, np.uint64), np.zeros(H * NS, np.uint64),
-                      np.zeros((H + 63) // 64, np.uint64))
+        rows = K.rows_allocated(H)
+        self.cands = (np.zeros(rows * NW, np.uint64), np.zeros(rows * NS, np.uint64),
+                      np.zeros((rows + 63) // 64, np.uint64))
         self.tagged = np.empty(1024, np.int64)  # the cluster's dimers (K.tag), while a step runs
         self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0

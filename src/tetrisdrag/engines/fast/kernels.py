@@ -186,6 +186,16 @@ def shuffle(a, n, rng):
 
 # -- the candidates ----------------------------------------------------------------
 
+#: Rows above the lattice's top that exist in every site and candidate array and
+#: hold nothing: a site freed in row ``H - 1`` wakes rows up to ``H + 1``.
+GHOST_ROWS = 2
+
+
+def rows_allocated(H):
+    """Rows of every site and candidate array for a lattice of ``H`` rows."""
+    return H + GHOST_ROWS
+
+
 @nogc
 def words(W):
     """``(NW, NS)``: candidate words and summary words a row."""
@@ -307,21 +317,23 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
 
 
 @inline_once
-def _wake(xi, y, need_s, bits, cands, W2, NW, NS, H):
-    """Make the dimer with lower site ``(xi, y)`` (index in its row), if any (of
-    leaning ``need_s`` unless that is 0), a candidate: whether it can move is
-    left to the sweep that reaches its row, which checks anyway."""
-    if y < H:
-        i = np.uintp(y * W2 + xi)
-        if need_s == 0:
-            word = bits[1][i >> 6] | bits[2][i >> 6]
-        else:
-            word = (bits[1] if need_s > 0 else bits[2])[i >> 6]
-        if word & (U1 << np.uint64(i & 63)) != 0:
-            add_candidate(xi, y, cands, NW, NS)
+def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
+    """Make the dimer with lower site ``(xi, y)`` (index in its row), if it has one
+    in ``low_a`` or ``low_b`` (the leaning bitmaps it may be in), a candidate:
+    whether it can move is left to the sweep that reaches its row, which checks
+    anyway.  Without branches (whether a dimer is there is random, so a branch
+    mispredicts): a bit of 0 sets nothing.  Rows ``H`` and ``H + 1`` exist and
+    hold nothing (:func:`rows_allocated`), so a wake above the top needs no test.
+    """
+    cand, csum, rowbits = cands
+    i = np.uintp(y * W2 + xi)
+    t = ((low_a[i >> 6] | low_b[i >> 6]) >> np.uint64(i & 63)) & U1
+    cand[np.uintp(y * NW + (xi >> 6))] |= t << np.uint64(xi & 63)
+    csum[np.uintp(y * NS + (xi >> 12))] |= t << np.uint64((xi >> 6) & 63)
+    rowbits[np.uintp(y >> 6)] |= t << np.uint64(y & 63)
 
 
-def _freed(a, b, bits, cands, W, W2, NW, NS, H):
+def _freed(a, b, bits, cands, W, W2, NW, NS):
     """Site ``(a, b)`` became free: every dimer that needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
@@ -332,11 +344,12 @@ def _freed(a, b, bits, cands, W, W2, NW, NS, H):
     """
     ai = wrap(a, W) >> 1
     p = b & 1
-    _wake(ai, b + 2, 0, bits, cands, W2, NW, NS, H)
-    _wake(wrap(ai + p - 1, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
-    _wake(wrap(ai + p, W2), b + 1, 0, bits, cands, W2, NW, NS, H)
-    _wake(wrap(ai - 1, W2), b, 1, bits, cands, W2, NW, NS, H)
-    _wake(wrap(ai + 1, W2), b, -1, bits, cands, W2, NW, NS, H)
+    rgt, lft = bits[1], bits[2]
+    _wake(ai, b + 2, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai + p - 1, W2), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai + p, W2), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai - 1, W2), b, rgt, rgt, cands, W2, NW, NS)
+    _wake(wrap(ai + 1, W2), b, lft, lft, cands, W2, NW, NS)
 
 
 freed = nogc(_freed)
@@ -495,7 +508,7 @@ def lower_sites(bits, W, n):
 # -- relaxation (MODEL.md section 6) --------------------------------------------
 
 @inline_once
-def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS, H):
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS):
     """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
     return the number of dimers in ``moved``."""
     x = 2 * xi + (y & 1)
@@ -523,7 +536,7 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
     # made it the new upper one.  A loop, so that numba inlines one copy of freed.
     for j in range(1 if code == ALONG else 2):
         freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, bits, cands, W, W2,
-                     NW, NS, H)
+                     NW, NS)
     add_candidate(nx >> 1, ny, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
@@ -555,7 +568,7 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
                 code = first_move(bits[0], 2 * xi + (y & 1), y, s, W, W2)
                 if code != NO_MOVE:
                     n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
-                                         n_moved, W, W2, NW, NS, H)
+                                         n_moved, W, W2, NW, NS)
                     applied += 1
             y = next_row(rowbits, y + 1, H)
         if applied == 0:
@@ -682,11 +695,11 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
             if not has(bits[0], site(fx, fy, W, W2)):
-                freed(fx, fy, bits, cands, W, W2, NW, NS, H)
+                freed(fx, fy, bits, cands, W, W2, NW, NS)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
         if not has(bits[0], site(x, y, W, W2)):
-            freed(x, y, bits, cands, W, W2, NW, NS, H)
+            freed(x, y, bits, cands, W, W2, NW, NS)
 
 
 # -- the configuration's text (MODEL.md section 10) ---------------------------------
