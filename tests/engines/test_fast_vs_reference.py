@@ -26,9 +26,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from tetrisdrag.engines import engine_class
 from tetrisdrag.engines.fast import kernels as K
+from tetrisdrag.engines.fast import pcg
 from tetrisdrag.model import FREE, OBJECT, SHAPES, LatticeOverflow, Params, WrapWarning, \
     default_H
 from tetrisdrag.trace import config_sha256
@@ -622,8 +624,33 @@ def test_shuffle_is_models_shuffle(n):
     """The kernel's shuffle draws and swaps exactly as MODEL.md section 4 says."""
     a = np.arange(n, dtype=np.int32)
     r1, r2 = np.random.default_rng(n), np.random.default_rng(n)
-    K.shuffle(a, n, r1)
+    rs = pcg.load(r1)
+    K.shuffle(a, n, rs)
+    pcg.store(rs, r1)
     b = list(range(n))
     naive.shuffle(b, r2)
     assert a.tolist() == b
     assert r1.bit_generator.state == r2.bit_generator.state
+
+
+@njit
+def _draws(rs, out):
+    for i in range(out.shape[0]):
+        out[i] = pcg.random(rs)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(0, 2**64 - 1), st.integers(0, 5), st.integers(1, 3000))
+def test_inline_pcg64_is_numpys(seed, skip, n):
+    """The kernels' own PCG64 draws NumPy's ``Generator.random()`` values, and leaves
+    the generator where NumPy's would be (other state fields kept)."""
+    mine, numpys = np.random.default_rng(seed), np.random.default_rng(seed)
+    mine.integers(0, 2**31, skip), numpys.integers(0, 2**31, skip)
+    mine.bit_generator.state = {**mine.bit_generator.state, "has_uint32": 1, "uinteger": 7}
+    numpys.bit_generator.state = {**numpys.bit_generator.state, "has_uint32": 1, "uinteger": 7}
+    out = np.empty(n)
+    rs = pcg.load(mine)
+    _draws(rs, out)
+    pcg.store(rs, mine)
+    assert out.tolist() == numpys.random(n).tolist()
+    assert mine.bit_generator.state == numpys.bit_generator.state

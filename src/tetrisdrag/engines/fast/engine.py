@@ -8,6 +8,7 @@ import numpy as np
 
 from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, object_edges, push_vector
 from . import kernels as K
+from . import pcg
 
 #: Bytes of configuration text hashed at a time (a large bed's is far larger).
 HASH_CHUNK = 1 << 20
@@ -44,6 +45,7 @@ class FastEngine:
                  ids: bool = True):
         self.p = params
         self.rng = rng
+        self._rs = np.empty(4, np.uint64)  # the kernels' copy of its state: pcg.load, pcg.store
         self.track = ids
         W, H = params.W, params.H
         self.W, self.H = W, H
@@ -53,8 +55,7 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        n_words = (K.rows_allocated(H) * (W // 2) + 63) // 64
-        self.bits = tuple(np.zeros(n_words, np.uint64) for _ in range(3))
+        self.bits = tuple(np.zeros(K.site_words(W, H), np.uint64) for _ in range(3))
         # Untracked, the kernels get empty id arrays they never touch.
         self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
         self._place_object()
@@ -83,9 +84,10 @@ class FastEngine:
         # np.empty: pages the bed does not fill are never touched, so never resident.
         dim = np.empty(cap * K.N_FIELDS, np.int32)
         ext, int_of = np.empty(cap, np.int32), np.empty(cap, np.int32)
-        n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, self.rng,
+        n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, pcg.load(self.rng, self._rs),
                       np.empty(W2, np.int64), self.track, self.owner, dim, ext, int_of,
                       np.empty(W2, np.int32))
+        pcg.store(self._rs, self.rng)
         self._index(n, dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
 
     def _records(self, x, y, s):
@@ -148,7 +150,9 @@ class FastEngine:
     def relax(self, max_sweeps):
         moves, sweeps, self.n_moved = K.relax(
             self.bits, self.cands, self.track, self.ids, self.W, self.H,
-            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self._next_event())
+            0 if max_sweeps is None else max_sweeps, pcg.load(self.rng, self._rs), self.buf,
+            self._next_event())
+        pcg.store(self._rs, self.rng)
         return moves, sweeps
 
     def edges(self, v):

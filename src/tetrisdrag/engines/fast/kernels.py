@@ -37,6 +37,7 @@ from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...model import FREE, OBJECT
 from ._numba import inline_once, kernel, nogc
+from .pcg import random as draw
 
 U1 = np.uint64(1)
 ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
@@ -176,9 +177,10 @@ def set_ids(x, y, s, d, owner, W, W2):
 # -- random numbers (MODEL.md section 4) --------------------------------------
 
 @nogc
-def shuffle(a, n, rng):
+def shuffle(a, n, rs):
+    """MODEL.md's shuffle of ``a[:n]``, drawing from the PCG64 state ``rs`` (:mod:`.pcg`)."""
     for i in range(n - 1, 0, -1):
-        j = int(rng.random() * (i + 1))
+        j = int(draw(rs) * (i + 1))
         t = a[i]
         a[i] = a[j]
         a[j] = t
@@ -194,6 +196,12 @@ GHOST_ROWS = 2
 def rows_allocated(H):
     """Rows of every site and candidate array for a lattice of ``H`` rows."""
     return H + GHOST_ROWS
+
+
+def site_words(W, H):
+    """Words of each site bitmap: the rows allocated, and two words more, which
+    :func:`_chunk` may read past the last site."""
+    return (rows_allocated(H) * (W // 2) + 63) // 64 + 2
 
 
 @nogc
@@ -241,17 +249,14 @@ def remove_candidate(xi, y, cands, NW, NS):
 @nogc
 def _chunk(bits, at):
     """Bits ``at .. at + 63`` of the bitmap ``bits`` as one word (``at >= -1``;
-    bits before the first and past the last word read as 0)."""
+    bit ``-1`` reads as 0).  The words past the last site exist
+    (:func:`site_words`), so no other edge needs a test."""
     if at < 0:  # -1: bit 0 of the word is before the first
         return bits[0] << U1
-    w = at >> 6
-    if w >= bits.shape[0]:
-        return np.uint64(0)
+    w = np.uintp(at >> 6)
     r = np.uint64(at & 63)
-    lo = bits[w] >> r
-    if r == 0 or w + 1 >= bits.shape[0]:
-        return lo
-    return lo | bits[w + 1] << (np.uint64(64) - r)
+    # Shifting by 64 is undefined: the next word goes in two shifts, by 1 + (63 - r).
+    return bits[w] >> r | (bits[w + 1] << U1) << (np.uint64(63) - r)
 
 
 @inline_once
@@ -389,7 +394,7 @@ def next_row(rowbits, y, H):
 # -- deposition (MODEL.md section 5) --------------------------------------------
 
 @nogc
-def deposit(bits, W, H0, p_right, rng, row, track, owner, dim, ext, int_of, pid):
+def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
     """Fill rows ``0..H0-1``; return the number of dimers placed.
 
     ``row`` (``W2`` entries) is scratch.  With ``track``, the dimers are
@@ -405,12 +410,12 @@ def deposit(bits, W, H0, p_right, rng, row, track, owner, dim, ext, int_of, pid)
     for y in range(H0):
         for i in range(W2):
             row[i] = (y & 1) + 2 * i
-        shuffle(row, W2, rng)
+        shuffle(row, W2, rs)
         for i in range(W2):
             x = row[i]
             if has(bits[0], site(x, y, W, W2)):
                 continue
-            s = 1 if rng.random() < p_right else -1
+            s = 1 if draw(rs) < p_right else -1
             if not has(bits[0], site(x + s, y + 1, W, W2)):
                 place(x, y, s, bits, W, W2)
                 if track:
@@ -542,7 +547,7 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
 
 
 @nogc
-def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
+def relax(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
     """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
 
     Returns ``(moves, sweeps, n_moved)``; with ``track``, ``moved[:n_moved]``
@@ -560,7 +565,7 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf, event):
         y = next_row(rowbits, 0, H)
         while y >= 0:
             m = take_row(y, cands, NW, NS, bits, W, W2, buf)
-            shuffle(buf, m, rng)
+            shuffle(buf, m, rs)
             for i in range(m):
                 xi = buf[i] >> 1
                 s = 1 if buf[i] & 1 else -1
