@@ -218,16 +218,16 @@ def is_candidate(xi, y, cand, NW):
 
 @nogc
 def add_candidate(xi, y, cands, NW, NS):
-    """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate."""
+    """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate.
+
+    The word's summary bit and the row's bit are set whether or not they were
+    (a branch on it mispredicts)."""
     cand, csum, rowbits = cands
     # Indices are unsigned, so that numba skips its check for negative ones.
     w = xi >> 6
-    cw = np.uintp(y * NW + w)
-    old = cand[cw]
-    cand[cw] = old | U1 << np.uint64(xi & 63)
-    if old == 0:  # else the word's summary bit and the row's bit are set already
-        csum[np.uintp(y * NS + (w >> 6))] |= U1 << np.uint64(w & 63)
-        rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
+    cand[np.uintp(y * NW + w)] |= U1 << np.uint64(xi & 63)
+    csum[np.uintp(y * NS + (w >> 6))] |= U1 << np.uint64(w & 63)
+    rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
 @nogc
@@ -338,16 +338,16 @@ def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
     rowbits[np.uintp(y >> 6)] |= t << np.uint64(y & 63)
 
 
-def _freed(a, b, bits, cands, W, W2, NW, NS):
-    """Site ``(a, b)`` became free: every dimer that needs it may now move.
+def _freed(ai, b, bits, cands, W2, NW, NS):
+    """Site ``ai`` of row ``b`` (index in its row) became free: every dimer that
+    needs it may now move.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
     ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.  In row
     ``b + 1`` the columns ``a - 1`` and ``a + 1`` have the indices
-    ``ai + (b & 1) - 1`` and ``ai + (b & 1)``, where ``ai`` is ``a``'s in row ``b``.
+    ``ai + (b & 1) - 1`` and ``ai + (b & 1)``.
     """
-    ai = wrap(a, W) >> 1
     p = b & 1
     rgt, lft = bits[1], bits[2]
     _wake(ai, b + 2, rgt, lft, cands, W2, NW, NS)
@@ -357,8 +357,14 @@ def _freed(a, b, bits, cands, W, W2, NW, NS):
     _wake(wrap(ai + 1, W2), b, lft, lft, cands, W2, NW, NS)
 
 
-freed = nogc(_freed)
 freed_inline = inline_once(_freed)  # for apply_move, the hot path
+_freed_at = nogc(_freed)
+
+
+@nogc
+def freed(a, b, bits, cands, W, W2, NW, NS):
+    """Site ``(a, b)`` became free: :func:`_freed` by its column ``a``."""
+    _freed_at(wrap(a, W) >> 1, b, bits, cands, W2, NW, NS)
 
 
 @nogc
@@ -515,24 +521,39 @@ def lower_sites(bits, W, n):
 @inline_once
 def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS):
     """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
-    return the number of dimers in ``moved``."""
-    x = 2 * xi + (y & 1)
+    return the number of dimers in ``moved``.
+
+    Sites by their index in the row: rows ``y - 1`` and ``y + 1`` have the same
+    parity, so column ``x + s`` has the same index ``iu`` in both (``ib`` for
+    ``x - s``); ``x + 2s`` in row ``y`` is ``xi + s``.
+    """
+    occ = bits[0]
+    low = bits[1] if s > 0 else bits[2]
+    p = y & 1
+    iu = wrap(xi + p - (1 if s < 0 else 0), W2)
+    if code == DROP:  # new lower site (li, ly), new upper (ui, ly + 1)
+        ly, li, ui = y - 2, xi, iu
+    elif code == ALONG:
+        ly, li, ui = y - 1, wrap(xi + p - (1 if s > 0 else 0), W2), xi
+    else:
+        ly, li, ui = y - 1, iu, wrap(xi + s, W2)
     if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
         remove_candidate(xi, y, cands, NW, NS)
-    remove(x, y, s, bits, W, W2)
-    if code == DROP:
-        nx, ny = x, y - 2
-    elif code == ALONG:
-        nx, ny = wrap(x - s, W), y - 1
-    else:
-        nx, ny = wrap(x + s, W), y - 1
-    place(nx, ny, s, bits, W, W2)
+    old = np.uintp(y * W2 + xi)
+    drop(low, old)
+    drop(occ, old)
+    drop(occ, np.uintp((y + 1) * W2 + iu))
+    new = np.uintp(ly * W2 + li)
+    put(occ, new)
+    put(occ, np.uintp((ly + 1) * W2 + ui))
+    put(low, new)
     if track:
         owner, dim, moved = ids
-        d = owner[site(x, y, W, W2)] >> 2
+        x, nx = 2 * xi + p, 2 * li + (ly & 1)
+        d = owner[old] >> 2
         set_ids(x, y, s, FREE, owner, W, W2)
-        dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ny
-        set_ids(nx, ny, s, d, owner, W, W2)
+        dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ly
+        set_ids(nx, ly, s, d, owner, W, W2)
         if dim[d * N_FIELDS + EVENT] != event:
             dim[d * N_FIELDS + EVENT] = event
             moved[n_moved] = d
@@ -540,9 +561,8 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.  A loop, so that numba inlines one copy of freed.
     for j in range(1 if code == ALONG else 2):
-        freed_inline(x + s if j == 0 else x, y + 1 if j == 0 else y, bits, cands, W, W2,
-                     NW, NS)
-    add_candidate(nx >> 1, ny, cands, NW, NS)  # the sweep that reaches its row tests it
+        freed_inline(iu if j == 0 else xi, y + 1 - j, bits, cands, W2, NW, NS)
+    add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
 
