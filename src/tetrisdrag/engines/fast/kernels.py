@@ -411,21 +411,27 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
     records and ``owner`` their sites; ``pid`` (``W2`` entries) is scratch.
     """
     W2 = W // 2
+    occ = bits[0]
     n = 0
     c = 0
     for y in range(H0):
-        for i in range(W2):
-            row[i] = (y & 1) + 2 * i
+        p = y & 1
+        for i in range(W2):  # the row's sites by index: x = 2 i + p
+            row[i] = i
         shuffle(row, W2, rs)
         for i in range(W2):
-            x = row[i]
-            if has(bits[0], site(x, y, W, W2)):
+            xi = row[i]
+            lo = np.uintp(y * W2 + xi)
+            if has(occ, lo):
                 continue
             s = 1 if draw(rs) < p_right else -1
-            if not has(bits[0], site(x + s, y + 1, W, W2)):
-                place(x, y, s, bits, W, W2)
+            up = np.uintp((y + 1) * W2 + wrap(xi + p - (1 if s < 0 else 0), W2))  # (x + s, y + 1)
+            if not has(occ, up):
+                put(occ, lo)
+                put(occ, up)
+                put(bits[1] if s > 0 else bits[2], lo)
                 if track:
-                    pid[x >> 1] = n
+                    pid[xi] = n
                 n += 1
         if track:  # the row's new dimers (the only lower sites on it yet), by ascending x
             for xi in range(W2):
