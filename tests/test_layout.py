@@ -49,7 +49,7 @@ GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
 
 def test_the_graph_sees_the_imports():
     """The graph is read right: known edges are in it, lazy ones included."""
-    assert "tetrisdrag.model" in GRAPH["tetrisdrag.engines.fast.kernels"]
+    assert "tetrisdrag.model" in GRAPH["tetrisdrag.engines.fast.sites"]
     assert "tetrisdrag.checkpoint" in GRAPH["tetrisdrag.simulation"]  # inside from_checkpoint
     assert "tetrisdrag.cli.errors" in GRAPH["tetrisdrag.cli.run"]
 

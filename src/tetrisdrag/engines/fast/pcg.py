@@ -1,4 +1,5 @@
-"""NumPy's PCG64, stepped inside the kernels (MODEL.md section 4's ``rng.random()``).
+"""NumPy's PCG64, stepped inside the kernels (MODEL.md section 4's ``rng.random()``),
+and the model's shuffle.
 
 Numba's ``Generator.random()`` calls NumPy's C function through a pointer on
 every draw, which keeps the draw (a 128-bit multiply and add, a rotation)
@@ -72,3 +73,13 @@ def store(rs: np.ndarray, rng: np.random.Generator) -> None:
     st = rng.bit_generator.state
     st["state"]["state"] = int(rs[SH]) << 64 | int(rs[SL])
     rng.bit_generator.state = st
+
+
+@nogc
+def shuffle(a, n, rs):
+    """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the PCG64 state ``rs``."""
+    for i in range(n - 1, 0, -1):
+        j = int(random(rs) * (i + 1))
+        t = a[i]
+        a[i] = a[j]
+        a[j] = t

@@ -1,0 +1,201 @@
+"""The candidates: the set of dimers that may be movable (:mod:`.kernels`), the
+events that add to it, and a sweep's test of a row's candidates, 64 at a time."""
+
+import numpy as np
+from numba.cpython.unsafe.numbers import trailing_zeros
+
+from ._numba import inline_once, nogc
+from .sites import ALL, NO_MOVE, U1, first_move, wrap
+
+
+@nogc
+def words(W):
+    """``(NW, NS)``: candidate words and summary words a row."""
+    nw = ((W >> 1) + 63) >> 6
+    return nw, (nw + 63) >> 6
+
+
+@nogc
+def is_candidate(xi, y, cand, NW):
+    return cand[np.uintp(y * NW + (xi >> 6))] & (U1 << np.uint64(xi & 63)) != 0
+
+
+@nogc
+def add_candidate(xi, y, cands, NW, NS):
+    """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate.
+
+    The word's summary bit and the row's bit are set whether or not they were
+    (a branch on it mispredicts)."""
+    cand, csum, rowbits = cands
+    # Indices are unsigned, so that numba skips its check for negative ones.
+    w = xi >> 6
+    cand[np.uintp(y * NW + w)] |= U1 << np.uint64(xi & 63)
+    csum[np.uintp(y * NS + (w >> 6))] |= U1 << np.uint64(w & 63)
+    rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
+
+
+@nogc
+def remove_candidate(xi, y, cands, NW, NS):
+    cand, csum, rowbits = cands
+    w = xi >> 6
+    cw = y * NW + w
+    cand[cw] &= ~(U1 << np.uint64(xi & 63))
+    if cand[cw] != 0:
+        return
+    sw = y * NS + (w >> 6)
+    csum[sw] &= ~(U1 << np.uint64(w & 63))
+    for i in range(y * NS, y * NS + NS):
+        if csum[i] != 0:
+            return
+    rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
+
+
+@nogc
+def _chunk(bits, at):
+    """Bits ``at .. at + 63`` of the bitmap ``bits`` as one word (``at >= -1``;
+    bit ``-1`` reads as 0).  The words past the last site exist
+    (:func:`site_words`), so no other edge needs a test."""
+    if at < 0:  # -1: bit 0 of the word is before the first
+        return bits[0] << U1
+    w = np.uintp(at >> 6)
+    r = np.uint64(at & 63)
+    # Shifting by 64 is undefined: the next word goes in two shifts, by 1 + (63 - r).
+    return bits[w] >> r | (bits[w + 1] << U1) << (np.uint64(63) - r)
+
+
+@inline_once
+def _movable_word(y, c, cw, bits, W, W2):
+    """Which of the candidates ``cw`` (a word of row ``y``'s candidate bits, the
+    sites ``xi = 64 c ...``) can move now, 64 at a time.
+
+    A dimer at ``(xi, y)`` can move iff ``diag & (below | side) | along``
+    (MODEL.md section 2's table) over the sites' freedom, and each of those
+    is a word of ``occ`` read at an offset: ``(x + 2s, y)`` is ``xi + s``,
+    ``(x + s, y - 1)`` and ``(x - s, y - 1)`` are ``xi + (y & 1) - 1`` and
+    ``xi + (y & 1)`` (by leaning), ``(x, y - 2)`` is ``xi``.  Only the row's
+    first and last sites have neighbours across the periodic boundary, where
+    the offsets read the next or previous row: those two are decided one by one.
+    """
+    occ = bits[0]
+    at = y * W2 + 64 * c
+    right = _chunk(bits[1], at) & cw
+    left = _chunk(bits[2], at) & cw
+    side_r = ~_chunk(occ, at + 1)
+    side_l = ~_chunk(occ, at - 1)
+    lo = hi = below = np.uint64(0)
+    if y >= 1:
+        p = y & 1
+        lo = ~_chunk(occ, at - W2 + p - 1)   # xi + p - 1: diag of the left-leaning
+        hi = ~_chunk(occ, at - W2 + p)       # xi + p: diag of the right-leaning
+        if y >= 2:
+            below = ~_chunk(occ, at - 2 * W2)
+    mov = right & ((hi & (below | side_r)) | lo) | left & ((lo & (below | side_l)) | hi)
+    for xi in (0, W2 - 1):  # across the boundary: one by one
+        b = xi - 64 * c
+        if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
+            s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
+            if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+                mov |= U1 << np.uint64(b)
+            else:
+                mov &= ~(U1 << np.uint64(b))
+    return mov, right
+
+
+@inline_once
+def take_row(y, cands, NW, NS, bits, W, W2, buf):
+    """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
+    ``xi << 1 | (s > 0)``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
+    cand, csum, rowbits = cands
+    rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
+    m = 0
+    for si in range(y * NS, y * NS + NS):
+        sw = csum[np.uintp(si)]
+        csum[np.uintp(si)] = 0
+        while sw != 0:
+            w = (si - y * NS) * 64 + np.int64(trailing_zeros(sw))
+            sw &= sw - U1
+            cw = cand[np.uintp(y * NW + w)]
+            cand[np.uintp(y * NW + w)] = 0
+            mov, right = _movable_word(y, w, cw, bits, W, W2)
+            while mov != 0:
+                b = np.int64(trailing_zeros(mov))
+                mov &= mov - U1
+                buf[np.uintp(m)] = (w * 64 + b) << 1 | (1 if right & (U1 << np.uint64(b)) else 0)
+                m += 1
+    return m
+
+
+@inline_once
+def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
+    """Make the dimer with lower site ``(xi, y)`` (index in its row), if it has one
+    in ``low_a`` or ``low_b`` (the leaning bitmaps it may be in), a candidate:
+    whether it can move is left to the sweep that reaches its row, which checks
+    anyway.  Without branches (whether a dimer is there is random, so a branch
+    mispredicts): a bit of 0 sets nothing.  Rows ``H`` and ``H + 1`` exist and
+    hold nothing (:func:`rows_allocated`), so a wake above the top needs no test.
+    """
+    cand, csum, rowbits = cands
+    i = np.uintp(y * W2 + xi)
+    t = ((low_a[i >> 6] | low_b[i >> 6]) >> np.uint64(i & 63)) & U1
+    cand[np.uintp(y * NW + (xi >> 6))] |= t << np.uint64(xi & 63)
+    csum[np.uintp(y * NS + (xi >> 12))] |= t << np.uint64((xi >> 6) & 63)
+    rowbits[np.uintp(y >> 6)] |= t << np.uint64(y & 63)
+
+
+def _freed(ai, b, bits, cands, W2, NW, NS):
+    """Site ``ai`` of row ``b`` (index in its row) became free: every dimer that
+    needs it may now move.
+
+    A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
+    ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
+    ``(a, b+2)``, ``(a±1, b+1)``, or ``(a∓2, b)`` with ``s = ±1``.  In row
+    ``b + 1`` the columns ``a - 1`` and ``a + 1`` have the indices
+    ``ai + (b & 1) - 1`` and ``ai + (b & 1)``.
+    """
+    p = b & 1
+    rgt, lft = bits[1], bits[2]
+    _wake(ai, b + 2, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai + p - 1, W2), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai + p, W2), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap(ai - 1, W2), b, rgt, rgt, cands, W2, NW, NS)
+    _wake(wrap(ai + 1, W2), b, lft, lft, cands, W2, NW, NS)
+
+
+freed_inline = inline_once(_freed)  # for apply_move, the hot path
+_freed_at = nogc(_freed)
+
+
+@nogc
+def freed(a, b, bits, cands, W, W2, NW, NS):
+    """Site ``(a, b)`` became free: :func:`_freed` by its column ``a``."""
+    _freed_at(wrap(a, W) >> 1, b, bits, cands, W2, NW, NS)
+
+
+@nogc
+def add_movable(bits, cands, W):
+    """Make every dimer a candidate (the first sweep tests them, 64 at a time)."""
+    W2 = W // 2
+    NW, NS = words(W)
+    rgt, lft = bits[1], bits[2]
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            add_candidate(i - y * W2, y, cands, NW, NS)
+
+
+@nogc
+def next_row(rowbits, y, H):
+    """The lowest row ``>= y`` with a candidate, or -1."""
+    if y >= H:
+        return -1
+    w = y >> 6
+    bits = rowbits[w] & (ALL << np.uint64(y & 63))
+    while bits == 0:
+        w += 1
+        if w >= rowbits.shape[0]:
+            return -1
+        bits = rowbits[w]
+    return w * 64 + np.int64(trailing_zeros(bits))

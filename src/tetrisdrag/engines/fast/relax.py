@@ -1,0 +1,98 @@
+"""Relaxation (MODEL.md section 6): sweeps over the candidates' rows."""
+
+import numpy as np
+
+from ...model import FREE
+from ._numba import inline_once, nogc
+from .candidates import (
+    add_candidate, freed_inline, is_candidate, next_row, remove_candidate, take_row, words,
+)
+from .pcg import shuffle
+from .sites import (
+    ALONG, DROP, EVENT, N_FIELDS, NO_MOVE, X, Y, drop, first_move, put, set_ids, wrap,
+)
+
+
+@inline_once
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS):
+    """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
+    return the number of dimers in ``moved``.
+
+    Sites by their index in the row: rows ``y - 1`` and ``y + 1`` have the same
+    parity, so column ``x + s`` has the same index ``iu`` in both (``ib`` for
+    ``x - s``); ``x + 2s`` in row ``y`` is ``xi + s``.
+    """
+    occ = bits[0]
+    low = bits[1] if s > 0 else bits[2]
+    p = y & 1
+    iu = wrap(xi + p - (1 if s < 0 else 0), W2)
+    if code == DROP:  # new lower site (li, ly), new upper (ui, ly + 1)
+        ly, li, ui = y - 2, xi, iu
+    elif code == ALONG:
+        ly, li, ui = y - 1, wrap(xi + p - (1 if s > 0 else 0), W2), xi
+    else:
+        ly, li, ui = y - 1, iu, wrap(xi + s, W2)
+    if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
+        remove_candidate(xi, y, cands, NW, NS)
+    old = np.uintp(y * W2 + xi)
+    drop(low, old)
+    drop(occ, old)
+    drop(occ, np.uintp((y + 1) * W2 + iu))
+    new = np.uintp(ly * W2 + li)
+    put(occ, new)
+    put(occ, np.uintp((ly + 1) * W2 + ui))
+    put(low, new)
+    if track:
+        owner, dim, moved = ids
+        x, nx = 2 * xi + p, 2 * li + (ly & 1)
+        d = owner[old] >> 2
+        set_ids(x, y, s, FREE, owner, W, W2)
+        dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ly
+        set_ids(nx, ly, s, d, owner, W, W2)
+        if dim[d * N_FIELDS + EVENT] != event:
+            dim[d * N_FIELDS + EVENT] = event
+            moved[n_moved] = d
+            n_moved += 1
+    # The freed sites: the old upper one, and the old lower one unless sliding along
+    # made it the new upper one.  A loop, so that numba inlines one copy of freed.
+    for j in range(1 if code == ALONG else 2):
+        freed_inline(iu if j == 0 else xi, y + 1 - j, bits, cands, W2, NW, NS)
+    add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
+    return n_moved
+
+
+@nogc
+def relax(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
+    """Sweeps until one moves nothing, or ``max_sweeps`` of them (<= 0: no cap).
+
+    Returns ``(moves, sweeps, n_moved)``; with ``track``, ``moved[:n_moved]``
+    lists the dimers moved at least once, each once (their EVENT field set to
+    ``event``).
+    """
+    W2 = W // 2
+    NW, NS = words(W)
+    rowbits = cands[2]
+    moves = 0
+    sweeps = 0
+    n_moved = 0
+    while max_sweeps <= 0 or sweeps < max_sweeps:
+        applied = 0
+        y = next_row(rowbits, 0, H)
+        while y >= 0:
+            m = take_row(y, cands, NW, NS, bits, W, W2, buf)
+            shuffle(buf, m, rs)
+            for i in range(m):
+                xi = buf[i] >> 1
+                s = 1 if buf[i] & 1 else -1
+                # A move lands below the row, so each entry's dimer is still there.
+                code = first_move(bits[0], 2 * xi + (y & 1), y, s, W, W2)
+                if code != NO_MOVE:
+                    n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
+                                         n_moved, W, W2, NW, NS)
+                    applied += 1
+            y = next_row(rowbits, y + 1, H)
+        if applied == 0:
+            break
+        moves += applied
+        sweeps += 1
+    return moves, sweeps, n_moved

@@ -1,0 +1,232 @@
+"""The sites: bits, dimers, identities, and reading a bed's layout back (the layout is
+:mod:`.kernels`'s docstring's)."""
+
+import numpy as np
+from numba.cpython.unsafe.numbers import trailing_zeros
+
+from ...model import FREE
+from ._numba import inline_once, kernel, nogc
+
+
+U1 = np.uint64(1)
+ALL = np.uint64(0xFFFFFFFFFFFFFFFF)
+NO_MOVE, DROP, ALONG, ACROSS = 0, 1, 2, 3
+
+# Fields of a dimer's record: lower site (X, Y), leaning S; EVENT, the id of
+# the last relaxation that moved it (ids are never reused, so the moved list
+# needs no clearing).
+X, Y, S, EVENT = range(4)
+N_FIELDS = 4
+
+
+#: Rows above the lattice's top that exist in every site and candidate array and
+#: hold nothing: a site freed in row ``H - 1`` wakes rows up to ``H + 1``.
+GHOST_ROWS = 2
+
+
+def rows_allocated(H):
+    """Rows of every site and candidate array for a lattice of ``H`` rows."""
+    return H + GHOST_ROWS
+
+
+def site_words(W, H):
+    """Words of each site bitmap: the rows allocated, and two words more, which
+    :func:`_chunk` may read past the last site."""
+    return (rows_allocated(H) * (W // 2) + 63) // 64 + 2
+
+
+# -- sites -------------------------------------------------------------------
+
+@nogc
+def wrap(x, W):
+    """``x mod W`` for ``-W <= x < 2W`` (offsets here are small)."""
+    if x < 0:
+        return x + W
+    if x >= W:
+        return x - W
+    return x
+
+
+@nogc
+def site(x, y, W, W2):
+    """The index of site ``(x, y)``, unsigned: numba then skips the check for
+    negative indices on every access (callers never pass ``y < 0``)."""
+    return np.uintp(y * W2 + (wrap(x, W) >> 1))
+
+
+@nogc
+def has(bits, i):
+    """Bit ``i`` of the bitmap ``bits``."""
+    return bits[i >> 6] & (U1 << np.uint64(i & 63)) != 0
+
+
+@nogc
+def put(bits, i):
+    bits[i >> 6] |= U1 << np.uint64(i & 63)
+
+
+@nogc
+def drop(bits, i):
+    bits[i >> 6] &= ~(U1 << np.uint64(i & 63))
+
+
+@nogc
+def lean(bits, i):
+    """The leaning of the dimer whose lower site is site ``i``; 0 if none."""
+    if has(bits[1], i):
+        return 1
+    if has(bits[2], i):
+        return -1
+    return 0
+
+
+@nogc
+def _free_at(occ, i):
+    """Site ``i`` is free, as 0 or 1 (for arithmetic without branches)."""
+    return np.int64(((occ[np.uintp(i) >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
+
+
+@inline_once
+def first_move(occ, x, y, s, W, W2):
+    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
+
+    Sites are indexed within their rows (``x >> 1``; a row's parity is
+    ``y & 1``), and all four are read and the move selected without
+    branching on them: the sites are random, so such branches mispredict.
+    """
+    xi = x >> 1
+    row = y * W2
+    side = _free_at(occ, row + wrap(xi + s, W2))  # (x + 2s, y)
+    diag = along = below = 0
+    if y >= 1:  # (x +- 1, y - 1) has index xi + (y & 1) - (1 if leftwards else 0)
+        up = (y & 1) - (1 if s < 0 else 0)
+        diag = _free_at(occ, row - W2 + wrap(xi + up, W2))             # (x + s, y - 1)
+        along = _free_at(occ, row - W2 + wrap(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2))
+        if y >= 2:
+            below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
+    code = ACROSS if diag & side else NO_MOVE
+    code = ALONG if along else code
+    return DROP if diag & below else code
+
+
+@nogc
+def dimer_at(bits, x, y, W, W2):
+    """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
+    if none does (a free site or the object's).  Only the leaning bits are read:
+    a site is a dimer's lower site, or the upper site of the dimer leaning onto
+    it from below, or neither."""
+    x = wrap(x, W)
+    i = site(x, y, W, W2)
+    if has(bits[1], i):
+        return x, y, 1
+    if has(bits[2], i):
+        return x, y, -1
+    if y > 0:
+        if has(bits[1], site(x - 1, y - 1, W, W2)):
+            return wrap(x - 1, W), y - 1, 1
+        if has(bits[2], site(x + 1, y - 1, W, W2)):
+            return wrap(x + 1, W), y - 1, -1
+    return x, y, 0
+
+
+@nogc
+def place(x, y, s, bits, W, W2):
+    """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
+    lo = site(x, y, W, W2)
+    put(bits[0], lo)
+    put(bits[0], site(x + s, y + 1, W, W2))
+    put(bits[1] if s > 0 else bits[2], lo)
+
+
+@nogc
+def remove(x, y, s, bits, W, W2):
+    lo = site(x, y, W, W2)
+    drop(bits[0], lo)
+    drop(bits[0], site(x + s, y + 1, W, W2))
+    drop(bits[1] if s > 0 else bits[2], lo)
+
+
+@nogc
+def cover(d, upper, s):
+    """The ``owner`` value of a site covered by dimer ``d`` (its upper site or not)."""
+    return (d << 2) | (upper << 1) | (1 if s > 0 else 0)
+
+
+@nogc
+def set_ids(x, y, s, d, owner, W, W2):
+    """Write dimer ``d`` on its sites in ``owner``, or free them if ``d`` is FREE."""
+    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
+    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
+
+
+@nogc
+def load_dimers(bits, x, y, s, W):
+    """Cover the sites of the dimers ``x, y, s`` in ``bits``."""
+    W2 = W // 2
+    for d in range(x.shape[0]):
+        place(x[d], y[d], s[d], bits, W, W2)
+
+
+@nogc
+def cover_all(owner, dim, n, W):
+    """Write dimers ``0..n-1`` (records already filled) on their sites in ``owner``."""
+    W2 = W // 2
+    for d in range(n):
+        set_ids(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
+                owner, W, W2)
+
+
+@kernel
+def column_tops(bits, W):
+    """Per column, 1 + the highest row covered by a dimer (0 if none)."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    top = np.zeros(W, np.int64)
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y = i // W2
+            x = 2 * (i - y * W2) + (y & 1)
+            if y + 1 > top[x]:
+                top[x] = y + 1
+            xu = wrap(x + (1 if has(rgt, i) else -1), W)
+            if y + 2 > top[xu]:
+                top[xu] = y + 2
+    return top
+
+
+@kernel
+def column_tops_from(bits, W, cols, start):
+    """Per column in ``cols``: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
+    W2 = W // 2
+    out = np.zeros(cols.shape[0], np.int64)
+    for i in range(cols.shape[0]):
+        x = cols[i]
+        y = start[i]
+        if (x + y) & 1:
+            y -= 1
+        while y >= 0 and dimer_at(bits, x, y, W, W2)[2] == 0:
+            y -= 2
+        out[i] = y + 1 if y >= 0 else 0
+    return out
+
+
+@kernel
+def lower_sites(bits, W, n):
+    """``x, y, s`` of every dimer, by row, then column."""
+    W2 = W // 2
+    rgt, lft = bits[1], bits[2]
+    x, y, s = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.int32)
+    d = 0
+    for w in range(rgt.shape[0]):
+        word = rgt[w] | lft[w]
+        while word != 0:
+            i = w * 64 + np.int64(trailing_zeros(word))
+            word &= word - U1
+            y[d] = i // W2
+            x[d] = 2 * (i - y[d] * W2) + (y[d] & 1)
+            s[d] = 1 if has(rgt, i) else -1
+            d += 1
+    return x, y, s
