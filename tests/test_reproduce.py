@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from tetrisdrag import reproduce as rp
-from tetrisdrag.cli import UserError
+from tetrisdrag.cli.errors import UserError
 from tetrisdrag.cli.options import Parser as _Parser
 from tetrisdrag.cli.reproduce import add_parser as add_reproduce_parser
 from tetrisdrag.cli.reproduce import cmd_reproduce

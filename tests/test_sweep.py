@@ -1,6 +1,5 @@
 """Ensembles: ``tetrisdrag sweep`` and :mod:`tetrisdrag.sweep`."""
 
-import argparse
 import os
 import shutil
 import signal
@@ -9,7 +8,6 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from unittest import mock
 
 import pandas as pd
 import pytest
@@ -19,7 +17,6 @@ from tetrisdrag.io import read_results
 from tetrisdrag.model import InvalidParameters, Params, WrapWarning
 from tetrisdrag.sweep import (INDEX_COLUMNS, Sweep, SweepError, load_sweep, parse_seeds,
                               read_sweep_config, run_file_name)
-from tetrisdrag.cli.sweep import add_parser as add_sweep_parser
 
 BASE, GRID, SEEDS = {"W": 32, "H0": 20}, {"D": [2, 3]}, "0:12"
 N_RUNS = 24
@@ -27,21 +24,11 @@ FIELDS = ("F", "z", "moves", "sweeps")
 
 
 def cli_main(argv):
-    """``cli.main`` with the sweep subcommand (a no-op patch once cli.py adds it)."""
-    build = cli.build_parser
-
-    def build_parser():
-        top = build()
-        sub = next(a for a in top._actions if isinstance(a, argparse._SubParsersAction))
-        if "sweep" not in sub.choices:
-            add_sweep_parser(sub)
-        return top
-
-    with mock.patch.object(cli, "build_parser", build_parser):
-        return cli.main([str(a) for a in argv])
+    """``tetrisdrag argv`` in-process (arguments as strings)."""
+    return cli.main([str(a) for a in argv])
 
 
-#: ``python -c CLI ARGS...`` is the tetrisdrag command with the sweep subcommand.
+#: ``python -c CLI ARGS...`` is the tetrisdrag command.
 CLI = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); "
        f"from test_sweep import cli_main; sys.exit(cli_main(sys.argv[1:]))")
 

@@ -8,10 +8,31 @@ bit by its parameters and seed.
 >>> records = sim.run()
 >>> int(records.F[0]) > 0
 True
+
+The names below are imported when first used (PEP 562), so that importing a
+submodule, as the ``tetrisdrag`` command does first, imports no NumPy yet.
 """
 
-from .model import PROTOCOL, InvalidParameters, LatticeOverflow, Params, WrapWarning
-from .simulation import Simulation, State, StepRecord
+import importlib
 
-__all__ = ["PROTOCOL", "InvalidParameters", "LatticeOverflow", "Params", "Simulation", "State",
-           "StepRecord", "WrapWarning"]
+#: Each public name and the module that defines it.
+_EXPORTS = {
+    "PROTOCOL": "model", "InvalidParameters": "model", "LatticeOverflow": "model",
+    "Params": "model", "WrapWarning": "model",
+    "Simulation": "simulation", "State": "simulation", "StepRecord": "simulation",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'tetrisdrag' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted([*globals(), *_EXPORTS])

@@ -9,7 +9,7 @@ from tetrisdrag.analysis import MeanForce, select
 from tetrisdrag.analysis.report import AnalysisResults, analyze, plain
 from tetrisdrag.analysis.runs import Run
 from tetrisdrag.analysis.selection import load_results
-from tetrisdrag.cli import UserError
+from tetrisdrag.cli.errors import UserError
 from tetrisdrag.cli.analyze import add_parser as add_analyze_parser
 from tetrisdrag.cli.analyze import cmd_analyze
 from tetrisdrag.cli.options import Parser as _Parser

@@ -14,7 +14,7 @@ import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from plot_helpers import _ensemble  # noqa: E402
 
-from tetrisdrag.cli import UserError  # noqa: E402
+from tetrisdrag.cli.errors import UserError  # noqa: E402
 from tetrisdrag.cli.figures import add_parser as add_figures_parser  # noqa: E402
 from tetrisdrag.cli.figures import cmd_figures  # noqa: E402
 from tetrisdrag.model import Params  # noqa: E402

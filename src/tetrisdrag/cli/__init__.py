@@ -3,8 +3,9 @@
 User errors (bad parameters, config, files) print one line on stderr and
 exit with status 2; a LatticeOverflow exits with status 3 (MODEL.md section
 10); the statuses are in :mod:`tetrisdrag.cli.errors`.  Heavy libraries are
-imported by the subcommands that need them, so that ``tetrisdrag trace``
-starts fast.
+imported by the subcommands that need them, and only the named subcommand's
+module is imported, so that ``tetrisdrag trace`` starts fast (see
+:func:`console` for the rest of the start-up).
 
 A subcommand is a module here with ``add_parser(subparsers)``, which adds
 its parser and sets ``func`` (called with the parsed arguments, returning
@@ -13,57 +14,97 @@ the exit status), and its name in :data:`COMMANDS`.
 
 from __future__ import annotations
 
+import gc
 import importlib
+import os
 import sys
 import warnings
-
-from ..invariants import InvariantViolation
-from ..model import TetrisError
-from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR, UserError
-from .options import Parser, show_warning
 
 #: The subcommands' modules, in the order ``tetrisdrag --help`` lists them.
 COMMANDS = ("run", "trace", "snapshot", "bench", "sweep", "analyze", "figures", "reproduce",
             "animate", "view")
 
-__all__ = ["COMMANDS", "UserError", "build_parser", "main"]
+__all__ = ["COMMANDS", "build_parser", "console", "main"]
 
 
-def build_parser() -> Parser:
+def build_parser(only: str | None = None):
+    """The ``tetrisdrag`` parser, with every subcommand or ``only`` the one named."""
+    from .options import Parser
+
     top = Parser(prog="tetrisdrag", description="Simulate the Tetris model for granular drag.")
     sub = top.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         importlib.import_module(f"{__name__}.{name}").add_parser(sub)
     return top
 
 
-def _import_numba_without_scipy():
-    """Import numba while SciPy is hidden, then unhide it.
+def _import_numba_lightly():
+    """Import numba with SciPy hidden, and PyYAML too where numba would not use it.
 
     Numba imports SciPy, to check its version (on ``import numba``) and
     whether SciPy's BLAS is there for ``np.dot`` and the like in compiled code
     (``numba.np.arraymath``, imported when the first compiled function
     loads): 0.2 s of CPU, a quarter of a small ``trace``'s start, for what no
-    kernel here uses.
-    Numba then just counts BLAS as missing; a command that needs SciPy
-    imports it as usual later.  Not done on ``import tetrisdrag``: a library
-    must not change what numba offers its other users.
+    kernel here uses.  Numba then just counts BLAS as missing; a command that
+    needs SciPy imports it as usual later.  PyYAML (0.01 s) only reads a
+    ``.numba_config.yaml`` in the working directory, so it is hidden only
+    where there is none.  Not done on ``import tetrisdrag``: a library must not
+    change what numba offers its other users.
     """
-    if "numba" in sys.modules or "scipy" in sys.modules:
+    if "numba" in sys.modules:
         return
-    sys.modules["scipy"] = None  # makes "import scipy" raise ImportError
+    hidden = [m for m in ("scipy", "yaml") if m not in sys.modules]
+    if os.path.exists(".numba_config.yaml") and "yaml" in hidden:
+        hidden.remove("yaml")
+    for module in hidden:
+        sys.modules[module] = None  # makes "import module" raise ImportError
     try:
         import numba  # noqa: F401
         import numba.np.arraymath  # noqa: F401
     finally:
-        del sys.modules["scipy"]
+        for module in hidden:
+            del sys.modules[module]
 
 
-def main(argv=None) -> int:
-    """Entry point of the ``tetrisdrag`` console script; returns the exit status."""
+def console() -> int:
+    """Entry point of the ``tetrisdrag`` console script: :func:`main`, started fast.
+
+    Two settings for this process alone (not on ``import tetrisdrag``, nor in
+    :func:`main`, which tests and other programs call in-process):
+
+    - the garbage collector is off until the command starts: start-up creates
+      about a million long-lived objects (NumPy's, numba's typing registries),
+      and collecting among them, 200 times, found nothing to free and cost
+      0.05 s; they are then frozen (:func:`gc.freeze`) so that no collection
+      traverses them again;
+    - OpenBLAS gets one thread unless ``OPENBLAS_NUM_THREADS`` says otherwise:
+      nothing here multiplies large matrices, its threads cost CPU at start,
+      and a sweep's parallelism is one run per process (Dask's workers set the
+      same).
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    gc.disable()
+    return main(gc_started=True)
+
+
+def main(argv=None, *, gc_started: bool = False) -> int:
+    """Run ``tetrisdrag argv`` (default ``sys.argv[1:]``); return the exit status.
+
+    ``gc_started``: :func:`console` turned the garbage collector off, to be
+    turned on, with start-up's objects frozen, once the command is parsed.
+    """
+    from ..invariants import InvariantViolation
+    from ..model import TetrisError
+    from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR
+    from .options import show_warning
+
     warnings.showwarning = show_warning
-    _import_numba_without_scipy()
-    args = build_parser().parse_args(argv)
+    _import_numba_lightly()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
+    if gc_started:
+        gc.freeze()
+        gc.enable()
     try:
         return args.func(args)
     except InvariantViolation as e:

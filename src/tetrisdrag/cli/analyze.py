@@ -1,7 +1,7 @@
 """The ``tetrisdrag analyze`` subcommand.
 
 Registered in :data:`tetrisdrag.cli.COMMANDS`; :func:`add_parser` adds it.
-User errors raise :class:`tetrisdrag.cli.UserError` (one line on stderr, exit 2).
+User errors raise :class:`tetrisdrag.cli.errors.UserError` (one line on stderr, exit 2).
 
 Examples
 --------
