@@ -76,8 +76,13 @@ class Hook:
 
     :func:`drive` calls :meth:`start` before the first step it makes,
     :meth:`update` after every step, and :meth:`finish` when the run has
-    ended (not after a LatticeOverflow).
+    ended (not after a LatticeOverflow).  A hook that reads only the record
+    in :meth:`update`, not the simulation's state at that step, says so with
+    ``reads_state = False``: the steps can then be made in compiled batches
+    (:meth:`Simulation.advance`) and the updates called after each batch.
     """
+
+    reads_state = True
 
     def start(self, sim):
         """Before the first step."""
@@ -131,11 +136,13 @@ def drive(sim: Simulation, hooks=(), until: int | None = None) -> LatticeOverflo
     sim.settle()
     for hook in hooks:
         hook.start(sim)
+    batched = not any(hook.reads_state for hook in hooks)
     try:
         while not sim.finished and (until is None or sim.k <= until):
-            rec = sim.step()
-            for hook in hooks:
-                hook.update(sim, rec)
+            left = None if until is None else until + 1 - sim.k
+            for rec in sim.advance(left) if batched else [sim.step()]:
+                for hook in hooks:
+                    hook.update(sim, rec)
     except LatticeOverflow as e:
         return e
     for hook in hooks:

@@ -270,29 +270,74 @@ class Simulation:
         """The index of the next step."""
         return len(self.records)
 
+    #: A batch of :meth:`advance`: at most this many steps, and it returns once its
+    #: steps have processed this many dimers (about 0.3 s of work), so that a
+    #: caller still hears of the run (and of Ctrl-C) several times a second.
+    BATCH_STEPS, BATCH_DIMERS = 256, 1 << 22
+
     def step(self) -> StepRecord:
         """One step of MODEL.md section 7; raise LatticeOverflow or if finished."""
-        if self.settled is None:
-            raise RuntimeError("call settle() before step()")
-        if self.finished:
-            raise RuntimeError("the run has ended; nothing more to step")
-        k = self.k
+        k = self._before_steps()
         free_before = invariants.newly_occupied_all_free(
             self.state, self._engine.occupancy(), self.next_push()) if self.check else None
         try:
-            xc, yc, z, F, moves, sweeps, done = self._engine.step(k, self.params.max_sweeps)
+            row = self._engine.step(k, self.params.max_sweeps)
         except LatticeOverflow as e:
-            raise LatticeOverflow(k, e.H, e.needed_H, self._safe_H(k, e.needed_H)) from None
-        rec = StepRecord(k, xc, yc, z, F, moves, sweeps)
-        self.records.append(rec)
-        steps = self.params.steps
-        self.finished = done or (steps is not None and self.k >= steps)
+            raise self._overflow(e) from None
+        rec = self._record(k, row)
         if self.check:
-            self.check_invariants(uncapped=self.params.max_sweeps is None, F=F,
+            self.check_invariants(uncapped=self.params.max_sweeps is None, F=rec.F,
                                   newly_free=free_before)
         for obs in self.observers:
             obs.update(self, rec)
         return rec
+
+    def advance(self, max_steps: int | None = None) -> list[StepRecord]:
+        """The next steps, as many as one batch makes (at most ``max_steps``); their records.
+
+        The fast engine makes a batch in one compiled call, with no Python
+        between the steps, when nothing reads the run between them: no
+        observers, no ``check``.  Otherwise, and on the reference engine, a
+        batch is one :meth:`step`.  The run is the same either way, bit for bit.
+
+        Raises
+        ------
+        LatticeOverflow
+            If the next step would overflow (steps made before it are returned
+            first; the next call raises).
+        """
+        if self.observers or self.check or not hasattr(self._engine, "steps"):
+            return [self.step()]
+        k = self._before_steps()
+        n = self.BATCH_STEPS
+        for limit in (max_steps, None if self.params.steps is None else self.params.steps - k):
+            n = n if limit is None else min(n, limit)
+        rows, overflow = self._engine.steps(k, max(n, 1), self.params.max_sweeps,
+                                            self.BATCH_DIMERS)
+        if overflow is not None and not rows:
+            raise self._overflow(overflow)
+        return [self._record(k + i, row) for i, row in enumerate(rows)]
+
+    def _before_steps(self) -> int:
+        """The next step's index, once it is known that there is one."""
+        if self.settled is None:
+            raise RuntimeError("call settle() before step()")
+        if self.finished:
+            raise RuntimeError("the run has ended; nothing more to step")
+        return self.k
+
+    def _record(self, k: int, row) -> StepRecord:
+        """Keep step ``k``'s engine row ``(xc, yc, z, F, moves, sweeps, done)``."""
+        *fields, done = row
+        rec = StepRecord(k, *fields)
+        self.records.append(rec)
+        steps = self.params.steps
+        self.finished = done or (steps is not None and self.k >= steps)
+        return rec
+
+    def _overflow(self, e: LatticeOverflow) -> LatticeOverflow:
+        """``e`` with the height that holds the whole run (:meth:`_safe_H`)."""
+        return LatticeOverflow(e.k, e.H, e.needed_H, self._safe_H(e.k, e.needed_H))
 
     def next_push(self) -> tuple[int, int]:
         """The push vector of the next step (MODEL.md section 7)."""
@@ -332,9 +377,10 @@ class Simulation:
         """
         self.settle()
         while not self.finished:
-            rec = self.step()
-            if on_step is not None:
-                on_step(self, rec)
+            if on_step is None:
+                self.advance()
+            else:
+                on_step(self, self.step())
         return self.records
 
     def attach(self, observer):

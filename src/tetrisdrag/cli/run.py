@@ -52,6 +52,8 @@ def _output_paths(opts, params, no_png):
 class _Progress(Hook):
     """The withdrawal's progress bar on stderr."""
 
+    reads_state = False
+
     def __init__(self, quiet: bool):
         self.quiet, self.bar = quiet, None
 

@@ -20,6 +20,8 @@ def add_parser(subparsers):
 
 
 class _PrintSteps(Hook):
+    reads_state = False
+
     def update(self, sim, r):
         xc = None if sim.params.is_v1 else r.xc  # MODEL.md section 10: v2 runs carry xc
         print(lines.step_line(r.k, r.yc, r.z, r.F, r.moves, r.sweeps, xc), flush=True)

@@ -14,6 +14,10 @@ bit for bit on either:
     one step of section 7, the push chosen by the drive's rule
     (:func:`~tetrisdrag.model.push_vector`; raises
     :class:`~tetrisdrag.model.LatticeOverflow`);
+``steps(k, n, max_sweeps, budget) -> (rows, overflow)`` (the fast engine only)
+    up to ``n`` such steps in one compiled call, a row each; it returns early
+    when the object leaves the bed, or when the steps have processed
+    ``budget`` dimers, or before a step that would overflow (``overflow``);
 ``n``, ``configuration() -> (x, y, s)``, ``xc``, ``yc``, ``X``, ``Y``, ``h_s``, ``last_cluster``,
 ``last_moved``
     the state; ``(X, Y)`` is the drive's progress, the object's total

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import hashlib
+import itertools
 
 import numpy as np
 
-from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, object_edges, push_vector
+from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, drive_path, \
+    object_edges, push_vector
 from . import kernels as K
+from . import loop
 
 #: Bytes of configuration text hashed at a time (a large bed's is far larger).
 HASH_CHUNK = 1 << 20
@@ -180,6 +183,45 @@ class FastEngine:
         self.X, self.Y = self.X + vx, self.Y + vy
         moves, sweeps = self.relax(max_sweeps)
         return xc, yc, z, n, moves, sweeps, self.yc + self.obj_bot > self.h_s
+
+    def steps(self, k, n, max_sweeps=None, budget=1 << 22):
+        """Up to ``n`` steps from step ``k`` in one compiled call (:func:`.loop.run_steps`).
+
+        The same steps as ``n`` calls of :meth:`step`; they stop early when the
+        object leaves the bed or once they have processed ``budget`` dimers
+        (tagged plus moved).  Not with ``record_lifted``: only the last step's
+        cluster and moved dimers are kept.
+
+        Returns
+        -------
+        rows : list of tuple
+            ``(xc, yc, z, F, moves, sweeps, finished)`` per step, as :meth:`step`.
+        overflow : LatticeOverflow or None
+            The step after the last row would overflow; nothing of it is done.
+        """
+        path = itertools.islice(drive_path(*self.p.drive, self.X, self.Y), n)
+        push = np.array([(vx, vy) for vx, vy, _, _ in path], dtype=np.int64).reshape(-1, 2)
+        vectors = list(dict.fromkeys(map(tuple, push.tolist())))  # at most two per drive
+        which = np.array([vectors.index(v) for v in map(tuple, push.tolist())], dtype=np.int64)
+        edges = tuple(a for v in vectors * (2 // len(vectors)) for a in self.edges(v))
+        out = np.zeros((len(push), 5), np.int64)
+        made, why, top, xc, yc, self.event, n_cluster, n_moved, self.tagged = \
+            loop.run_steps(self.bits, self.cands, self.track, self.ids, self.cluster, self.W,
+                           self.H, self.xc, self.yc, self.h_s, self.obj_top, self.obj_bot, push,
+                           which, edges, 0 if max_sweeps is None else max_sweeps, budget,
+                           self.rng, self.buf, self.event, self.tagged, out)
+        self.xc, self.yc = int(xc), int(yc)
+        if made:  # else a refused step: the last cluster and moved dimers stay
+            self.n_cluster, self.n_moved = int(n_cluster), int(n_moved)
+        self.X += int(push[:made, 0].sum())
+        self.Y += int(push[:made, 1].sum())
+        rows = [(int(r[loop.XC]), int(r[loop.YC]), self.h_s - (int(r[loop.YC]) + self.obj_top),
+                 int(r[loop.F]), int(r[loop.MOVES]), int(r[loop.SWEEPS]), False)
+                for r in out[:made]]
+        if why == loop.LEFT_BED:
+            rows[-1] = rows[-1][:-1] + (True,)
+        overflow = LatticeOverflow(k + made, self.H, int(top) + 1) if why == loop.OVERFLOW else None
+        return rows, overflow
 
     @property
     def last_cluster(self):
