@@ -173,17 +173,20 @@ def freed(a, b, bits, cands, W, W2, NW, NS):
 
 @nogc
 def add_movable(bits, cands, W):
-    """Make every dimer a candidate (the first sweep tests them, 64 at a time)."""
+    """Make every dimer a candidate (the first sweep tests them, 64 at a time):
+    row by row, a word of the leaning bitmaps at a time."""
     W2 = W // 2
     NW, NS = words(W)
-    rgt, lft = bits[1], bits[2]
-    for w in range(rgt.shape[0]):
-        word = rgt[w] | lft[w]
-        while word != 0:
-            i = w * 64 + np.int64(trailing_zeros(word))
-            word &= word - U1
-            y = i // W2
-            add_candidate(i - y * W2, y, cands, NW, NS)
+    cand, csum, rowbits = cands
+    last = ALL if W2 & 63 == 0 else (U1 << np.uint64(W2 & 63)) - U1  # the row's last word
+    for y in range(cand.shape[0] // NW):
+        for c in range(NW):
+            at = y * W2 + 64 * c
+            word = (_chunk(bits[1], at) | _chunk(bits[2], at)) & (last if c == NW - 1 else ALL)
+            if word != 0:
+                cand[np.uintp(y * NW + c)] |= word
+                csum[np.uintp(y * NS + (c >> 6))] |= U1 << np.uint64(c & 63)
+                rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
 @nogc
