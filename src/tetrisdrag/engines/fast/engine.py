@@ -10,7 +10,7 @@ import numpy as np
 from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, drive_path, \
     object_edges, push_vector
 from . import kernels as K
-from . import loop
+from . import loop, pcg
 
 #: Bytes of configuration text hashed at a time (a large bed's is far larger).
 HASH_CHUNK = 1 << 20
@@ -47,6 +47,7 @@ class FastEngine:
                  ids: bool = True):
         self.p = params
         self.rng = rng
+        self._rs = np.empty(4, np.uint64)  # the kernels' copy of its state: pcg.load, pcg.store
         self.track = ids
         W, H = params.W, params.H
         self.W, self.H = W, H
@@ -56,8 +57,7 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        n_words = (H * (W // 2) + 63) // 64
-        self.bits = tuple(np.zeros(n_words, np.uint64) for _ in range(3))
+        self.bits = tuple(np.zeros(K.site_words(W, H), np.uint64) for _ in range(3))
         # Untracked, the kernels get empty id arrays they never touch.
         self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
         self._place_object()
@@ -86,9 +86,10 @@ class FastEngine:
         # np.empty: pages the bed does not fill are never touched, so never resident.
         dim = np.empty(cap * K.N_FIELDS, np.int32)
         ext, int_of = np.empty(cap, np.int32), np.empty(cap, np.int32)
-        n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, self.rng,
+        n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, pcg.load(self.rng, self._rs),
                       np.empty(W2, np.int64), self.track, self.owner, dim, ext, int_of,
                       np.empty(W2, np.int32))
+        pcg.store(self._rs, self.rng)
         self._index(n, dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
 
     def _records(self, x, y, s):
@@ -113,8 +114,9 @@ class FastEngine:
         self.flat, self.ext, self.int_of = flat, ext, int_of
         self.dim = flat.reshape(m, K.N_FIELDS)
         NW, NS = K.words(self.W)
-        self.cands = (np.zeros(H * NW, np.uint64), np.zeros(H * NS, np.uint64),
-                      np.zeros((H + 63) // 64, np.uint64))
+        rows = K.rows_allocated(H)
+        self.cands = (np.zeros(rows * NW, np.uint64), np.zeros(rows * NS, np.uint64),
+                      np.zeros((rows + 63) // 64, np.uint64))
         self.tagged = np.empty(1024, np.int64)  # the cluster's dimers (K.tag), while a step runs
         self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0
@@ -150,7 +152,9 @@ class FastEngine:
     def relax(self, max_sweeps):
         moves, sweeps, self.n_moved = K.relax(
             self.bits, self.cands, self.track, self.ids, self.W, self.H,
-            0 if max_sweeps is None else max_sweeps, self.rng, self.buf, self._next_event())
+            0 if max_sweeps is None else max_sweeps, pcg.load(self.rng, self._rs), self.buf,
+            self._next_event())
+        pcg.store(self._rs, self.rng)
         return moves, sweeps
 
     def edges(self, v):
@@ -209,7 +213,8 @@ class FastEngine:
             loop.run_steps(self.bits, self.cands, self.track, self.ids, self.cluster, self.W,
                            self.H, self.xc, self.yc, self.h_s, self.obj_top, self.obj_bot, push,
                            which, edges, 0 if max_sweeps is None else max_sweeps, budget,
-                           self.rng, self.buf, self.event, self.tagged, out)
+                           pcg.load(self.rng, self._rs), self.buf, self.event, self.tagged, out)
+        pcg.store(self._rs, self.rng)
         self.xc, self.yc = int(xc), int(yc)
         if made:  # else a refused step: the last cluster and moved dimers stay
             self.n_cluster, self.n_moved = int(n_cluster), int(n_moved)

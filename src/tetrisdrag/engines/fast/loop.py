@@ -23,7 +23,7 @@ XC, YC, F, MOVES, SWEEPS = range(5)
 
 @kernel
 def run_steps(bits, cands, track, ids, lifted, W, H, xc, yc, h_s, obj_top, obj_bot, push,
-              which, edges, max_sweeps, budget, rng, buf, event, tagged, out):
+              which, edges, max_sweeps, budget, rs, buf, event, tagged, out):
     """Steps with push ``push[i]`` and object edges ``edges[2 which[i]]`` (freed),
     ``edges[2 which[i] + 1]`` (new), for ``i = 0, 1, ...``, one row of ``out`` each.
 
@@ -56,7 +56,7 @@ def run_steps(bits, cands, track, ids, lifted, W, H, xc, yc, h_s, obj_top, obj_b
         n_cluster = n
         xc, yc = (xc + vx) % W, yc + vy
         event += 1
-        moves, sweeps, n_moved = relax(bits, cands, track, ids, W, H, max_sweeps, rng, buf,
+        moves, sweeps, n_moved = relax(bits, cands, track, ids, W, H, max_sweeps, rs, buf,
                                        event)
         out[i, MOVES], out[i, SWEEPS] = moves, sweeps
         processed += n + moves
