@@ -293,7 +293,7 @@ class Simulation:
         return rec
 
     def advance(self, max_steps: int | None = None) -> list[StepRecord]:
-        """The next steps, as many as one batch makes (at most ``max_steps``); their records.
+        """The next steps, as many as one batch makes (at most ``max_steps``, >= 1); their records.
 
         The fast engine makes a batch in one compiled call, with no Python
         between the steps, when nothing reads the run between them: no
@@ -306,14 +306,14 @@ class Simulation:
             If the next step would overflow (steps made before it are returned
             first; the next call raises).
         """
+        if max_steps is not None and max_steps < 1:
+            raise ValueError(f"max_steps must be at least 1, got {max_steps}")
         if self.observers or self.check or not hasattr(self._engine, "steps"):
             return [self.step()]
         k = self._before_steps()
-        n = self.BATCH_STEPS
-        for limit in (max_steps, None if self.params.steps is None else self.params.steps - k):
-            n = n if limit is None else min(n, limit)
-        rows, overflow = self._engine.steps(k, max(n, 1), self.params.max_sweeps,
-                                            self.BATCH_DIMERS)
+        left = None if self.params.steps is None else self.params.steps - k
+        n = min(v for v in (self.BATCH_STEPS, max_steps, left) if v is not None)
+        rows, overflow = self._engine.steps(k, n, self.params.max_sweeps, self.BATCH_DIMERS)
         if overflow is not None and not rows:
             raise self._overflow(overflow)
         return [self._record(k + i, row) for i, row in enumerate(rows)]

@@ -20,7 +20,9 @@ from tetrisdrag.model import LatticeOverflow
 from tetrisdrag.runner import Hook, drive
 from tetrisdrag.trace import config_sha256
 
-from .test_fast_vs_reference import _quiet_wrap_warning, small_params, snapshot, v2_params  # noqa: F401
+from .test_fast_vs_reference import (  # noqa: F401  (_quiet_wrap_warning: an autouse fixture)
+    _quiet_wrap_warning, small_params, snapshot, v2_params,
+)
 
 #: Batch sizes and budgets (processed dimers), used in turn: single steps,
 #: budgets spent after the first step, and whole runs in one call.
@@ -152,6 +154,13 @@ def test_advance_keeps_to_the_step_limit_and_to_max_steps():
     sim.settle()
     assert len(sim.advance(4)) == 4 and sim.k == 4
     assert len(sim.advance()) == 5 and sim.finished
+
+
+def test_advance_refuses_fewer_than_one_step():
+    sim = Simulation(Params(W=64, H0=40, D=4, seed=1), ids=False)
+    sim.settle()
+    with pytest.raises(ValueError, match="max_steps"):
+        sim.advance(0)
 
 
 def test_advance_steps_one_at_a_time_with_observers_or_check():
