@@ -11,7 +11,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from tetrisdrag import Params, Simulation
@@ -21,7 +21,7 @@ from tetrisdrag.runner import Hook, drive
 from tetrisdrag.trace import config_sha256
 
 from .test_fast_vs_reference import (  # noqa: F401  (_quiet_wrap_warning: an autouse fixture)
-    _quiet_wrap_warning, small_params, snapshot, v2_params,
+    _quiet_wrap_warning, lockstep_settings, small_params, snapshot, v2_params,
 )
 
 #: Batch sizes and budgets (processed dimers), used in turn: single steps,
@@ -86,8 +86,7 @@ def batched_lockstep(p: Params, ids: bool, batches) -> int:
     return k
 
 
-@settings(max_examples=300, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(300)
 @given(small_params(), st.booleans(), BATCHES)
 @example(Params(W=16, H0=8, D=1, H=12, seed=1), False, [(3, 1 << 30)])  # overflow at step 1
 @example(Params(W=32, H0=20, D=2, H=26, seed=1), True, [(40, 1 << 30)])  # overflow at step 5
@@ -96,8 +95,7 @@ def test_batches_agree_with_single_reference_steps(p, ids, batches):
     batched_lockstep(p, ids, batches)
 
 
-@settings(max_examples=200, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(200)
 @given(v2_params(), st.booleans(), BATCHES)
 @example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30), False, [(7, 1 << 30)])
 @example(Params(W=32, H0=20, D=2, H=26, seed=1, drive=(1, 1)), True, [(5, 50)])

@@ -166,6 +166,13 @@ def v2_params(draw):
     return p.replace(shape=draw(st.sampled_from(SHAPES)), drive=drive, steps=steps)
 
 
+def lockstep_settings(max_examples: int):
+    """The lockstep tests' settings: no deadline (a case may compile), random
+    cases each run, and a failing case printed so that it can be replayed."""
+    return settings(max_examples=max_examples, deadline=None, derandomize=False, print_blob=True,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
 @pytest.fixture(autouse=True)
 def _quiet_wrap_warning():
     with warnings.catch_warnings():
@@ -173,8 +180,7 @@ def _quiet_wrap_warning():
         yield
 
 
-@settings(max_examples=2300, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(2300)
 @given(small_params())
 @example(Params(W=16, H0=8, D=1, seed=1, p_right=0.0))                 # all lean left
 @example(Params(W=16, H0=8, D=1, seed=1, p_right=1.0))                 # all lean right
@@ -190,8 +196,7 @@ def test_engines_agree_step_by_step(p):
     lockstep(p)
 
 
-@settings(max_examples=500, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(500)
 @given(v2_params())
 @example(Params(W=64, H0=30, D=3, H=58, seed=1, drive=(1, 2)))             # a v2 vector
 @example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30))   # wraps around W
@@ -242,8 +247,7 @@ def untracked_lockstep(p: Params) -> int:
     return k
 
 
-@settings(max_examples=600, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(600)
 @given(small_params())
 @example(Params(W=16, H0=8, D=1, H=12, seed=1))                        # overflow at step 1
 @example(Params(W=8, H0=4, D=1, H=8, seed=2**32, p_right=0.0))         # smallest everything
@@ -251,8 +255,7 @@ def test_engine_without_ids_agrees(p):
     untracked_lockstep(p)
 
 
-@settings(max_examples=300, deadline=None, derandomize=False, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@lockstep_settings(300)
 @given(v2_params())
 @example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30))   # wraps around W
 @example(Params(W=32, H0=20, D=2, H=26, seed=1, drive=(1, 1)))             # overflows
