@@ -14,6 +14,11 @@ submodule, as the ``tetrisdrag`` command does first, imports no NumPy yet.
 """
 
 import importlib
+import logging
+
+# The library logs to this logger and prints nothing itself; an application
+# (the ``tetrisdrag`` command, a notebook's logging.basicConfig) shows it.
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 #: Each public name and the module that defines it.
 _EXPORTS = {

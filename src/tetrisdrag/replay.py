@@ -73,6 +73,11 @@ class Run:
     label: str
 
 
+def run_label(p: Params) -> str:
+    """The parameters that name a run in titles: ``W=.. H0=.. D=.. seed=..``."""
+    return f"W={p.W} H0={p.H0} D={p.D} seed={p.seed}"
+
+
 class Replay:
     """Run ``params`` once and answer :meth:`at` for any number of steps.
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import invariants
+from . import _html, invariants
 from .engines import engine_class
 from .model import FREE, NOT_A_SITE, OBJECT, RECORD_FIELDS, SHAPES, LatticeOverflow, Params, \
     drive_path, push_vector, shape_offsets
@@ -78,6 +78,14 @@ class StepRecords:
     def as_arrays(self) -> dict[str, np.ndarray]:
         """``{"k": ..., "xc": ..., "yc": ..., "z": ..., "F": ..., "moves": ..., "sweeps": ...}``."""
         return {name: getattr(self, name) for name in RECORD_FIELDS}
+
+    def _repr_html_(self) -> str:
+        """The first and last steps as a table (a notebook's display)."""
+        n = len(self)
+        shown = list(range(n)) if n <= 6 else [0, 1, 2, None, n - 3, n - 2, n - 1]
+        rows = [("...",) * len(RECORD_FIELDS) if i is None else
+                tuple(self._columns[name][i] for name in RECORD_FIELDS) for i in shown]
+        return _html.table(rows, header=RECORD_FIELDS, caption=f"StepRecords: {n} steps")
 
     @classmethod
     def from_arrays(cls, arrays: dict) -> "StepRecords":
@@ -183,6 +191,21 @@ class Simulation:
         self.settled: Settled | None = None
         self.records = StepRecords()
         self.finished = params.steps == 0
+
+    def _repr_html_(self) -> str:
+        """The parameters and where the run stands, as a table (a notebook's display)."""
+        p = self.params
+        pairs = [("W x H", f"{p.W} x {p.H}"), ("H0", p.H0), ("D", p.D), ("shape", p.shape),
+                 ("drive", p.drive_text), ("p_right", p.p_right), ("seed", p.seed),
+                 ("max_sweeps", "none" if p.max_sweeps is None else p.max_sweeps),
+                 ("engine", self.engine_name)]
+        if self.settled is not None:
+            pairs += [("h_s", f"{self.settled.h_s:g}"), ("dimers", self.settled.n_dimers)]
+        pairs.append(("steps done", f"{self.k}" + (" (finished)" if self.finished else "")))
+        if len(self.records):
+            last = self.records[len(self.records) - 1]
+            pairs.append(("last step", f"k={last.k}: z={last.z:g}, F={last.F}"))
+        return _html.fields(pairs, caption="tetrisdrag Simulation")
 
     def _setup(self, params: Params, engine: str, check: bool):
         self.params = params

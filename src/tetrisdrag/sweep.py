@@ -40,6 +40,7 @@ import concurrent.futures as cf
 import dataclasses
 import itertools
 import json
+import logging
 import multiprocessing
 import numbers
 import os
@@ -76,6 +77,9 @@ INDEX_COLUMNS = ("file",) + tuple(f.name for f in dataclasses.fields(Params)) + 
     "n_steps", "finished", "error", "wall_time_s", "status")
 #: Seconds between rewrites of index.csv while runs finish (it is rewritten whole).
 INDEX_EVERY_S = 1.0
+
+
+log = logging.getLogger(__name__)
 
 
 class SweepError(TetrisError, ValueError):
@@ -343,6 +347,8 @@ class Sweep:
         rows, todo = self._scan()
         self._write_index(rows)
         self._write_toml()
+        log.info("%s: %d runs, %d finished before, %d to run", self.out_dir, len(rows),
+                 len(rows) - len(todo), len(todo))
         if todo:
             bar = progress_bar(len(todo), "sweep", quiet=not progress, unit="run")
             try:

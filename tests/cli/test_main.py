@@ -40,3 +40,39 @@ def test_console_script_errors_have_no_traceback(tmp_path):
         assert p.returncode == 2, p.stderr
         assert "Traceback" not in p.stderr and p.stdout == ""
         assert len(p.stderr.strip().splitlines()) == 1
+
+
+def test_verbosity_flags_set_the_library_log_level(cli, small, monkeypatch):
+    """-v shows the library's DEBUG lines, -q hides INFO; every subcommand takes both."""
+    import logging
+    seen = {}
+    real = __import__("tetrisdrag.cli", fromlist=["log_to_stderr"]).log_to_stderr
+
+    def spy(args):
+        handler = real(args)
+        seen[args.command] = logging.getLogger("tetrisdrag").level
+        return handler
+
+    monkeypatch.setattr("tetrisdrag.cli.log_to_stderr", spy)
+    for flag, level in (("-v", logging.DEBUG), ("-q", logging.WARNING), (None, logging.INFO)):
+        argv = ["trace", *small, "--steps", "1"] + ([flag] if flag else [])
+        assert cli(*argv)[0] == 0
+        assert seen["trace"] == level, flag
+    assert not logging.getLogger("tetrisdrag").handlers[1:], "main removes its handler"
+
+
+def test_log_lines_name_the_command():
+    import io
+    import logging
+
+    from tetrisdrag.cli import build_parser, log_to_stderr
+    args = build_parser("trace").parse_args(["trace", "-v"])
+    handler = log_to_stderr(args)
+    try:
+        handler.setStream(stream := io.StringIO())
+        logging.getLogger("tetrisdrag.sweep").info("3 runs to run")
+        logging.getLogger("tetrisdrag.sweep").warning("a damaged file")
+    finally:
+        logging.getLogger("tetrisdrag").removeHandler(handler)
+    assert stream.getvalue().splitlines() == ["tetrisdrag trace: 3 runs to run",
+                                              "tetrisdrag trace: warning: a damaged file"]

@@ -10,12 +10,17 @@ module is imported, so that ``tetrisdrag trace`` starts fast (see
 A subcommand is a module here with ``add_parser(subparsers)``, which adds
 its parser and sets ``func`` (called with the parsed arguments, returning
 the exit status), and its name in :data:`COMMANDS`.
+
+Every subcommand takes ``-v`` (the library's log, ``tetrisdrag``'s logger,
+down to DEBUG) and ``-q`` (warnings and errors only); by default INFO
+messages show.  Log lines go to stderr as ``tetrisdrag CMD: ...``.
 """
 
 from __future__ import annotations
 
 import gc
 import importlib
+import logging
 import os
 import sys
 import warnings
@@ -35,7 +40,42 @@ def build_parser(only: str | None = None):
     sub = top.add_subparsers(dest="command", required=True, parser_class=Parser)
     for name in COMMANDS if only is None else (only,):
         importlib.import_module(f"{__name__}.{name}").add_parser(sub)
+    for p in sub.choices.values():
+        add_verbosity(p)
     return top
+
+
+def add_verbosity(p):
+    """``-v`` (more log, repeatable) and, where the subcommand has none, ``-q`` (less)."""
+    p.add_argument("-v", "--verbose", action="count", default=0,
+                   help="log more of what the command does (stderr)")
+    if "-q" not in p._option_string_actions:
+        p.add_argument("-q", "--quiet", action="store_true", help="log warnings and errors only")
+
+
+class _LogLines(logging.Formatter):
+    """``tetrisdrag CMD: message``, with ``warning:`` before warnings and errors."""
+
+    def __init__(self, command: str):
+        super().__init__()
+        self.command = command
+
+    def format(self, record):
+        kind = "" if record.levelno < logging.WARNING else f"{record.levelname.lower()}: "
+        return f"tetrisdrag {self.command}: {kind}{record.getMessage()}"
+
+
+def log_to_stderr(args) -> logging.Handler:
+    """Show the library's log on stderr at the level ``-v`` / ``-q`` ask for; returns the
+    handler, for :func:`main` to remove when the command ends."""
+    log = logging.getLogger("tetrisdrag")
+    level = (logging.WARNING if getattr(args, "quiet", False)
+             else logging.DEBUG if getattr(args, "verbose", 0) else logging.INFO)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(_LogLines(args.command))
+    log.addHandler(handler)
+    log.setLevel(level)
+    return handler
 
 
 def _import_numba_lightly():
@@ -93,9 +133,6 @@ def main(argv=None, *, gc_started: bool = False) -> int:
     ``gc_started``: :func:`console` turned the garbage collector off, to be
     turned on, with start-up's objects frozen, once the command is parsed.
     """
-    from ..invariants import InvariantViolation
-    from ..model import TetrisError
-    from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR
     from .options import show_warning
 
     warnings.showwarning = show_warning
@@ -105,6 +142,18 @@ def main(argv=None, *, gc_started: bool = False) -> int:
     if gc_started:
         gc.freeze()
         gc.enable()
+    handler = log_to_stderr(args)
+    try:
+        return _run(args)
+    finally:
+        logging.getLogger("tetrisdrag").removeHandler(handler)
+
+
+def _run(args) -> int:
+    """``args.func(args)``, with the exceptions a user can cause turned into exit statuses."""
+    from ..invariants import InvariantViolation
+    from ..model import TetrisError
+    from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR
     try:
         return args.func(args)
     except InvariantViolation as e:

@@ -12,6 +12,7 @@ Examples
 
 from __future__ import annotations
 
+import logging
 import sys
 from pathlib import Path
 
@@ -61,8 +62,7 @@ def cmd_analyze(args) -> int:
         raise UserError(str(e)) from None
     if not datasets:
         raise UserError(f"{src}: no tetrisdrag results files (*.nc, *.h5) found")
-    progress = None if args.quiet else (lambda s: print(f"analyze: {s}", file=sys.stderr,
-                                                        flush=True))
+    progress = logging.getLogger("tetrisdrag.analysis").info
     try:
         res = analyze(datasets, n_boot=args.n_boot, n_boot_exponents=args.n_boot_exponents,
                       seed=args.seed, progress=progress)

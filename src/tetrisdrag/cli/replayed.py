@@ -34,7 +34,7 @@ def load_run(args, *, every: int | None, need_tracks=False, quiet=False):
 
     Raises UserError if it cannot give what is asked.
     """
-    from ..replay import Run
+    from ..replay import Run, run_label
     values = {k: v for k, v in given(args, PARAM_KEYS).items() if v is not None}
     if args.results is not None:
         if values:
@@ -45,12 +45,12 @@ def load_run(args, *, every: int | None, need_tracks=False, quiet=False):
         raise UserError("the tracers colour mode needs tracer tracks: pass a results file "
                         "made with tetrisdrag run --tracers NXxNY, or choose another --color")
     params = params_from(values, RUN_DEFAULTS)
-    return Run(_replay(params, every, quiet), None, _label(params))
+    return Run(_replay(params, every, quiet), None, run_label(params))
 
 
 def _from_file(path, every, need_tracks, quiet):
     from ..io import params_from_results, read_results
-    from ..replay import Run
+    from ..replay import Run, run_label
     ds = read_results(path)
     tracks = None
     if "tracer_x" in ds and ds["tracer_x"].shape[1]:
@@ -68,7 +68,7 @@ def _from_file(path, every, need_tracks, quiet):
         raise UserError(f"{path}: re-running its parameters and seed does not give its "
                         f"records (written by another version of the model?); remake it "
                         f"with this tetrisdrag's run")
-    return Run(replay, tracks, _label(params))
+    return Run(replay, tracks, run_label(params))
 
 
 def _replay(params, every, quiet):
@@ -85,7 +85,3 @@ def _replay(params, every, quiet):
         return Replay(params, every=every, progress=progress)
     finally:
         bar.close()
-
-
-def _label(p) -> str:
-    return f"W={p.W} H0={p.H0} D={p.D} seed={p.seed}"
