@@ -79,7 +79,7 @@ class AnalysisConfig:
     immersion_tolerance : float
         Depth tolerance (rows) of the steps averaged into the immersion offset at a depth.
     tracer_bins_D : tuple of float
-        Edges (|x0| / D) of the tracer displacement profile.
+        Edges (``|x0| / D``) of the tracer displacement profile.
     tracer_y0_min_D : float
         Tracers counted start at least this many D above the floor (the object
         passes under them).
