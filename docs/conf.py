@@ -51,10 +51,13 @@ intersphinx_mapping = {}
 
 html_theme = "pydata_sphinx_theme"
 html_title = "tetrisdrag"
-html_static_path = []
+html_static_path = ["_static"]
+html_favicon = "_static/favicon.svg"
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
     "header_links_before_dropdown": 6,
 }
 html_show_sourcelink = False
+# Unset, the theme logs a console error on a visitor's first page ("invalid theme mode").
+html_context = {"default_mode": "auto"}
