@@ -12,7 +12,8 @@ import pytest
 from tetrisdrag import observables
 from tetrisdrag.checkpoint import CheckpointError, save_checkpoint
 from tetrisdrag.model import Params, WrapWarning
-from tetrisdrag.observables import InterfaceProfile, Snapshots, SurfaceProfile, Tracers, WakeVoid
+from tetrisdrag.observables import (ColumnProfile, InterfaceProfile, Snapshots, SurfaceProfile,
+                                   Tracers, WakeVoid)
 from tetrisdrag.simulation import Simulation
 
 ENGINES = ("fast", "reference")
@@ -35,6 +36,7 @@ def new_sim(engine, params=P, check=False):
     sim.attach(Snapshots(3))
     sim.attach(SurfaceProfile())
     sim.attach(WakeVoid(depth=12))
+    sim.attach(ColumnProfile())
     return sim
 
 

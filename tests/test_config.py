@@ -32,6 +32,7 @@ tracers = 6
 snapshot_every = 10
 surface = true
 wake = false
+column = true
 quiet = false
 """
 

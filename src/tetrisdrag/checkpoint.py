@@ -34,11 +34,16 @@ class CheckpointError(TetrisError):
     """A path is not a readable tetrisdrag checkpoint."""
 
 
-def save_checkpoint(sim, path) -> Path:
-    """Write ``sim``'s whole state to ``path`` (HDF5), atomically."""
+def save_checkpoint(sim, path, attrs: dict | None = None) -> Path:
+    """Write ``sim``'s whole state to ``path`` (HDF5), atomically.
+
+    ``attrs`` are stored beside the state as file attributes (a sweep keeps
+    the run's wall time so far there); :func:`checkpoint_attrs` reads them.
+    """
     path = Path(path)
     saved = saved_run(sim)
     with atomic_write(path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs.update(attrs or {})
         f.attrs.update(format=FORMAT, version=VERSION, protocol=PROTOCOL,
                        params=json.dumps(saved.params.as_dict()), engine=saved.engine,
                        check=saved.check, rng_state=saved.rng_state, xc=saved.xc, yc=saved.yc,
@@ -132,6 +137,12 @@ def read_checkpoint(path) -> SavedRun:
             return _read(f)
         except (KeyError, ValueError, TypeError, IndexError) as e:
             raise damaged(path, e) from None
+
+
+def checkpoint_attrs(path) -> dict:
+    """The file attributes of the checkpoint at ``path`` (see :func:`save_checkpoint`)."""
+    with h5py.File(path, "r") as f:
+        return {k: np.asarray(v).item() if np.ndim(v) == 0 else v for k, v in f.attrs.items()}
 
 
 def _read(f) -> SavedRun:

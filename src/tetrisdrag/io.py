@@ -118,7 +118,7 @@ def _version(dist: str) -> str:
         return "not installed"
 
 
-def _attrs(sim, wall_time_s: float, error) -> dict:
+def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> dict:
     p, settled, state = sim.params, sim.settled, sim.state
     attrs = {name: NONE if getattr(p, name) is None else getattr(p, name)
              for name in PARAM_ATTRS}
@@ -134,12 +134,15 @@ def _attrs(sim, wall_time_s: float, error) -> dict:
         wall_time_s=float(wall_time_s),
         created_utc=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         final_config_sha256=config_sha256(state.x, state.y, state.s))
+    if cpu_time_s is not None:
+        attrs["cpu_time_s"] = float(cpu_time_s)
     if error is not None:
         attrs["error"] = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
     return attrs
 
 
-def results_dataset(sim, *, wall_time_s: float, extras=(), error=None) -> xr.Dataset:
+def results_dataset(sim, *, wall_time_s: float, extras=(), error=None,
+                    cpu_time_s: float | None = None) -> xr.Dataset:
     """The dataset :func:`write_results` writes, without writing it.
 
     Parameters are those of :func:`write_results`.
@@ -148,7 +151,7 @@ def results_dataset(sim, *, wall_time_s: float, extras=(), error=None) -> xr.Dat
         raise ValueError("the simulation has not settled; call sim.settle() or sim.run() first")
     arrays = sim.records.as_arrays()
     ds = xr.Dataset({name: ("step", arrays[name], RECORD_ATTRS[name]) for name in RECORD_FIELDS},
-                    attrs=_attrs(sim, wall_time_s, error))
+                    attrs=_attrs(sim, wall_time_s, error, cpu_time_s))
     for extra in extras:
         extra_ds = extra.to_dataset()
         n = extra_ds.sizes.get("step", sim.k)
@@ -162,7 +165,8 @@ def results_dataset(sim, *, wall_time_s: float, extras=(), error=None) -> xr.Dat
     return ds
 
 
-def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Path:
+def write_results(path, sim, *, wall_time_s: float, extras=(), error=None,
+                  cpu_time_s: float | None = None) -> Path:
     """Write one run to ``path`` (netCDF4/HDF5 through h5netcdf), atomically.
 
     Parameters
@@ -179,6 +183,8 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     error : str or Exception, optional
         Why the run stopped early (a :class:`~tetrisdrag.model.LatticeOverflow`);
         stored as the attribute ``error``.
+    cpu_time_s : float, optional
+        CPU seconds the run took (its process's), stored as ``cpu_time_s``.
 
     Returns
     -------
@@ -194,7 +200,8 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     if path.suffix not in SUFFIXES:
         raise ValueError(f"{path}: a results file must end in {' or '.join(SUFFIXES)}, "
                          f"not {path.suffix!r}")
-    ds = results_dataset(sim, wall_time_s=wall_time_s, extras=extras, error=error)
+    ds = results_dataset(sim, wall_time_s=wall_time_s, extras=extras, error=error,
+                         cpu_time_s=cpu_time_s)
     # No _FillValue: every value is real data (missing entries are -1, said in
     # each variable's attributes), and plain h5py readers see no CF clutter.
     encoding = {name: {"_FillValue": None} for name in ds.variables}

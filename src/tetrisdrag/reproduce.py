@@ -63,6 +63,10 @@ class Preset:
         Bootstrap resamples of the analysis (see ``analyze``).
     formats : tuple of str
         Figure formats (the report embeds the PNGs).
+    analysed : bool
+        Whether :func:`reproduce` analyses the runs and writes the report;
+        a preset whose analysis is not built runs its sweeps and writes
+        their status (:mod:`tetrisdrag.status`).
     studies : tuple
         The sweeps of the studies beyond the paper's figures (issue 8), in the
         form of :meth:`sweeps`; build them with :func:`similar_sweeps` and
@@ -88,11 +92,12 @@ class Preset:
     n_boot_exponents: int = 50
     formats: tuple = ("png",)
     studies: tuple = ()
+    analysed: bool = True
 
     def sweeps(self):
         """``[(name, base, grid, seeds, options)]`` of the preset's sweeps."""
         out = [("force", {"W": self.W, "H0": self.H0}, {"D": list(self.sizes)},
-                f"0:{self.seeds}", {})]
+                f"0:{self.seeds}", {})] if self.sizes and self.seeds else []
         if self.history_H0 and self.history_sizes and self.history_seeds:
             out.append(("history", {"W": self.W, "H0": self.history_H0},
                         {"D": list(self.history_sizes)}, f"0:{self.history_seeds}", {}))
@@ -174,6 +179,44 @@ def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) 
                  for H0 in fill_heights)
 
 
+def lattice_width(H0: int, D: int) -> int:
+    """The narrowest power of two ``>= H0 + 4 D``: the scale study's widths.
+
+    >>> lattice_width(3200, 128), lattice_width(100, 2)
+    (4096, 128)
+    """
+    return 1 << (H0 + 4 * D - 1).bit_length()
+
+
+def scale_sweeps() -> tuple:
+    """The scale study's designs, cheapest fill heights first.
+
+    - ``fss25-D{D}`` and ``fss50-D{D}``: finite-size scaling at ``H0 = 25 D``
+      (D = 4 .. 128) and ``H0 = 50 D`` (D = 2 .. 64), 40 seeds (24 at the
+      largest size);
+    - ``z0-D{D}-H0-{H0}``: the start depth, D = 2, 4, 8 from H0 = 400, 800,
+      1600 and 3200 (32 seeds), and D = 4 from H0 = 6400 (8 seeds), with the
+      column above the object recorded (its packing and heave);
+    - ``width2x-...``: the largest design of each family with ``H0 <= 3200``
+      at twice its width, 8 seeds: the force per row must not change.
+
+    The widths are :func:`lattice_width`'s.
+    """
+    out = []
+    for c, sizes in ((25, (4, 8, 16, 32, 64, 128)), (50, (2, 4, 8, 16, 32, 64))):
+        out += [study_sweep(f"fss{c}-D{D}", lattice_width(c * D, D), c * D, D,
+                            24 if D == sizes[-1] else 40) for D in sizes]
+    for D in (2, 4, 8):
+        out += [study_sweep(f"z0-D{D}-H0-{H0}", lattice_width(H0, D), H0, D,
+                            32 if H0 == 3200 else 40, column=True)
+                for H0 in (400, 800, 1600, 3200)]
+    out.append(study_sweep("z0-D4-H0-6400", 8192, 6400, 4, 8, column=True))
+    widest = {"fss25-D128": (3200, 128), "fss50-D64": (3200, 64), "z0-D8-H0-3200": (3200, 8)}
+    out += [study_sweep(f"width2x-{name}", 2 * lattice_width(H0, D), H0, D, 8)
+            for name, (H0, D) in widest.items()]
+    return tuple(sorted(out, key=lambda sw: (sw[1]["H0"], sw[1]["W"], sw[2]["D"][0])))
+
+
 #: The caps of the speed study: a sweep per step up to no cap at all.
 CAPS = (1, 2, 4, 8, 16, 64, "none")
 
@@ -203,6 +246,10 @@ PRESETS = {
                    + (study_sweep("speed", 1024, 400, 4, 32, grid={"max_sweeps": list(CAPS)},
                                   surface=True, wake=True),)
                    + geometry_sweeps(2048, (400, 4), (800, 8), 16)),
+    # The asymptotic regime: sizes to D = 128, starts to z0 = 6400; CPU hours.
+    "scale": Preset("scale", W=0, H0=0, sizes=(), seeds=0, history_H0=None, history_sizes=(),
+                    history_seeds=0, extras_sizes=(), extras_seeds=0, n_boot=500,
+                    formats=("png", "pdf"), studies=scale_sweeps(), analysed=False),
     # For the tests: seconds.
     "tiny": Preset("tiny", W=64, H0=40, sizes=(2, 4), seeds=3, history_H0=56,
                    history_sizes=(2,), history_seeds=3, extras_sizes=(2, 4), extras_seeds=3,
@@ -553,6 +600,12 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
 
     say(f"preset {preset.name}: sweeps into {out / 'runs'}")
     sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress)
+    if not preset.analysed:
+        from .status import preset_status, render_status
+        with atomic_write(out / "status.md") as tmp:
+            tmp.write_text(render_status(preset_status(preset, out / "runs")) + "\n")
+        say(f"the {preset.name} preset's analysis is not built; its runs are in {out / 'runs'}")
+        return out / "status.md"
     t0 = time.perf_counter()
     say("loading the runs")
     datasets = load_results(out / "runs")

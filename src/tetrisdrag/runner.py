@@ -69,6 +69,7 @@ class RunOutcome:
     wall_s: float
     error: str | None = None
     simulation: Simulation | None = None
+    cpu_s: float = 0.0
 
 
 class Hook:
@@ -116,6 +117,39 @@ class SaveCheckpoint(Hook):
                           f"no checkpoint written", stacklevel=2)
 
 
+class PeriodicCheckpoint(Hook):
+    """Checkpoint the run to ``path`` every ``every_s`` seconds of wall time.
+
+    The steps may go in compiled batches (``reads_state = False``): a
+    checkpoint is written only after the last record of a batch, where the
+    state is the one the records have reached.  The file's ``elapsed_s``
+    and ``cpu_s`` attributes are the run's wall and CPU time up to it,
+    counting ``before = (wall, cpu)`` spent before this hook started (a
+    resumed run's earlier time).
+    """
+
+    reads_state = False
+
+    def __init__(self, path, every_s: float, before: tuple[float, float] = (0.0, 0.0)):
+        if not every_s > 0:
+            raise ValueError(f"the checkpoint interval must be > 0 s, got {every_s}")
+        self.path, self.every_s = Path(path), float(every_s)
+        self.before = tuple(float(t) for t in before)
+
+    def start(self, sim):
+        self.t0, self.cpu0 = time.perf_counter(), time.process_time()
+        self.last = self.t0
+
+    def update(self, sim, record):
+        now = time.perf_counter()
+        if record.k == sim.k - 1 and now - self.last >= self.every_s:
+            from .checkpoint import save_checkpoint
+            wall, cpu = self.before
+            save_checkpoint(sim, self.path, {"elapsed_s": wall + now - self.t0,
+                                             "cpu_s": cpu + time.process_time() - self.cpu0})
+            self.last = time.perf_counter()
+
+
 def prepare(spec: RunSpec) -> Simulation:
     """A settled Simulation of ``spec`` with the observers it asks for attached."""
     sim = Simulation(spec.params, engine=spec.engine, check=spec.check)
@@ -150,7 +184,8 @@ def drive(sim: Simulation, hooks=(), until: int | None = None) -> LatticeOverflo
     return None
 
 
-def run_to_file(run: RunSpec | Simulation, path, hooks=()) -> RunOutcome:
+def run_to_file(run: RunSpec | Simulation, path, hooks=(),
+                before: tuple[float, float] = (0.0, 0.0)) -> RunOutcome:
     """Run to the end and write the results file atomically.
 
     Parameters
@@ -161,15 +196,20 @@ def run_to_file(run: RunSpec | Simulation, path, hooks=()) -> RunOutcome:
     path : str or os.PathLike
         The results file (``.nc`` or ``.h5``).
     hooks : sequence of Hook
+    before : (float, float)
+        Wall and CPU seconds the run took before this call (a run resumed
+        from a checkpoint), added to the ``wall_time_s`` and ``cpu_time_s``
+        it records.
 
     A LatticeOverflow does not raise: the steps before it are written, with
     the error in the file's ``error`` attribute and ``finished = 0``.
     """
     from .io import write_results
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     sim = run if isinstance(run, Simulation) else prepare(run)
     error = drive(sim, hooks)
-    wall = time.perf_counter() - t0
-    write_results(path, sim, wall_time_s=wall, extras=sim.observers, error=error)
+    wall = before[0] + time.perf_counter() - t0
+    cpu = before[1] + time.process_time() - cpu0
+    write_results(path, sim, wall_time_s=wall, extras=sim.observers, error=error, cpu_time_s=cpu)
     return RunOutcome(Path(path), sim.k, sim.finished, wall,
-                      None if error is None else str(error), sim)
+                      None if error is None else str(error), sim, cpu)

@@ -61,7 +61,7 @@ from .engines import ENGINE_NAMES
 from .io import REQUIRED_ATTRS, atomic_write, params_from_results, read_results
 from .model import InvalidParameters, Params, TetrisError, WrapWarning, parse_drive
 from .progress import progress_bar
-from .runner import RunSpec, run_to_file
+from .runner import PeriodicCheckpoint, RunSpec, run_to_file
 
 #: Parameters a sweep can take several values of.
 AXES = ("W", "H", "H0", "D", "p_right", "max_sweeps", "shape", "drive")
@@ -73,9 +73,14 @@ SWEEP_KEYS = AXES + ("seeds", "steps") + OPTIONS + ("output",)
 
 INDEX, SWEEP_TOML = "index.csv", "sweep.toml"
 INDEX_COLUMNS = ("file",) + tuple(f.name for f in dataclasses.fields(Params)) + (
-    "n_steps", "finished", "error", "wall_time_s", "status")
+    "n_steps", "finished", "error", "wall_time_s", "status", "cpu_time_s")
 #: Seconds between rewrites of index.csv while runs finish (it is rewritten whole).
 INDEX_EVERY_S = 1.0
+#: Seconds of a run's wall time between its checkpoints: a sweep killed in the
+#: middle of a long run loses at most this much of it.
+CHECKPOINT_EVERY_S = 300.0
+#: The folder of a sweep's directory that holds the checkpoints of runs in flight.
+CHECKPOINTS = "checkpoints"
 
 
 class SweepError(TetrisError, ValueError):
@@ -467,6 +472,7 @@ def _read_finished(path: Path, params: Params):
             theirs = params_from_results(f)
             attrs = {k: np.asarray(f.attrs[k]).item() for k in ("n_steps", "finished",
                                                                  "wall_time_s")}
+            attrs["cpu_time_s"] = float(np.asarray(f.attrs.get("cpu_time_s", np.nan)).item())
             error = f.attrs.get("error")
     except (OSError, TetrisError) as e:
         return f"cannot be read as a results file ({e})"
@@ -477,13 +483,66 @@ def _read_finished(path: Path, params: Params):
     return {**attrs, "finished": bool(attrs["finished"]), "error": error}
 
 
-def _run_one(spec: RunSpec, path: str) -> dict:
-    """A worker's task: one run to its file; the index's fields."""
+def checkpoint_path(path) -> Path:
+    """Where a sweep keeps the checkpoint of the run whose results file is ``path``."""
+    path = Path(path)
+    return path.parent / CHECKPOINTS / f"{path.name}.ckpt.h5"
+
+
+def _run_one(spec: RunSpec, path: str, every_s: float | None = None) -> dict:
+    """A worker's task: one run to its file; the index's fields.
+
+    The run is checkpointed every ``every_s`` seconds (default
+    :data:`CHECKPOINT_EVERY_S`) and continues from its checkpoint, if one
+    is there, bit for bit; the checkpoint goes when the results file is in
+    place.
+    """
+    ckpt = checkpoint_path(path)
+    sim, before = _resumed(spec, ckpt)
+    ckpt.parent.mkdir(exist_ok=True)
+    hook = PeriodicCheckpoint(ckpt, CHECKPOINT_EVERY_S if every_s is None else every_s, before)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", WrapWarning)  # the sweep warned once per combination
-        out = run_to_file(spec, path)
+        out = run_to_file(spec if sim is None else sim, path, [hook], before=before)
+    ckpt.unlink(missing_ok=True)
     return {"n_steps": out.n_steps, "finished": out.finished, "error": out.error,
-            "wall_time_s": out.wall_s}
+            "wall_time_s": out.wall_s, "cpu_time_s": out.cpu_s}
+
+
+def _resumed(spec: RunSpec, ckpt: Path):
+    """The run of ``spec`` continued from ``ckpt`` and its (wall, CPU) seconds so far.
+
+    ``(None, (0, 0))`` where there is nothing to continue.
+
+    A checkpoint that cannot be read, or that holds another run (other
+    parameters, engine or recorded extras), is removed with a warning and
+    the run starts afresh.
+    """
+    if not ckpt.is_file():
+        return None, (0.0, 0.0)
+    from .checkpoint import checkpoint_attrs
+    from .simulation import Simulation
+    try:
+        attrs = checkpoint_attrs(ckpt)
+        before = (float(attrs.get("elapsed_s", 0.0)), float(attrs.get("cpu_s", 0.0)))
+        sim = Simulation.from_checkpoint(ckpt)
+    except (OSError, TetrisError) as e:
+        why = str(e)
+    else:
+        wanted = sorted(type(o).__name__ for o in _observers_of(spec, sim))
+        got = sorted(type(o).__name__ for o in sim.observers)
+        if sim.params == spec.params and sim.engine_name == spec.engine and wanted == got:
+            return sim, before
+        why = "it holds another run"
+    warnings.warn(f"{ckpt}: {why}; starting the run afresh")
+    ckpt.unlink(missing_ok=True)
+    return None, (0.0, 0.0)
+
+
+def _observers_of(spec: RunSpec, sim) -> list:
+    """The observers ``spec`` asks for (made, not attached)."""
+    return [observables.registry()[key].from_option(value, sim)
+            for key, value in spec.recording.items() if value]
 
 
 # -- the local pool ------------------------------------------------------------------

@@ -11,7 +11,7 @@ from tetrisdrag.runner import RunSpec, prepare
 P = Params(W=32, H0=20, D=2, seed=1)
 #: A value that turns each extra on, as the command line and a config file write it.
 ON = {"interface": ("", True), "tracers": ("3x2", [3, 2]), "snapshot_every": ("4", 4),
-      "surface": ("", True), "wake": ("", True)}
+      "surface": ("", True), "wake": ("", True), "column": ("", True)}
 
 
 def test_the_examples_cover_every_extra():

@@ -8,6 +8,8 @@ Examples
 .. code-block:: console
 
     $ tetrisdrag reproduce --quick -o report/
+    $ tetrisdrag reproduce --preset scale -o /data/scale      # resumes where it stopped
+    $ tetrisdrag reproduce --preset scale --status /data/scale
 """
 
 from __future__ import annotations
@@ -25,12 +27,18 @@ def add_parser(subparsers):
         "reproduce", help="sweep, analyze and draw: report.md with the paper's claims",
         description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
                     "them, draw the figures and write OUT/report.md with the claims table, "
-                    "parameters, seeds, runtime and versions. Without --quick: the full "
-                    "ensemble, 2572 runs (1 h 15 min measured on 2 cores shared with another "
-                    "job; about 55 min of its CPU time on 2 idle cores; peak 5.7 GB).")
+                    "parameters, seeds, runtime and versions. Without --quick or --preset: the "
+                    "full ensemble (about an hour on two cores). A run in flight is "
+                    "checkpointed every few minutes, so a killed call loses little.")
     p.add_argument("--quick", action="store_true",
-                   help="the quick ensemble (every row; 4 minutes measured on 2 idle cores)")
-    p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
+                   help="the quick ensemble (every row in minutes)")
+    p.add_argument("--preset", choices=sorted(PRESETS),
+                   help="the ensemble to run: quick, full (the default), scale (the "
+                        "asymptotic study: CPU hours; run it in the background) or tiny "
+                        "(seconds, for tests)")
+    p.add_argument("--status", metavar="OUT",
+                   help="print what of the preset's runs in OUT is done, in flight and "
+                        "pending, and the CPU time left; run nothing")
     p.add_argument("-o", "--output", metavar="OUT", default="report",
                    help="the report's directory (default report/)")
     p.add_argument("--workers", type=int, metavar="N",
@@ -47,6 +55,8 @@ def cmd_reproduce(args) -> int:
     preset = args.preset or ("quick" if args.quick else "full")
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
+    if args.status is not None:
+        return _print_status(preset, Path(args.status))
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
@@ -55,4 +65,14 @@ def cmd_reproduce(args) -> int:
     except ReproduceError as e:
         raise UserError(str(e)) from None
     print(f"wrote {path}")
+    return 0
+
+
+def _print_status(preset: str, out: Path) -> int:
+    from ..reproduce import PRESETS
+    from ..status import preset_status, render_status
+    if not (out / "runs").is_dir():
+        raise UserError(f"--status {out}: no runs/ directory there; give the -o directory of a "
+                        f"reproduce call")
+    print(render_status(preset_status(PRESETS[preset], out / "runs")))
     return 0

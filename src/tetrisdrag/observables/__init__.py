@@ -29,6 +29,7 @@ from .tracers import Tracers
 from .snapshots import Snapshots
 from .surface import SurfaceProfile
 from .wake import WakeVoid
+from .column import ColumnProfile
 
-__all__ = ["InterfaceProfile", "Observer", "Option", "Snapshots", "SurfaceProfile", "Tracers",
+__all__ = ["ColumnProfile", "InterfaceProfile", "Observer", "Option", "Snapshots", "SurfaceProfile", "Tracers",
            "WakeVoid", "attach_recorders", "options", "recording", "registry"]
