@@ -58,7 +58,8 @@ def test_verbosity_flags_set_the_library_log_level(cli, small, monkeypatch):
         argv = ["trace", *small, "--steps", "1"] + ([flag] if flag else [])
         assert cli(*argv)[0] == 0
         assert seen["trace"] == level, flag
-    assert not logging.getLogger("tetrisdrag").handlers[1:], "main removes its handler"
+    log = logging.getLogger("tetrisdrag")
+    assert not log.handlers[1:] and log.level == logging.NOTSET, "main leaves the logger as it was"
 
 
 def test_log_lines_name_the_command():

@@ -142,11 +142,14 @@ def main(argv=None, *, gc_started: bool = False) -> int:
     if gc_started:
         gc.freeze()
         gc.enable()
+    log = logging.getLogger("tetrisdrag")
+    level = log.level
     handler = log_to_stderr(args)
     try:
         return _run(args)
     finally:
-        logging.getLogger("tetrisdrag").removeHandler(handler)
+        log.removeHandler(handler)
+        log.setLevel(level)
 
 
 def _run(args) -> int:
