@@ -92,7 +92,7 @@ def test_v1_file_reads_as_the_default_shape_and_drive(run, tmp_path):
     path = write_results(tmp_path / "v1.nc", sim, wall_time_s=1.5)
     with h5py.File(path, "a") as f:
         del f["xc"]
-        for name in ("shape", "drive"):
+        for name in ("shape", "drive", "data_sha256"):  # older than all three
             del f.attrs[name]
     ds = read_results(path)
     assert ds.attrs["shape"] == "diamond" and ds.attrs["drive"] == "0:1"

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime
+import hashlib
 import importlib.metadata
 import os
 import platform
@@ -109,6 +110,16 @@ def atomic_write(path):
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    fsync_dir(path.parent)
+
+
+def fsync_dir(directory):
+    """Flush a directory's entries to disk, so that a rename in it survives a crash."""
+    fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def _version(dist: str) -> str:
@@ -203,7 +214,52 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
             encoding[name].update(_ZLIB)
     with atomic_write(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+        store_checksum(tmp)
     return path
+
+
+#: The attribute holding :func:`data_sha256` of the file.  Files written
+#: before it existed have none; they are checked by their other attributes only.
+CHECKSUM_ATTR = "data_sha256"
+
+
+def data_sha256(f: h5py.File) -> str:
+    """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
+
+    The datasets are taken in the order of their names, as stored (not as
+    xarray decodes them), so that any HDF5 reader can recompute it.
+    """
+    names = []
+    f.visititems(lambda name, obj: names.append(name) if isinstance(obj, h5py.Dataset) else None)
+    digest = hashlib.sha256()
+    for name in sorted(names):
+        data = np.asarray(f[name][()])
+        digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
+        if data.dtype.kind == "O":
+            digest.update("\0".join(map(str, data.ravel())).encode())
+        else:
+            digest.update(np.ascontiguousarray(data).tobytes())
+    return digest.hexdigest()
+
+
+def store_checksum(path):
+    """Add :data:`CHECKSUM_ATTR` to a results file just written."""
+    with h5py.File(path, "r+") as f:
+        f.attrs[CHECKSUM_ATTR] = data_sha256(f)
+
+
+def checksum_problem(f: h5py.File):
+    """Why an open results file's data do not match its stored checksum, or None.
+
+    A file without the attribute (an older results file) has nothing to check.
+    """
+    stored = f.attrs.get(CHECKSUM_ATTR)
+    if stored is None:
+        return None
+    stored = stored.decode() if isinstance(stored, bytes) else str(stored)
+    if data_sha256(f) != stored:
+        return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
+    return None
 
 
 def read_results(path) -> xr.Dataset:
@@ -221,6 +277,7 @@ def read_results(path) -> xr.Dataset:
     if not h5py.is_hdf5(path):
         raise ResultsFileError(f"{path}: not an HDF5/netCDF4 file; pass a .nc or .h5 file "
                                f"written by tetrisdrag")
+    _check_stored_checksum(path)
     try:
         ds = xr.load_dataset(path, engine="h5netcdf", phony_dims="access")
     except Exception as e:
@@ -232,6 +289,16 @@ def read_results(path) -> xr.Dataset:
         raise ResultsFileError(f"{path}: not a tetrisdrag results file (missing "
                                f"{', '.join(missing)}); pass a file written by tetrisdrag")
     return _as_v2(ds)
+
+
+def _check_stored_checksum(path):
+    try:
+        with h5py.File(path, "r") as f:
+            problem = checksum_problem(f)
+    except OSError as e:
+        problem = f"HDF5 but damaged ({e})"
+    if problem:
+        raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
 
 
 def _as_v2(ds) -> xr.Dataset:
