@@ -12,6 +12,7 @@ Examples
     $ tetrisdrag sweep --W 1024 --H0 400 --D 4 8 16 32 --seeds 0:100 -o results/
     $ tetrisdrag sweep -o results/ --resume            # the same sweep, from results/sweep.toml
     $ tetrisdrag sweep --config sweep.toml --seeds 100:200 --scheduler tcp://head:8786
+    $ tetrisdrag sweep --config sweep.toml --shard slurm   # a task of sbatch --array=0-3
 """
 
 from __future__ import annotations
@@ -57,6 +58,10 @@ def add_parser(subparsers):
     w.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on an existing dask.distributed cluster, e.g. tcp://head:8786; its "
                         "workers must see OUT at the same path")
+    p.add_argument("--shard", metavar="I/N",
+                   help="run only shard I of N (0 <= I < N) of the runs; the N shards may run "
+                        "at once into one OUT.  'slurm': the task of a SLURM job array "
+                        "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(func=cmd_sweep)
     return p
@@ -123,26 +128,30 @@ def _cluster(args):
 
 def cmd_sweep(args) -> int:
     """Run the sweep ``args`` describes (see :func:`add_parser`)."""
-    from ..sweep import INDEX, Sweep, SweepInterrupted
+    from ..sweep import INDEX, Shard, Sweep, SweepInterrupted
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
+    shard = None if args.shard is None else Shard.parse(args.shard)
     opts = _options(args)
     sweep = Sweep.from_config(opts)
     # SIGTERM (a batch system's kill) cancels the sweep cleanly, like Ctrl-C.
     previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
         with _cluster(args) as client:
-            result = sweep.run(workers=args.workers, client=client, progress=not args.quiet)
+            result = sweep.run(workers=args.workers, client=client, progress=not args.quiet,
+                               shard=shard)
     except SweepInterrupted as e:
         print(f"tetrisdrag sweep: {e}", file=sys.stderr)
         return EXIT_INTERRUPTED
     finally:
         signal.signal(signal.SIGTERM, previous)
-    index, out = result.index, sweep.out_dir
+    out = sweep.out_dir
+    index = result.index if shard is None else result.index.iloc[shard.runs(len(result.index))]
     failed = index[index.status == "failed"]
     overflowed = index[(index.status == "done") & index.error.notna()]
     done = int((index.status == "done").sum())
-    print(f"{done}/{len(index)} runs in {out} ({result.ran} run now); index: {out / INDEX}",
+    of = "" if shard is None else f" of shard {shard}"
+    print(f"{done}/{len(index)} runs{of} in {out} ({result.ran} run now); index: {out / INDEX}",
           file=sys.stderr if args.quiet else sys.stdout)
     if len(failed):
         first = failed.iloc[0]

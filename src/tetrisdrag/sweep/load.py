@@ -1,0 +1,41 @@
+"""Reading a finished sweep back."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import pandas as pd
+
+from ..io import ResultsFileError, params_from_results, read_results
+from .directory import INDEX
+from .naming import run_file_name
+
+
+def load_sweep(out_dir) -> list:
+    """The finished runs of a sweep, as in-memory xarray Datasets in the index's order.
+
+    Each dataset's ``attrs`` hold its parameters; ``index.csv`` (pandas) has
+    one row per run.  A file listed as done that does not open, fails its
+    checksum, or holds another run than its name says is left out with a
+    warning naming it (``tetrisdrag sweep --resume`` redoes it).
+
+    >>> runs = load_sweep("results")                          # doctest: +SKIP
+    >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
+    """
+    out = Path(out_dir)
+    index = pd.read_csv(out / INDEX)
+    runs = []
+    for name in index.file[index.status == "done"]:
+        try:
+            ds = read_results(out / name)
+        except ResultsFileError as e:
+            warnings.warn(f"ignored {out / name}: {e}")
+            continue
+        if run_file_name(params_from_results(ds)) != name:
+            warnings.warn(f"ignored {out / name}: it holds the run "
+                          f"{run_file_name(params_from_results(ds))}; rerun the sweep with "
+                          f"--resume to redo it")
+            continue
+        runs.append(ds)
+    return runs
