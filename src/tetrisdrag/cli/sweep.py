@@ -18,6 +18,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import logging
 import signal
 import sys
 from pathlib import Path
@@ -110,6 +111,7 @@ def _cluster(args):
         raise UserError("--scheduler and --dask-workers need dask.distributed: "
                         "pip install 'tetrisdrag[dask]'") from None
     with contextlib.ExitStack() as stack:
+        stack.enter_context(_distributed_quiet())
         if args.scheduler:
             try:
                 client = stack.enter_context(Client(args.scheduler))
@@ -124,6 +126,22 @@ def _cluster(args):
                 host="127.0.0.1", dashboard_address=None))
             client = stack.enter_context(Client(cluster))
         yield client
+
+
+@contextlib.contextmanager
+def _distributed_quiet():
+    """Keep dask.distributed's and tornado's logs (their tracebacks when a scheduler goes
+    away) off stderr: the sweep reports a lost cluster itself, in one line."""
+    names = ["distributed", "tornado"] + [n for n in logging.root.manager.loggerDict
+                                          if n.startswith(("distributed.", "tornado."))]
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for name, level in levels.items():
+            logging.getLogger(name).setLevel(level)
 
 
 def cmd_sweep(args) -> int:

@@ -47,13 +47,13 @@ workers with "spawn".
 from .config import AXES, OPTIONS, RECORDING, SWEEP_KEYS, read_sweep_config
 from .directory import INDEX, INDEX_COLUMNS, REJECTED, SWEEP_TOML
 from .ensemble import INDEX_EVERY_S, Sweep, SweepResult
-from .errors import SweepError, SweepInterrupted
+from .errors import ClusterLost, SweepError, SweepInterrupted
 from .load import load_sweep
 from .naming import parse_seeds, run_file_name, seed_ranges
 from .pool import local_pool
 from .shard import Shard
 
-__all__ = ["AXES", "INDEX", "INDEX_COLUMNS", "INDEX_EVERY_S", "OPTIONS", "RECORDING",
+__all__ = ["AXES", "ClusterLost", "INDEX", "INDEX_COLUMNS", "INDEX_EVERY_S", "OPTIONS", "RECORDING",
            "REJECTED", "SWEEP_KEYS", "SWEEP_TOML", "Shard", "Sweep", "SweepError",
            "SweepInterrupted", "SweepResult", "load_sweep", "local_pool", "parse_seeds",
            "read_sweep_config", "run_file_name", "seed_ranges"]

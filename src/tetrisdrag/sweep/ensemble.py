@@ -21,7 +21,7 @@ from ..progress import progress_bar
 from ..runner import RunSpec, run_to_file
 from . import directory as d
 from .config import AXES, OPTIONS, RECORDING, read_sweep_config, recording, sweep_toml
-from .errors import SweepError, SweepInterrupted
+from .errors import ClusterLost, SweepError, SweepInterrupted
 from .naming import param_value, parse_seeds, run_file_name
 from .pool import cancel, local_pool, stop_workers
 from .shard import Shard
@@ -183,6 +183,8 @@ class Sweep:
         SweepInterrupted
             On Ctrl-C: pending runs are cancelled and the local pool's workers
             stopped (their runs are lost and redone on the next run).
+        ClusterLost
+            If the executor cancelled the runs (a Dask scheduler went away).
         SweepError
             If ``out_dir`` holds runs recorded with other interface, tracers
             or snapshot_every options.
@@ -217,14 +219,17 @@ class Sweep:
                 with local_pool(min(workers or os.cpu_count(), len(todo))) as pool:
                     self._execute(pool, rows, todo, shard, bar,
                                   stop=lambda fs: stop_workers(pool))
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, cf.CancelledError) as e:
             self._count_written(rows, todo)
             self._locked_index(rows, shard)
             done = sum(rows[i]["status"] == "done" for i in self._mine(shard))
-            raise SweepInterrupted(done, len(self._mine(shard)) - done) from None
+            lost = ClusterLost if isinstance(e, cf.CancelledError) else SweepInterrupted
+            raise lost(done, len(self._mine(shard)) - done) from None
         finally:
             bar.close()
         self._locked_index(rows, shard)
+        # Every run of ours is over: what a killed worker left of one is stale.
+        d.remove_temporaries(self.out_dir, [self._specs[i][1].name for i in todo])
 
     def _count_written(self, rows, todo):
         # A run may have written its file before its result arrived.
@@ -279,6 +284,8 @@ class Sweep:
                 row = rows[futures[future]]
                 try:
                     row.update(future.result(), status="done")
+                except cf.CancelledError:
+                    raise
                 except Exception as e:
                     row.update(error=f"{type(e).__name__}: {e}", status="failed")
                 bar.update(1)
