@@ -128,7 +128,7 @@ def test_protocol_1_checkpoint_resumes(tmp_path):
         sim.step()
     path = save_checkpoint(sim, tmp_path / "v1.h5")
     with h5py.File(path, "a") as f:
-        for name in ("xc", "drive_X", "drive_Y"):
+        for name in ("xc", "drive_X", "drive_Y", "data_sha256"):  # none older than v2
             del f.attrs[name]
         del f["records/xc"]
         f.attrs["protocol"] = 1

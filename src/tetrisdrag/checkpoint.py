@@ -22,7 +22,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .io import atomic_write
+from .io import CHECKSUM_ATTR, atomic_write, checksum_problem, data_sha256
 from .model import PROTOCOL, Params, TetrisError
 from .rng import rng_state_json
 
@@ -55,6 +55,7 @@ def save_checkpoint(sim, path) -> Path:
             g.attrs["class"] = name
             for key, value in state.items():
                 g.create_dataset(key, data=np.asarray(value))
+        f.attrs[CHECKSUM_ATTR] = data_sha256(f, attrs=True)
     return path
 
 
@@ -125,6 +126,9 @@ def read_checkpoint(path) -> SavedRun:
         if f.attrs.get("format") != FORMAT:
             raise CheckpointError(f"{path}: not a tetrisdrag checkpoint; pass a file "
                                   f"written by --checkpoint")
+        problem = checksum_problem(f, attrs=True)
+        if problem:
+            raise CheckpointError(f"{path}: {problem}; write it again with --checkpoint")
         if not 1 <= int(f.attrs["protocol"]) <= PROTOCOL:
             raise CheckpointError(f"{path}: protocol {f.attrs['protocol']}, this "
                                   f"tetrisdrag runs protocol {PROTOCOL}")

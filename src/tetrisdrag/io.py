@@ -22,6 +22,7 @@ import contextlib
 import datetime
 import hashlib
 import importlib.metadata
+import io
 import os
 import platform
 import secrets
@@ -212,9 +213,11 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     for name in ds.data_vars:
         if name not in RECORD_FIELDS and ds[name].ndim >= 2 and ds[name].size:
             encoding[name].update(_ZLIB)
+    data = with_checksum(ds.to_netcdf(engine="h5netcdf", encoding=encoding))
+    # Built in memory, written by plain file I/O: a full disk is one OSError
+    # (HDF5 writing to a full disk crashes the process as it closes the file).
     with atomic_write(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
-        store_checksum(tmp)
+        tmp.write_bytes(data)
     return path
 
 
@@ -223,41 +226,49 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
 CHECKSUM_ATTR = "data_sha256"
 
 
-def data_sha256(f: h5py.File) -> str:
+def data_sha256(f: h5py.File, attrs: bool = False) -> str:
     """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
 
     The datasets are taken in the order of their names, as stored (not as
-    xarray decodes them), so that any HDF5 reader can recompute it.
+    xarray decodes them), so that any HDF5 reader can recompute it.  With
+    ``attrs``, every group's and dataset's attributes too, but
+    :data:`CHECKSUM_ATTR`.
     """
     names = []
-    f.visititems(lambda name, obj: names.append(name) if isinstance(obj, h5py.Dataset) else None)
+    f.visit(names.append)
     digest = hashlib.sha256()
-    for name in sorted(names):
-        data = np.asarray(f[name][()])
-        digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
-        if data.dtype.kind == "O":
-            digest.update("\0".join(map(str, data.ravel())).encode())
-        else:
-            digest.update(np.ascontiguousarray(data).tobytes())
+    for name in [""] * attrs + sorted(names):
+        obj = f[name] if name else f
+        if isinstance(obj, h5py.Dataset):
+            data = np.asarray(obj[()])
+            digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
+            digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
+                          else np.ascontiguousarray(data).tobytes())
+        if attrs:
+            digest.update(repr(sorted((k, np.asarray(v).tolist()) for k, v in obj.attrs.items()
+                                      if k != CHECKSUM_ATTR)).encode())
     return digest.hexdigest()
 
 
-def store_checksum(path):
-    """Add :data:`CHECKSUM_ATTR` to a results file just written."""
-    with h5py.File(path, "r+") as f:
+def with_checksum(data) -> bytes:
+    """A results file's bytes with :data:`CHECKSUM_ATTR` added."""
+    buffer = io.BytesIO(data)
+    with h5py.File(buffer, "r+") as f:
         f.attrs[CHECKSUM_ATTR] = data_sha256(f)
+    return buffer.getvalue()
 
 
-def checksum_problem(f: h5py.File):
-    """Why an open results file's data do not match its stored checksum, or None.
+def checksum_problem(f: h5py.File, attrs: bool = False):
+    """Why an open file's contents do not match its stored checksum (see
+    :func:`data_sha256`), or None.
 
-    A file without the attribute (an older results file) has nothing to check.
+    A file without the attribute (an older file) has nothing to check.
     """
     stored = f.attrs.get(CHECKSUM_ATTR)
     if stored is None:
         return None
     stored = stored.decode() if isinstance(stored, bytes) else str(stored)
-    if data_sha256(f) != stored:
+    if data_sha256(f, attrs) != stored:
         return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
     return None
 

@@ -30,7 +30,7 @@ def load_sweep(out_dir) -> list:
         try:
             ds = read_results(out / name)
         except ResultsFileError as e:
-            warnings.warn(f"ignored {out / name}: {e}")
+            warnings.warn(f"ignored {e}")  # the message starts with the path
             continue
         if run_file_name(params_from_results(ds)) != name:
             warnings.warn(f"ignored {out / name}: it holds the run "
