@@ -95,7 +95,7 @@ def main(argv=None, *, gc_started: bool = False) -> int:
     """
     from ..invariants import InvariantViolation
     from ..model import TetrisError
-    from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR
+    from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_USER_ERROR, one_line
     from .options import show_warning
 
     warnings.showwarning = show_warning
@@ -108,16 +108,16 @@ def main(argv=None, *, gc_started: bool = False) -> int:
     try:
         return args.func(args)
     except InvariantViolation as e:
-        print(f"tetrisdrag {args.command}: {e} (a bug in the engine: please report it with "
-              f"the command line)", file=sys.stderr)
+        print(one_line(f"tetrisdrag {args.command}: {e} (a bug in the engine: please report "
+                       f"it with the command line)"), file=sys.stderr)
         return EXIT_BUG
     except TetrisError as e:
-        print(f"tetrisdrag {args.command}: error: {e}", file=sys.stderr)
+        print(one_line(f"tetrisdrag {args.command}: error: {e}"), file=sys.stderr)
         return EXIT_USER_ERROR
     except OSError as e:
-        where = f" {e.filename}" if e.filename else ""
-        print(f"tetrisdrag {args.command}: error:{where}: {e.strerror or e}; check the path and "
-              f"its permissions", file=sys.stderr)
+        where = f" {e.filename}:" if e.filename else ""
+        print(one_line(f"tetrisdrag {args.command}: error:{where} {e.strerror or e}; check the "
+                       f"path and its permissions"), file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
         print("tetrisdrag: interrupted", file=sys.stderr)

@@ -16,3 +16,10 @@ EXIT_INTERRUPTED = 130
 
 class UserError(TetrisError):
     """A mistake on the command line; the message says what to do."""
+
+
+def one_line(text) -> str:
+    """``text`` with line breaks and other unprintable characters escaped (``\\r``, ``\\u202e``):
+    an error quoting what the user typed stays one line on the terminal."""
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in str(text))

@@ -13,7 +13,7 @@ import sys
 from .. import observables
 from ..engines import ENGINE_NAMES
 from ..model import SHAPES, Params
-from .errors import EXIT_USER_ERROR, UserError
+from .errors import EXIT_USER_ERROR, UserError, one_line
 
 #: The default withdrawal of ``tetrisdrag run``: seconds on a laptop.
 RUN_DEFAULTS = dict(W=512, H0=200, D=8, seed=0)
@@ -25,7 +25,8 @@ class Parser(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line and exit status 2."""
 
     def error(self, message):
-        self.exit(EXIT_USER_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(EXIT_USER_ERROR,
+                  one_line(f"{self.prog}: error: {message} (see {self.prog} --help)") + "\n")
 
 
 def int_or_none(text: str):
@@ -173,4 +174,4 @@ def start_run(args, defaults: dict, ids: bool = True):
 
 def show_warning(message, category, filename, lineno, file=None, line=None):
     """Warnings as one ``tetrisdrag: warning: ...`` line on stderr."""
-    print(f"tetrisdrag: warning: {message}", file=sys.stderr)
+    print(one_line(f"tetrisdrag: warning: {message}"), file=sys.stderr)
