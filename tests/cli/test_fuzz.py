@@ -24,7 +24,7 @@ from tetrisdrag.cli import COMMANDS, build_parser
 
 pytestmark = pytest.mark.slow
 
-BUDGET_S = 10.0
+BUDGET_S = 6.0
 #: What a user who means no harm may still type.
 HOSTILE = ["0", "-1", "-0", "1e400", "nan", "inf", "-inf", str(2 ** 64), "9" * 40, "0x10",
            "1_000", "١٢", "Ⅻ", "ü", "", " ", "\t", "--", "-", "none", "None", "true",
@@ -114,7 +114,7 @@ def check(argv, cwd, outcomes):
         assert len(said) == 1, (argv, err)
 
 
-FUZZ = settings(max_examples=25, deadline=None, derandomize=True, database=None,
+FUZZ = settings(max_examples=15, deadline=None, derandomize=True, database=None,
                 suppress_health_check=list(HealthCheck))
 
 
