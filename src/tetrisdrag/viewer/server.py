@@ -21,6 +21,10 @@ from ..model import FREE, NOT_A_SITE, OBJECT
 from ..plot import frames as fr
 from . import layout
 
+#: The largest websocket message a page may send.  A page sends only its
+#: controls' changes and pointer events, a few kB; the images go the other way.
+MAX_MESSAGE_BYTES = 1 << 24
+
 #: Milliseconds between frames while playing.
 PLAY_INTERVAL_MS = 120
 
@@ -245,4 +249,4 @@ def make_server(run, *, mode="lifted", host="127.0.0.1", port=0, crop="full"):
     origins = [f"{host}:{port}"] + ([f"localhost:{port}"] if host == "127.0.0.1" else [])
     # No extra_patterns, no static directory of ours: only the app, BokehJS and the websocket.
     return Server({"/": app}, address=host, port=port, allow_websocket_origin=origins,
-                  websocket_max_message_size=1 << 30)
+                  websocket_max_message_size=MAX_MESSAGE_BYTES)
