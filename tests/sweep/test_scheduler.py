@@ -2,7 +2,6 @@
 results identical to the local pool's, a worker killed mid-sweep, the scheduler killed."""
 
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -11,43 +10,12 @@ from pathlib import Path
 import pandas as pd
 import pytest
 from conftest import assert_same_sweep, one_process_sweep
+from live import LiveCluster
 
 pytestmark = pytest.mark.slow
-distributed = pytest.importorskip("dask.distributed")
+pytest.importorskip("dask.distributed")
 
 CONFIG = '[sweep]\nW = 32\nH0 = 20\nD = [2, 3]\nseeds = "{seeds}"\n'
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class LiveCluster:
-    """``dask scheduler`` and ``dask worker`` processes (no nanny: a killed worker stays dead)."""
-
-    def __init__(self, n_workers=2):
-        self.address = f"tcp://127.0.0.1:{free_port()}"
-        bindir = Path(sys.executable).parent
-        self.scheduler = subprocess.Popen(
-            [bindir / "dask", "scheduler", "--host", "127.0.0.1", "--port",
-             self.address.rsplit(":", 1)[1], "--no-dashboard"], stderr=subprocess.PIPE, text=True)
-        self.workers = [subprocess.Popen(
-            [bindir / "dask", "worker", self.address, "--nthreads", "1", "--no-nanny",
-             "--no-dashboard", "--host", "127.0.0.1"], stderr=subprocess.PIPE, text=True)
-            for _ in range(n_workers)]
-        with distributed.Client(self.address, timeout=60) as client:
-            client.wait_for_workers(n_workers, timeout=120)
-
-    def close(self):
-        for proc in self.workers + [self.scheduler]:
-            if proc.poll() is None:
-                proc.terminate()
-        logs = {}
-        for proc in self.workers + [self.scheduler]:
-            logs[proc.pid] = proc.communicate(timeout=30)[1]
-        return logs
 
 
 @pytest.fixture
