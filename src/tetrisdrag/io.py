@@ -26,6 +26,7 @@ import io
 import os
 import platform
 import secrets
+import sys
 from pathlib import Path
 
 import h5py
@@ -213,12 +214,26 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     for name in ds.data_vars:
         if name not in RECORD_FIELDS and ds[name].ndim >= 2 and ds[name].size:
             encoding[name].update(_ZLIB)
-    data = with_checksum(ds.to_netcdf(engine="h5netcdf", encoding=encoding))
+    with _local_locks():
+        data = with_checksum(ds.to_netcdf(engine="h5netcdf", encoding=encoding))
     # Built in memory, written by plain file I/O: a full disk is one OSError
     # (HDF5 writing to a full disk crashes the process as it closes the file).
     with atomic_write(path) as tmp:
         tmp.write_bytes(data)
     return path
+
+
+def _local_locks():
+    """Make xarray guard the write with a lock of this process, not a cluster-wide one.
+
+    In a Dask worker xarray would take a ``distributed.Lock`` named after the
+    target (one round trip to the scheduler per variable), and cannot for an
+    in-memory file; the file is this process's alone.
+    """
+    if "dask" not in sys.modules:
+        return contextlib.nullcontext()
+    import dask
+    return dask.config.set(scheduler="synchronous")
 
 
 #: The attribute holding :func:`data_sha256` of the file.  Files written

@@ -55,7 +55,7 @@ class Shard:
     @classmethod
     def from_slurm(cls, environ) -> "Shard":
         """The shard of the SLURM array task whose environment is ``environ``."""
-        missing = [v for v in SLURM_VARIABLES if not environ.get(v, "").isdigit()]
+        missing = [v for v in SLURM_VARIABLES if not environ.get(v, "").isdecimal()]
         if missing:
             raise SweepError(f"--shard slurm: {missing[0]} is not set; run it inside a job "
                              f"array (sbatch --array=0-3 ...) or give --shard I/N")
