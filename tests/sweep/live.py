@@ -22,19 +22,22 @@ class LiveCluster:
         bindir = Path(sys.executable).parent
         self.scheduler = subprocess.Popen(
             [bindir / "dask", "scheduler", "--host", "127.0.0.1", "--port",
-             self.address.rsplit(":", 1)[1], "--no-dashboard"], stderr=subprocess.PIPE, text=True)
+             self.address.rsplit(":", 1)[1], "--no-dashboard"], stderr=subprocess.DEVNULL)
         self.workers = [subprocess.Popen(
             [bindir / "dask", "worker", self.address, "--nthreads", "1", "--no-nanny",
-             "--no-dashboard", "--host", "127.0.0.1"], stderr=subprocess.PIPE, text=True)
+             "--no-dashboard", "--host", "127.0.0.1"], stderr=subprocess.DEVNULL)
             for _ in range(n_workers)]
-        with distributed.Client(self.address, timeout=60) as client:
-            client.wait_for_workers(n_workers, timeout=120)
+        with distributed.Client(self.address, timeout=120) as client:
+            client.wait_for_workers(n_workers, timeout=300)
 
     def close(self):
+        """Stop every process still running (SIGTERM, then SIGKILL after a minute)."""
         for proc in self.workers + [self.scheduler]:
             if proc.poll() is None:
                 proc.terminate()
-        logs = {}
         for proc in self.workers + [self.scheduler]:
-            logs[proc.pid] = proc.communicate(timeout=30)[1]
-        return logs
+            try:
+                proc.communicate(timeout=60)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.communicate()
