@@ -2,16 +2,15 @@
 
 import warnings
 
-import h5py
 import numpy as np
 import pytest
 
 from tetrisdrag import sweep as sw
-from tetrisdrag.checkpoint import checkpoint_attrs
+from tetrisdrag.sweep import worker
+from tetrisdrag.checkpoint import checkpoint_attrs, save_checkpoint
 from tetrisdrag.io import read_results
 from tetrisdrag.model import Params
-from tetrisdrag.runner import PeriodicCheckpoint, RunSpec, SaveCheckpoint, drive, prepare, \
-    run_to_file
+from tetrisdrag.runner import PeriodicCheckpoint, RunSpec, drive, prepare, run_to_file
 
 PARAMS = Params(W=64, H0=48, D=3, seed=5)
 PER_STEP = ("k", "xc", "yc", "z", "F", "moves", "sweeps")
@@ -34,10 +33,8 @@ def uninterrupted(tmp_path):
 
 def _checkpoint_at(spec, ckpt, k, attrs=None):
     sim = prepare(spec)
-    drive(sim, [SaveCheckpoint(ckpt, k)], until=k)
-    if attrs:
-        with h5py.File(ckpt, "a") as f:
-            f.attrs.update(attrs)
+    drive(sim, until=k)
+    save_checkpoint(sim, ckpt, attrs)
 
 
 def test_a_run_continues_from_its_checkpoint_bit_for_bit(uninterrupted, tmp_path):
@@ -46,7 +43,7 @@ def test_a_run_continues_from_its_checkpoint_bit_for_bit(uninterrupted, tmp_path
     ckpt = sw.checkpoint_path(path)
     ckpt.parent.mkdir(parents=True)
     _checkpoint_at(spec, ckpt, 10, {"elapsed_s": 1000.0, "cpu_s": 900.0})
-    row = sw._run_one(spec, str(path))
+    row = worker.run_one(spec, str(path))
     resumed = read_results(path)
     _same_run(resumed, whole)
     np.testing.assert_array_equal(resumed.column_covered.values, whole.column_covered.values)
@@ -68,7 +65,7 @@ def test_a_bad_checkpoint_is_dropped_with_a_warning(uninterrupted, tmp_path, dam
     else:
         _checkpoint_at(RunSpec(PARAMS.replace(seed=6), column=True), ckpt, 10)
     with pytest.warns(UserWarning, match="starting the run afresh"):
-        sw._run_one(spec, str(path))
+        worker.run_one(spec, str(path))
     _same_run(read_results(path), whole)
     assert not ckpt.exists()
 
@@ -80,7 +77,7 @@ def test_a_checkpoint_without_the_runs_extras_is_another_run(uninterrupted, tmp_
     ckpt.parent.mkdir(parents=True)
     _checkpoint_at(RunSpec(PARAMS), ckpt, 10)
     with pytest.warns(UserWarning, match="holds another run"):
-        sw._run_one(spec, str(path))
+        worker.run_one(spec, str(path))
     _same_run(read_results(path), whole)
 
 

@@ -20,10 +20,13 @@ from __future__ import annotations
 
 import contextlib
 import datetime
+import hashlib
 import importlib.metadata
+import io
 import os
 import platform
 import secrets
+import sys
 from pathlib import Path
 
 import h5py
@@ -109,6 +112,16 @@ def atomic_write(path):
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    fsync_dir(path.parent)
+
+
+def fsync_dir(directory):
+    """Flush a directory's entries to disk, so that a rename in it survives a crash."""
+    fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def _version(dist: str) -> str:
@@ -208,9 +221,78 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None,
     for name in ds.data_vars:
         if name not in RECORD_FIELDS and ds[name].ndim >= 2 and ds[name].size:
             encoding[name].update(_ZLIB)
+    with _local_locks():
+        data = with_checksum(ds.to_netcdf(engine="h5netcdf", encoding=encoding))
+    # Built in memory, written by plain file I/O: a full disk is one OSError
+    # (HDF5 writing to a full disk crashes the process as it closes the file).
     with atomic_write(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+        tmp.write_bytes(data)
     return path
+
+
+def _local_locks():
+    """Make xarray guard the write with a lock of this process, not a cluster-wide one.
+
+    In a Dask worker xarray would take a ``distributed.Lock`` named after the
+    target (one round trip to the scheduler per variable), and cannot for an
+    in-memory file; the file is this process's alone.
+    """
+    if "dask" not in sys.modules:
+        return contextlib.nullcontext()
+    import dask
+    return dask.config.set(scheduler="synchronous")
+
+
+#: The attribute holding :func:`data_sha256` of the file.  Files written
+#: before it existed have none; they are checked by their other attributes only.
+CHECKSUM_ATTR = "data_sha256"
+
+
+def data_sha256(f: h5py.File, attrs: bool = False) -> str:
+    """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
+
+    The datasets are taken in the order of their names, as stored (not as
+    xarray decodes them), so that any HDF5 reader can recompute it.  With
+    ``attrs``, every group's and dataset's attributes too, but
+    :data:`CHECKSUM_ATTR`.
+    """
+    names = []
+    f.visit(names.append)
+    digest = hashlib.sha256()
+    for name in [""] * attrs + sorted(names):
+        obj = f[name] if name else f
+        if isinstance(obj, h5py.Dataset):
+            data = np.asarray(obj[()])
+            digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
+            digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
+                          else np.ascontiguousarray(data).tobytes())
+        if attrs:
+            digest.update(repr(sorted((k, np.asarray(v).tolist()) for k, v in obj.attrs.items()
+                                      if k != CHECKSUM_ATTR)).encode())
+    return digest.hexdigest()
+
+
+def with_checksum(data) -> bytes:
+    """A results file's bytes with :data:`CHECKSUM_ATTR` added."""
+    buffer = io.BytesIO(data)
+    with h5py.File(buffer, "r+") as f:
+        f.attrs[CHECKSUM_ATTR] = data_sha256(f)
+    return buffer.getvalue()
+
+
+def checksum_problem(f: h5py.File, attrs: bool = False):
+    """Why an open file's contents do not match its stored checksum (see
+    :func:`data_sha256`), or None.
+
+    A file without the attribute (an older file) has nothing to check.
+    """
+    stored = f.attrs.get(CHECKSUM_ATTR)
+    if stored is None:
+        return None
+    stored = stored.decode() if isinstance(stored, bytes) else str(stored)
+    if data_sha256(f, attrs) != stored:
+        return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
+    return None
 
 
 def read_results(path) -> xr.Dataset:
@@ -228,6 +310,7 @@ def read_results(path) -> xr.Dataset:
     if not h5py.is_hdf5(path):
         raise ResultsFileError(f"{path}: not an HDF5/netCDF4 file; pass a .nc or .h5 file "
                                f"written by tetrisdrag")
+    _check_stored_checksum(path)
     try:
         ds = xr.load_dataset(path, engine="h5netcdf", phony_dims="access")
     except Exception as e:
@@ -239,6 +322,16 @@ def read_results(path) -> xr.Dataset:
         raise ResultsFileError(f"{path}: not a tetrisdrag results file (missing "
                                f"{', '.join(missing)}); pass a file written by tetrisdrag")
     return _as_v2(ds)
+
+
+def _check_stored_checksum(path):
+    try:
+        with h5py.File(path, "r") as f:
+            problem = checksum_problem(f)
+    except OSError as e:
+        problem = f"HDF5 but damaged ({e})"
+    if problem:
+        raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
 
 
 def _as_v2(ds) -> xr.Dataset:
