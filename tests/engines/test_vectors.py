@@ -1,5 +1,10 @@
-"""Both engines reproduce the shared reference traces (``shared/vectors``, protocol
-v1, and ``shared/vectors-v2``: shapes and drives, whose step lines carry ``xc``).
+"""Both engines reproduce the reference traces (``vectors``, protocol v1, and
+``vectors-v2``: shapes and drives, whose step lines carry ``xc``).
+
+The traces and their checker are read from the repository's copy,
+``tests/conformance``, so that a clone alone runs every case; where the
+shared reference (``../shared``) sits beside the clone, the copy is checked
+to be identical to it.
 
 The vectors were made by an independent, literal implementation of MODEL.md.
 Each case is rebuilt here through the Python API and compared the way
@@ -29,9 +34,11 @@ from tetrisdrag.simulation import Simulation
 from tetrisdrag.trace import config_sha256 as package_sha256
 
 REPO = Path(__file__).resolve().parents[2]
-VECTORS = (REPO / ".." / "shared" / "vectors").resolve()
-VECTORS_V2 = (REPO / ".." / "shared" / "vectors-v2").resolve()
-CONFORM = (REPO / ".." / "shared" / "tools" / "conform.py").resolve()
+COPY = REPO / "tests" / "conformance"
+SHARED = (REPO / ".." / "shared").resolve()
+#: The copied folders and file, each relative to COPY and to SHARED.
+COPIED = ("vectors", "vectors-v2", "tools/conform.py")
+VECTORS, VECTORS_V2, CONFORM = (COPY / name for name in COPIED)
 REF_MAX_SECONDS = 1.5
 
 #: Required keys per line kind (MODEL.md section 10; as in conform.py).
@@ -58,10 +65,9 @@ INDEX, INDEX_V2 = _load_index(VECTORS), _load_index(VECTORS_V2)
 CASES_V1 = INDEX["cases"] if INDEX else []
 CASES_V2 = INDEX_V2["cases"] if INDEX_V2 else []
 CASES = CASES_V1 + CASES_V2
-needs_vectors = pytest.mark.skipif(
-    INDEX is None or INDEX_V2 is None,
-    reason=f"shared vectors not found at {VECTORS} and {VECTORS_V2} (the repo is expected to "
-           f"be cloned next to shared/)")
+needs_shared = pytest.mark.skipif(
+    not (SHARED / "vectors" / "index.json").is_file(),
+    reason=f"the shared reference is not beside the clone ({SHARED})")
 
 
 def _ids(cases):
@@ -148,9 +154,26 @@ REF_CASES = [c for c in VALID if c["runtime_s"] <= REF_MAX_SECONDS]
 
 # -- the index itself ----------------------------------------------------------------
 
-@needs_vectors
+def _files(root: Path) -> dict[str, bytes]:
+    """Every file under ``root`` (or ``root`` itself), by path relative to ``root``."""
+    if root.is_file():
+        return {".": root.read_bytes()}
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
+            if p.is_file()}
+
+
+@needs_shared
+@pytest.mark.parametrize("name", COPIED)
+def test_copy_is_identical_to_the_shared_reference(name):
+    copy, shared = _files(COPY / name), _files(SHARED / name)
+    assert copy.keys() == shared.keys()
+    changed = [path for path in copy if copy[path] != shared[path]]
+    assert not changed, f"tests/conformance/{name} differs from shared/{name}: {changed[:5]}"
+
+
 def test_index_is_usable():
     """Guard against an empty or truncated index (which would make every test pass)."""
+    assert INDEX is not None and INDEX_V2 is not None, f"no index.json under {COPY}"
     assert len(CASES_V1) >= 50 and len(CASES_V2) >= 30
     for cases in (CASES_V1, CASES_V2):
         assert {c["exit_code"] for c in cases} == {0, 2, 3}
@@ -160,7 +183,6 @@ def test_index_is_usable():
     assert all(not _params(c).is_v1 for c in CASES_V2 if c["exit_code"] != 2)
 
 
-@needs_vectors
 def test_rng_matches_index():
     """The generator of MODEL.md section 4 gives the index's first doubles."""
     chk = INDEX["rng_check"]
@@ -168,7 +190,6 @@ def test_rng_matches_index():
     assert [rng.random() for _ in chk["first_doubles"]] == chk["first_doubles"]
 
 
-@needs_vectors
 @pytest.mark.parametrize("case", VALID, ids=_ids(VALID))
 def test_geometry_and_wrap_warning_match_index(case):
     """xc, the object's site count and the W < H0 + 4D warning, as the index records
@@ -186,14 +207,12 @@ def test_geometry_and_wrap_warning_match_index(case):
 
 # -- the Python API ----------------------------------------------------------------
 
-@needs_vectors
 @pytest.mark.parametrize("case", INVALID, ids=_ids(INVALID))
 def test_invalid_cases_raise(case):
     with pytest.raises(InvalidParameters):
         _params(case)
 
 
-@needs_vectors
 @pytest.mark.parametrize("case", VALID, ids=_ids(VALID))
 def test_fast_engine_reproduces_vector(case):
     expected = _expected(case)
@@ -203,7 +222,6 @@ def test_fast_engine_reproduces_vector(case):
         assert got[-1]["kind"] == "error" and got[-1]["k"] == expected[-1]["k"]
 
 
-@needs_vectors
 @pytest.mark.parametrize("case", REF_CASES, ids=_ids(REF_CASES))
 def test_reference_engine_reproduces_vector(case):
     expected = _expected(case)
@@ -211,7 +229,6 @@ def test_reference_engine_reproduces_vector(case):
     assert compare(expected, got) is None, compare(expected, got)
 
 
-@needs_vectors
 @pytest.mark.parametrize("engine", ["fast", "reference"])
 def test_overflow_cases_raise_at_expected_step(engine):
     """exit_code 3: LatticeOverflow at the expected k; the steps before it stand."""
@@ -273,8 +290,6 @@ def _conform():
     return mod
 
 
-@needs_vectors
-@pytest.mark.skipif(not CONFORM.is_file(), reason=f"{CONFORM} not found")
 @pytest.mark.parametrize("engine", ["fast", "reference"])
 @pytest.mark.parametrize("case", CLI_SAMPLE, ids=_ids(CLI_SAMPLE))
 def test_cli_trace_reproduces_vector(case, engine):
