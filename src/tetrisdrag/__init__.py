@@ -11,18 +11,26 @@ True
 
 The names below are imported when first used (PEP 562), so that importing a
 submodule, as the ``tetrisdrag`` command does first, imports no NumPy yet.
+``__version__`` was fixed when the package was built; :func:`provenance` adds the
+git commit and the dirty flag that every results file records.
 """
 
 import importlib
+
+try:
+    from ._version import __version__
+except ImportError:  # run from a source tree that was never built
+    __version__ = "0.1.dev0"
 
 #: Each public name and the module that defines it.
 _EXPORTS = {
     "PROTOCOL": "model", "InvalidParameters": "model", "LatticeOverflow": "model",
     "Params": "model", "WrapWarning": "model",
     "Simulation": "simulation", "State": "simulation", "StepRecord": "simulation",
+    "provenance": "_provenance",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = sorted([*_EXPORTS, "__version__"])
 
 
 def __getattr__(name):

@@ -2,8 +2,9 @@
 
 A checkpoint holds the parameters, the configuration, the per-step records,
 the settling summary, the observers' states and the generator's state (as
-JSON), so that a resumed run continues bit for bit.  The file opens with
-plain ``h5py``.
+JSON), so that a resumed run continues bit for bit, and the code that wrote
+it (``tetrisdrag_version``, ``git_commit``, ``git_dirty``:
+:func:`tetrisdrag.provenance`).  The file opens with plain ``h5py``.
 
 Examples
 --------
@@ -22,6 +23,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ._provenance import provenance_attrs
 from .io import atomic_write
 from .model import PROTOCOL, Params, TetrisError
 from .rng import rng_state_json
@@ -43,7 +45,8 @@ def save_checkpoint(sim, path) -> Path:
                        params=json.dumps(saved.params.as_dict()), engine=saved.engine,
                        check=saved.check, rng_state=saved.rng_state, xc=saved.xc, yc=saved.yc,
                        drive_X=saved.drive_progress[0], drive_Y=saved.drive_progress[1],
-                       finished=saved.finished, settled=json.dumps(saved.settled))
+                       finished=saved.finished, settled=json.dumps(saved.settled),
+                       **provenance_attrs())
         for name, arr in saved.arrays.items():
             f.create_dataset(name, data=arr, compression="gzip")
         rec = f.create_group("records")

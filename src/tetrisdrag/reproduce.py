@@ -326,7 +326,8 @@ VERSIONS = ("tetrisdrag", "numpy", "scipy", "numba", "xarray", "h5py", "h5netcdf
 
 
 def versions() -> dict:
-    out = {"python": platform.python_version(), "platform": platform.platform()}
+    from ._provenance import provenance
+    out = {**provenance(), "python": platform.python_version(), "platform": platform.platform()}
     for name in VERSIONS:
         try:
             out[name] = importlib.metadata.version(name)

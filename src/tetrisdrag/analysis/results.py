@@ -113,9 +113,11 @@ class AnalysisResults:
         return cls(**{k: v for k, v in d.items() if k in names})
 
     def to_json(self, path) -> Path:
-        """Write :meth:`to_dict` to ``path`` atomically."""
+        """Write :meth:`to_dict` and the code's ``provenance`` to ``path`` atomically."""
+        from .._provenance import provenance
         from ..io import atomic_write
         path = Path(path)
         with atomic_write(path) as tmp:
-            tmp.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
+            tmp.write_text(json.dumps({**self.to_dict(), "provenance": provenance()}, indent=1,
+                                      allow_nan=False) + "\n")
         return path

@@ -14,6 +14,7 @@ the exit status), and its name in :data:`COMMANDS`.
 
 from __future__ import annotations
 
+import argparse
 import gc
 import importlib
 import os
@@ -32,10 +33,24 @@ def build_parser(only: str | None = None):
     from .options import Parser
 
     top = Parser(prog="tetrisdrag", description="Simulate the Tetris model for granular drag.")
+    top.add_argument("--version", action=_PrintVersion,
+                     help="print the version and the git commit it was built from, and exit")
     sub = top.add_subparsers(dest="command", required=True, parser_class=Parser)
     for name in COMMANDS if only is None else (only,):
         importlib.import_module(f"{__name__}.{name}").add_parser(sub)
     return top
+
+
+class _PrintVersion(argparse.Action):
+    """``--version``: the version text is made only when asked (it may run git)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .._provenance import version_text
+        print(version_text())
+        parser.exit()
 
 
 def _import_numba_lightly():
