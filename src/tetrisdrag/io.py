@@ -1,10 +1,24 @@
 """Results files: one run as netCDF4/HDF5, written atomically.
 
-A results file opens with ``xarray.open_dataset`` and with plain
+A results file opens with ``xarray.open_dataset``, ``ncdump`` and plain
 ``h5py.File``, without tetrisdrag.  It holds the per-step records of MODEL.md
-section 8 on the dimension ``step``, every parameter and the provenance as
-attributes, and the optional extras of :mod:`tetrisdrag.observables`.  As in
-every netCDF4 file, h5py reads a numeric attribute as a 1-element array.
+section 8 on the dimension ``step`` (a coordinate, the step index ``k``, with
+the depth ``z`` as a second coordinate along it), every parameter and the
+provenance as attributes, and the optional extras of
+:mod:`tetrisdrag.observables`.  As in every netCDF4 file, h5py reads a
+numeric attribute as a 1-element array.
+
+The file follows the CF conventions (:mod:`tetrisdrag.cf`): ``Conventions``,
+``title``, ``history`` (when and by which command line it was written),
+``source`` (tetrisdrag's version and git commit, also in ``tetrisdrag_version``,
+``git_commit`` and ``git_dirty``), ``references``; UDUNITS units with the
+meaning in ``long_name``; missing entries declared as each variable's
+``_FillValue`` (xarray reads them as NaN).  Files written before these
+attributes existed, with ``-1`` for a missing ``interface_y`` and no fill
+value, read back the same way (:func:`read_results`).
+
+The dataset in memory (:func:`results_dataset`, ``Simulation.to_xarray()``)
+is the one :func:`read_results` returns for the file written from it.
 
 Examples
 --------
@@ -24,12 +38,16 @@ import importlib.metadata
 import os
 import platform
 import secrets
+import shlex
+import sys
 from pathlib import Path
 
 import h5py
 import numpy as np
 import xarray as xr
 
+from . import cf
+from ._provenance import provenance_attrs
 from .model import RECORD_FIELDS, SHAPES, Params, TetrisError
 from .trace import config_sha256
 
@@ -56,18 +74,23 @@ REQUIRED_ATTRS = PARAM_ATTRS + (
     "wall_time_s", "created_utc", "final_config_sha256")
 
 RECORD_ATTRS = {
-    "k": {"long_name": "step index", "units": "1"},
-    "xc": {"long_name": "column of the object's centre before the step's move (periodic)",
-           "units": "lattice columns"},
-    "yc": {"long_name": "row of the object's centre before the step's move",
-           "units": "lattice rows"},
-    "z": {"long_name": "depth of the object's top below the initial surface h_s",
-          "units": "lattice rows"},
-    "F": {"long_name": "force = number of dimers lifted", "units": "dimers"},
-    "moves": {"long_name": "dimer moves in the step's relaxation", "units": "moves"},
-    "sweeps": {"long_name": "sweeps of the step's relaxation that moved a dimer",
-               "units": "sweeps"},
+    "k": cf.count("step index"),
+    "xc": cf.columns("column of the object's centre before the step's move (periodic)"),
+    "yc": cf.rows("row of the object's centre before the step's move"),
+    "z": cf.rows("depth of the object's top below the initial surface h_s"),
+    "F": cf.count("force: the number of dimers the step lifted"),
+    "moves": cf.count("dimer moves in the step's relaxation"),
+    "sweeps": cf.count("sweeps of the step's relaxation that moved a dimer"),
 }
+
+#: The coordinate variable of the dimension ``step``: the step index ``k``.
+STEP_ATTRS = cf.count("step index (k)")
+
+#: Per-step records that are coordinates along ``step`` besides it.
+STEP_COORDS = ("z",)
+
+#: Missing entries of files written before they were declared as ``_FillValue``.
+LEGACY_FILL = {"interface_y": -1}
 
 _ZLIB = {"zlib": True, "complevel": 4}
 
@@ -120,34 +143,60 @@ def _version(dist: str) -> str:
 
 def _attrs(sim, wall_time_s: float, error) -> dict:
     p, settled, state = sim.params, sim.settled, sim.state
-    attrs = {name: NONE if getattr(p, name) is None else getattr(p, name)
-             for name in PARAM_ATTRS}
+    protocol = 1 if p.is_v1 else 2
+    created = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    code = provenance_attrs()
+    attrs = {"Conventions": cf.CONVENTIONS, "title": _title(p),
+             "history": f"{created} written by: {_command_line()}", "source": _source(code),
+             "references": cf.REFERENCES % protocol}
+    attrs.update({name: NONE if getattr(p, name) is None else getattr(p, name)
+                  for name in PARAM_ATTRS})
     attrs.update(
         shape=p.shape, drive=p.drive_text,
-        none_is=NONE_IS, protocol=1 if p.is_v1 else 2, h_s=settled.h_s, n_dimers=settled.n_dimers,
+        none_is=NONE_IS, protocol=protocol, h_s=settled.h_s, n_dimers=settled.n_dimers,
         settle_moves=settled.settle_moves, settle_sweeps=settled.settle_sweeps,
         packing_fraction=sim.packing_fraction, engine=sim.engine_name, n_steps=sim.k,
-        finished=int(sim.finished), xc0=p.xc,
-        tetrisdrag_version=_version("tetrisdrag"), numpy_version=_version("numpy"),
+        finished=int(sim.finished), xc0=p.xc, **code, numpy_version=_version("numpy"),
         numba_version=_version("numba"), xarray_version=_version("xarray"),
         h5py_version=_version("h5py"), python_version=platform.python_version(),
-        wall_time_s=float(wall_time_s),
-        created_utc=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        wall_time_s=float(wall_time_s), created_utc=created,
         final_config_sha256=config_sha256(state.x, state.y, state.s))
     if error is not None:
         attrs["error"] = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
     return attrs
 
 
-def results_dataset(sim, *, wall_time_s: float, extras=(), error=None) -> xr.Dataset:
+def _title(p: Params) -> str:
+    return (f"Tetris model for granular drag: a {p.shape} of size D={p.D} drawn out "
+            f"(drive {p.drive_text}) of a bed W={p.W}, H0={p.H0}, seed {p.seed}")
+
+
+def _source(code: dict) -> str:
+    commit = code.get("git_commit", "not recorded")
+    dirty = ", with uncommitted changes" if code.get("git_dirty") else ""
+    return f"tetrisdrag {code['tetrisdrag_version']} (git commit {commit}{dirty})"
+
+
+def _command_line() -> str:
+    """The command line of this process, the program by its name (``tetrisdrag run ...``)."""
+    argv = list(sys.argv) or ["python"]
+    argv[0] = Path(argv[0]).name or "python"
+    return shlex.join(argv)
+
+
+def results_dataset(sim, *, wall_time_s: float = float("nan"), extras=(),
+                    error=None) -> xr.Dataset:
     """The dataset :func:`write_results` writes, without writing it.
 
-    Parameters are those of :func:`write_results`.
+    Parameters are those of :func:`write_results` (``wall_time_s`` is NaN
+    when not given).  Missing entries are NaN, their fill value in each
+    variable's ``encoding``, as xarray reads the file.
     """
     if sim.settled is None:
         raise ValueError("the simulation has not settled; call sim.settle() or sim.run() first")
     arrays = sim.records.as_arrays()
     ds = xr.Dataset({name: ("step", arrays[name], RECORD_ATTRS[name]) for name in RECORD_FIELDS},
+                    coords={"step": ("step", arrays["k"], STEP_ATTRS)},
                     attrs=_attrs(sim, wall_time_s, error))
     for extra in extras:
         extra_ds = extra.to_dataset()
@@ -159,7 +208,12 @@ def results_dataset(sim, *, wall_time_s: float, extras=(), error=None) -> xr.Dat
         if clash:
             raise ValueError(f"{type(extra).__name__} would overwrite {sorted(clash)}")
         ds = ds.merge(extra_ds, join="exact", combine_attrs="override")
-    return ds
+    return _decoded(ds.set_coords(list(STEP_COORDS)))
+
+
+def _decoded(ds) -> xr.Dataset:
+    """``ds`` with each declared ``_FillValue`` applied (NaN), as xarray reads a file."""
+    return xr.decode_cf(ds, decode_times=False, decode_timedelta=False)
 
 
 def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Path:
@@ -195,15 +249,22 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
         raise ValueError(f"{path}: a results file must end in {' or '.join(SUFFIXES)}, "
                          f"not {path.suffix!r}")
     ds = results_dataset(sim, wall_time_s=wall_time_s, extras=extras, error=error)
-    # No _FillValue: every value is real data (missing entries are -1, said in
-    # each variable's attributes), and plain h5py readers see no CF clutter.
-    encoding = {name: {"_FillValue": None} for name in ds.variables}
+    encoding = {name: _encoding(ds[name]) for name in ds.variables}
     for name in ds.data_vars:
         if name not in RECORD_FIELDS and ds[name].ndim >= 2 and ds[name].size:
             encoding[name].update(_ZLIB)
     with atomic_write(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
     return path
+
+
+def _encoding(var) -> dict:
+    """A variable's fill value and stored type: none but those declared (no NaN fill
+    for floats: every value of a record is real data)."""
+    enc = {"_FillValue": var.encoding.get("_FillValue")}
+    if "dtype" in var.encoding:
+        enc["dtype"] = var.encoding["dtype"]
+    return enc
 
 
 def read_results(path) -> xr.Dataset:
@@ -235,14 +296,29 @@ def read_results(path) -> xr.Dataset:
 
 
 def _as_v2(ds) -> xr.Dataset:
-    """A protocol-1 file read as protocol 2: the default shape and drive, and the
-    object's column, which never changed (``xc0``)."""
+    """An older file read as a current one.
+
+    A protocol-1 file gets the default shape and drive, and the object's
+    column, which never changed (``xc0``); a file from before the CF
+    attributes gets the ``step`` and ``z`` coordinates and its ``-1`` entries
+    of :data:`LEGACY_FILL` as missing (NaN), as if they had been declared.
+    """
     for name, default in V2_ATTRS.items():
         ds.attrs.setdefault(name, default)
     if "xc" not in ds.variables:
         ds["xc"] = ("step", np.full(ds.sizes.get("step", 0), int(ds.attrs["xc0"]), np.int64),
                     RECORD_ATTRS["xc"])
-    return ds
+    if "step" not in ds.coords:
+        ds = ds.assign_coords(step=("step", ds["k"].values, STEP_ATTRS))
+    ds = ds.set_coords([name for name in STEP_COORDS if name in ds.data_vars])
+    legacy = {name: fill for name, fill in LEGACY_FILL.items()
+              if name in ds.variables and "_FillValue" not in ds[name].encoding}
+    if not legacy:
+        return ds
+    raw = ds[list(legacy)]
+    for name, fill in legacy.items():
+        raw[name].attrs["_FillValue"] = raw[name].dtype.type(fill)
+    return ds.assign(_decoded(raw).data_vars)
 
 
 def params_from_results(ds) -> Params:

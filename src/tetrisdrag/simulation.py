@@ -404,6 +404,23 @@ class Simulation:
                      self.params.H, np.asarray(e.last_cluster, dtype=np.int64),
                      np.asarray(e.last_moved, dtype=np.int64), self.params.shape)
 
+    def to_xarray(self):
+        """The run so far as an :class:`xarray.Dataset`: the one its results file holds.
+
+        The records over the coordinate ``step`` (with ``z`` along it), the
+        attached observers' extras, the parameters and the provenance as
+        attributes (:func:`tetrisdrag.io.results_dataset`; ``wall_time_s`` is
+        NaN: the run was not timed).  Needs a settled simulation.
+
+        >>> sim = Simulation(Params(W=32, H0=12, D=2, seed=1))
+        >>> _ = sim.run()
+        >>> ds = sim.to_xarray()
+        >>> ds.F.sel(step=0).item() == sim.records.F[0]
+        True
+        """
+        from .io import results_dataset  # xarray: only when asked
+        return results_dataset(self, extras=self.observers)
+
     def config_sha256(self) -> str:
         """MODEL.md section 10's ``config_sha256`` of the configuration now."""
         if hasattr(self._engine, "config_sha256"):

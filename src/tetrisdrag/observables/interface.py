@@ -6,8 +6,13 @@ import numbers
 
 import numpy as np
 
+from ..cf import columns, rows
 from ._rows import position_dtype, stack
 from .base import Observer, Option
+
+
+#: ``interface_y`` where no lifted dimer covers the column: its ``_FillValue``.
+MISSING = -1
 
 
 class InterfaceProfile(Observer):
@@ -19,7 +24,9 @@ class InterfaceProfile(Observer):
     dimer's lower site counts at its row ``y``, its upper site at ``y + 1``.
     Positions are those right after the lift, before the relaxation (during
     which lifted dimers beside the object can slide into its wake, which is
-    not the interface); -1 where no lifted dimer covers the column.
+    not the interface); :data:`MISSING` where no lifted dimer covers the column,
+    declared as the variable's ``_FillValue`` (a results file read with xarray
+    shows NaN there).
 
     ``xc`` is the object's column after the lift: with a slanted drive the
     profile follows the object sideways, still column by column (vertical
@@ -72,12 +79,12 @@ class InterfaceProfile(Observer):
 
     def _profile(self, x, y, s, xc) -> np.ndarray:
         cols = np.concatenate([x, (x + s) % self.W]).astype(np.int64)
-        rows = np.concatenate([y, y + 1]).astype(np.int64)
+        ys = np.concatenate([y, y + 1]).astype(np.int64)
         r = (cols - xc + self.W // 2) % self.W - self.W // 2
         near = np.abs(r) <= self.R
         lowest = np.full(2 * self.R + 1, np.iinfo(np.int64).max)
-        np.minimum.at(lowest, r[near] + self.R, rows[near])
-        lowest[lowest == np.iinfo(np.int64).max] = -1
+        np.minimum.at(lowest, r[near] + self.R, ys[near])
+        lowest[lowest == np.iinfo(np.int64).max] = MISSING
         return lowest.astype(self.dtype)
 
     def to_dataset(self):
@@ -88,13 +95,12 @@ class InterfaceProfile(Observer):
         r = np.arange(-self.R, self.R + 1, dtype=np.int32)
         data = stack(self._rows, len(r), self.dtype)
         return xr.Dataset(
-            {"interface_y": (("step", "r"), data, {
-                "long_name": "lowest row covered by a lifted dimer in column xc + r, "
-                             "right after the step's lift",
-                "units": "lattice rows",
-                "comment": "-1: no lifted dimer covers that column"})},
-            coords={"r": ("r", r, {"long_name": "column offset from the object's axis xc "
-                                                "(periodic)", "units": "lattice columns"})})
+            {"interface_y": (("step", "r"), data, rows(
+                "lowest row covered by a lifted dimer in column xc + r, right after the "
+                "step's lift", _FillValue=data.dtype.type(MISSING),
+                comment="missing (the fill value) where no lifted dimer covers the column"))},
+            coords={"r": ("r", r, columns("column offset from the object's axis xc "
+                                          "(periodic)"))})
 
     def state_dict(self) -> dict:
         return {"half_width": np.array(self.R), "interface_y":

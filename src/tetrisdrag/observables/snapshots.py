@@ -6,6 +6,7 @@ import numbers
 
 import numpy as np
 
+from ..cf import columns, count, rows
 from ._rows import position_dtype, stack
 from .base import Observer, Option, is_positive_int, parse_int, positive_int
 
@@ -87,17 +88,13 @@ class Snapshots(Observer):
         d = self.state_dict()
         after = {"comment": "after the step; step -1 is the settled bed"}
         return xr.Dataset(
-            {"snapshot_step": ("snapshot", d["step"], {"long_name": "step index",
-                                                       "every": self.every, **after}),
+            {"snapshot_step": ("snapshot", d["step"], count("step index", every=self.every,
+                                                            **after)),
              "snapshot_x": (("snapshot", "dimer"), d["x"],
-                            {"long_name": "column of each dimer's lower site",
-                             "units": "lattice columns", **after}),
+                            columns("column of each dimer's lower site", **after)),
              "snapshot_y": (("snapshot", "dimer"), d["y"],
-                            {"long_name": "row of each dimer's lower site",
-                             "units": "lattice rows", **after}),
-             "snapshot_xc": ("snapshot", d["xc"], {"long_name": "object's centre column",
-                                                   "units": "lattice columns", **after}),
-             "snapshot_yc": ("snapshot", d["yc"], {"long_name": "object's centre row",
-                                                   "units": "lattice rows", **after}),
-             "dimer_s": ("dimer", d["s"], {"long_name": "leaning: +1 right, -1 left "
-                                                        "(upper site at x + s, y + 1)"})})
+                            rows("row of each dimer's lower site", **after)),
+             "snapshot_xc": ("snapshot", d["xc"], columns("object's centre column", **after)),
+             "snapshot_yc": ("snapshot", d["yc"], rows("object's centre row", **after)),
+             "dimer_s": ("dimer", d["s"], count("leaning: +1 right, -1 left "
+                                                "(upper site at x + s, y + 1)"))})

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cf import columns, rows
 from ._rows import position_dtype, stack
 from .base import Observer, Option
 
@@ -77,17 +78,14 @@ class SurfaceProfile(Observer):
         import xarray as xr  # here, not above: see base
 
         x = np.arange(self.W, dtype=np.int32)
-        rows = {"units": "lattice rows"}
         return xr.Dataset(
-            {"surface_y": (("step", "x"), stack(self._rows, self.W, self.dtype), {
-                "long_name": "column height after the step: 1 + highest row covered by a dimer",
-                **rows}),
-             "surface_y0": ("x", self.tops0, {"long_name": "column height after settling",
-                                              **rows}),
-             "surface_above_object": ("step", np.array(self._above, dtype=np.float64), {
-                 "long_name": "mean column height over the object's columns |x - xc| <= D, "
-                              "after the step", **rows})},
-            coords={"x": ("x", x, {"long_name": "column", "units": "lattice columns"})})
+            {"surface_y": (("step", "x"), stack(self._rows, self.W, self.dtype), rows(
+                "column height after the step: 1 + highest row covered by a dimer")),
+             "surface_y0": ("x", self.tops0, rows("column height after settling")),
+             "surface_above_object": ("step", np.array(self._above, dtype=np.float64), rows(
+                 "mean column height over the object's columns |x - xc| <= D, after the "
+                 "step"))},
+            coords={"x": ("x", x, columns("column"))})
 
     def state_dict(self) -> dict:
         return {"tops": self.tops, "tops0": self.tops0, "pos": self.pos,

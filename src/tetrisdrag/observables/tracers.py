@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cf import columns, count, rows
 from ._rows import position_dtype, stack
 from .base import Observer, Option, is_int, is_positive_int
 
@@ -110,17 +111,14 @@ class Tracers(Observer):
         import xarray as xr  # here, not above: see base
 
         n = len(self.ids)
-        pos = {"units": "lattice columns"}
-        row = {"units": "lattice rows"}
         return xr.Dataset({
-            "tracer_id": ("tracer", self.ids.astype(np.int32), {"long_name": "dimer id"}),
-            "tracer_x0": ("tracer", self.x0, {"long_name": "lower site's column after settling",
-                                              **pos}),
-            "tracer_y0": ("tracer", self.y0, {"long_name": "row after settling", **row}),
+            "tracer_id": ("tracer", self.ids.astype(np.int32), count("dimer id")),
+            "tracer_x0": ("tracer", self.x0, columns("lower site's column after settling")),
+            "tracer_y0": ("tracer", self.y0, rows("row after settling")),
             "tracer_x": (("step", "tracer"), stack(self._x, n, self.dtype),
-                         {"long_name": "lower site's column after the step", **pos}),
+                         columns("lower site's column after the step")),
             "tracer_y": (("step", "tracer"), stack(self._y, n, self.dtype),
-                         {"long_name": "row after the step", **row}),
+                         rows("row after the step")),
         })
 
     def state_dict(self) -> dict:

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from ..cf import count, rows
 from ..model import FREE, OBJECT
 from ._path import path_coordinates, rear_extent
 from .base import Observer, Option
@@ -114,18 +115,14 @@ class WakeVoid(Observer):
     def to_dataset(self):
         import xarray as xr  # here, not above: see base
 
-        rows = {"units": "lattice rows"}
         return xr.Dataset({
-            "wake_void": ("step", np.array(self._void, dtype=np.int32), {
-                "long_name": "free sites in the object's path behind its centre, connected "
-                             "to the object", "units": "sites"}),
-            "wake_depth": ("step", np.array(self._depth, dtype=np.int32), {
-                "long_name": "distance along the path from the object's rear (the bottom "
-                             "vertex when pulled straight up) to the cavity's deepest site, "
-                             "rounded down", **rows}),
-            "wake_truncated": ("step", np.array(self._cut, dtype=np.int8), {
-                "long_name": "1 if the cavity reached the search depth",
-                "search_depth": self.reach})})
+            "wake_void": ("step", np.array(self._void, dtype=np.int32), count(
+                "free sites in the object's path behind its centre, connected to the object")),
+            "wake_depth": ("step", np.array(self._depth, dtype=np.int32), rows(
+                "distance along the path from the object's rear (the bottom vertex when "
+                "pulled straight up) to the cavity's deepest site, rounded down")),
+            "wake_truncated": ("step", np.array(self._cut, dtype=np.int8), count(
+                "1 if the cavity reached the search depth", search_depth=self.reach))})
 
     def state_dict(self) -> dict:
         return {"depth": np.array(self.reach), "void": np.array(self._void, dtype=np.int64),
