@@ -1,8 +1,12 @@
 """Results files: round trips through xarray and plain h5py, atomic writes, errors."""
 
+import json
 import os
+import re
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -13,6 +17,7 @@ from tetrisdrag.io import (NONE_IS, REQUIRED_ATTRS, ResultsFileError, atomic_wri
                            params_from_results, read_results, write_results)
 from tetrisdrag.model import PROTOCOL, LatticeOverflow, Params
 from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
+from tetrisdrag.runner import RunSpec, run_to_file
 from tetrisdrag.simulation import RECORD_FIELDS, Simulation
 from tetrisdrag.trace import config_sha256
 
@@ -239,3 +244,134 @@ def test_read_results_errors(tmp_path):
     xr.Dataset({"F": ("step", np.arange(3))}).to_netcdf(plain, engine="h5netcdf")
     with pytest.raises(ResultsFileError, match=r"plain.nc: not a tetrisdrag results file"):
         read_results(plain)
+
+
+# -- the CF conventions, outside checkers, files of older code ----------------------
+
+OLD_FILE = Path(__file__).resolve().parent / "data" / "results-f032d31.nc"
+#: The run of OLD_FILE (tests/data/README.md).
+OLD_RUN = dict(interface=True, tracers=(4, 3), snapshot_every=10, surface=True, wake=True)
+
+
+@pytest.fixture(scope="module")
+def cf_file(tmp_path_factory):
+    """OLD_FILE's run, written now."""
+    path = tmp_path_factory.mktemp("cf") / "run.nc"
+    run_to_file(RunSpec(Params(W=32, H0=20, D=2, seed=1), **OLD_RUN), path)
+    return path
+
+
+def _tool(name):
+    """A command-line checker: beside this Python (pip's scripts) or on PATH.
+
+    Missing is a failure in CI (``.ci/run`` installs them), a skip elsewhere.
+    """
+    found = Path(sys.executable).with_name(name)
+    path = str(found) if found.is_file() else shutil.which(name)
+    if path is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{name} is not installed; .ci/run installs it")
+        pytest.skip(f"{name} is not installed (pip install '.[test]'; apt-get install netcdf-bin)")
+    return path
+
+
+def test_compliance_checker_passes_the_file_as_cf(cf_file, tmp_path):
+    """IOOS compliance-checker, the CF 1.11 suite, strict criteria: no issue at all."""
+    report = tmp_path / "cf.json"
+    out = subprocess.run([_tool("compliance-checker"), "-t", "cf:1.11", "-c", "strict",
+                          "-f", "json", "-o", str(report), str(cf_file)],
+                         capture_output=True, text=True)
+    result = json.loads(report.read_text())["cf:1.11"]
+    problems = [msg for group in ("high_priorities", "medium_priorities", "low_priorities")
+                for check in result[group] for msg in check["msgs"]]
+    assert out.returncode == 0 and not problems, problems
+    assert result["scored_points"] == result["possible_points"] > 0
+
+
+def test_compliance_checker_finds_the_old_file_not_cf(tmp_path):
+    """The checker does fail what is not CF: the file of older code has its unit errors."""
+    report = tmp_path / "cf.json"
+    out = subprocess.run([_tool("compliance-checker"), "-t", "cf:1.11", "-f", "json", "-o",
+                          str(report), str(OLD_FILE)], capture_output=True, text=True)
+    msgs = " ".join(m for c in json.loads(report.read_text())["cf:1.11"]["high_priorities"]
+                    for m in c["msgs"])
+    assert out.returncode != 0 and "lattice rows" in msgs and "UDUNITS" in msgs
+
+
+def test_ncdump_reads_the_header_and_the_fill_value(cf_file):
+    out = subprocess.run([_tool("ncdump"), "-h", str(cf_file)], capture_output=True,
+                         text=True, check=True).stdout
+    assert ":Conventions = \"CF-1.11\"" in out
+    assert "interface_y:_FillValue = -1s" in out
+    assert re.search(r'z:units = "1"', out) and "step(step)" in out
+    data = subprocess.run([_tool("ncdump"), "-v", "F", str(cf_file)], capture_output=True,
+                          text=True, check=True).stdout
+    with h5py.File(cf_file) as f:
+        F = f["F"][()]
+    assert re.search(r"F = ([\d, \n]+);", data).group(1).replace("\n", "").replace(" ", "") \
+        == ",".join(map(str, F))
+
+
+def test_plain_h5py_reads_cf_attributes(cf_file):
+    with h5py.File(cf_file) as f:
+        attrs = f.attrs
+        assert attrs["Conventions"] == "CF-1.11"
+        assert attrs["references"].startswith("T. M. Kott and S. Boettcher")
+        assert "tetrisdrag run" not in attrs["title"] and attrs["title"].startswith("Tetris")
+        assert attrs["history"].split(" written by: ")[0] == attrs["created_utc"]
+        assert f"git commit {attrs['git_commit']}" in attrs["source"] \
+            if "git_commit" in attrs else "not recorded" in attrs["source"]
+        prof = f["interface_y"]
+        assert prof.attrs["_FillValue"][0] == -1 and (prof[()] == -1).any()
+        assert all(f[name].attrs["units"] == "1" for name in ("k", "z", "F", "yc", "r"))
+        assert list(f["step"][()]) == list(f["k"][()])
+
+
+def test_history_names_the_command_line(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["/usr/local/bin/tetrisdrag", "run", "--D", "2", "-o",
+                                      "a b.nc"])
+    sim = Simulation(Params(W=32, H0=12, D=2, seed=1))
+    sim.run()
+    ds = read_results(write_results(tmp_path / "r.nc", sim, wall_time_s=0.1))
+    assert ds.attrs["history"].endswith("written by: tetrisdrag run --D 2 -o 'a b.nc'")
+
+
+def test_to_xarray_is_the_dataset_the_file_holds(tmp_path):
+    sim = Simulation(Params(W=32, H0=20, D=2, seed=1))
+    for kind in (InterfaceProfile(), Tracers(Tracers.on_grid(sim, 4, 3)), Snapshots(5)):
+        sim.attach(kind)
+    sim.run()
+    mem = sim.to_xarray()
+    disk = read_results(write_results(tmp_path / "r.nc", sim, wall_time_s=0.5,
+                                      extras=sim.observers))
+    assert set(mem.variables) == set(disk.variables) and set(mem.coords) == set(disk.coords)
+    for name in mem.variables:
+        assert mem[name].dtype == disk[name].dtype, name
+        np.testing.assert_array_equal(mem[name].values, disk[name].values, err_msg=name)
+    assert mem.interface_y.isnull().any() and mem.interface_y.encoding["_FillValue"] == -1
+    assert mem.F.sel(step=3).item() == sim.records.F[3]
+    assert mem.z.dims == ("step",) and "z" in mem.coords
+    assert np.isnan(mem.attrs["wall_time_s"]) and disk.attrs["wall_time_s"] == 0.5
+
+
+def test_the_old_file_reads_as_the_same_run_written_now(cf_file):
+    old, new = read_results(OLD_FILE), read_results(cf_file)
+    assert "Conventions" not in old.attrs and old.attrs["tetrisdrag_version"] == "0.1.0"
+    assert set(old.variables) == set(new.variables) and set(old.coords) == set(new.coords)
+    for name in new.variables:
+        assert old[name].dims == new[name].dims and old[name].dtype == new[name].dtype, name
+        np.testing.assert_array_equal(old[name].values, new[name].values, err_msg=name)
+    assert int(old.interface_y.isnull().sum()) == int((h5py.File(OLD_FILE)["interface_y"][()]
+                                                       == -1).sum()) > 0
+    assert params_from_results(old) == params_from_results(new)
+
+
+def test_the_analysis_reads_old_and_new_files_alike(cf_file):
+    from tetrisdrag.analysis.interface import InterfaceProfile as Profile
+    from tetrisdrag.analysis.runs import Run
+    old, new = (Run.from_dataset(read_results(p)) for p in (OLD_FILE, cf_file))
+    for name in ("interface_y", "tracer_x", "surface_y", "wake_void"):
+        np.testing.assert_array_equal(old.extras[name], new.extras[name], err_msg=name)
+    a, b = (Profile(depths=[4.0, 8.0]).compute([r]) for r in (old, new))
+    np.testing.assert_array_equal(a.z_I, b.z_I)
+    assert np.isfinite(a.z_I).any()
