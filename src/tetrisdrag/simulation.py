@@ -415,7 +415,7 @@ class Simulation:
         >>> sim = Simulation(Params(W=32, H0=12, D=2, seed=1))
         >>> _ = sim.run()
         >>> ds = sim.to_xarray()
-        >>> ds.F.sel(step=0).item() == sim.records.F[0]
+        >>> ds.F.sel(step=0).item() == int(sim.records.F[0])
         True
         """
         from .io import results_dataset  # xarray: only when asked

@@ -583,15 +583,21 @@ def read_sweep_config(path) -> dict:
     return table
 
 
-def load_sweep(out_dir) -> list:
+def load_sweep(out_dir, combine: bool = False):
     """The finished runs of a sweep, as in-memory xarray Datasets in the index's order.
 
     Each dataset's ``attrs`` hold its parameters; ``index.csv`` (pandas) has
-    one row per run.
+    one row per run.  With ``combine``, one Dataset over ``(run, step)``
+    instead, the parameters as coordinates (:func:`tetrisdrag.ensemble.combine_runs`).
 
     >>> runs = load_sweep("results")                          # doctest: +SKIP
     >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
+    >>> load_sweep("results", combine=True).F.groupby("D").mean()   # doctest: +SKIP
     """
     out = Path(out_dir)
     index = pd.read_csv(out / INDEX)
-    return [read_results(out / name) for name in index.file[index.status == "done"]]
+    runs = [read_results(out / name) for name in index.file[index.status == "done"]]
+    if combine:
+        from .ensemble import combine_runs
+        return combine_runs(runs)
+    return runs
