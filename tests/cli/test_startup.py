@@ -43,6 +43,8 @@ def test_trace_imports_no_other_subcommand_and_no_heavy_library(trace_process):
     assert not modules & others
     for heavy in ("scipy", "xarray", "h5py", "matplotlib", "dask", "bokeh", "yaml"):
         assert heavy not in modules, heavy
+    # The version was fixed at build time: no git, no metadata scan (tetrisdrag.provenance).
+    assert "tetrisdrag._version" in modules and "tetrisdrag._provenance" not in modules
 
 
 def test_trace_collects_garbage_again_with_start_up_frozen(trace_process):
