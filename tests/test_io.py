@@ -16,6 +16,7 @@ import xarray as xr
 from tetrisdrag.io import (NONE_IS, REQUIRED_ATTRS, ResultsFileError, atomic_write,
                            params_from_results, read_results, write_results)
 from tetrisdrag.model import PROTOCOL, LatticeOverflow, Params
+from tetrisdrag import observables
 from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
 from tetrisdrag.runner import RunSpec, run_to_file
 from tetrisdrag.simulation import RECORD_FIELDS, Simulation
@@ -275,11 +276,20 @@ def _tool(name):
     return path
 
 
-def test_compliance_checker_passes_the_file_as_cf(cf_file, tmp_path):
+@pytest.fixture(scope="module")
+def every_extra(tmp_path_factory):
+    """A run written now with every recordable extra."""
+    path = tmp_path_factory.mktemp("cf") / "every.nc"
+    on = {key: OLD_RUN.get(key, True) for key in observables.options()}
+    run_to_file(RunSpec(Params(W=32, H0=20, D=2, seed=1), **on), path)
+    return path
+
+
+def test_compliance_checker_passes_the_file_as_cf(every_extra, tmp_path):
     """IOOS compliance-checker, the CF 1.11 suite, strict criteria: no issue at all."""
     report = tmp_path / "cf.json"
     out = subprocess.run([_tool("compliance-checker"), "-t", "cf:1.11", "-c", "strict",
-                          "-f", "json", "-o", str(report), str(cf_file)],
+                          "-f", "json", "-o", str(report), str(every_extra)],
                          capture_output=True, text=True)
     result = json.loads(report.read_text())["cf:1.11"]
     problems = [msg for group in ("high_priorities", "medium_priorities", "low_priorities")

@@ -141,7 +141,7 @@ def _version(dist: str) -> str:
         return "not installed"
 
 
-def _attrs(sim, wall_time_s: float, error) -> dict:
+def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> dict:
     p, settled, state = sim.params, sim.settled, sim.state
     protocol = 1 if p.is_v1 else 2
     created = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
@@ -161,6 +161,8 @@ def _attrs(sim, wall_time_s: float, error) -> dict:
         h5py_version=_version("h5py"), python_version=platform.python_version(),
         wall_time_s=float(wall_time_s), created_utc=created,
         final_config_sha256=config_sha256(state.x, state.y, state.s))
+    if cpu_time_s is not None:
+        attrs["cpu_time_s"] = float(cpu_time_s)
     if error is not None:
         attrs["error"] = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
     return attrs
@@ -184,8 +186,8 @@ def _command_line() -> str:
     return shlex.join(argv)
 
 
-def results_dataset(sim, *, wall_time_s: float = float("nan"), extras=(),
-                    error=None) -> xr.Dataset:
+def results_dataset(sim, *, wall_time_s: float = float("nan"), extras=(), error=None,
+                    cpu_time_s: float | None = None) -> xr.Dataset:
     """The dataset :func:`write_results` writes, without writing it.
 
     Parameters are those of :func:`write_results` (``wall_time_s`` is NaN
@@ -197,7 +199,7 @@ def results_dataset(sim, *, wall_time_s: float = float("nan"), extras=(),
     arrays = sim.records.as_arrays()
     ds = xr.Dataset({name: ("step", arrays[name], RECORD_ATTRS[name]) for name in RECORD_FIELDS},
                     coords={"step": ("step", arrays["k"], STEP_ATTRS)},
-                    attrs=_attrs(sim, wall_time_s, error))
+                    attrs=_attrs(sim, wall_time_s, error, cpu_time_s))
     for extra in extras:
         extra_ds = extra.to_dataset()
         n = extra_ds.sizes.get("step", sim.k)
@@ -216,7 +218,8 @@ def _decoded(ds) -> xr.Dataset:
     return xr.decode_cf(ds, decode_times=False, decode_timedelta=False)
 
 
-def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Path:
+def write_results(path, sim, *, wall_time_s: float, extras=(), error=None,
+                  cpu_time_s: float | None = None) -> Path:
     """Write one run to ``path`` (netCDF4/HDF5 through h5netcdf), atomically.
 
     Parameters
@@ -233,6 +236,8 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     error : str or Exception, optional
         Why the run stopped early (a :class:`~tetrisdrag.model.LatticeOverflow`);
         stored as the attribute ``error``.
+    cpu_time_s : float, optional
+        CPU seconds the run took (its process's), stored as ``cpu_time_s``.
 
     Returns
     -------
@@ -248,7 +253,8 @@ def write_results(path, sim, *, wall_time_s: float, extras=(), error=None) -> Pa
     if path.suffix not in SUFFIXES:
         raise ValueError(f"{path}: a results file must end in {' or '.join(SUFFIXES)}, "
                          f"not {path.suffix!r}")
-    ds = results_dataset(sim, wall_time_s=wall_time_s, extras=extras, error=error)
+    ds = results_dataset(sim, wall_time_s=wall_time_s, extras=extras, error=error,
+                         cpu_time_s=cpu_time_s)
     encoding = {name: _encoding(ds[name]) for name in ds.variables}
     for name in ds.data_vars:
         if name not in RECORD_FIELDS and ds[name].ndim >= 2 and ds[name].size:
