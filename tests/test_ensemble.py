@@ -110,3 +110,11 @@ def test_load_sweep_combine(tmp_path):
     assert list(ds.D.values) == [1, 1, 2, 2] and list(ds.seed.values) == [0, 1, 0, 1]
     for i, run in enumerate(runs):
         np.testing.assert_array_equal(ds.F.isel(run=i).values[:run.sizes["step"]], run.F.values)
+
+
+def test_an_extra_some_runs_lack_is_missing_there(sims):
+    plain = Simulation(Params(W=32, H0=12, D=2, seed=3))
+    plain.run()
+    ds = combine_runs([sims[0].to_xarray(), plain.to_xarray()])
+    assert ds.interface_y.isel(run=1).isnull().all()
+    assert ds.interface_y.isel(run=0).notnull().any()

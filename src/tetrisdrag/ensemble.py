@@ -13,7 +13,8 @@ as the padded variables' ``_FillValue`` (so a file written from the
 ensemble says so), and the count of real steps is the variable
 ``n_steps``.  The other dimensions without coordinates (``tracer``,
 ``snapshot``, ``dimer``) get an index coordinate, so that runs with
-different numbers of dimers are padded the same way.  Attributes that all
+different numbers of dimers are padded the same way, and an extra that
+some runs did not record is missing (NaN) in those.  Attributes that all
 runs share stay attributes; the others (``h_s``, ``created_utc``, ...)
 become variables over ``run``.
 

@@ -1,6 +1,7 @@
 """``tetrisdrag run`` as a user meets it."""
 
 import h5py
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -84,8 +85,8 @@ def test_resume_continues_the_run_and_its_extras(tmp_path, cli, small):
     rc, _, err = cli("run", "--resume", str(ckpt), "-o", str(part), "--no-png", "-q")
     assert rc == 0, err
     a, b = xr.load_dataset(whole), xr.load_dataset(part)
-    for name in ("F", "z", "moves", "interface_y", "wake_void"):
-        assert a[name].values.tolist() == b[name].values.tolist(), name
+    for name in ("F", "z", "moves", "interface_y", "wake_void"):  # interface_y: NaN = missing
+        np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
     assert a.attrs["final_config_sha256"] == b.attrs["final_config_sha256"]
 
 
