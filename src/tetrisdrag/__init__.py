@@ -16,6 +16,11 @@ git commit and the dirty flag that every results file records.
 """
 
 import importlib
+import logging
+
+# The library logs to this logger and prints nothing itself; an application
+# (the ``tetrisdrag`` command, a notebook's logging.basicConfig) shows it.
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 try:
     from ._version import __version__

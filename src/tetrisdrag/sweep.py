@@ -40,6 +40,7 @@ import concurrent.futures as cf
 import dataclasses
 import itertools
 import json
+import logging
 import multiprocessing
 import numbers
 import os
@@ -81,6 +82,9 @@ INDEX_EVERY_S = 1.0
 CHECKPOINT_EVERY_S = 300.0
 #: The folder of a sweep's directory that holds the checkpoints of runs in flight.
 CHECKPOINTS = "checkpoints"
+
+
+log = logging.getLogger(__name__)
 
 
 class SweepError(TetrisError, ValueError):
@@ -348,6 +352,8 @@ class Sweep:
         rows, todo = self._scan()
         self._write_index(rows)
         self._write_toml()
+        log.info("%s: %d runs, %d finished before, %d to run", self.out_dir, len(rows),
+                 len(rows) - len(todo), len(todo))
         if todo:
             bar = progress_bar(len(todo), "sweep", quiet=not progress, unit="run")
             try:
