@@ -11,6 +11,8 @@ True
 
 The names below are imported when first used (PEP 562), so that importing a
 submodule, as the ``tetrisdrag`` command does first, imports no NumPy yet.
+``__version__`` was fixed when the package was built; :func:`provenance` adds the
+git commit and the dirty flag that every results file records.
 """
 
 import importlib
@@ -20,14 +22,20 @@ import logging
 # (the ``tetrisdrag`` command, a notebook's logging.basicConfig) shows it.
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
+try:
+    from ._version import __version__
+except ImportError:  # run from a source tree that was never built
+    __version__ = "0.1.dev0"
+
 #: Each public name and the module that defines it.
 _EXPORTS = {
     "PROTOCOL": "model", "InvalidParameters": "model", "LatticeOverflow": "model",
     "Params": "model", "WrapWarning": "model",
     "Simulation": "simulation", "State": "simulation", "StepRecord": "simulation",
+    "provenance": "_provenance",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = sorted([*_EXPORTS, "__version__"])
 
 
 def __getattr__(name):

@@ -16,7 +16,7 @@ import slurm as harness  # noqa: E402  (tests/sweep/slurm.py)
 from tetrisdrag.sweep import Sweep  # noqa: E402
 
 #: Attributes that differ between two runs of the same parameters and seed.
-WHEN = ("wall_time_s", "cpu_time_s", "created_utc")
+WHEN = ("wall_time_s", "cpu_time_s", "created_utc", "history")
 
 
 @pytest.fixture(scope="session")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cf import count, rows
 from ..model import NOT_A_SITE
 from .base import Observer, Option
 
@@ -81,12 +82,10 @@ class ColumnProfile(Observer):
         import xarray as xr  # here, not above: see base
 
         def counts(values, meaning):
-            return ("step", np.array(values, dtype=np.int32), {"long_name": meaning,
-                                                              "units": "1"})
+            return ("step", np.array(values, dtype=np.int32), count(meaning))
 
         def heights(values, meaning):
-            return ("step", np.array(values, dtype=np.float32), {"long_name": meaning,
-                                                                "units": "lattice rows"})
+            return ("step", np.array(values, dtype=np.float32), rows(meaning))
 
         return xr.Dataset({
             "column_sites": counts(self._sites, "lattice sites above the object in its "

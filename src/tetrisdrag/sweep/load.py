@@ -12,16 +12,19 @@ from .directory import INDEX
 from .naming import run_file_name
 
 
-def load_sweep(out_dir) -> list:
+def load_sweep(out_dir, combine: bool = False):
     """The finished runs of a sweep, as in-memory xarray Datasets in the index's order.
 
     Each dataset's ``attrs`` hold its parameters; ``index.csv`` (pandas) has
     one row per run.  A file listed as done that does not open, fails its
     checksum, or holds another run than its name says is left out with a
-    warning naming it (``tetrisdrag sweep --resume`` redoes it).
+    warning naming it (``tetrisdrag sweep --resume`` redoes it).  With
+    ``combine``, one Dataset over ``(run, step)`` instead, the parameters as
+    coordinates (:func:`tetrisdrag.ensemble.combine_runs`).
 
     >>> runs = load_sweep("results")                          # doctest: +SKIP
     >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
+    >>> load_sweep("results", combine=True).F.groupby("D").mean()   # doctest: +SKIP
     """
     out = Path(out_dir)
     index = pd.read_csv(out / INDEX)
@@ -38,4 +41,7 @@ def load_sweep(out_dir) -> list:
                           f"--resume to redo it")
             continue
         runs.append(ds)
+    if combine:
+        from ..ensemble import combine_runs
+        return combine_runs(runs)
     return runs
