@@ -76,7 +76,7 @@ def time_once(w: Workload) -> Timing:
         try:
             sim.run()
         except LatticeOverflow:
-            continue  # the rule: H0 + 4D + 16 unless it overflows
+            continue  # H0 + 4D + 16 rows first, then taller lattices where a run overflows
         t2 = time.perf_counter()
         r = sim.records
         return Timing(t1 - t0, t2 - t1, sim.k, int(r.F.sum() + r.moves.sum()), p.H)

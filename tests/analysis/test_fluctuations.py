@@ -31,8 +31,10 @@ def test_white_noise_is_uncorrelated():
     uncorrelated, p = ac.verdict()
     assert uncorrelated and p > 0.05
     assert np.sum(np.abs(ac.acf) > ac.band) <= 3
-    np.testing.assert_allclose(ac.band, 1.96 / np.sqrt(ac.n_pairs))
+    np.testing.assert_allclose(ac.band, 1.959964 / np.sqrt(ac.n_pairs), rtol=1e-6)
     np.testing.assert_array_equal(ac.lags, np.arange(1, 21))
+    at90 = ResidualAutocorrelation(max_lag=20, level=0.9).compute(runs_with_noise(0, 0.0))
+    np.testing.assert_allclose(at90.band, 1.644854 / np.sqrt(ac.n_pairs), rtol=1e-6)
 
 
 def test_ar1_is_correlated():

@@ -23,6 +23,11 @@ from tetrisdrag.plot.force import force_vs_depth  # noqa: E402
 from tetrisdrag.runner import RunSpec, run_to_file  # noqa: E402
 
 ALL_STEMS = set(fg.FIGURES)
+#: The figures of the paper's analysis, which every ensemble with extras supports (the
+#: studies' figures need their own ensembles).
+PAPER_STEMS = {"fig2_snapshots", "fig3_force_collapse", "fig3_collapse_effective",
+               "fig4_fluctuations", "fig5_stick_slip", "fig6_tracer_tracks", "lambda_eff",
+               "interface", "residual_acf", "displacement_field"}
 
 
 def test_plots_draw_on_a_given_axes(analysis):
@@ -44,8 +49,9 @@ def made(full_dir, tmp_path_factory):
 
 def test_make_figures_writes_every_figure_as_png_and_pdf(made):
     out, paths = made
-    expected = {out / f"{stem}.{fmt}" for stem in ALL_STEMS for fmt in ("png", "pdf")}
-    assert set(paths) == expected
+    stems = {p.stem for p in paths}
+    assert PAPER_STEMS <= stems <= ALL_STEMS
+    assert set(paths) == {out / f"{stem}.{fmt}" for stem in stems for fmt in ("png", "pdf")}
     for p in paths:
         head = p.read_bytes()[:8]
         assert head.startswith(b"\x89PNG" if p.suffix == ".png" else b"%PDF")

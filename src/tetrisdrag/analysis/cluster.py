@@ -32,9 +32,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import AnalysisError
 from .geometry import parse_drive
-from .grouping import GroupSettings, percentile_interval
+from .grouping import GroupSettings
 from .runs import select
+from .stats import percentile_interval, resample_runs
 
 #: A column belongs to the cluster at a depth if it holds a lifted dimer in at least this
 #: fraction of the steps there.
@@ -79,7 +81,7 @@ class ClusterShape(GroupSettings):
         """``groups``: ``{"a:b": runs}`` of one size, with ``interface_y``; returns self."""
         sizes = {r.D for runs in groups.values() for r in runs}
         if len(sizes) != 1:
-            raise ValueError(f"compare drives at one size, got D = {sorted(sizes)}")
+            raise AnalysisError(f"compare drives at one size, got D = {sorted(sizes)}")
         self.D = sizes.pop()
         self.drives = [str(d) for d in groups]
         per_drive = [self._per_run(groups[d], d) for d in self.drives]
@@ -98,7 +100,7 @@ class ClusterShape(GroupSettings):
         """Per run: mean ``u`` and lifted fraction, ``(n_runs, n_at, n_r)`` each."""
         runs = [r for r in select(runs, self.z_min_D, self.floor_D) if len(r.z)]
         if not runs or any("interface_y" not in r.extras for r in runs):
-            raise ValueError(f"drive {drive}: the cluster's shape needs runs with the per-step "
+            raise AnalysisError(f"drive {drive}: the cluster's shape needs runs with the per-step "
                              f"extra 'interface_y' (record them with --interface)")
         r = np.asarray(runs[0].extras.get("r", np.arange(runs[0].extras["interface_y"].shape[1])))
         flip = -1 if parse_drive(drive)[0] < 0 else 1
@@ -140,10 +142,8 @@ class ClusterShape(GroupSettings):
         return out
 
     def _boot(self, u, frac, i):
-        rng = np.random.default_rng(self.seed + i)
-        n = len(u)
         return np.stack([self._measures(u[rows], frac[rows])
-                         for rows in (rng.integers(n, size=n) for _ in range(self.n_boot))])
+                         for rows in resample_runs(len(u), self.n_boot, self.seed + i)])
 
 
 def _nanmean(a):

@@ -34,15 +34,9 @@ from scipy import optimize
 
 from .force import ForceCurve, MeanForce
 from .runs import FLOOR_D, Z_MIN_D, select
+from .stats import interpolate, percentile_interval, resample_runs
 
 _NM = {"xatol": 1e-5, "fatol": 1e-7}
-
-
-def _interp(x, xp, yp, vp):
-    """Linear interpolation of values ``yp`` with variances ``vp`` at ``x``."""
-    i = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, len(xp) - 2)
-    t = (x - xp[i]) / (xp[i + 1] - xp[i])
-    return (1 - t) * yp[i] + t * yp[i + 1], (1 - t) ** 2 * vp[i] + t**2 * vp[i + 1]
 
 
 def _rescale(curves: dict[int, ForceCurve], a, b, d0):
@@ -88,7 +82,7 @@ def collapse_quality(curves: dict[int, ForceCurve], a=2.0, b=1.0, d0=0.0, min_ov
             x = np.union1d(x1[(x1 >= lo) & (x1 <= hi)], x2[(x2 >= lo) & (x2 <= hi)])
             if len(x) < min_overlap:
                 continue
-            (f1, w1), (f2, w2) = _interp(x, x1, y1, v1), _interp(x, x2, y2, v2)
+            (f1, w1), (f2, w2) = interpolate(x, x1, y1, v1), interpolate(x, x2, y2, v2)
             chi2 = (f1 - f2) ** 2 / (w1 + w2)
             pairs[(D1, D2)] = float(chi2.mean())
             total, count = total + chi2.sum(), count + len(x)
@@ -177,13 +171,12 @@ class Collapse:
         """Yield bootstrap replicates of ``curves``, resampling runs within each size."""
         rng = np.random.default_rng(self.seed)
         for _ in range(self.n_boot):
-            yield {D: b.curve(rng.integers(len(b.F), size=len(b.F)))
+            yield {D: b.curve(resample_runs(len(b.F), 1, rng)[0])
                    for D, b in self._mf.binned.items()}
 
     def _interval(self, samples):
         """Percentile interval(s) of bootstrap samples, as tuples of floats."""
-        q = 100 * (1 - self.ci) / 2
-        lo, hi = np.nanpercentile(samples, [q, 100 - q], axis=0)
+        lo, hi = percentile_interval(samples, self.ci)
         return (float(lo), float(hi)) if np.ndim(lo) == 0 else list(zip(lo.tolist(), hi.tolist()))
 
     def fit_exponents(self) -> ExponentFit:

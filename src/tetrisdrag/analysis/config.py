@@ -15,6 +15,8 @@ from .runs import FLOOR_D, Z_MIN_D
 
 #: Pooled chi^2 per point below which F/D^2 vs z/D counts as collapsed.
 COLLAPSE_CHI2 = 2.0
+#: The experiment's withdrawal exponent as the paper quotes it (Hill, Yeung & Koehler).
+EXPERIMENT_LAMBDA = 1.6
 
 
 @dataclass(frozen=True)
@@ -31,6 +33,12 @@ class AnalysisConfig:
         each: the slow part).
     seed : int
         Seed of every bootstrap.
+    level : float
+        Confidence level of every interval (and of the white-noise bands).
+    band_level : float
+        Level of the bands drawn around ``lambda_eff``.
+    interval : {"percentile", "BCa"}
+        How :func:`~.stats.bootstrap` forms the intervals of the group studies.
     bin_width : float
         Depth bin width of ``<F>(z)`` (2 = one step).
     lambda_bin_width : float
@@ -102,6 +110,9 @@ class AnalysisConfig:
     n_boot: int = 200
     n_boot_exponents: int = 50
     seed: int = 0
+    level: float = 0.95
+    band_level: float = 0.68
+    interval: str = "percentile"
     bin_width: float = 2.0
     lambda_bin_width: float = 8.0
     z_min_D: float = Z_MIN_D
@@ -134,7 +145,7 @@ class AnalysisConfig:
     noise_smooth: int = 9
     similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
     study_at_D: tuple = (10.0, 20.0, 40.0)
-    experiment_lambda: float = 1.6
+    experiment_lambda: float = EXPERIMENT_LAMBDA
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "AnalysisConfig":

@@ -157,3 +157,112 @@ def other_widths(datasets, series) -> list:
     for d in _dedup(like, ("W", "drive", "seed")):
         by_W.setdefault(value(d, "W"), []).append(d)
     return max(by_W.values(), key=len) if by_W else []
+
+
+# -- the sweeps that make each design ----------------------------------------------------
+
+#: The caps of the speed study: a sweep per step up to no cap at all.
+CAPS = (1, 2, 4, 8, 16, 64, "none")
+#: The drives of the angle study (90 degrees down to 27, and their mirrors) and the shapes.
+DRIVES = ("0:1", "1:4", "-1:4", "1:2", "-1:2", "1:1", "-1:1", "2:1", "-2:1")
+SHAPES = ("diamond", "disk", "plate")
+#: The drives repeated at half the width: straight up, along the lattice axis, and one with
+#: sideways steps (2, 0).
+WIDTH_DRIVES = ("0:1", "1:1", "2:1")
+
+
+def study_sweep(name: str, W: int, H0: int, D: int, seeds: int, seed0: int = 0, grid=None,
+                H: int | None = None, **options) -> tuple:
+    """One sweep ``(name, base, grid, seeds, options)`` of one ``(W, H0, D)`` over ``grid``
+    (e.g. ``{"max_sweeps": [...]}``), on a lattice of height ``H`` (default: the runs')."""
+    base = {"W": W, "H0": H0} if H is None else {"W": W, "H0": H0, "H": H}
+    return (name, base, {"D": [D], **(grid or {})}, f"{seed0}:{seed0 + seeds}", options)
+
+
+def similar_sweeps(W: int, designs) -> list:
+    """The designs ``H0 = c D``, ``designs`` = ``[(c, sizes, seeds, tag)]``: one sweep per
+    size (``{tag}-D{D}``), seeds ``0 .. seeds - 1``.
+
+    Every size starts at the same depth in units of D, so sizes compare at
+    one ``z0 / D``; designs at two or more ``c`` test ``F / D^2 = f(z / D, z0 / D)``.
+    The seeds are the primary sweep's: where a size's ``c D`` is another
+    sweep's fill height, the runs are the same ones.
+    """
+    return [(f"{tag}-D{D}", {"W": W, "H0": c * D}, {"D": [D]}, f"0:{seeds}", {})
+            for c, sizes, seeds, tag in designs for D in sizes]
+
+
+def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) -> list:
+    """Runs of one size from several fill heights with the surface recorded (``starts-H0-*``).
+
+    With the extras sweep's runs at the primary fill height they give the
+    force against the immersion depth below the heaved surface, per start.
+    """
+    return [study_sweep(f"starts-H0-{H0}", W, H0, D, seeds, seed0, surface=True)
+            for H0 in fill_heights]
+
+
+def speed_sweeps(W: int, H0: int, D: int, seeds: int, caps=CAPS) -> list:
+    """The speed study: one ``(W, H0, D)`` at every relaxation cap, surface and wake recorded."""
+    return [study_sweep("speed", W, H0, D, seeds, grid={"max_sweeps": list(caps)},
+                        surface=True, wake=True)]
+
+
+def angle_sweeps(W: int, H0: int, D: int, seeds: int) -> list:
+    """The angle sweep and ``angle-width``, three drives at half the width and half the seeds.
+
+    A slanted drive heaps the lifted material higher than a vertical one
+    (the 1:1 drive overflows the default height at H0 = 200, D = 4), so the
+    lattice is ``2 H0 + 4 D + 16`` rows high; the height changes nothing else
+    in a run. The angle runs record the lifted cluster's interface, for its
+    shape at each angle. A force that halves with the width is rows pushed
+    around the periodic boundary, not drag.
+    """
+    H = 2 * H0 + 4 * D + 16
+    return [study_sweep("angle", W, H0, D, seeds, grid={"drive": list(DRIVES)}, H=H,
+                        interface=True),
+            study_sweep("angle-width", W // 2, H0, D, max(2, seeds // 2),
+                        grid={"drive": list(WIDTH_DRIVES)}, H=H)]
+
+
+def shape_sweeps(W: int, H0: int, D: int, seeds: int, shapes=SHAPES) -> list:
+    """The shape study: one ``(W, H0, D)`` with each shape."""
+    return [study_sweep("shape", W, H0, D, seeds, grid={"shape": list(shapes)})]
+
+
+def lattice_width(H0: int, D: int) -> int:
+    """The narrowest power of two ``>= H0 + 4 D``: the scale study's widths.
+
+    >>> lattice_width(3200, 128), lattice_width(100, 2)
+    (4096, 128)
+    """
+    return 1 << (H0 + 4 * D - 1).bit_length()
+
+
+def scale_sweeps() -> tuple:
+    """The scale study's designs, cheapest fill heights first.
+
+    - ``fss25-D{D}`` and ``fss50-D{D}``: finite-size scaling at ``H0 = 25 D``
+      (D = 4 .. 128) and ``H0 = 50 D`` (D = 2 .. 64), 40 seeds (24 at the
+      largest size);
+    - ``z0-D{D}-H0-{H0}``: the start depth, D = 2, 4, 8 from H0 = 400, 800,
+      1600 and 3200 (32 seeds), and D = 4 from H0 = 6400 (8 seeds), with the
+      column above the object recorded (its packing and heave);
+    - ``width2x-...``: the largest design of each family with ``H0 <= 3200``
+      at twice its width, 8 seeds: the force per row must not change.
+
+    The widths are :func:`lattice_width`'s.
+    """
+    out = []
+    for c, sizes in ((25, (4, 8, 16, 32, 64, 128)), (50, (2, 4, 8, 16, 32, 64))):
+        out += [study_sweep(f"fss{c}-D{D}", lattice_width(c * D, D), c * D, D,
+                            24 if D == sizes[-1] else 40) for D in sizes]
+    for D in (2, 4, 8):
+        out += [study_sweep(f"z0-D{D}-H0-{H0}", lattice_width(H0, D), H0, D,
+                            32 if H0 == 3200 else 40, column=True)
+                for H0 in (400, 800, 1600, 3200)]
+    out.append(study_sweep("z0-D4-H0-6400", 8192, 6400, 4, 8, column=True))
+    widest = {"fss25-D128": (3200, 128), "fss50-D64": (3200, 64), "z0-D8-H0-3200": (3200, 8)}
+    out += [study_sweep(f"width2x-{name}", 2 * lattice_width(H0, D), H0, D, 8)
+            for name, (H0, D) in widest.items()]
+    return tuple(sorted(out, key=lambda sw: (sw[1]["H0"], sw[1]["W"], sw[2]["D"][0])))

@@ -23,20 +23,32 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import AnalysisError
 from .force import BinnedRuns, MeanForce
-from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
-
-
-def _percentile_interval(samples, ci, axis=0):
-    q = 100 * (1 - ci) / 2
-    return np.nanpercentile(samples, [q, 100 - q], axis=axis)
+from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, floor_edge, select
+from .stats import percentile_interval, resample_runs, resampled_means
 
 
 def _log_slope(z, m):
-    """``dlog m / dlog z`` by second-order finite differences; NaN where ``m <= 0``."""
+    """``dlog m / dlog z`` along the last axis by second-order finite differences; NaN
+    where ``m <= 0``."""
     with np.errstate(invalid="ignore", divide="ignore"):
         lm = np.where(m > 0, np.log(m), np.nan)
-    return np.gradient(lm, np.log(z)) if len(z) > 1 else np.full(len(z), np.nan)
+    return np.gradient(lm, np.log(z), axis=-1) if len(z) > 1 else np.full(np.shape(m), np.nan)
+
+
+def _fitted_slopes(lz, lm):
+    """The least-squares slope of each row of ``lm`` on ``lz``, over its finite points
+    (NaN with fewer than two); rows without a NaN in one fit."""
+    out = np.full(lm.shape[0], np.nan)
+    whole = np.isfinite(lm).all(axis=1)
+    if whole.any() and len(lz) >= 2:
+        out[whole] = np.polyfit(lz, lm[whole].T, 1)[0]
+    for k in np.flatnonzero(~whole):
+        ok = np.isfinite(lm[k])
+        if ok.sum() >= 2:
+            out[k] = np.polyfit(lz[ok], lm[k, ok], 1)[0]
+    return out
 
 
 class LocalExponent:
@@ -80,17 +92,16 @@ class LocalExponent:
         """Compute the local exponent and its band; returns self."""
         rng = np.random.default_rng(self.seed)
         mf = MeanForce(self.bin_width).compute(select(runs, self.z_min_D, self.floor_D))
+        # one draw of run indices per size, every depth of every resample at once
         self.x, self.lambda_eff, self.lower, self.upper = {}, {}, {}, {}
         for D, b in mf.binned.items():
             c = b.curve(drop_empty=False)
             ok = c.n > 0
             self.x[D] = c.z[ok] / D
             self.lambda_eff[D] = _log_slope(c.z[ok], c.mean[ok])
-            boot = []
-            for _ in range(self.n_boot):
-                r = b.curve(rng.integers(len(b.F), size=len(b.F)), drop_empty=False)
-                boot.append(_log_slope(r.z[ok], r.mean[ok]))
-            self.lower[D], self.upper[D] = _percentile_interval(np.array(boot), self.ci)
+            means = resampled_means(b.F, resample_runs(len(b.F), self.n_boot, rng))
+            boot = _log_slope(c.z[ok], means[:, ok])
+            self.lower[D], self.upper[D] = percentile_interval(boot, self.ci)
         return self
 
 
@@ -216,7 +227,7 @@ def windowed_power_law(z, F_runs, window, bin_width=2.0, n_boot=500, ci=0.95, se
     c = b.curve(drop_empty=False)
     sel = (c.z >= window[0]) & (c.z <= window[1]) & (c.mean > 0)
     if sel.sum() < 2:
-        raise ValueError(f"fewer than two depth bins with F > 0 in window {window}")
+        raise AnalysisError(f"fewer than two depth bins with F > 0 in window {window}")
 
     def fit(curve):
         lz, lm = np.log(curve.z[sel]), np.log(curve.mean[sel])
@@ -224,11 +235,10 @@ def windowed_power_law(z, F_runs, window, bin_width=2.0, n_boot=500, ci=0.95, se
         return np.polyfit(lz[ok], lm[ok], 1) if ok.sum() >= 2 else (np.nan, np.nan)
 
     lam, logc = fit(c)
-    rng = np.random.default_rng(seed)
+    means = resampled_means(b.F, resample_runs(len(zs), n_boot, seed))[:, sel]
     with np.errstate(invalid="ignore", divide="ignore"):
-        samples = np.array([fit(b.curve(rng.integers(len(zs), size=len(zs)), drop_empty=False))[0]
-                            for _ in range(n_boot)])
-    lo, hi = _percentile_interval(samples, ci)
+        samples = _fitted_slopes(np.log(c.z[sel]), np.log(means))
+    lo, hi = percentile_interval(samples, ci)
     return PowerLawFit(float(lam), float(np.exp(logc)), (float(lo), float(hi)),
                        tuple(window), int(sel.sum()), len(zs), samples)
 
@@ -259,7 +269,8 @@ class WindowedPowerLaw:
         """Fit each size; returns self."""
         self.fits = {}
         for D, group in by_size(as_runs(runs)).items():
-            window = (self.z_min_D * D, max(r.h_s for r in group) - (2 + self.floor_D) * D)
+            window = (self.z_min_D * D,
+                      max(floor_edge(r.h_s, D, self.floor_D, r.shape) for r in group))
             self.fits[D] = windowed_power_law(
                 [r.z for r in group], [r.F for r in group], window,
                 self.bin_width, self.n_boot, self.ci, self.seed)

@@ -16,6 +16,7 @@ from scipy import stats
 
 from .force import MeanForce
 from .runs import FLOOR_D, Z_MIN_D, by_size, select
+from .stats import normal_quantile
 
 
 def relative_changes(z, F):
@@ -49,7 +50,7 @@ class ResidualAutocorrelation:
     at lag ``l`` is the mean of ``r_k r_{k+l}`` over all pairs within runs,
     over the mean of ``r_k^2``. For white noise it is about normal with
     variance ``1 / N_l``, ``N_l`` the number of pairs, hence the band
-    ``+-1.96 / sqrt(N_l)``.
+    ``+-z / sqrt(N_l)`` at the level ``level`` (``z`` = 1.96 at 95 %).
 
     Parameters
     ----------
@@ -58,6 +59,8 @@ class ResidualAutocorrelation:
         Bin width of the ensemble mean.
     z_min_D, floor_D : float, default 2.0, 2.0
         Depth window, see :func:`~tetrisdrag.analysis.runs.select`.
+    level : float, default 0.95
+        Level of the white-noise band.
 
     Attributes
     ----------
@@ -66,7 +69,8 @@ class ResidualAutocorrelation:
     acf : ndarray
         Autocorrelation at each lag.
     band : ndarray
-        Half-width ``1.96 / sqrt(N_l)`` of the 95 % white-noise band.
+        Half-width ``z / sqrt(N_l)`` of the white-noise band at ``level`` (``z`` = 1.96
+        at 95 %).
     n_pairs : ndarray of int
     residuals : list of ndarray
         Standardised residuals of each run (NaN where undefined).
@@ -82,9 +86,9 @@ class ResidualAutocorrelation:
     True
     """
 
-    def __init__(self, max_lag=20, bin_width=2.0, z_min_D=Z_MIN_D, floor_D=FLOOR_D):
+    def __init__(self, max_lag=20, bin_width=2.0, z_min_D=Z_MIN_D, floor_D=FLOOR_D, level=0.95):
         self.max_lag, self.bin_width = max_lag, bin_width
-        self.z_min_D, self.floor_D = z_min_D, floor_D
+        self.z_min_D, self.floor_D, self.level = z_min_D, floor_D, level
 
     def compute(self, runs) -> "ResidualAutocorrelation":
         """Residuals and their pooled autocorrelation (needs >= 2 runs per size); returns self."""
@@ -109,7 +113,7 @@ class ResidualAutocorrelation:
                 counts[i] += np.sum(~np.isnan(prod))
         with np.errstate(invalid="ignore", divide="ignore"):
             self.acf = sums / counts / c0
-            self.band = 1.96 / np.sqrt(counts)
+            self.band = normal_quantile(self.level) / np.sqrt(counts)
         self.n_pairs = counts
         return self
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import AnalysisError
 from .runs import Run, as_runs, by_size
 
 
@@ -88,7 +89,7 @@ class BinnedRuns:
 
     def __init__(self, zs, Fs, bin_width: float):
         if bin_width <= 0:
-            raise ValueError("bin_width must be positive")
+            raise AnalysisError("bin_width must be positive")
         idx = [np.floor(np.asarray(z, float) / bin_width).astype(np.int64) for z in zs]
         lo = min(i.min() for i in idx if len(i))
         nb = max(i.max() for i in idx if len(i)) - lo + 1
@@ -155,7 +156,7 @@ class MeanForce:
 
     def __init__(self, bin_width: float = 2.0, depth: str = "z"):
         if depth not in ("z", "immersion"):
-            raise ValueError(f"depth must be 'z' or 'immersion', got {depth!r}")
+            raise AnalysisError(f"depth must be 'z' or 'immersion', got {depth!r}")
         self.bin_width = bin_width
         self.depth = depth
 

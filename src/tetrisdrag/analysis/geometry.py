@@ -28,11 +28,10 @@ import math
 
 import numpy as np
 
-from .grouping import ForceByGroup, GroupSettings, percentile_interval
+from .config import EXPERIMENT_LAMBDA
+from .errors import AnalysisError
+from .grouping import ForceByGroup, GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, select
-
-#: The experiment's withdrawal exponent (Hill, Yeung & Koehler, EPL 72, 137 (2005)).
-EXPERIMENT_LAMBDA = 1.6
 
 
 def parse_drive(text: str) -> tuple[int, int]:
@@ -40,7 +39,7 @@ def parse_drive(text: str) -> tuple[int, int]:
     try:
         a, b = (int(p) for p in str(text).split(":"))
     except ValueError:
-        raise ValueError(f"a drive is written a:b with integers a and b, got {text!r}") from None
+        raise AnalysisError(f"a drive is written a:b with integers a and b, got {text!r}") from None
     return a, b
 
 
@@ -131,7 +130,7 @@ class DriveComparison(GroupSettings):
         """``groups``: ``{"a:b": runs}`` of one size; returns self."""
         sizes = {r.D for runs in groups.values() for r in runs}
         if len(sizes) != 1:
-            raise ValueError(f"compare drives at one size, got D = {sorted(sizes)}")
+            raise AnalysisError(f"compare drives at one size, got D = {sorted(sizes)}")
         self.D = sizes.pop()
         self.drives = [str(d) for d in groups]
         self.angle = np.array([drive_angle(d) for d in self.drives])
@@ -155,7 +154,7 @@ class DriveComparison(GroupSettings):
 
     def _one(self, runs, i):
         if not runs:
-            raise ValueError(f"drive {self.drives[i]} has no step in the depth window")
+            raise AnalysisError(f"drive {self.drives[i]} has no step in the depth window")
         sums = _rise_sums(runs, 2 * self.bin_width)
         v = self.at_D * self.D
         lo = self.z_min_D * self.D
@@ -169,20 +168,19 @@ class DriveComparison(GroupSettings):
                 sums[0][rows].sum() / sums[1][rows].sum()
             return at, lam, whole
 
-        rng = np.random.default_rng(self.seed + i)
-        n = len(runs)
-        boot = [measure(rng.integers(n, size=n)) for _ in range(self.n_boot)]
+        def flat(rows):
+            at, lam, whole = measure(rows)
+            return np.concatenate([np.atleast_1d(at), [lam, whole]])
+
         at, lam, whole = measure(None)
-        ci = [percentile_interval(np.array([b[k] for b in boot]), self.ci) for k in range(3)]
-        return at, ci[0], lam, ci[1], whole, ci[2], _per_row_curve(sums)
+        ci = self.interval_of(lambda idx: np.array([flat(r) for r in idx]), len(runs), i)
+        return at, ci[:, :-2], lam, ci[:, -2], whole, ci[:, -1], _per_row_curve(sums)
 
     def _breakout(self, runs, i):
         last = np.array([r.z[np.flatnonzero(r.F > 0)[-1]] / r.D if np.any(r.F > 0) else np.nan
                          for r in runs])
-        rng = np.random.default_rng(self.seed + i)
-        boot = [np.nanmean(last[rng.integers(len(last), size=len(last))])
-                for _ in range(self.n_boot)]
-        return np.nanmean(last), percentile_interval(np.array(boot), self.ci)
+        ci = self.interval_of(lambda idx: np.nanmean(last[idx], axis=1), len(last), i)
+        return np.nanmean(last), ci
 
     @staticmethod
     def _slope(runs):
@@ -212,7 +210,7 @@ class ShapeComparison:
 
     Parameters
     ----------
-    target : float, default :data:`EXPERIMENT_LAMBDA`
+    target : float, default :data:`~.config.EXPERIMENT_LAMBDA`
     at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width
         As for :class:`~tetrisdrag.analysis.grouping.ForceByGroup`.
 
@@ -231,9 +229,9 @@ class ShapeComparison:
     """
 
     def __init__(self, target=EXPERIMENT_LAMBDA, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0,
-                 z_min_D=Z_MIN_D, floor_D=FLOOR_D, bin_width=2.0):
+                 z_min_D=Z_MIN_D, floor_D=FLOOR_D, bin_width=2.0, interval="percentile"):
         self.target = target
-        self._fg = ForceByGroup(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width)
+        self._fg = ForceByGroup(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width, interval)
 
     def compute(self, groups: dict) -> "ShapeComparison":
         """``groups``: ``{shape: runs}`` of one size; returns self."""

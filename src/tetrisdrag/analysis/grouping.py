@@ -24,14 +24,15 @@ array([3, 1])
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import replace
 
 import numpy as np
 
+from .errors import AnalysisError
 from .exponents import windowed_power_law
 from .force import BinnedRuns
 from .runs import FLOOR_D, Z_MIN_D, Run, select
+from .stats import bootstrap
 
 #: Attribute values that mean "none" (no cap), as the results files write it.
 NONE_VALUES = (-1,)
@@ -79,30 +80,29 @@ def runs_by_attr(datasets, attr: str, default=None) -> dict:
     return dict(sorted(groups.items(), key=lambda kv: _order(kv[0])))
 
 
-def percentile_interval(samples, ci: float) -> np.ndarray:
-    """``(2, ...)`` percentile interval over axis 0, NaN where every sample is NaN."""
-    q = 50 * (1 - ci)
-    with warnings.catch_warnings():  # depths outside a group's window are NaN in every sample
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.stack([np.nanpercentile(samples, q, axis=0),
-                         np.nanpercentile(samples, 100 - q, axis=0)])
-
-
 class GroupSettings:
     """The settings every group study shares: the depths ``at_D`` (in ``z/D``)
-    it reports, the bootstrap (``n_boot``, ``ci``, ``seed``), the depth window
-    (``z_min_D``, ``floor_D``) and the bin width in rows."""
+    it reports, the bootstrap (``n_boot``, ``ci`` the level, ``seed``, ``interval``
+    the method of :func:`~.stats.bootstrap`), the depth window (``z_min_D``,
+    ``floor_D``) and the bin width in rows."""
 
     def __init__(self, at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0, z_min_D=Z_MIN_D,
-                 floor_D=FLOOR_D, bin_width=2.0):
+                 floor_D=FLOOR_D, bin_width=2.0, interval="percentile"):
         self.at_D = np.asarray(at_D, float)
-        self.n_boot, self.ci, self.seed = n_boot, ci, seed
+        self.n_boot, self.ci, self.seed, self.interval = n_boot, ci, seed, interval
         self.z_min_D, self.floor_D, self.bin_width = z_min_D, floor_D, bin_width
 
     def settings(self) -> dict:
         """These settings as keywords, to hand to another study."""
         return dict(at_D=self.at_D, n_boot=self.n_boot, ci=self.ci, seed=self.seed,
-                    z_min_D=self.z_min_D, floor_D=self.floor_D, bin_width=self.bin_width)
+                    z_min_D=self.z_min_D, floor_D=self.floor_D, bin_width=self.bin_width,
+                    interval=self.interval)
+
+    def interval_of(self, statistic, n_runs: int, i: int = 0):
+        """The ``(2, ...)`` interval of ``statistic(idx)`` over resamples of ``n_runs``
+        runs, the bootstrap seeded ``seed + i`` (one seed per group)."""
+        return np.stack(bootstrap(statistic, n_runs, n_boot=self.n_boot, seed=self.seed + i,
+                                  level=self.ci, method=self.interval))
 
 
 class ForceByGroup(GroupSettings):
@@ -139,7 +139,7 @@ class ForceByGroup(GroupSettings):
         """``groups``: ``{label: runs}`` (e.g. :func:`runs_by_attr`), one size; returns self."""
         sizes = {r.D for runs in groups.values() for r in runs}
         if len(sizes) != 1:
-            raise ValueError(f"compare groups at one size, got D = {sorted(sizes)}")
+            raise AnalysisError(f"compare groups at one size, got D = {sorted(sizes)}")
         self.D = sizes.pop()
         self.labels = list(groups)
         self.runs = [[r for r in select(groups[g], self.z_min_D, self.floor_D) if len(r.z)]
@@ -156,7 +156,7 @@ class ForceByGroup(GroupSettings):
 
     def _one(self, runs, i):
         if not runs:
-            raise ValueError(f"group {self.labels[i]!r} has no step in the depth window")
+            raise AnalysisError(f"group {self.labels[i]!r} has no step in the depth window")
         b = BinnedRuns([r.z for r in runs], [r.F for r in runs], self.bin_width)
         v = self.at_D * self.D
 
@@ -165,10 +165,8 @@ class ForceByGroup(GroupSettings):
             ok = np.isfinite(c.mean)
             return np.interp(v, c.z[ok], c.mean[ok], left=np.nan, right=np.nan)
 
-        rng = np.random.default_rng(self.seed + i)
-        n = len(runs)
-        boot = np.array([at(rng.integers(n, size=n)) for _ in range(self.n_boot)])
+        ci = self.interval_of(lambda idx: np.array([at(r) for r in idx]), len(runs), i)
         window = (self.z_min_D * self.D, max(r.z.max() for r in runs))
         fit = windowed_power_law([r.z for r in runs], [r.F for r in runs], window,
                                  self.bin_width, self.n_boot, self.ci, self.seed)
-        return at(None), percentile_interval(boot, self.ci), fit
+        return at(None), ci, fit

@@ -33,9 +33,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import AnalysisError
 from .force import BinnedRuns
-from .grouping import GroupSettings, percentile_interval
+from .grouping import GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
+from .stats import percentile_interval, resample_runs
 
 VARIABLES = ("z", "travelled", "immersion")
 
@@ -51,7 +53,7 @@ def depth_variable(run: Run, variable: str, z0: float) -> np.ndarray:
             raise KeyError("the immersion depth needs the per-step extra 'surface_y' "
                            "(record runs with --surface)")
         return run.z + np.asarray(run.extras["surface_y"], float) - run.h_s
-    raise ValueError(f"variable must be one of {VARIABLES}, got {variable!r}")
+    raise AnalysisError(f"variable must be one of {VARIABLES}, got {variable!r}")
 
 
 def by_start(runs: list[Run]) -> dict[int, list[Run]]:
@@ -59,7 +61,7 @@ def by_start(runs: list[Run]) -> dict[int, list[Run]]:
     groups: dict[int, list[Run]] = {}
     for r in runs:
         if r.H0 is None:
-            raise ValueError("a run without H0 cannot be grouped by start depth")
+            raise AnalysisError("a run without H0 cannot be grouped by start depth")
         groups.setdefault(int(r.H0), []).append(r)
     return dict(sorted(groups.items()))
 
@@ -119,10 +121,10 @@ class StartDependence(GroupSettings):
     """
 
     def __init__(self, variable="z", at_D=(10, 20, 40), n_boot=200, ci=0.95, seed=0,
-                 z_min_D=Z_MIN_D, floor_D=FLOOR_D, bin_width=2.0):
+                 z_min_D=Z_MIN_D, floor_D=FLOOR_D, bin_width=2.0, interval="percentile"):
         if variable not in VARIABLES:
-            raise ValueError(f"variable must be one of {VARIABLES}, got {variable!r}")
-        super().__init__(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width)
+            raise AnalysisError(f"variable must be one of {VARIABLES}, got {variable!r}")
+        super().__init__(at_D, n_boot, ci, seed, z_min_D, floor_D, bin_width, interval)
         self.variable = variable
 
     def compute(self, runs) -> "StartDependence":
@@ -157,8 +159,9 @@ class StartDependence(GroupSettings):
             return val, val[:, 1:] / val[:, :-1], _slopes(log_z0, val), mis
 
         full = measure([None] * len(binned))
+        # Each resample draws each start's runs independently, from one generator.
         rng = np.random.default_rng(self.seed)
-        boot = [measure([rng.integers(b.F.shape[0], size=b.F.shape[0]) for b in binned])
+        boot = [measure([resample_runs(b.F.shape[0], 1, rng)[0] for b in binned])
                 for _ in range(self.n_boot)]
         for i, name in enumerate(("value", "ratio", "slope", "mismatch")):
             getattr(self, name)[D] = full[i]
@@ -185,6 +188,6 @@ def by_start_depth_D(runs) -> dict[int, list[Run]]:
     groups: dict[int, list[Run]] = {}
     for r in as_runs(runs):
         if r.H0 is None:
-            raise ValueError("a run without H0 cannot be grouped by start depth")
+            raise AnalysisError("a run without H0 cannot be grouped by start depth")
         groups.setdefault(round(r.H0 / r.D), []).append(r)
     return dict(sorted(groups.items()))

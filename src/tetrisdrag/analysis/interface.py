@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, stats
 
+from .errors import AnalysisError
 from .runs import as_runs, by_size
 
 
@@ -93,7 +94,7 @@ class InterfaceProfile:
         """Average the interfaces of the runs (one size, with ``interface_y``); returns self."""
         groups = by_size(as_runs(runs))
         if len(groups) != 1:
-            raise ValueError(f"InterfaceProfile takes runs of one size, got D = {list(groups)}")
+            raise AnalysisError(f"InterfaceProfile takes runs of one size, got D = {list(groups)}")
         (self.D, group), = groups.items()
         Y = [np.asarray(r.extras["interface_y"], float) for r in group]
         r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(Y[0].shape[1]))))

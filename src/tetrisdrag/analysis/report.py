@@ -2,12 +2,12 @@
 
 :func:`analyze` takes the results of an ensemble (Datasets from
 :func:`tetrisdrag.sweep.load_sweep`, results files, or a directory of them),
-selects the runs (:mod:`.selection`), sets each size's depth window
-(:mod:`.windows`, in the history section) and runs every section the data
-support (:mod:`.sections`), with the settings of one
+selects the runs (:mod:`.selection`), sets each size's depth window once
+(the windows stage, :mod:`.sections.history`) and computes every study of
+the registry (:data:`.registry.STUDIES`), with the settings of one
 :class:`~.config.AnalysisConfig`; :class:`~.results.AnalysisResults` holds
-the numbers. :func:`~.claims.claims` turns them into verdicts on the paper's
-claims; :func:`~.text.format_table` prints them for a terminal.
+the numbers. :func:`~.registry.claims` turns them into verdicts on the
+paper's claims; :func:`~.text.format_table` prints them for a terminal.
 
 Examples
 --------
@@ -24,19 +24,10 @@ from collections import Counter
 
 import numpy as np
 
-from .claims import claims
 from .config import AnalysisConfig
+from .registry import STUDIES, claims
 from .results import AnalysisResults, plain
-from .sections.collapse import collapse
 from .sections.context import Context
-from .sections.exponents import lambda_
-from .sections.fluctuations import fluctuations
-from .sections.force import force, heave, immersion
-from .sections.history import history, windows_summary
-from .sections.interface import interface
-from .sections.stickslip import stickslip
-from .sections.studies import studies
-from .sections.tracers import tracers
 from .selection import attr, select_runs
 from .text import format_table
 
@@ -70,17 +61,30 @@ def _ensemble(ctx) -> dict:
     }
 
 
-def _checks(ctx, force_, history_) -> dict:
+def _checks(ctx, sections) -> dict:
+    force_, history_ = sections.get("force"), sections.get("history")
     out = {"F_over_D2_at_z_D_10": {str(D): force_["F_over_D2"][str(D)]["10.0"]
-                                   for D in ctx.sizes}}
+                                   for D in ctx.sizes}} if force_ else {}
     if history_:
         out["history_points"] = {D: {h: c["points"] for h, c in e["comparisons"].items()}
                                  for D, e in history_.items()}
     return out
 
 
+def _compute(ctx, studies, say) -> dict:
+    """``{key: section}`` of every study, in order; a missing ensemble is noted."""
+    out = {}
+    for s in (s for s in studies if s.compute is not None):
+        say(s.label)
+        out[s.key] = s.compute(ctx)
+        if out[s.key] is None and s.empty_note:
+            ctx.notes.append(f"{s.label}: no such ensemble among the runs; the {s.key} "
+                             f"section is empty")
+    return out
+
+
 def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
-            **settings) -> AnalysisResults:
+            studies=STUDIES, **settings) -> AnalysisResults:
     """Every analysis the ensemble supports.
 
     Parameters
@@ -90,7 +94,9 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
     config : AnalysisConfig, optional
         The settings; default :class:`~.config.AnalysisConfig()`.
     progress : callable, optional
-        Called with a short string as each section starts.
+        Called with a short string as each study starts.
+    studies : sequence of Study
+        What to compute (default: the registry).
     **settings
         Fields of :class:`~.config.AnalysisConfig` that replace the
         config's (``n_boot=50``, ...).
@@ -106,25 +112,9 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
     """
     cfg = dataclasses.replace(config or AnalysisConfig(), **settings)
     say = progress or (lambda s: None)
+    say("depth windows")
     ctx = Context.of(select_runs(datasets), cfg)
-    ensemble = _ensemble(ctx)
-    say("mean force")
-    force_ = force(ctx)
-    say("history")
-    history_ = history(ctx)
-    ensemble.update(windows_summary(ctx))
-    sections = {}
-    for name, fn in (("collapse", collapse), ("exponents", lambda_),
-                     ("immersion depth", immersion), ("interface", interface),
-                     ("fluctuations", fluctuations), ("stick-slip", stickslip),
-                     ("heave", heave), ("tracers", tracers)):
-        say(name)
-        sections[name] = fn(ctx)
-    study_sections = studies(ctx, say)
-    return AnalysisResults(
-        ensemble=ensemble, force=force_, collapse=sections["collapse"], history=history_,
-        immersion=sections["immersion depth"], lambda_=sections["exponents"],
-        interface=sections["interface"], fluctuations=sections["fluctuations"],
-        stickslip=sections["stick-slip"], heave=sections["heave"], tracers=sections["tracers"],
-        checks=_checks(ctx, force_, history_), notes=ctx.notes,
-        config=dataclasses.asdict(cfg), **study_sections)
+    ensemble = {**_ensemble(ctx), **ctx.windows.summary()}
+    sections = _compute(ctx, studies, say)
+    return AnalysisResults(ensemble=ensemble, checks=_checks(ctx, sections), notes=ctx.notes,
+                           config=dataclasses.asdict(cfg), sections=sections)

@@ -19,9 +19,13 @@ array([10.5,  8.5,  6.5])
 
 from __future__ import annotations
 
+import functools
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .errors import AnalysisError
 
 _CORE = ("z", "F")
 #: Default depth window of the fits, in units of D (see :func:`select`).
@@ -32,6 +36,22 @@ FLOOR_D = 2.0
 _STATIC = ("r", "tracer_x0", "tracer_y0")
 # Per-step variables of a results file that are records, not extras.
 _RECORDS = ("k", "yc", "moves", "sweeps")
+# The run built from each live Dataset: ``{id(ds): (weak reference to ds, Run)}``.
+_BUILT: dict = {}
+
+
+@functools.cache
+def object_height(shape: str, D: int) -> int:
+    """Rows from the object's lowest site to its top (``2 D`` for the diamond and the disk,
+    1 for the plate), from its sites (:func:`~tetrisdrag.model.shape_offsets`)."""
+    from ..model import shape_offsets
+    dy = shape_offsets(shape, D)[:, 1]
+    return int(dy.max() - dy.min())
+
+
+def floor_edge(h_s: float, D: int, floor_D: float, shape: str = "diamond") -> float:
+    """The deepest ``z`` whose object bottom is ``floor_D * D`` rows above the floor."""
+    return h_s - object_height(shape, D) - floor_D * D
 
 
 @dataclass(frozen=True)
@@ -51,6 +71,8 @@ class Run:
         that start at ``yc = D`` as MODEL.md prescribes.
     H0, W, seed : int, optional
         Fill rows, lattice width, seed.
+    shape : str, default "diamond"
+        The object's shape (a protocol-1 file's is the diamond).
     extras : dict of str to ndarray, optional
         Other per-run arrays by name: ``surface_y`` (per step, the mean
         surface height over the object's columns *before* the step's move;
@@ -68,20 +90,22 @@ class Run:
     W: int | None = None
     seed: int | None = None
     extras: dict = field(default_factory=dict)
+    shape: str = "diamond"
 
     def __post_init__(self):
         z = np.asarray(self.z, dtype=np.float64)
         F = np.asarray(self.F)
         if z.shape != F.shape or z.ndim != 1:
-            raise ValueError(f"z and F must be 1-D of equal length, got {z.shape} and {F.shape}")
+            raise AnalysisError(f"z and F must be 1-D of equal length, got {z.shape} and {F.shape}")
         object.__setattr__(self, "z", z)
         object.__setattr__(self, "F", F)
         if self.h_s is None and len(z):
-            object.__setattr__(self, "h_s", float(z[0] + 2 * self.D))
+            object.__setattr__(self, "h_s", float(z[0] + object_height(self.shape, self.D)))
 
     @classmethod
     def from_dataset(cls, ds) -> "Run":
-        """Build a run from an :class:`xarray.Dataset` as written by the simulator.
+        """The run of an :class:`xarray.Dataset` as written by the simulator, built once
+        per Dataset (a run is immutable: every study that asks gets the same one).
 
         Extras are the per-step variables (first dimension ``step``) and the
         tracers' starting positions.  The file's ``surface_above_object``
@@ -89,6 +113,15 @@ class Run:
         *before* each step's move: step 0's is the settled surface over the
         object's starting columns.
         """
+        key = id(ds)
+        if key in _BUILT and _BUILT[key][0]() is ds:
+            return _BUILT[key][1]
+        run = cls._build(ds)
+        _BUILT[key] = (weakref.ref(ds, lambda _, key=key: _BUILT.pop(key, None)), run)
+        return run
+
+    @classmethod
+    def _build(cls, ds) -> "Run":
         extras = {name: ds[name].values for name in ds.data_vars
                   if name not in _CORE + _RECORDS and ds[name].dims[:1] == ("step",)}
         for name in _STATIC:
@@ -106,6 +139,7 @@ class Run:
             z=ds["z"].values, F=ds["F"].values, D=int(a["D"]),
             h_s=float(a["h_s"]) if "h_s" in a else None,
             H0=a.get("H0"), W=a.get("W"), seed=a.get("seed"), extras=extras,
+            shape=str(a.get("shape", "diamond")),
         )
 
     def masked(self, keep: np.ndarray) -> "Run":
@@ -113,7 +147,7 @@ class Run:
         extras = {k: (v if k in _STATIC else np.asarray(v)[keep])
                   for k, v in self.extras.items()}
         return Run(self.z[keep], self.F[keep], self.D, self.h_s, self.H0, self.W,
-                   self.seed, extras)
+                   self.seed, extras, self.shape)
 
 
 def as_runs(data) -> list[Run]:
@@ -143,7 +177,8 @@ def select(runs, z_min_D: float = 0.0, floor_D: float | None = None) -> list[Run
     floor_D : float, optional
         Keep steps whose object bottom is at least ``floor_D * D`` rows above
         the floor, i.e. ``z <= h_s - (2 + floor_D) * D``: at the start the
-        floor, not the bed, bounds the wedge. ``None`` keeps them all.
+        floor, not the bed, bounds the wedge (:func:`floor_edge`: ``2 D``
+        is the diamond's height, the plate's is 1). ``None`` keeps them all.
 
     Returns
     -------
@@ -153,6 +188,6 @@ def select(runs, z_min_D: float = 0.0, floor_D: float | None = None) -> list[Run
     for run in as_runs(runs):
         keep = run.z >= z_min_D * run.D
         if floor_D is not None:
-            keep &= run.z <= run.h_s - (2 + floor_D) * run.D
+            keep &= run.z <= floor_edge(run.h_s, run.D, floor_D, run.shape)
         out.append(run.masked(keep))
     return out

@@ -20,10 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .designs import DEFAULTS
+from .errors import AnalysisError
+
 #: The parameters that make a family.
 FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
-#: What a family key reads for a parameter a file lacks.
-_MISSING = {"shape": "diamond", "drive": "0:1"}
 
 
 def attr(ds, name, default=None):
@@ -134,7 +135,9 @@ class Selection:
 
 
 def family_key(ds) -> tuple:
-    return tuple(attr(ds, k, _MISSING.get(k, -1)) for k in FAMILY)
+    """The parameters that make ``ds``'s family (the protocol-2 defaults where a file
+    lacks one, -1 for the others)."""
+    return tuple(attr(ds, k, DEFAULTS.get(k, -1)) for k in FAMILY)
 
 
 def _finished(dss, notes):
@@ -142,7 +145,7 @@ def _finished(dss, notes):
     if len(good) < len(dss):
         notes.append(f"{len(dss) - len(good)} run(s) that stopped early were left out")
     if not good:
-        raise ValueError("no finished runs to analyze")
+        raise AnalysisError("no finished runs to analyze")
     return good
 
 
@@ -171,7 +174,7 @@ def select_runs(data) -> Selection:
     """
     all_ds = as_datasets(data)
     if not all_ds:
-        raise ValueError("no results to analyze")
+        raise AnalysisError("no results to analyze")
     notes = []
     good = _finished(all_ds, notes)
     fams = Counter(family_key(ds) for ds in good)

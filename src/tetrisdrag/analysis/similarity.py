@@ -33,10 +33,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import optimize
 
+from .errors import AnalysisError
 from .force import BinnedRuns
-from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
-
+from .stats import percentile_interval
 
 #: The cost of a ``d0`` that moves a depth outside a size's window.
 _OUTSIDE = 1e12
@@ -159,7 +159,7 @@ class SizeSpread:
         grid = np.linspace(lo, hi, n_grid)
         costs = np.array([cost(d) for d in grid])
         if np.all(costs == _OUTSIDE):
-            raise ValueError("no d0 in the bounds keeps every depth inside every size's window")
+            raise AnalysisError("no d0 in the bounds keeps every depth inside every size's window")
         i = int(np.argmin(costs))
         near = (grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)])
         best = optimize.minimize_scalar(cost, bounds=near, method="bounded")

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .grouping import ForceByGroup, GroupSettings, percentile_interval
+from .grouping import ForceByGroup, GroupSettings
 
 
 def _run_means(runs, key, reduce):
@@ -109,18 +109,15 @@ class CapResponse(GroupSettings):
 
     def _bed(self, runs, cap, i):
         """The wake, heave and relaxation lengths of one cap's runs (inside the window)."""
-        rng = np.random.default_rng(self.seed + i)
-        idx = [rng.integers(len(runs), size=len(runs)) for _ in range(self.n_boot)]
         void = _run_means(runs, "wake_void", np.mean)
         heave = np.array([_heave(r) for r in runs])
         sweeps = np.concatenate([np.asarray(r.extras.get("sweeps", []), float) for r in runs])
         have = len(sweeps) > 0
         return {
             "wake_void": np.mean(void),
-            "wake_void_ci": percentile_interval(np.array([np.mean(void[r]) for r in idx]),
-                                                self.ci),
+            "wake_void_ci": self.interval_of(lambda idx: void[idx].mean(axis=1), len(runs), i),
             "heave": np.mean(heave),
-            "heave_ci": percentile_interval(np.array([np.mean(heave[r]) for r in idx]), self.ci),
+            "heave_ci": self.interval_of(lambda idx: heave[idx].mean(axis=1), len(runs), i),
             "capped_fraction": (np.nan if not have else
                                 0.0 if cap is None else float(np.mean(sweeps >= cap))),
             "sweeps_median": float(np.median(sweeps)) if have else np.nan,

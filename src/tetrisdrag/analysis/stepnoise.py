@@ -46,10 +46,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
+from .errors import AnalysisError
 from .fluctuations import ResidualAutocorrelation, relative_changes
 from .force import MeanForce
-from .grouping import percentile_interval
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, select
+from .stats import normal_quantile, percentile_interval, resample_runs
 
 
 def white_difference_acf(max_lag: int) -> np.ndarray:
@@ -99,10 +100,9 @@ class _Pool:
 
 
 def _bootstrap(pool: _Pool, n_boot: int, ci: float, seed: int):
-    rng = np.random.default_rng(seed)
-    n = len(pool.moments)
     with np.errstate(invalid="ignore", divide="ignore"):  # a lag no resampled run reaches
-        samples = np.array([pool.acf(rng.integers(n, size=n))[0] for _ in range(n_boot)])
+        samples = np.array([pool.acf(rows)[0]
+                            for rows in resample_runs(len(pool.moments), n_boot, seed)])
     return percentile_interval(samples, ci)
 
 
@@ -136,7 +136,8 @@ class RelativeChangeACF:
     ci_low, ci_high : ndarray
         Bootstrap interval of ``acf`` over runs.
     band : ndarray
-        ``1.96 / sqrt(N_l)``: the 95 % white-noise band of ``N_l`` pairs.
+        ``z / sqrt(N_l)``: the white-noise band of ``N_l`` pairs at the level ``ci``
+        (``z`` = 1.96 at 95 %).
     n_pairs : ndarray of int
     n_runs : int
     reference : ndarray
@@ -147,7 +148,7 @@ class RelativeChangeACF:
     def __init__(self, max_lag=10, z_min_D=Z_MIN_D, floor_D=FLOOR_D, n_boot=200, ci=0.95,
                  seed=0, detrend=False):
         if max_lag < 1:
-            raise ValueError("max_lag must be >= 1")
+            raise AnalysisError("max_lag must be >= 1")
         self.max_lag, self.z_min_D, self.floor_D = max_lag, z_min_D, floor_D
         self.n_boot, self.ci, self.seed = n_boot, ci, seed
         self.detrend = detrend
@@ -166,12 +167,12 @@ class RelativeChangeACF:
                         d = d - np.diff(m) / m[:-1]
                 series.append(d)
         if not series:
-            raise ValueError("no run has two steps in the depth window")
+            raise AnalysisError("no run has two steps in the depth window")
         pool = _Pool.of(series, self.max_lag)
         self.lags = np.arange(1, self.max_lag + 1)
         self.acf, self.n_pairs = pool.acf()
         with np.errstate(divide="ignore"):
-            self.band = 1.96 / np.sqrt(self.n_pairs)
+            self.band = normal_quantile(self.ci) / np.sqrt(self.n_pairs)
         self.ci_low, self.ci_high = _bootstrap(pool, self.n_boot, self.ci, self.seed)
         self.n_runs = len(series)
         self.reference = white_difference_acf(self.max_lag)
@@ -187,7 +188,7 @@ def _mean_curve(runs):
 def moving_average(x: np.ndarray, width: int) -> np.ndarray:
     """Centred running mean over ``width`` (odd) steps, the window shrunk at the ends."""
     if width < 1 or width % 2 == 0:
-        raise ValueError(f"width must be odd and >= 1, got {width}")
+        raise AnalysisError(f"width must be odd and >= 1, got {width}")
     h = width // 2
     c = np.concatenate([[0.0], np.cumsum(x)])
     i = np.arange(len(x))
@@ -292,9 +293,10 @@ class ForceDecomposition:
         The other sizes.
     """
 
-    def __init__(self, max_lag=60, noise_lags=10, smooth=9, z_min_D=Z_MIN_D, floor_D=FLOOR_D):
+    def __init__(self, max_lag=60, noise_lags=10, smooth=9, z_min_D=Z_MIN_D, floor_D=FLOOR_D,
+                 level=0.95):
         self.max_lag, self.noise_lags, self.smooth = max_lag, noise_lags, smooth
-        self.z_min_D, self.floor_D = z_min_D, floor_D
+        self.z_min_D, self.floor_D, self.level = z_min_D, floor_D, level
 
     def compute(self, runs) -> "ForceDecomposition":
         """Fit the slow part and measure the noise of each size; returns self."""
@@ -305,8 +307,8 @@ class ForceDecomposition:
         return self
 
     def _one(self, D, group) -> SizeDecomposition | None:
-        ra = ResidualAutocorrelation(self.max_lag, z_min_D=self.z_min_D,
-                                     floor_D=self.floor_D).compute(group)
+        ra = ResidualAutocorrelation(self.max_lag, z_min_D=self.z_min_D, floor_D=self.floor_D,
+                                     level=self.level).compute(group)
         slow, xi = _exp_fit(ra.lags, ra.acf, ra.n_pairs)
         noise = []
         for r in ra.residuals:
@@ -317,6 +319,6 @@ class ForceDecomposition:
             return None
         acf, n = _Pool.of(noise, self.noise_lags).acf()
         with np.errstate(divide="ignore"):
-            band = 1.96 / np.sqrt(n)
+            band = normal_quantile(self.level) / np.sqrt(n)
         return SizeDecomposition(ra.acf, slow, xi, 2.0 * xi / D, acf, band,
                                  filtered_white_acf(self.smooth, self.noise_lags), len(group))

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import AnalysisError
 from .runs import as_runs
 
 
@@ -119,7 +120,7 @@ class SlipEvents:
         """
         s = self.relative_size if relative else self.size
         if len(s) == 0:
-            raise ValueError("no slip events to histogram")
+            raise AnalysisError("no slip events to histogram")
         edges = np.geomspace(s.min(), s.max() * (1 + 1e-9), n_bins + 1)
         density, _ = np.histogram(s, edges, density=True)
         return edges, density

@@ -5,8 +5,8 @@ from __future__ import annotations
 import textwrap
 
 from ._format import fmt, fmt_ci, num
-from .claims import claims
 from .config import AnalysisConfig
+from .registry import claims
 from .results import AnalysisResults
 
 

@@ -13,14 +13,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .collapse import _interp
-from .runs import Run
+from .runs import Run, floor_edge
+from .stats import interpolate
 
 
 def default_window(runs, D, z_min_D, floor_D) -> tuple:
     """Depths fitted without a history check: below the surface layer, ``floor_D`` D
     above the floor (see :func:`~tetrisdrag.analysis.runs.select`)."""
-    return z_min_D * D, max(r.h_s for r in runs) - (2 + floor_D) * D
+    return z_min_D * D, max(floor_edge(r.h_s, D, floor_D, r.shape) for r in runs)
 
 
 def window_mask(run: Run, window) -> np.ndarray:
@@ -82,7 +82,7 @@ def history_window(curve_a, curve_b, z_lo=0.0, threshold=2.0, run_length=2, min_
     z = za[keep]
     if len(z) == 0:
         return _empty()
-    m2, v2 = _interp(z, zb, mb, sb**2)
+    m2, v2 = interpolate(z, zb, mb, sb**2)
     t = (ma[keep] - m2) / np.sqrt(sa[keep] ** 2 + v2)
     bad = np.abs(t) > threshold
     parted = np.zeros(len(z), bool)

@@ -29,10 +29,12 @@ def add_parser(subparsers):
     """Add ``figures`` to the ``tetrisdrag`` subcommands (``subparsers`` of build_parser)."""
     p = subparsers.add_parser(
         "figures", help="the paper's figures from a directory of results files",
-        description="Load every results file (*.nc, *.h5) in RESULTS_DIR and write each figure "
-                    "the results support (Figs. 2-6 of the paper, the local exponent, the "
-                    "interface, the residual autocorrelation, the displacement field) as PNG "
-                    "and PDF. Figures whose extras were not recorded are skipped with a note.")
+        description="Load every results file (*.nc, *.h5) under RESULTS_DIR (a sweep's "
+                    "directory, or a directory of sweeps such as reproduce's OUT/runs) and "
+                    "write each figure of every study the results support (Figs. 2-6 of the "
+                    "paper, the local exponent, the interface, the history windows, the "
+                    "studies' figures; the same set reproduce draws) as PNG and PDF. Figures "
+                    "whose runs or extras are missing are skipped with a note.")
     p.add_argument("results_dir", metavar="RESULTS_DIR",
                    help="directory of results files, e.g. the -o of tetrisdrag sweep")
     p.add_argument("-o", "--output", dest="out_dir", metavar="OUT_DIR",
@@ -80,7 +82,7 @@ def cmd_figures(args) -> int:
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
 
     from ..plot import figures  # matplotlib and the analysis: only for this subcommand
-    if not figures.find_results(src):
+    if not any(p.suffix in figures.RESULTS_SUFFIXES for p in src.rglob("*")):
         raise UserError(f"{src}: no results files (*.nc, *.h5) in it; run tetrisdrag run or "
                         f"sweep with -o {src} first")
     log = logging.getLogger(figures.__name__)

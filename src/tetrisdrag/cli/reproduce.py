@@ -13,6 +13,8 @@ Examples
 from __future__ import annotations
 
 import argparse
+import logging
+import sys
 from pathlib import Path
 
 from .errors import UserError
@@ -20,16 +22,17 @@ from .errors import UserError
 
 def add_parser(subparsers):
     """Add ``reproduce`` to the ``tetrisdrag`` subcommands."""
-    from ..reproduce import PRESETS
+    from ..reproduce import PRESETS, target_files
+    full, quick = target_files(PRESETS["full"]), target_files(PRESETS["quick"])
     p = subparsers.add_parser(
         "reproduce", help="sweep, analyze and draw: report.md with the paper's claims",
-        description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
-                    "them, draw the figures and write OUT/report.md with the claims table, "
-                    "parameters, seeds, runtime and versions. Without --quick: the full "
-                    "ensemble, 2572 runs (1 h 15 min measured on 2 cores shared with another "
-                    "job; about 55 min of its CPU time on 2 idle cores; peak 5.7 GB).")
+        description="Run the ensembles every study needs (into OUT/runs/; rerunning resumes "
+                    "them), analyze them, draw every study's figures and write OUT/report.md "
+                    "with the claims table, parameters, seeds, runtime and versions. Without "
+                    f"--quick: the full ensemble, {full} runs (its measured run times are in "
+                    "the benchmarks' records).")
     p.add_argument("--quick", action="store_true",
-                   help="the quick ensemble (every row; 4 minutes measured on 2 idle cores)")
+                   help=f"the quick ensemble ({quick} runs, every claim)")
     p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
     p.add_argument("-o", "--output", metavar="OUT", default="report",
                    help="the report's directory (default report/)")
@@ -50,9 +53,19 @@ def cmd_reproduce(args) -> int:
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
+    log = logging.getLogger("tetrisdrag.reproduce")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("reproduce: %(message)s"))
+    old_level = log.level
+    if not args.quiet:
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
     try:
         path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet)
     except ReproduceError as e:
         raise UserError(str(e)) from None
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(old_level)
     print(f"wrote {path}")
     return 0

@@ -1,16 +1,16 @@
-"""Publication figures from results files, in the style of the paper's Figs. 2-6.
+"""Every registered figure from results files, in the style of the paper's Figs. 2-6.
 
-Every plotting function takes its data and an optional ``ax`` and returns
-the :class:`~matplotlib.axes.Axes` it drew on (a :class:`~matplotlib.figure.Figure`
-for the multi-panel :func:`snapshot_panels`). The figures of a claim (Fig. 3,
-Fig. 5, the local exponent, the interface, the residual autocorrelation, the
-displacement field) draw what :func:`~tetrisdrag.analysis.report.analyze`
-computed, an :class:`~tetrisdrag.analysis.AnalysisResults`, so that a figure
-and the claim it illustrates show the same numbers; the pictures of single
-runs (Figs. 2, 4, 6) take a results :class:`xarray.Dataset`, a path or an
-:class:`~tetrisdrag.analysis.Run`. Without ``ax`` each function draws on a new
-bare :class:`~matplotlib.figure.Figure` (no pyplot: nothing to close).
-:func:`make_figures` writes them all from a directory of results files.
+Each study of the registry (:data:`tetrisdrag.analysis.registry.STUDIES`)
+names its figures and their captions; :func:`make_figures` draws each one
+the results support, so ``tetrisdrag figures`` and ``reproduce`` draw the
+same set. The claims' figures draw what
+:func:`~tetrisdrag.analysis.report.analyze` computed, an
+:class:`~tetrisdrag.analysis.AnalysisResults`, so that a figure and the claim
+it illustrates show the same numbers; the pictures of single runs (Figs. 2,
+4, 6) take the primary runs (:mod:`.paper`). The drawing functions take
+their data and an optional ``ax`` and return what they drew on; without
+``ax`` each draws on a new bare :class:`~matplotlib.figure.Figure` (no pyplot:
+nothing to close).
 
 ========================  =====================================================
 :func:`snapshot_panels`   Fig. 2: lifted cluster, relaxation, next lift
@@ -34,6 +34,7 @@ Examples
 
 from __future__ import annotations
 
+import importlib
 import logging
 import warnings
 from pathlib import Path
@@ -42,8 +43,8 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..analysis import by_size
-from ..analysis.config import AnalysisConfig
+from ..analysis.registry import STUDIES
+from ..analysis.registry import figures as registered_figures
 from ..analysis.report import analyze
 from ..analysis.results import AnalysisResults
 from ..analysis.selection import select_runs
@@ -51,15 +52,21 @@ from ..model import TetrisError
 from .bed import snapshot_panels
 from .fluctuations import fluctuations_plot, residual_acf_plot, stick_slip_plot
 from .force import collapse_plot, force_vs_depth, lambda_eff_plot
+from .inputs import FigureInputs, SkipFigure
 from .interface import interface_plot
-from .style import STYLE, as_runs, save_figure, size_colors, styled, with_extras
+from .paper import windows_of
+from .style import STYLE, save_figure
 from .tracers import displacement_field_plot, tracer_tracks_plot
+
+__all__ = ["FIGURES", "NoResultsError", "collapse_plot", "displacement_field_plot",
+           "find_results", "fluctuations_plot", "force_vs_depth", "interface_plot",
+           "lambda_eff_plot", "make_figures", "residual_acf_plot", "snapshot_panels",
+           "stick_slip_plot", "tracer_tracks_plot", "windows_of"]
 
 log = logging.getLogger(__name__)
 
-FIGURES = ("fig2_snapshots", "fig3_force_collapse", "fig3_collapse_effective",
-           "fig4_fluctuations", "fig5_stick_slip", "fig6_tracer_tracks", "lambda_eff",
-           "interface", "residual_acf", "displacement_field")
+#: The stems of every registered figure, in registry order.
+FIGURES = tuple(f.stem for _, f in registered_figures(STUDIES))
 
 RESULTS_SUFFIXES = (".nc", ".h5")
 
@@ -99,24 +106,19 @@ def _select(results):
     return sel
 
 
-def _analysis(sel, analysis, n_boot) -> AnalysisResults:
-    """The analysis the figures draw: the one given, or that of the selected runs
-    (every fill height: the windows are checked for history)."""
+def _analysis(sel, analysis, n_boot, studies) -> AnalysisResults:
+    """The analysis the figures draw: the one given, or that of every finished run (the
+    studies find their ensembles among them; every fill height checks the windows)."""
     if analysis is None:
-        return analyze([ds for dss in sel.by_h0.values() for ds in dss], n_boot=n_boot)
+        return analyze(sel.finished, n_boot=n_boot, studies=studies)
     return AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
-
-
-def windows_of(res) -> dict:
-    """``{D: (z_lo, z_hi) or None}``: the depth windows of analysis results."""
-    return {int(D): None if w["z"] is None else tuple(w["z"])
-            for D, w in res.ensemble["window"].items()}
 
 
 def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = None,
                  snapshot: bool = True, effective: bool = True, n_boot: int = 200,
-                 snapshot_step: int | None = None, analysis=None) -> list[Path]:
-    """Every figure the results support, as ``{stem}.{fmt}`` files in ``out_dir``.
+                 snapshot_step: int | None = None, analysis=None,
+                 studies=None) -> list[Path]:
+    """Every registered figure the results support, as ``{stem}.{fmt}`` files in ``out_dir``.
 
     Parameters
     ----------
@@ -144,117 +146,63 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
         :func:`~tetrisdrag.analysis.report.analyze`'s return), which the
         claims' figures draw; default: :func:`analyze` them here with
         ``n_boot`` resamples.
+    studies : sequence of Study, optional
+        Whose figures to draw (default: the registry's).
 
     Returns
     -------
     list of Path
-        The files written, in :data:`FIGURES` order. Figures whose data are
-        missing (extras not recorded, too few runs or sizes) are skipped with
-        a logged warning. With Fig. 2, the caption goes to ``fig2_snapshots.txt``
-        (not in the list).
+        The files written, in :data:`FIGURES` order (the registry's). Figures
+        whose data are missing (extras not recorded, too few runs or sizes, a
+        study's ensemble absent) are skipped with a logged warning. With
+        Fig. 2, the caption goes to ``fig2_snapshots.txt`` (not in the list).
 
     Raises
     ------
     NoResultsError
         If there is no readable results file.
     """
-    from ..io import atomic_write, params_from_results
     sel = _select(results)
-    datasets = sel.primary
-    res = _analysis(sel, analysis, n_boot)
-    cfg = AnalysisConfig.from_dict(res.config)
-    runs = as_runs(datasets)
-    sizes = sorted({r.D for r in runs})
-    groups = by_size(runs)
-    colors = size_colors(sizes)
+    studies = STUDIES if studies is None else tuple(studies)
+    res = _analysis(sel, analysis, n_boot, studies)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    ensemble = [g for g in groups.values() if len(g) >= 2]
-
-    def single(fn):
-        def make():
-            ax = fn()
-            return ax.figure
-        return make
-
-    def fig2():
-        D = sizes[0]
-        pick = min((ds for ds in datasets if int(ds.attrs["D"]) == D),
-                   key=lambda ds: int(ds.attrs["seed"]))
-        params = params_from_results(pick)
-        n = int(pick.attrs["n_steps"])
-        k = n // 3 if snapshot_step is None else snapshot_step
-        fig = snapshot_panels(params, k)
-        with atomic_write(out / "fig2_snapshots.txt") as tmp:
-            tmp.write_text(fig.caption + "\n")
-        return fig
-
-    @styled
-    def fig3():
-        two = len(sizes) >= 2
-        fig = Figure(figsize=(9.6 if two else 4.8, 3.8), layout="constrained")
-        axes = fig.subplots(1, 2 if two else 1, squeeze=False)[0]
-        force_vs_depth(res, axes[0], colors=colors)
-        axes[0].set_title("(a) raw data")
-        if two:
-            collapse_plot(res, axes[1], colors=colors)
-            axes[1].set_title("(b) " + axes[1].get_title())
-        else:
-            log.warning("fig3_force_collapse: one size only (D = %d), no collapse panel",
-                        sizes[0])
-        return fig
-
-    def fig4():
-        D = sizes[-1]
-        run = min(groups[D], key=lambda r: r.seed if r.seed is not None else 0)
-        return fluctuations_plot(run, ensemble=groups[D]).figure
-
-    def fig6():
-        with_tr = with_extras(runs, "tracer_x", "tracer_x0")
-        D = max(r.D for r in with_tr)
-        run = min((r for r in with_tr if r.D == D),
-                  key=lambda r: r.seed if r.seed is not None else 0)
-        return tracer_tracks_plot(run).figure
-
-    has = {name: any(name in r.extras for r in runs)
-           for name in ("wake_void", "tracer_x", "interface_y")}
-    plan = [
-        ("fig2_snapshots", snapshot, "not asked for (snapshot=False)", fig2),
-        ("fig3_force_collapse", True, "", fig3),
-        ("fig3_collapse_effective", effective and len(sizes) >= 2,
-         "needs two or more sizes" if effective else "not asked for (effective=False)",
-         single(lambda: collapse_plot(res, effective=True, colors=colors))),
-        ("fig4_fluctuations", True, "", fig4),
-        ("fig5_stick_slip", has["wake_void"],
-         "no results file records wake_void (record it with --wake / RunSpec(wake=True))",
-         single(lambda: stick_slip_plot(runs, windows=windows_of(res),
-                                        quantile=cfg.slip_quantile, window=cfg.slip_window))),
-        ("fig6_tracer_tracks", has["tracer_x"],
-         "no results file records tracers (--tracers NXxNY / RunSpec(tracers=(nx, ny)))", fig6),
-        ("lambda_eff", bool(ensemble), "needs two or more runs of a size",
-         single(lambda: lambda_eff_plot(res, colors=colors))),
-        ("interface", has["interface_y"],
-         "no results file records interface_y (--interface / RunSpec(interface=True))",
-         single(lambda: interface_plot(res))),
-        ("residual_acf", bool(ensemble), "needs two or more runs of a size",
-         single(lambda: residual_acf_plot(res, colors=colors))),
-        ("displacement_field", has["tracer_x"],
-         "no results file records tracers (--tracers NXxNY / RunSpec(tracers=(nx, ny)))",
-         single(lambda: displacement_field_plot(res))),
-    ]
+    inputs = FigureInputs(res, sel.primary, out, snapshot_step)
+    skip = {"fig2_snapshots": None if snapshot else "not asked for (snapshot=False)",
+            "fig3_collapse_effective": None if effective else "not asked for (effective=False)"}
     paths = []
-    for stem, ok, why, make in plan:
-        if not ok:
-            log.warning("skipped %s: %s", stem, why)
-            continue
-        try:
-            with mpl.rc_context(STYLE["rc"]):
-                fig = make()
-        except (ValueError, KeyError, IndexError, RuntimeError, np.linalg.LinAlgError) as e:
-            log.warning("skipped %s: the data do not support it (%s: %s)", stem,
-                        type(e).__name__, e)
-            continue
-        written = save_figure(fig, out / stem, formats, dpi)
-        log.info("wrote %s", ", ".join(p.name for p in written))
-        paths += written
+    for study, spec in registered_figures(studies):
+        fig = _draw(study, spec, inputs, skip.get(spec.stem))
+        if fig is not None:
+            written = save_figure(fig, out / spec.stem, formats, dpi)
+            log.info("wrote %s", ", ".join(p.name for p in written))
+            paths += written
     return paths
+
+
+def _draw(study, spec, inputs, skip):
+    """The figure ``spec`` of ``study``, or None with a logged reason."""
+    section = inputs.res.sections.get(study.key)
+    if skip is None and spec.on == "section" and not section:
+        skip = f"no {study.key} section in the analysis (no such ensemble among the runs)"
+    if skip:
+        log.warning("skipped %s: %s", spec.stem, skip)
+        return None
+    module, name = spec.draw.split(":")
+    draw = getattr(importlib.import_module(module), name)
+    try:
+        with mpl.rc_context(STYLE["rc"]):
+            return _as_figure(draw(section if spec.on == "section" else inputs))
+    except SkipFigure as e:
+        log.warning("skipped %s: %s", spec.stem, e)
+    except (ValueError, KeyError, IndexError, RuntimeError, np.linalg.LinAlgError) as e:
+        log.warning("skipped %s: the data do not support it (%s: %s)", spec.stem,
+                    type(e).__name__, e)
+    return None
+
+
+def _as_figure(drawn):
+    """The Figure of what a drawing function returned (a Figure, an Axes or axes)."""
+    if isinstance(drawn, (list, tuple)):
+        drawn = drawn[0]
+    return drawn if isinstance(drawn, Figure) else drawn.figure

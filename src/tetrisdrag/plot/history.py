@@ -1,21 +1,25 @@
-"""The report's own figures, drawn from the analysis results: the history windows,
-the force against the immersion depth and the heave."""
+"""Figures drawn from the analysis results alone: the history windows, the force
+against the immersion depth and the heave.
+
+Each takes the :class:`~.inputs.FigureInputs` and returns a
+:class:`~matplotlib.figure.Figure`, or raises
+:class:`~.inputs.SkipFigure` where the results lack its sections.
+"""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from .style import save_figure
+from .inputs import SkipFigure
 
 
-def history_figure(res, out_dir, formats):
+def history_figure(inputs):
     """``<F>(z)`` from each fill height, and their z-scores, per size with a second H0."""
+    res = inputs.res
     hist = res.history
     if not hist:
-        return []
+        raise SkipFigure("needs runs of a size from two fill heights")
     n = len(hist)
     fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
     axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
@@ -54,14 +58,14 @@ def history_figure(res, out_dir, formats):
         ax.legend(frameon=False, fontsize=8)
         ax2.set_xlabel("z")
         ax2.set_ylabel("t = diff / se")
-    return save_figure(fig, Path(out_dir) / "history", formats)
+    return fig
 
 
-def depth_figure(res, out_dir, formats):
+def depth_figure(inputs):
     """``<F>`` against the immersion depth and ``z``, and the heave, per size with surface data."""
-    im, hv = res.immersion, res.heave
+    im, hv = inputs.res.immersion, inputs.res.heave
     if not im or not hv:
-        return []
+        raise SkipFigure("no primary run records the surface (--surface)")
     fig = Figure(figsize=(9.6, 3.8), layout="constrained")
     ax, ax2 = fig.subplots(1, 2)
     for D, c in sorted(im["curves"].items(), key=lambda t: int(t[0])):
@@ -86,4 +90,4 @@ def depth_figure(res, out_dir, formats):
     ax2.set_ylabel("heave (rows)")
     ax2.set_title("surface heave (thin: roughness of the settled bed)")
     ax2.legend(frameon=False, fontsize=7)
-    return save_figure(fig, Path(out_dir) / "depth_heave", formats)
+    return fig

@@ -1,4 +1,4 @@
-"""Figures of the studies of issue 8, drawn from their analysis sections.
+"""Figures of the studies beyond the paper's, drawn from their analysis sections.
 
 Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 (as computed, or read back from ``analysis.json``) and an optional ``ax``
@@ -14,19 +14,17 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
 ==========================  ==========================================================
 
-:func:`study_figures` writes every one whose section the results hold.
+Each is registered as a figure of its study (:mod:`tetrisdrag.analysis.registry`);
+:func:`~tetrisdrag.plot.figures.make_figures` draws them.
 """
 
 from __future__ import annotations
 
+import matplotlib as mpl
 import numpy as np
-from pathlib import Path
-
 from matplotlib.figure import Figure
 
-import matplotlib as mpl
-
-from .style import STYLE, save_figure, size_colors, styled
+from .style import STYLE, size_colors, styled
 
 
 def _arr(x):
@@ -55,9 +53,14 @@ def _depth_colors(n):
 
 
 @styled
-def step_changes_plot(sec: dict, axes=None, *, tolerance: float = 0.1):
+def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
     """Left: ACF of ``dF/F`` with intervals, the white-noise-on-a-trend reference and the
-    claim's tolerance; right: each size's residual ACF (slow part) and noise ACF."""
+    claim's tolerance (default: the registered fluctuations claim's); right: each size's
+    residual ACF (slow part) and noise ACF."""
+    if tolerance is None:
+        from ..analysis.registry import owner
+        claim = next(c for c in owner("fluctuations").claims if c.key == "fluctuations")
+        tolerance = claim.thresholds.tolerance
     ax1, ax2 = _panels(axes, 2)
     lags = np.asarray(sec["lags"])
     ref = np.asarray(sec["reference"])
@@ -320,27 +323,3 @@ def shape_plot(sec: dict, ax=None):
     ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
     ax.legend()
     return ax
-
-
-#: ``(results field, file stem, function)`` of the study figures.
-STUDY_FIGURES = (
-    ("step_changes", "study_step_changes", step_changes_plot),
-    ("similar", "study_similar_collapse", similar_collapse_plot),
-    ("history_study", "study_history", history_study_plot),
-    ("speed", "study_speed", speed_plot),
-    ("angle", "study_angle", angle_plot),
-    ("angle", "study_angle_detail", angle_detail_plot),
-    ("shape", "study_shape", shape_plot),
-)
-
-
-def study_figures(res, out_dir, formats=("png",)) -> list[Path]:
-    """Each study figure whose section ``res`` (AnalysisResults or its dict) holds, as files."""
-    r = res.to_dict() if hasattr(res, "to_dict") else res
-    paths = []
-    for field, stem, plot in STUDY_FIGURES:
-        if r.get(field):
-            drawn = plot(r[field])
-            fig = (drawn[0] if isinstance(drawn, list) else drawn).figure
-            paths += save_figure(fig, Path(out_dir) / stem, formats)
-    return paths

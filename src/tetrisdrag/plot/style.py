@@ -31,8 +31,6 @@ STYLE = {
     },
 }
 
-#: File stems :func:`make_figures` writes (each as ``{stem}.{format}``).
-
 
 def styled(fn):
     """Run ``fn`` under the figure rcParams (artists read them when created)."""

@@ -15,11 +15,12 @@ from bokeh.embed import file_html
 from bokeh.models import ColumnDataSource, CustomJS
 from bokeh.resources import INLINE
 
+from ..model import TetrisError
 from ..plot import frames as fr
 from . import layout
 from .server import track_lines
 
-#: The largest page ``export_html`` writes, in bytes (the issue's "about 50 MB").
+#: The largest page ``export_html`` writes, in bytes (about 50 MB: a page a browser still opens).
 MAX_BYTES = 50 * 2**20
 
 #: Base64 text per embedded byte, and what BokehJS and the rest of the page weigh.
@@ -50,7 +51,7 @@ if (play.active) setTimeout(step, interval);
 """
 
 
-class ExportTooLarge(ValueError):
+class ExportTooLarge(TetrisError, ValueError):
     """The page would exceed :data:`MAX_BYTES`."""
 
 

@@ -20,7 +20,7 @@ def with_sections(result):
 @pytest.fixture
 def row(with_sections):
     """A function: the row of claim ``key`` on the results with the given sections."""
-    from tetrisdrag.analysis.claims import claims
+    from tetrisdrag.analysis.registry import claims
 
     def get(key, **sections):
         return next(c for c in claims(with_sections(**sections)) if c.key == key)

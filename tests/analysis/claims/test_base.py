@@ -1,11 +1,15 @@
 """The claim base, the registry and the rows."""
 
+import dataclasses
 import json
 from dataclasses import dataclass
 
-from tetrisdrag.analysis.claims import REGISTRY, Claim, Decision, Verdict, claims
-from tetrisdrag.analysis.claims.lambda_ import LambdaClaim, LambdaThresholds
+from tetrisdrag.analysis.claims import Claim, Decision, Verdict
+from tetrisdrag.analysis.claims.lambda_ import LAMBDA, LambdaThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.registry import STUDIES, claims
+from tetrisdrag.analysis.registry import row as claim_row
+from tetrisdrag.analysis.registry import study
 from tetrisdrag.analysis.report import format_table
 
 VERDICTS = {"supported", "partly supported", "not supported", "inconclusive"}
@@ -17,7 +21,7 @@ COMPARISONS = {"angle", "shape", "experiment"}
 def test_claims_rows_and_table(result):
     res, _ = result
     rows = claims(res)
-    assert [c.key for c in rows] == CLAIM_KEYS == [c.key for c in REGISTRY]
+    assert [c.key for c in rows] == CLAIM_KEYS == [c.key for s in STUDIES for c in s.claims]
     for c in rows:
         if c.key in COMPARISONS:
             assert c.verdict.startswith("comparison"), c.verdict
@@ -42,7 +46,8 @@ def test_every_row_has_named_numbers_as_json(result):
 def test_missing_sections_are_inconclusive(with_sections):
     r = with_sections(interface=None, stickslip=None, tracers=None, fluctuations=None,
                       collapse=None, lambda_=None, step_changes=None, similar=None,
-                      history_study=None, speed=None, angle=None, shape=None)
+                      history_study=None, speed=None, angle=None, shape=None,
+                      experiment=None)
     v = {c.key: c.verdict for c in claims(r)}
     assert set(v[k] for k in CLAIM_KEYS if k not in COMPARISONS) == {"inconclusive"}
     assert v["experiment"] == "comparison: n/a"
@@ -63,8 +68,8 @@ def test_the_rule_and_the_decision_use_the_same_thresholds(with_sections, result
                          "n_runs": 40, "previous": None}
     lam["history_dependent"] = {}
     r = with_sections(lambda_=lam)
-    wide = LambdaClaim(LambdaThresholds(band=(2.0, 2.5)))
-    default_row, wide_row = claims(r, (LambdaClaim(), wide))
+    wide = LAMBDA.with_thresholds(LambdaThresholds(band=(2.0, 2.5)))
+    default_row, wide_row = (claim_row(c, r) for c in (LAMBDA, wide))
     assert default_row.verdict == "not supported" and "(2, 2.25]" in default_row.rule
     assert wide_row.verdict == "supported" and "(2, 2.5]" in wide_row.rule
 
@@ -74,22 +79,23 @@ class _Within:
     limit: float = 1e6
 
 
-class _ForceClaim(Claim):
-    """A claim made up for the test: F/D^2 at z/D = 10 below a limit, where measured."""
-
-    key, statement, paper = "force", "F/D^2 small", "(none)"
-    section, template, Thresholds = "force", "F/D^2 at z/D = 10 below {t.limit:g}", _Within
-
-    def decide(self, force, res, cfg):
-        vals = {D: v["10.0"][0] for D, v in force["F_over_D2"].items()}
-        ok = all(v < self.thresholds.limit for v in vals.values() if v is not None)
-        return Decision(Verdict.SUPPORTED if ok else Verdict.NOT_SUPPORTED, "see numbers",
-                        numbers=vals)
+def _small_force(t, force, res, cfg):
+    """A rule made up for the test: F/D^2 at z/D = 10 below a limit, where measured."""
+    vals = {D: v["10.0"][0] for D, v in force["F_over_D2"].items()}
+    ok = all(v < t.limit for v in vals.values() if v is not None)
+    return Decision(Verdict.SUPPORTED if ok else Verdict.NOT_SUPPORTED, "see numbers",
+                    numbers=vals)
 
 
-def test_a_new_claim_is_one_class_and_one_registry_entry(result):
+SMALL = Claim("force", "F/D^2 small", "(none)", "F/D^2 at z/D = 10 below {t.limit:g}",
+              _small_force, _Within())
+
+
+def test_a_new_claim_is_one_claim_and_one_entry_in_its_study(result):
     res, _ = result
-    rows = claims(res, REGISTRY + (_ForceClaim(), _ForceClaim(_Within(0.0))))
+    force = dataclasses.replace(study("force"),
+                                claims=(SMALL, SMALL.with_thresholds(_Within(0.0))))
+    rows = claims(res, STUDIES + (force,))
     assert [r.key for r in rows[-2:]] == ["force", "force"]
     assert rows[-2].verdict == "supported" and rows[-1].verdict == "not supported"
     assert rows[-2].rule == "F/D^2 at z/D = 10 below 1e+06" and set(rows[-2].numbers) == {"2", "4"}

@@ -1,7 +1,8 @@
 """The fluctuations claim's rule, on the paper's quantity dF/F."""
 
-from tetrisdrag.analysis.claims.fluctuations import FluctuationsClaim, FluctuationsThresholds
+from tetrisdrag.analysis.claims.fluctuations import FLUCTUATIONS, FluctuationsThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.registry import row as claim_row
 
 
 def section(acf, half_width=0.01):
@@ -31,12 +32,12 @@ def test_fluctuation_rule(row):
 def test_rule_and_decision_share_the_tolerance(with_sections):
     acf = [-0.4, 0.15] + [0.0] * 8
     res = with_sections(step_changes=section(acf, 0.01))
-    wide = FluctuationsClaim(FluctuationsThresholds(tolerance=0.2))
-    assert wide.row(res).verdict == "supported" and "<= 0.2 at lags 2-10" in wide.rule(
+    wide = FLUCTUATIONS.with_thresholds(FluctuationsThresholds(tolerance=0.2))
+    assert claim_row(wide, res).verdict == "supported" and "<= 0.2 at lags 2-10" in wide.rule(
         AnalysisConfig())
-    assert FluctuationsClaim().row(res).verdict == "not supported"
+    assert claim_row(FLUCTUATIONS, res).verdict == "not supported"
 
 
 def test_the_rule_names_the_lags_and_window():
-    text = FluctuationsClaim().rule(AnalysisConfig(dff_max_lag=7, floor_D=3.0))
+    text = FLUCTUATIONS.rule(AnalysisConfig(dff_max_lag=7, floor_D=3.0))
     assert "lags 1-7," in text and "h_s - 5 D" in text and "-1/2 at lag 1" in text

@@ -1,7 +1,8 @@
 """The stick-slip claim's rule."""
 
-from tetrisdrag.analysis.claims.stickslip import StickSlipClaim, StickSlipThresholds
+from tetrisdrag.analysis.claims.stickslip import STICKSLIP, StickSlipThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.registry import row as claim_row
 
 
 def test_slip_rule(result, row):
@@ -20,22 +21,21 @@ def test_slip_rule(result, row):
 
 
 def test_the_rule_is_rendered_from_the_quantile_and_the_thresholds():
-    rule = StickSlipClaim().rule(AnalysisConfig())
+    rule = STICKSLIP.rule(AnalysisConfig())
     assert "above the 90 % quantile" in rule and ">= 20 slips" in rule
-    rule = StickSlipClaim(StickSlipThresholds(min_slips=50)).rule(AnalysisConfig(
+    rule = STICKSLIP.with_thresholds(StickSlipThresholds(min_slips=50)).rule(AnalysisConfig(
         slip_quantile=0.75))
     assert "above the 75 % quantile" in rule and ">= 50 slips" in rule
 
 
 def test_the_thresholds_decide(result, row):
     """Fewer slips than min_slips: inconclusive, with the same numbers."""
-    from tetrisdrag.analysis.claims import claims
     from tetrisdrag.analysis.report import AnalysisResults
     res, _ = result
     d = res.to_dict()
     d["stickslip"] = dict(d["stickslip"], n_events=30, n_events_tested=30,
                           coincide_void_collapse=25, fraction_coincide=25 / 30, p_value=1e-6)
     r = AnalysisResults.from_dict(d)
-    default, strict = (claims(r, (c,))[0] for c in (StickSlipClaim(),
-                                                     StickSlipClaim(StickSlipThresholds(40))))
+    default, strict = (claim_row(c, r) for c in (STICKSLIP,
+                                          STICKSLIP.with_thresholds(StickSlipThresholds(40))))
     assert default.verdict == "supported" and strict.verdict == "inconclusive"

@@ -2,10 +2,11 @@
 
 import numpy as np
 
-from tetrisdrag.analysis.claims.collapse import CollapseClaim, CollapseThresholds
-from tetrisdrag.analysis.claims.history import HistoryClaim, HistoryThresholds
-from tetrisdrag.analysis.claims.speed import SpeedClaim
+from tetrisdrag.analysis.claims.collapse import COLLAPSE, CollapseThresholds
+from tetrisdrag.analysis.claims.history import HISTORY, HistoryThresholds
+from tetrisdrag.analysis.claims.speed import SPEED
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.registry import row as claim_row
 
 
 def similar(spread, step_last, eff_spread=None, half=0.01):
@@ -36,10 +37,10 @@ def test_collapse_rule(row):
 
 def test_collapse_rule_text_follows_its_threshold(with_sections):
     res = with_sections(similar=similar([0.2, 0.15], [0.3, 0.2]))
-    loose = CollapseClaim(CollapseThresholds(spread=0.25))
-    assert loose.row(res).verdict == "supported"
+    loose = COLLAPSE.with_thresholds(CollapseThresholds(spread=0.25))
+    assert claim_row(loose, res).verdict == "supported"
     assert "below 0.25" in loose.rule(AnalysisConfig())
-    assert "z/D = 5, 10" in CollapseClaim().rule(AnalysisConfig(similar_z_D=(5.0, 10.0)))
+    assert "z/D = 5, 10" in COLLAPSE.rule(AnalysisConfig(similar_z_D=(5.0, 10.0)))
 
 
 def starts(ratios, half=0.02):
@@ -66,9 +67,9 @@ def test_history_rule(row):
 
 def test_history_tolerance_reads_in_rule_and_verdict(with_sections):
     res = with_sections(history_study=starts([[1.0, 0.9], [1.0, 1.0]]))
-    assert HistoryClaim().row(res).verdict == "not supported"
-    loose = HistoryClaim(HistoryThresholds(tolerance=0.15))
-    assert loose.row(res).verdict == "supported" and "1 +- 0.15" in loose.rule(AnalysisConfig())
+    assert claim_row(HISTORY, res).verdict == "not supported"
+    loose = HISTORY.with_thresholds(HistoryThresholds(tolerance=0.15))
+    assert claim_row(loose, res).verdict == "supported" and "1 +- 0.15" in loose.rule(AnalysisConfig())
 
 
 def capped(rel, half=0.02):
@@ -87,7 +88,7 @@ def test_speed_rule(row):
     assert row("speed", speed=capped([[2.0, 1.2], [1.3, 1.01], [1, 1]])).verdict == "partly supported"
     r = row("speed", speed=capped([[1.01, 1.0], [1.0, 1.01], [1, 1]]))
     assert r.verdict == "not supported" and r.numbers["caps"] == [1, 8, -1]
-    assert SpeedClaim().rule(AnalysisConfig()).count("1 +- 0.05") >= 2
+    assert SPEED.rule(AnalysisConfig()).count("1 +- 0.05") >= 2
 
 
 def test_angle_and_shape_are_comparisons(row):

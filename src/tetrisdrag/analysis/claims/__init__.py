@@ -1,43 +1,27 @@
-"""The paper's claims, one module each, and the registry the report iterates.
+"""The paper's claims, one module each.
 
-Adding a claim: a module with its ``Thresholds`` and a
-:class:`~.base.Claim` subclass, and one line in :data:`REGISTRY`.
+A claim is decided on the section of the study that owns it: adding one is
+a module with its ``Thresholds``, its rule's template, its ``decide`` and
+one :class:`~.base.Claim`, named in its study's ``claims`` (see
+:mod:`tetrisdrag.analysis.registry`, which also turns results into the
+claims table).
 """
 
 from __future__ import annotations
 
-from .alpha import AlphaClaim
-from .angle import AngleClaim
+from .alpha import ALPHA
+from .angle import ANGLE
 from .base import Claim, ClaimRow, Decision, Verdict
-from .collapse import CollapseClaim
-from .convective import ConvectiveClaim
-from .experiment import ExperimentClaim
-from .fluctuations import FluctuationsClaim
-from .history import HistoryClaim
-from .lambda_ import LambdaClaim
-from .shape import ShapeClaim
-from .speed import SpeedClaim
-from .stickslip import StickSlipClaim
+from .collapse import COLLAPSE
+from .convective import CONVECTIVE
+from .experiment import EXPERIMENT
+from .fluctuations import FLUCTUATIONS
+from .history import HISTORY
+from .lambda_ import LAMBDA
+from .shape import SHAPE
+from .speed import SPEED
+from .stickslip import STICKSLIP
 
-#: The claims in the order of the report's table.
-REGISTRY = (
-    CollapseClaim(),
-    LambdaClaim(),
-    AlphaClaim(),
-    FluctuationsClaim(),
-    HistoryClaim(),
-    StickSlipClaim(),
-    ConvectiveClaim(),
-    SpeedClaim(),
-    AngleClaim(),
-    ShapeClaim(),
-    ExperimentClaim(),
-)
-
-
-def claims(res, registry=REGISTRY) -> list[ClaimRow]:
-    """The paper's claims beside the measured values, with a verdict and its rule."""
-    return [c.row(res) for c in registry]
-
-
-__all__ = ["REGISTRY", "Claim", "ClaimRow", "Decision", "Verdict", "claims"]
+__all__ = ["ALPHA", "ANGLE", "COLLAPSE", "CONVECTIVE", "Claim", "ClaimRow", "Decision",
+           "EXPERIMENT", "FLUCTUATIONS", "HISTORY", "LAMBDA", "SHAPE", "SPEED", "STICKSLIP",
+           "Verdict"]

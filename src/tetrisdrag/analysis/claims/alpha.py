@@ -41,38 +41,37 @@ depth resolves alpha)
 """
 
 
-class AlphaClaim(Claim):
-    """Tested on the poweroid fits that have enough columns; a fit whose interval is
-    wider than the band cannot resolve alpha and does not count."""
+def decide(t, itf, res, cfg):
+    fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]
+    if not fits:
+        return Decision(Verdict.INCONCLUSIVE)
+    lo, hi = t.band
+    resolving = [f for f in fits if f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9]
+    inside = [lo <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi for f in resolving]
+    outside = [f["alpha_ci"][1] < lo or f["alpha_ci"][0] > hi for f in resolving]
+    verdict = (Verdict.INCONCLUSIVE if not resolving else Verdict.NOT_SUPPORTED
+               if any(outside) else Verdict.SUPPORTED if all(inside)
+               else Verdict.INCONCLUSIVE)
+    Ds = sorted({int(D) for D in itf})
+    meas = "; ".join(_fit_text(f) for f in fits) + f" (D = {', '.join(map(str, Ds))})"
+    if any(f.get("consistency") for f in fits):
+        meas += ("; the verdict is on alpha alone, the relation lambda = 1 + 1/alpha is "
+                 "reported beside it")
+    interval = "; ".join(f"{fmt_ci(f['alpha_ci'], 2)}" for f in fits) + " (95 %)"
+    numbers = {"fits": [{"D": int(round(f["depth"] / f["depth_D"])), "H0": f.get("H0"),
+                         "depth_D": f["depth_D"], "alpha": f["alpha"],
+                         "alpha_ci": f["alpha_ci"],
+                         "resolves": f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9}
+                        for f in fits]}
+    return Decision(verdict, meas, interval, numbers)
 
-    key = "alpha"
-    statement = "near-linear interface (alpha near 1)"
-    paper = "interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha"
-    section, template, Thresholds = "interface", RULE, AlphaThresholds
 
-    def decide(self, itf, res, cfg):
-        fits = [f for e in itf.values() for f in e["fits"] if f.get("usable")]
-        if not fits:
-            return Decision(Verdict.INCONCLUSIVE)
-        lo, hi = self.thresholds.band
-        resolving = [f for f in fits if f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9]
-        inside = [lo <= f["alpha_ci"][0] and f["alpha_ci"][1] <= hi for f in resolving]
-        outside = [f["alpha_ci"][1] < lo or f["alpha_ci"][0] > hi for f in resolving]
-        verdict = (Verdict.INCONCLUSIVE if not resolving else Verdict.NOT_SUPPORTED
-                   if any(outside) else Verdict.SUPPORTED if all(inside)
-                   else Verdict.INCONCLUSIVE)
-        Ds = sorted({int(D) for D in itf})
-        meas = "; ".join(_fit_text(f) for f in fits) + f" (D = {', '.join(map(str, Ds))})"
-        if any(f.get("consistency") for f in fits):
-            meas += ("; the verdict is on alpha alone, the relation lambda = 1 + 1/alpha is "
-                     "reported beside it")
-        interval = "; ".join(f"{fmt_ci(f['alpha_ci'], 2)}" for f in fits) + " (95 %)"
-        numbers = {"fits": [{"D": int(round(f["depth"] / f["depth_D"])), "H0": f.get("H0"),
-                             "depth_D": f["depth_D"], "alpha": f["alpha"],
-                             "alpha_ci": f["alpha_ci"],
-                             "resolves": f["alpha_ci"][1] - f["alpha_ci"][0] <= hi - lo + 1e-9}
-                            for f in fits]}
-        return Decision(verdict, meas, interval, numbers)
+def values(cfg):
+    return {"pct": 100 * cfg.interface_min_fraction}
 
-    def values(self, cfg):
-        return {"pct": 100 * cfg.interface_min_fraction}
+
+#: Tested on the poweroid fits that have enough columns; a fit whose interval is
+#: wider than the band cannot resolve alpha and does not count.
+ALPHA = Claim("alpha", statement="near-linear interface (alpha near 1)",
+              paper="interface almost linear, alpha ~ 1; lambda = 1 + 1/alpha", template=RULE,
+              decide=decide, thresholds=AlphaThresholds(), values=values)

@@ -1,19 +1,19 @@
 """What a claim is: its words, its thresholds, its rule, and the decision.
 
 A claim module defines a frozen dataclass of the thresholds its verdict
-tests and a :class:`Claim` subclass with ``key``, ``statement``, ``paper``,
-the results ``section`` it reads, the ``template`` of its rule (rendered
-from the thresholds and the analysis config, so that the text and the
-decision cannot disagree) and ``decide()``; the registry in
-:mod:`tetrisdrag.analysis.claims` lists the claims the report shows.
+tests, the ``template`` of its rule (rendered from the thresholds and the
+analysis config, so that the text and the decision cannot disagree), its
+``decide`` function and one :class:`Claim` built from them. A claim belongs
+to a study (:class:`~tetrisdrag.analysis.study.Study`), whose section it
+decides on; the registry of studies (:mod:`tetrisdrag.analysis.registry`)
+orders the claims table.
 """
 
 from __future__ import annotations
 
 import enum
-from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
-from typing import ClassVar
+from dataclasses import dataclass, field, replace
+from typing import Callable
 
 from ..config import AnalysisConfig
 from ..results import AnalysisResults, plain
@@ -79,48 +79,61 @@ class NoThresholds:
     """For a claim whose rule uses only the analysis config."""
 
 
-class Claim(ABC):
+@dataclass(frozen=True)
+class Claim:
     """A claim of the paper, tested on :class:`~tetrisdrag.analysis.AnalysisResults`.
 
-    Parameters
+    A claim is data: its words, its rule's template, its thresholds and the
+    function that decides. Replacing a rule or a threshold is
+    :func:`dataclasses.replace` (or :meth:`with_thresholds`) on the study's claim.
+
+    Attributes
     ----------
-    thresholds : frozen dataclass, optional
-        The claim's ``Thresholds`` (its defaults if not given).
+    key, statement : str
+    paper : str or callable
+        What the paper says, or a function of the thresholds that says it.
+    template : str
+        The rule's text, formatted with ``t`` (the thresholds), ``cfg`` and
+        what ``values(cfg)`` returns.
+    decide : callable
+        ``decide(t, section, results, cfg)``: the :class:`Decision` on the
+        study's section (plain dicts) with the thresholds ``t``.
+    thresholds : frozen dataclass
+    values : callable, optional
+        ``values(cfg)``: numbers the rule's text needs besides ``t`` and ``cfg``.
+    missing : Decision
+        The decision when the results have no section for the claim.
     """
 
-    key: ClassVar[str]
-    statement: ClassVar[str]
-    paper: ClassVar[str]
-    #: The results section ``decide`` reads (``AnalysisResults`` field name).
-    section: ClassVar[str]
-    #: The rule's text, formatted with ``t`` (the thresholds), ``cfg`` and :meth:`values`.
-    template: ClassVar[str]
-    Thresholds: ClassVar[type] = NoThresholds
+    key: str
+    statement: str
+    paper: object
+    template: str
+    decide: Callable
+    thresholds: object = NoThresholds()
+    values: Callable | None = None
+    missing: Decision = Decision(Verdict.INCONCLUSIVE)
 
-    def __init__(self, thresholds=None):
-        self.thresholds = self.Thresholds() if thresholds is None else thresholds
+    def with_thresholds(self, thresholds) -> "Claim":
+        """The same claim deciding with other thresholds."""
+        return replace(self, thresholds=thresholds)
 
-    def values(self, cfg: AnalysisConfig) -> dict:
-        """Numbers the rule's text needs besides the thresholds and the config."""
-        return {}
+    @property
+    def paper_text(self) -> str:
+        return self.paper(self.thresholds) if callable(self.paper) else self.paper
 
     def rule(self, cfg: AnalysisConfig) -> str:
         """How the verdict is decided, in words, with the numbers it uses."""
-        return render(self.template, t=self.thresholds, cfg=cfg, **self.values(cfg))
+        more = self.values(cfg) if self.values else {}
+        return render(self.template, t=self.thresholds, cfg=cfg, **more)
 
-    def missing(self) -> Decision:
-        """The decision when the results have no ``section``."""
-        return Decision(Verdict.INCONCLUSIVE)
-
-    @abstractmethod
-    def decide(self, sec: dict, res: dict, cfg: AnalysisConfig) -> Decision:
-        """The verdict on the section ``sec`` of the results ``res`` (plain dicts)."""
-
-    def row(self, res) -> ClaimRow:
-        """The table row of this claim on ``res`` (AnalysisResults or its dict)."""
+    def row(self, res, section: str) -> ClaimRow:
+        """The table row of this claim on the section ``section`` of ``res``
+        (AnalysisResults or its dict): the key of the study that owns the claim
+        (:func:`~tetrisdrag.analysis.registry.row` finds it)."""
         r = res.to_dict() if isinstance(res, AnalysisResults) else res
         cfg = AnalysisConfig.from_dict(r.get("config"))
-        sec = r.get(self.section)
-        d = self.decide(sec, r, cfg) if sec else self.missing()
-        return ClaimRow(self.key, self.statement, self.paper, d.measured, d.interval, d.text,
-                        self.rule(cfg), plain(d.numbers))
+        sec = r.get(section)
+        d = self.decide(self.thresholds, sec, r, cfg) if sec else self.missing
+        return ClaimRow(self.key, self.statement, self.paper_text, d.measured, d.interval,
+                        d.text, self.rule(cfg), plain(d.numbers))

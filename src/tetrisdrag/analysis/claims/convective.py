@@ -38,43 +38,42 @@ inconclusive
 """
 
 
-class ConvectiveClaim(Claim):
-    """Tested per size on the tracers' displacement by zone (near against far, up near
-    the axis and down at the flanks, inside the wedge); the sizes must agree."""
+def _size(t, e):
+    rci = [num(v) for v in e["ratio_ci"]]
+    near_ci = [num(v) for v in e["mean_dy_ci"]["near"]]
+    flank_ci = [num(v) for v in e["mean_dy_ci"]["flank"]]
+    pattern = near_ci[0] > 0 and flank_ci[1] < 0
+    confined = num(e.get("zone_half_width_D")) < num(e.get("wedge_half_width_D"))
+    if rci[0] > t.ratio and pattern and confined:
+        return Verdict.SUPPORTED, near_ci, flank_ci
+    if rci[1] < t.ratio:
+        return Verdict.NOT_SUPPORTED, near_ci, flank_ci
+    return Verdict.INCONCLUSIVE, near_ci, flank_ci
 
-    key = "convective"
-    statement = "convective zone near the track"
-    paper = "convective zone, not penetrating far from the track (Fig. 6)"
-    section, template, Thresholds = "tracers", RULE, ConvectiveThresholds
 
-    def _size(self, e):
-        rci = [num(v) for v in e["ratio_ci"]]
-        near_ci = [num(v) for v in e["mean_dy_ci"]["near"]]
-        flank_ci = [num(v) for v in e["mean_dy_ci"]["flank"]]
-        pattern = near_ci[0] > 0 and flank_ci[1] < 0
-        confined = num(e.get("zone_half_width_D")) < num(e.get("wedge_half_width_D"))
-        if rci[0] > self.thresholds.ratio and pattern and confined:
-            return Verdict.SUPPORTED, near_ci, flank_ci
-        if rci[1] < self.thresholds.ratio:
-            return Verdict.NOT_SUPPORTED, near_ci, flank_ci
-        return Verdict.INCONCLUSIVE, near_ci, flank_ci
+def decide(t, tr, res, cfg):
+    per = {D: e for D, e in tr.items() if D != "definition"}
+    if not per:
+        return Decision(Verdict.INCONCLUSIVE)
+    verdicts, meas, ints, numbers = [], [], [], {}
+    for D, e in sorted(per.items(), key=lambda t: int(t[0])):
+        v, near_ci, flank_ci = _size(t, e)
+        verdicts.append(v)
+        meas.append(_size_text(D, e, v))
+        ints.append(f"D={D}: ratio {fmt_ci(e['ratio_ci'], 2)}, dy near "
+                    f"{fmt_ci(near_ci, 2)}, flank {fmt_ci(flank_ci, 2)}")
+        numbers[D] = {"verdict": v.value, "ratio": e["ratio_near_far"],
+                      "ratio_ci": e["ratio_ci"], "dy_near_ci": near_ci,
+                      "dy_flank_ci": flank_ci,
+                      "zone_half_width_D": e.get("zone_half_width_D"),
+                      "wedge_half_width_D": e.get("wedge_half_width_D")}
+    verdict = verdicts[0] if len(set(verdicts)) == 1 else Verdict.INCONCLUSIVE
+    return Decision(verdict, "; ".join(meas), "; ".join(ints) + " (95 %)",
+                    {"sizes": numbers})
 
-    def decide(self, tr, res, cfg):
-        per = {D: e for D, e in tr.items() if D != "definition"}
-        if not per:
-            return Decision(Verdict.INCONCLUSIVE)
-        verdicts, meas, ints, numbers = [], [], [], {}
-        for D, e in sorted(per.items(), key=lambda t: int(t[0])):
-            v, near_ci, flank_ci = self._size(e)
-            verdicts.append(v)
-            meas.append(_size_text(D, e, v))
-            ints.append(f"D={D}: ratio {fmt_ci(e['ratio_ci'], 2)}, dy near "
-                        f"{fmt_ci(near_ci, 2)}, flank {fmt_ci(flank_ci, 2)}")
-            numbers[D] = {"verdict": v.value, "ratio": e["ratio_near_far"],
-                          "ratio_ci": e["ratio_ci"], "dy_near_ci": near_ci,
-                          "dy_flank_ci": flank_ci,
-                          "zone_half_width_D": e.get("zone_half_width_D"),
-                          "wedge_half_width_D": e.get("wedge_half_width_D")}
-        verdict = verdicts[0] if len(set(verdicts)) == 1 else Verdict.INCONCLUSIVE
-        return Decision(verdict, "; ".join(meas), "; ".join(ints) + " (95 %)",
-                        {"sizes": numbers})
+
+#: Tested per size on the tracers' displacement by zone (near against far, up near
+#: the axis and down at the flanks, inside the wedge); the sizes must agree.
+CONVECTIVE = Claim("convective", statement="convective zone near the track",
+                   paper="convective zone, not penetrating far from the track (Fig. 6)",
+                   template=RULE, decide=decide, thresholds=ConvectiveThresholds())

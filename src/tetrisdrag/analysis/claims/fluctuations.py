@@ -35,47 +35,48 @@ def _vec(x):
     return np.array([np.nan if v is None else v for v in x], float)
 
 
-class FluctuationsClaim(Claim):
-    """Decided on the paper's quantity dF/F (see the rule)."""
+def values(cfg):
+    return {"top": 2 + cfg.floor_D, "L": cfg.dff_max_lag}
 
-    key = "fluctuations"
-    statement = "uncorrelated changes dF/F between consecutive moves"
-    paper = "correlation functions of dF/F essentially trivial: no memory between moves (Fig. 4)"
-    section, template, Thresholds = "step_changes", RULE, FluctuationsThresholds
 
-    def values(self, cfg):
-        return {"top": 2 + cfg.floor_D, "L": cfg.dff_max_lag}
+def decide(t, s, res, cfg):
+    t = t
+    acf, lo, hi = _vec(s["acf"]), _vec(s["ci"][0]), _vec(s["ci"][1])
+    beyond = slice(1, None)
+    if len(acf) < t.min_lags or not np.isfinite(acf).all():
+        verdict = Verdict.INCONCLUSIVE
+    elif (np.any((lo[beyond] > t.tolerance) | (hi[beyond] < -t.tolerance))
+          or lo[0] > t.tolerance):
+        verdict = Verdict.NOT_SUPPORTED
+    elif np.all(np.abs(acf[beyond]) <= t.tolerance) and acf[0] <= t.tolerance:
+        verdict = Verdict.SUPPORTED
+    else:
+        verdict = Verdict.INCONCLUSIVE
+    dec = s.get("decomposition") or {}
+    slow = "; ".join(f"D={D}: slow {fmt(100 * num(d['slow_fraction']), 0)} % of the residual "
+                     f"variance, xi {fmt(num(d['xi_steps']), 0)} steps "
+                     f"({fmt(num(d['xi_z_D']), 1)} D), noise ACF beyond white "
+                     f"<= {fmt(num(d['noise_excess_max']), 2)}" for D, d in dec.items())
+    meas = (f"ACF of dF/F: lag 1 {fmt(acf[0], 3)}, lags 2-{len(acf)} in "
+            f"[{fmt(np.nanmin(acf[beyond]), 3)}, {fmt(np.nanmax(acf[beyond]), 3)}] "
+            f"({s['n_runs']} runs); the mean's own change removed: lag 1 "
+            f"{fmt(num(s['detrended']['acf'][0]), 3)}; decomposition: {slow}")
+    numbers = {"dFF_acf": s["acf"], "dFF_acf_ci": s["ci"], "dFF_band": s["band"],
+               "lags": s["lags"], "n_runs": s["n_runs"],
+               "dFF_acf_detrended": s["detrended"]["acf"],
+               "white_reference": s["reference"],
+               "decomposition": {D: {k: d[k] for k in ("slow_fraction", "xi_steps", "xi_z_D",
+                                                      "noise_excess_max")}
+                                 for D, d in dec.items()},
+               "residual_acf_lag1": {D: d["residual_acf"][0] for D, d in dec.items()}}
+    return Decision(verdict, meas,
+                    f"lag 1 {fmt_ci([lo[0], hi[0]], 3)}; white-noise band "
+                    f"+-{fmt(num(s['band'][0]), 4)} (95 %)", numbers)
 
-    def decide(self, s, res, cfg):
-        t = self.thresholds
-        acf, lo, hi = _vec(s["acf"]), _vec(s["ci"][0]), _vec(s["ci"][1])
-        beyond = slice(1, None)
-        if len(acf) < t.min_lags or not np.isfinite(acf).all():
-            verdict = Verdict.INCONCLUSIVE
-        elif (np.any((lo[beyond] > t.tolerance) | (hi[beyond] < -t.tolerance))
-              or lo[0] > t.tolerance):
-            verdict = Verdict.NOT_SUPPORTED
-        elif np.all(np.abs(acf[beyond]) <= t.tolerance) and acf[0] <= t.tolerance:
-            verdict = Verdict.SUPPORTED
-        else:
-            verdict = Verdict.INCONCLUSIVE
-        dec = s.get("decomposition") or {}
-        slow = "; ".join(f"D={D}: slow {fmt(100 * num(d['slow_fraction']), 0)} % of the residual "
-                         f"variance, xi {fmt(num(d['xi_steps']), 0)} steps "
-                         f"({fmt(num(d['xi_z_D']), 1)} D), noise ACF beyond white "
-                         f"<= {fmt(num(d['noise_excess_max']), 2)}" for D, d in dec.items())
-        meas = (f"ACF of dF/F: lag 1 {fmt(acf[0], 3)}, lags 2-{len(acf)} in "
-                f"[{fmt(np.nanmin(acf[beyond]), 3)}, {fmt(np.nanmax(acf[beyond]), 3)}] "
-                f"({s['n_runs']} runs); the mean's own change removed: lag 1 "
-                f"{fmt(num(s['detrended']['acf'][0]), 3)}; decomposition: {slow}")
-        numbers = {"dFF_acf": s["acf"], "dFF_acf_ci": s["ci"], "dFF_band": s["band"],
-                   "lags": s["lags"], "n_runs": s["n_runs"],
-                   "dFF_acf_detrended": s["detrended"]["acf"],
-                   "white_reference": s["reference"],
-                   "decomposition": {D: {k: d[k] for k in ("slow_fraction", "xi_steps", "xi_z_D",
-                                                          "noise_excess_max")}
-                                     for D, d in dec.items()},
-                   "residual_acf_lag1": {D: d["residual_acf"][0] for D, d in dec.items()}}
-        return Decision(verdict, meas,
-                        f"lag 1 {fmt_ci([lo[0], hi[0]], 3)}; white-noise band "
-                        f"+-{fmt(num(s['band'][0]), 4)} (95 %)", numbers)
+
+#: Decided on the paper's quantity dF/F (see the rule).
+FLUCTUATIONS = Claim("fluctuations",
+                     statement="uncorrelated changes dF/F between consecutive moves",
+                     paper="correlation functions of dF/F essentially trivial: no memory between moves (Fig. 4)",
+                     template=RULE, decide=decide, thresholds=FluctuationsThresholds(),
+                     values=values)

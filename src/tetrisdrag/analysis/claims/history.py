@@ -39,56 +39,55 @@ def _mean_mismatch(per_size) -> float:
     return float(np.mean(vals)) if vals else float("nan")
 
 
-class HistoryClaim(Claim):
-    """Per size, consecutive starts' ratios at fixed depth (see the rule)."""
+def values(cfg):
+    return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
 
-    key = "history"
-    statement = "F depends on the depth z alone"
-    paper = "F(z): the force as a function of depth (assumed throughout, Fig. 3)"
-    section, template, Thresholds = "history_study", RULE, HistoryThresholds
 
-    def values(self, cfg):
-        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
+def decide(t, sec, res, cfg):
+    st = sec.get("variables") or {}
+    z = st.get("z") or {}
+    tol = t.tolerance
+    deepest, earlier, parts, numbers = [], [], [], {}
+    for D, e in z.items():
+        ratio = np.array(e["ratio"], dtype=float)
+        ci = np.array([[[np.nan if v is None else v for v in row] for row in side]
+                       for side in e["ratio_ci"]], float)
+        ok = np.isfinite(ratio)
+        if not ok.any():
+            continue
+        out = _outside(ci, tol) & ok
+        last = [c for c in range(ratio.shape[1]) if ok[:, c].any()][-1]
+        deepest.append(bool(out[:, last].any()))
+        earlier.append(bool(out[:, :last].any()))
+        parts.append(f"D={D} (z0/D {', '.join(fmt(num(v), 0) for v in e['z0_D'])}): "
+                     f"deepest pair's ratios {', '.join(fmt(num(v), 2) for v in ratio[:, last])}"
+                     f", dln<F>/dln z0 {', '.join(fmt(num(v), 2) for v in e['slope'])}")
+        numbers[D] = {"H0": e["H0"], "z0_D": e["z0_D"], "ratio": e["ratio"],
+                      "ratio_ci": e["ratio_ci"], "slope_log_z0": e["slope"],
+                      "mismatch": {v: (st.get(v) or {}).get(D, {}).get("mismatch")
+                                   for v in st}}
+    if not deepest:
+        return Decision(Verdict.INCONCLUSIVE)
+    if any(deepest):
+        verdict = Verdict.NOT_SUPPORTED
+    elif any(earlier):
+        verdict = Verdict.PARTLY
+    else:
+        verdict = Verdict.SUPPORTED
+    mismatch = {v: _mean_mismatch(e) for v, e in st.items() if e}
+    parts.append("rms mismatch of consecutive starts in " + ", ".join(
+        f"{v} {fmt(m, 2)}" for v, m in sorted(mismatch.items(), key=lambda t: t[1])))
+    for c, sc in (sec.get("scaling") or {}).items():
+        parts.append(f"F/D^2 across D = {', '.join(map(str, sc['sizes']))} at z0/D ~ {c}: "
+                     f"spread {', '.join(fmt(100 * num(v), 0) + ' %' for v in sc['spread'])} "
+                     f"at z/D = {', '.join(f'{q:g}' for q in sc['z_D'])}")
+    numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D, "mismatch_mean": mismatch,
+               "scaling": sec.get("scaling")}
+    return Decision(verdict, f"at z/D = {', '.join(f'{q:g}' for q in cfg.study_at_D)}: "
+                    + "; ".join(parts), "95 % bootstrap over runs", numbers)
 
-    def decide(self, sec, res, cfg):
-        st = sec.get("variables") or {}
-        z = st.get("z") or {}
-        tol = self.thresholds.tolerance
-        deepest, earlier, parts, numbers = [], [], [], {}
-        for D, e in z.items():
-            ratio = np.array(e["ratio"], dtype=float)
-            ci = np.array([[[np.nan if v is None else v for v in row] for row in side]
-                           for side in e["ratio_ci"]], float)
-            ok = np.isfinite(ratio)
-            if not ok.any():
-                continue
-            out = _outside(ci, tol) & ok
-            last = [c for c in range(ratio.shape[1]) if ok[:, c].any()][-1]
-            deepest.append(bool(out[:, last].any()))
-            earlier.append(bool(out[:, :last].any()))
-            parts.append(f"D={D} (z0/D {', '.join(fmt(num(v), 0) for v in e['z0_D'])}): "
-                         f"deepest pair's ratios {', '.join(fmt(num(v), 2) for v in ratio[:, last])}"
-                         f", dln<F>/dln z0 {', '.join(fmt(num(v), 2) for v in e['slope'])}")
-            numbers[D] = {"H0": e["H0"], "z0_D": e["z0_D"], "ratio": e["ratio"],
-                          "ratio_ci": e["ratio_ci"], "slope_log_z0": e["slope"],
-                          "mismatch": {v: (st.get(v) or {}).get(D, {}).get("mismatch")
-                                       for v in st}}
-        if not deepest:
-            return Decision(Verdict.INCONCLUSIVE)
-        if any(deepest):
-            verdict = Verdict.NOT_SUPPORTED
-        elif any(earlier):
-            verdict = Verdict.PARTLY
-        else:
-            verdict = Verdict.SUPPORTED
-        mismatch = {v: _mean_mismatch(e) for v, e in st.items() if e}
-        parts.append("rms mismatch of consecutive starts in " + ", ".join(
-            f"{v} {fmt(m, 2)}" for v, m in sorted(mismatch.items(), key=lambda t: t[1])))
-        for c, sc in (sec.get("scaling") or {}).items():
-            parts.append(f"F/D^2 across D = {', '.join(map(str, sc['sizes']))} at z0/D ~ {c}: "
-                         f"spread {', '.join(fmt(100 * num(v), 0) + ' %' for v in sc['spread'])} "
-                         f"at z/D = {', '.join(f'{q:g}' for q in sc['z_D'])}")
-        numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D, "mismatch_mean": mismatch,
-                   "scaling": sec.get("scaling")}
-        return Decision(verdict, f"at z/D = {', '.join(f'{q:g}' for q in cfg.study_at_D)}: "
-                        + "; ".join(parts), "95 % bootstrap over runs", numbers)
+
+#: Per size, consecutive starts' ratios at fixed depth (see the rule).
+HISTORY = Claim("history", statement="F depends on the depth z alone",
+                paper="F(z): the force as a function of depth (assumed throughout, Fig. 3)",
+                template=RULE, decide=decide, thresholds=HistoryThresholds(), values=values)

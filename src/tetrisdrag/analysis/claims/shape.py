@@ -15,25 +15,20 @@ its interval
 """
 
 
-class ShapeClaim(Claim):
-    """Prefactor and exponent per shape (see the rule)."""
+def decide(t, s, res, cfg):
+    cis = np.array(s["exponent_ci"], dtype=object).T
+    parts = [f"{name}: lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, c {fmt(num(c), 3)}"
+             for name, lam, ci, c in zip(s["shapes"], s["exponent"], cis, s["prefactor"])]
+    detail = (f": {s['nearest']} nearest {fmt(s['target'], 1)}"
+              + ("" if s["separated"] else " (within the noise)"))
+    numbers = {k: s[k] for k in ("shapes", "exponent", "exponent_ci", "prefactor", "distance",
+                                 "nearest", "separated", "target", "D", "H0")}
+    return Decision(Verdict.COMPARISON, f"D={s['D']}, H0={s['H0']}: " + "; ".join(parts),
+                    "95 % bootstrap over runs", numbers, detail)
 
-    key = "shape"
-    statement = "object shape (diamond, disk, plate) at equal width"
-    paper = "the experiment's horizontal bar: lambda ~ 1.6 (Hill, Yeung & Koehler 2005)"
 
-    section, template = "shape", RULE
-
-    def missing(self):
-        return Decision(Verdict.COMPARISON, detail=": n/a (no runs of several shapes)")
-
-    def decide(self, s, res, cfg):
-        cis = np.array(s["exponent_ci"], dtype=object).T
-        parts = [f"{name}: lambda {fmt(num(lam), 2)} {fmt_ci(ci, 2)}, c {fmt(num(c), 3)}"
-                 for name, lam, ci, c in zip(s["shapes"], s["exponent"], cis, s["prefactor"])]
-        detail = (f": {s['nearest']} nearest {fmt(s['target'], 1)}"
-                  + ("" if s["separated"] else " (within the noise)"))
-        numbers = {k: s[k] for k in ("shapes", "exponent", "exponent_ci", "prefactor", "distance",
-                                     "nearest", "separated", "target", "D", "H0")}
-        return Decision(Verdict.COMPARISON, f"D={s['D']}, H0={s['H0']}: " + "; ".join(parts),
-                        "95 % bootstrap over runs", numbers, detail)
+#: Prefactor and exponent per shape (see the rule).
+SHAPE = Claim("shape", statement="object shape (diamond, disk, plate) at equal width",
+              paper="the experiment's horizontal bar: lambda ~ 1.6 (Hill, Yeung & Koehler 2005)",
+              template=RULE, decide=decide,
+              missing=Decision(Verdict.COMPARISON, detail=": n/a (no runs of several shapes)"))

@@ -33,39 +33,38 @@ def _matrix(x):
     return np.array([[np.nan if v is None else v for v in row] for row in x], float)
 
 
-class SpeedClaim(Claim):
-    """The force's response to a cap on the relaxation (see the rule)."""
+def values(cfg):
+    return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
 
-    key = "speed"
-    statement = "a cap on the relaxation is a finite drive speed"
-    paper = "velocity tuned by prematurely stopping the relaxation (future work)"
-    section, template, Thresholds = "speed", RULE, SpeedThresholds
 
-    def values(self, cfg):
-        return {"at": ", ".join(f"{q:g}" for q in cfg.study_at_D)}
+def decide(t, s, res, cfg):
+    if -1 not in s["caps"] or len(s["caps"]) < 2:
+        return Decision(Verdict.INCONCLUSIVE)
+    tol = t.tolerance
+    rel = _matrix(s["relative_force"])
+    lo, hi = (_matrix(side) for side in s["relative_force_ci"])
+    out = (lo > 1 + tol) | (hi < 1 - tol)
+    finite = [i for i, c in enumerate(s["caps"]) if c != -1]
+    smallest, largest = finite[0], finite[-1]
+    changes, converges = bool(out[smallest].any()), not bool(out[largest].any())
+    verdict = (Verdict.NOT_SUPPORTED if not out[finite].any() else
+               Verdict.SUPPORTED if changes and converges else Verdict.PARTLY)
+    meas = "; ".join(
+        f"cap {c if c != -1 else 'none'}: <F>/uncapped {', '.join(fmt(num(v), 2) for v in rel[i])}"
+        f", lambda {fmt(num(s['exponent'][i]), 2)}, wake void {fmt(num(s['wake_void'][i]), 1)}"
+        f", heave {fmt(num(s['heave'][i]), 1)}, {fmt(100 * num(s['capped_fraction'][i]), 0)} % "
+        f"of steps cut" for i, c in enumerate(s["caps"]))
+    numbers = {k: s[k] for k in ("caps", "speed", "relative_force", "relative_force_ci",
+                                 "exponent", "exponent_ci", "wake_void", "heave",
+                                 "capped_fraction", "sweeps_median", "sweeps_p90", "D",
+                                 "H0")}
+    numbers["at_z_D"] = s["at_D"]
+    return Decision(verdict, f"D={s['D']}, H0={s['H0']}, z/D = "
+                    f"{', '.join(f'{q:g}' for q in s['at_D'])}: " + meas,
+                    "95 % bootstrap over runs", numbers)
 
-    def decide(self, s, res, cfg):
-        if -1 not in s["caps"] or len(s["caps"]) < 2:
-            return Decision(Verdict.INCONCLUSIVE)
-        tol = self.thresholds.tolerance
-        rel = _matrix(s["relative_force"])
-        lo, hi = (_matrix(side) for side in s["relative_force_ci"])
-        out = (lo > 1 + tol) | (hi < 1 - tol)
-        finite = [i for i, c in enumerate(s["caps"]) if c != -1]
-        smallest, largest = finite[0], finite[-1]
-        changes, converges = bool(out[smallest].any()), not bool(out[largest].any())
-        verdict = (Verdict.NOT_SUPPORTED if not out[finite].any() else
-                   Verdict.SUPPORTED if changes and converges else Verdict.PARTLY)
-        meas = "; ".join(
-            f"cap {c if c != -1 else 'none'}: <F>/uncapped {', '.join(fmt(num(v), 2) for v in rel[i])}"
-            f", lambda {fmt(num(s['exponent'][i]), 2)}, wake void {fmt(num(s['wake_void'][i]), 1)}"
-            f", heave {fmt(num(s['heave'][i]), 1)}, {fmt(100 * num(s['capped_fraction'][i]), 0)} % "
-            f"of steps cut" for i, c in enumerate(s["caps"]))
-        numbers = {k: s[k] for k in ("caps", "speed", "relative_force", "relative_force_ci",
-                                     "exponent", "exponent_ci", "wake_void", "heave",
-                                     "capped_fraction", "sweeps_median", "sweeps_p90", "D",
-                                     "H0")}
-        numbers["at_z_D"] = s["at_D"]
-        return Decision(verdict, f"D={s['D']}, H0={s['H0']}, z/D = "
-                        f"{', '.join(f'{q:g}' for q in s['at_D'])}: " + meas,
-                        "95 % bootstrap over runs", numbers)
+
+#: The force's response to a cap on the relaxation (see the rule).
+SPEED = Claim("speed", statement="a cap on the relaxation is a finite drive speed",
+              paper="velocity tuned by prematurely stopping the relaxation (future work)",
+              template=RULE, decide=decide, thresholds=SpeedThresholds(), values=values)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._format import fmt, fmt_ci, num
+from ..stats import normal_quantile
 from .base import Claim, Decision, Verdict
 
 
@@ -18,8 +19,9 @@ class StickSlipThresholds:
     level: float = 0.05
 
 
-def wilson(k, n, z=1.96):
-    """The Wilson score interval of ``k`` successes in ``n`` (95 % by default)."""
+def wilson(k, n, level=0.95):
+    """The Wilson score interval of ``k`` successes in ``n`` at ``level``."""
+    z = normal_quantile(level)
     if not n:
         return np.nan, np.nan
     p = min(max(k / n, 0.0), 1.0)
@@ -38,34 +40,33 @@ if >= {t.min_slips} slips and p >= {t.level:g}; inconclusive otherwise
 """
 
 
-class StickSlipClaim(Claim):
-    """Tested on whether slips coincide with wake-void collapses more than chance."""
+def values(cfg):
+    return {"quantile_pct": 100 * cfg.slip_quantile}
 
-    key = "stickslip"
-    statement = "stick-slip in the wake"
-    paper = "jams in the wake, slips when they resolve (Fig. 5)"
-    section, template, Thresholds = "stickslip", RULE, StickSlipThresholds
 
-    def values(self, cfg):
-        return {"quantile_pct": 100 * cfg.slip_quantile}
+def decide(t, st, res, cfg):
+    n, p = st["n_events_tested"], num(st["p_value"])
+    if n < t.min_slips:
+        verdict = Verdict.INCONCLUSIVE
+    else:
+        verdict = Verdict.SUPPORTED if p < t.level else Verdict.NOT_SUPPORTED
+    frac, base = num(st["fraction_coincide"]), num(st["base_rate_void_collapse"])
+    meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends); "
+            f"{st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a wake-void "
+            f"collapse vs base rate {fmt(100 * base, 1)} %, p = {fmt(p, 2)}")
+    rel = st.get("relative_size")
+    if rel:
+        meas += (f"; drop / local mean: median {fmt(num(rel['median']))}, "
+                 f"max {fmt(num(rel['max']))}")
+    lo, hi = wilson(st["coincide_void_collapse"], n, cfg.level)
+    numbers = {"n_events": st["n_events"], "n_events_tested": n,
+               "coincide": st["coincide_void_collapse"], "fraction": frac,
+               "fraction_ci": [lo, hi], "base_rate": base, "p_value": p,
+               "quantile": st["quantile"]}
+    return Decision(verdict, meas, f"fraction {fmt_ci([lo, hi])} (95 % Wilson)", numbers)
 
-    def decide(self, st, res, cfg):
-        n, p = st["n_events_tested"], num(st["p_value"])
-        if n < self.thresholds.min_slips:
-            verdict = Verdict.INCONCLUSIVE
-        else:
-            verdict = Verdict.SUPPORTED if p < self.thresholds.level else Verdict.NOT_SUPPORTED
-        frac, base = num(st["fraction_coincide"]), num(st["base_rate_void_collapse"])
-        meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends); "
-                f"{st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a wake-void "
-                f"collapse vs base rate {fmt(100 * base, 1)} %, p = {fmt(p, 2)}")
-        rel = st.get("relative_size")
-        if rel:
-            meas += (f"; drop / local mean: median {fmt(num(rel['median']))}, "
-                     f"max {fmt(num(rel['max']))}")
-        lo, hi = wilson(st["coincide_void_collapse"], n)
-        numbers = {"n_events": st["n_events"], "n_events_tested": n,
-                   "coincide": st["coincide_void_collapse"], "fraction": frac,
-                   "fraction_ci": [lo, hi], "base_rate": base, "p_value": p,
-                   "quantile": st["quantile"]}
-        return Decision(verdict, meas, f"fraction {fmt_ci([lo, hi])} (95 % Wilson)", numbers)
+
+#: Tested on whether slips coincide with wake-void collapses more than chance.
+STICKSLIP = Claim("stickslip", statement="stick-slip in the wake",
+                  paper="jams in the wake, slips when they resolve (Fig. 5)", template=RULE,
+                  decide=decide, thresholds=StickSlipThresholds(), values=values)

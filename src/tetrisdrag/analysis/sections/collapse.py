@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..collapse import Collapse, EffectiveSizeCollapse, collapse_quality
+from ..study import Figure, Study
 from ..windows import trim_curve
 
 
@@ -74,3 +75,9 @@ def collapse(ctx) -> dict | None:
     if hf is not None:
         out["history_free"] = hf
     return out
+
+
+COLLAPSE = Study(
+    "collapse", "collapse", collapse,
+    figures=(Figure("fig3_collapse_effective", "collapse in the effective size D + d0",
+                    "tetrisdrag.plot.paper:effective_collapse_figure", "inputs"),))

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import claims
 from ..exponents import LocalExponent, fit_two_term, windowed_power_law
+from ..study import Figure, Study
 from ..windows import in_windows
-from .context import fit_window
+from .curves import fit_window
 
 
 def windowed_fits(runs, trusted, D, cfg) -> list:
@@ -20,7 +22,8 @@ def windowed_fits(runs, trusted, D, cfg) -> list:
         if hi <= lo or np.log(hi / lo) < cfg.window_min_fraction * np.log(hi_D / lo_D):
             continue
         try:
-            fit = windowed_power_law(zs, Fs, (lo, hi), n_boot=cfg.n_boot, seed=cfg.seed)
+            fit = windowed_power_law(zs, Fs, (lo, hi), n_boot=cfg.n_boot, ci=cfg.level,
+                                     seed=cfg.seed)
         except ValueError:
             continue
         if fit.n_points < 4:
@@ -45,7 +48,7 @@ def _local_at(x, le, D, q, inside):
 def _local(ctx) -> dict:
     cfg, trusted = ctx.cfg, ctx.trusted
     le = LocalExponent(bin_width=cfg.lambda_bin_width, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
-                       n_boot=cfg.n_boot, seed=cfg.seed)
+                       n_boot=cfg.n_boot, ci=cfg.band_level, seed=cfg.seed)
     le.compute([r for g in ctx.groups.values() if len(g) >= 2 for r in g])
     out = {}
     for D, x in le.x.items():
@@ -65,7 +68,7 @@ def _asymptotic(ctx):
     is ``[z_max / 2, z_max]``, and the factor of 2 below it is fitted too, to
     see whether the exponent still changes.
     """
-    trusted, n_boot, seed = ctx.trusted, ctx.cfg.n_boot, ctx.cfg.seed
+    trusted = ctx.trusted
     cands = [(ctx.checked[D], trusted[D][1] / D, D, g, trusted[D], None)
              for D, g in ctx.groups.items()
              if trusted[D] is not None and len(g) >= 2 and trusted[D][1] > 2 * trusted[D][0]]
@@ -74,8 +77,8 @@ def _asymptotic(ctx):
     if not cands:
         return None
     chk, _, D, runs, (lo, hi), h0 = max(cands, key=lambda c: c[:3])
-    top = fit_window(runs, (max(lo, hi / 2), hi), n_boot, seed)
-    below = fit_window(runs, (max(lo, hi / 4), hi / 2), n_boot, seed) \
+    top = fit_window(runs, (max(lo, hi / 2), hi), ctx.cfg)
+    below = fit_window(runs, (max(lo, hi / 4), hi / 2), ctx.cfg) \
         if hi / 2 > 1.5 * lo else None
     if top is None:
         return None
@@ -101,20 +104,28 @@ def _two_term(ctx):
                               for q in cfg.table_depths_D}}
 
 
+def whole_window(ctx) -> dict:
+    """``{str(D): fit}``: the power law over each size's whole trusted window."""
+    cfg, out = ctx.cfg, {}
+    for D, g in ctx.groups.items():
+        w = ctx.trusted[D]
+        if len(g) < 2 or w is None:
+            continue
+        whole = fit_window(g, w, cfg)
+        if whole is not None:
+            out[str(D)] = dict(whole, window_z_D=[w[0] / D, w[1] / D],
+                               history_checked=ctx.checked[D])
+    return out
+
+
 def lambda_(ctx) -> dict:
     """Every estimate of the withdrawal exponent lambda."""
     cfg, trusted, checked = ctx.cfg, ctx.trusted, ctx.checked
-    lam = {"local": _local(ctx), "windowed": [], "whole_window": {}}
+    lam = {"local": _local(ctx), "windowed": [], "whole_window": whole_window(ctx)}
     for D, g in ctx.groups.items():
-        if len(g) < 2 or trusted[D] is None:
-            continue
-        lam["windowed"] += [dict(w, history_checked=checked[D])
-                            for w in windowed_fits(g, trusted[D], D, cfg)]
-        whole = fit_window(g, trusted[D], cfg.n_boot, cfg.seed)
-        if whole is not None:
-            lam["whole_window"][str(D)] = dict(whole, window_z_D=[trusted[D][0] / D,
-                                                                  trusted[D][1] / D],
-                                               history_checked=checked[D])
+        if len(g) >= 2 and trusted[D] is not None:
+            lam["windowed"] += [dict(w, history_checked=checked[D])
+                                for w in windowed_fits(g, trusted[D], D, cfg)]
     lam["asymptotic"] = _asymptotic(ctx)
     # Sizes whose two tallest fill heights agree at no depth: <F>(z) depends on the
     # start everywhere; the tallest runs' exponents show how much.
@@ -128,3 +139,14 @@ def lambda_(ctx) -> dict:
                          f"kept, which cuts the start at the floor; elsewhere z > h_s - "
                          f"{2 + cfg.floor_D:g} D is cut")
     return lam
+
+
+LAMBDA = Study(
+    "lambda_", "exponents", lambda_, claims=(claims.LAMBDA,),
+    figures=(Figure("lambda_eff", "local exponent dln<F>/dln z vs z/D, bootstrap bands",
+                    "tetrisdrag.plot.paper:lambda_eff_figure", "inputs"),))
+
+#: The experiment's exponent beside the model's over each size's whole window.
+EXPERIMENT = Study("experiment", "the experiment's exponent",
+                   lambda ctx: {"whole_window": whole_window(ctx)},
+                   claims=(claims.EXPERIMENT,))

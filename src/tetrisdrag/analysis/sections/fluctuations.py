@@ -9,12 +9,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..fluctuations import ResidualAutocorrelation
+from ..study import Figure, Study
 from ..windows import in_windows
 
 
-def _acf(runs, lags, bin_width):
-    return ResidualAutocorrelation(max_lag=lags, bin_width=bin_width, z_min_D=0.0,
-                                   floor_D=None).compute(runs)
+def _acf(runs, lags, cfg):
+    return ResidualAutocorrelation(max_lag=lags, bin_width=cfg.bin_width, z_min_D=0.0,
+                                   floor_D=None, level=cfg.level).compute(runs)
 
 
 def fluctuations(ctx) -> dict | None:
@@ -29,7 +30,7 @@ def fluctuations(ctx) -> dict | None:
     if lags < cfg.max_lag:
         ctx.notes.append(f"fluctuations: runs too short in the window for {cfg.max_lag} lags; "
                          f"using {lags}")
-    ra = _acf(win, lags, cfg.bin_width)
+    ra = _acf(win, lags, cfg)
     unc, p = ra.verdict()
     out = {"lags": ra.lags, "acf": ra.acf, "band": ra.band, "n_pairs": ra.n_pairs,
            "uncorrelated": unc, "p_value": p,
@@ -39,7 +40,15 @@ def fluctuations(ctx) -> dict | None:
         sub = [r for r in win if r.D == D]
         if len(sub) >= 2:
             # Each lag's sum is over its own pairs: lag 1 does not depend on the lags computed.
-            rd = _acf(sub, lags, cfg.bin_width)
+            rd = _acf(sub, lags, cfg)
             out["per_size"][str(D)] = {"acf": rd.acf, "band": rd.band, "n_pairs": rd.n_pairs}
             out["per_size_lag1"][str(D)] = [rd.acf[0], rd.band[0]]
     return out
+
+
+FLUCTUATIONS = Study(
+    "fluctuations", "fluctuations", fluctuations,
+    figures=(Figure("fig4_fluctuations", "Fig. 4 analogue: dF/F between consecutive steps of "
+                    "one run", "tetrisdrag.plot.paper:fluctuations_figure", "inputs"),
+             Figure("residual_acf", "autocorrelation of the force residuals, 95 % white-noise "
+                    "band", "tetrisdrag.plot.paper:residual_acf_figure", "inputs")))

@@ -7,13 +7,14 @@ import numpy as np
 from ..exponents import windowed_power_law
 from ..force import BinnedRuns, MeanForce
 from ..selection import attr
-from .context import curve_dict, value_at
+from ..stats import value_at
+from ..study import Figure, Study
+from .curves import curve_dict
 
 
 def force(ctx) -> dict:
-    """``<F>(z)`` per size, and ``F/D^2`` at the table's depths; sets ``ctx.curves``."""
+    """``<F>(z)`` per size, and ``F/D^2`` at the table's depths."""
     cfg = ctx.cfg
-    ctx.curves = MeanForce(cfg.bin_width).compute(ctx.primary).curves
     out = {"bin_width": cfg.bin_width, "curves": {}, "F_over_D2": {}}
     for D, c in ctx.curves.items():
         out["curves"][str(D)] = curve_dict(c)
@@ -36,9 +37,9 @@ def _immersion_fit(runs_D, window, cfg):
     di = [r.z + r.extras["surface_y"] - r.h_s for r in runs_D]
     F = [r.F for r in runs_D]
     try:
-        fi = windowed_power_law(di, F, window, n_boot=cfg.n_boot, seed=cfg.seed)
+        fi = windowed_power_law(di, F, window, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed)
         fz = windowed_power_law([r.z for r in runs_D], F, window, n_boot=cfg.n_boot,
-                                seed=cfg.seed)
+                                ci=cfg.level, seed=cfg.seed)
     except ValueError:
         return None
     return {"window": list(window), "lambda_immersion": fi.lambda_, "ci_immersion": list(fi.ci),
@@ -114,3 +115,23 @@ def heave(ctx) -> dict | None:
            for D, dss in sorted(groups.items())}
     out["definition"] = HEAVE_DEFINITION
     return out
+
+
+def force_design(W, H0, sizes, seeds):
+    """The primary sweep: every size at one fill height, seeds ``0 .. seeds - 1``."""
+    return [("force", {"W": W, "H0": H0}, {"D": list(sizes)}, f"0:{seeds}", {})]
+
+
+FORCE = Study(
+    "force", "mean force", force, design=force_design,
+    figures=(Figure("fig2_snapshots", "Fig. 2 analogue: the lifted cluster, the relaxation, "
+                    "the next lift", "tetrisdrag.plot.paper:snapshot_figure", "inputs"),
+             Figure("fig3_force_collapse", "Fig. 3 analogue: <F>(z) per size and F/D^2 vs z/D",
+                    "tetrisdrag.plot.paper:force_collapse_figure", "inputs")))
+
+IMMERSION = Study(
+    "immersion", "immersion depth", immersion,
+    figures=(Figure("depth_heave", "force vs the depth below the current surface, and the "
+                    "surface heave", "tetrisdrag.plot.history:depth_figure", "inputs"),))
+
+HEAVE = Study("heave", "heave", heave)

@@ -1,42 +1,94 @@
-"""The history section: ``<F>(z)`` from each fill height, and the trusted windows it sets."""
+"""The depth windows, a stage of their own: ``<F>(z)`` from each fill height, and the
+windows the comparison sets, computed once before any study.
+
+:func:`depth_windows` returns an immutable :class:`DepthWindows`; every study
+reads it from the :class:`~.context.Context` and none changes it, so the
+order of the studies does not matter.
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
 
 from ..force import MeanForce
 from ..runs import Run
 from ..selection import attr
-from ..windows import agreement_window, deep_windows
-from .context import curve_dict, fit_window, value_at
+from ..stats import value_at
+from ..study import Figure, Study
+from ..windows import agreement_window, deep_windows, default_window
+from .curves import curve_dict, fit_window
 
 
-def _other_fill_heights(ctx) -> dict:
+@dataclass(frozen=True)
+class DepthWindows:
+    """Each size's depth window and how it was found.
+
+    Attributes
+    ----------
+    default : mapping
+        ``{D: (z_lo, z_hi)}``: the window without a history check.
+    trusted : mapping
+        ``{D: (z_lo, z_hi) or None}``: the fit window (the default where no
+        taller fill height checks it; None where the curves agree nowhere).
+    checked : mapping
+        ``{D: bool}``: whether the window was checked for history.
+    compared : mapping
+        The deep windows of the two tallest fill heights
+        (:func:`~tetrisdrag.analysis.windows.deep_windows`).
+    history : dict or None
+        The history section: per size with a second fill height, both curves,
+        their comparison, its window.
+    """
+
+    default: MappingProxyType
+    trusted: MappingProxyType
+    checked: MappingProxyType
+    compared: MappingProxyType
+    history: dict | None
+
+    @property
+    def deep(self) -> dict:
+        """The deep windows that exist."""
+        return {D: e for D, e in self.compared.items() if e["window"] is not None}
+
+    def summary(self) -> dict:
+        """The ensemble's record of each size's window and the deep windows."""
+        return {"deep_window": {str(D): {"H0": e["H0"], "z": list(e["window"])}
+                                for D, e in self.deep.items()},
+                "window": {str(D): {"z": None if t is None else list(t),
+                                    "history_checked": self.checked[D],
+                                    "default_z": list(self.default[D])}
+                           for D, t in self.trusted.items()}}
+
+
+def _other_fill_heights(selection) -> dict:
     """``{D: {H0: [Dataset]}}`` of the fill heights other than the primary."""
     out = {}
-    for h, dss in ctx.selection.by_h0.items():
-        if h == ctx.selection.primary_H0:
+    for h, dss in selection.by_h0.items():
+        if h == selection.primary_H0:
             continue
         for ds in dss:
             out.setdefault(int(attr(ds, "D")), {}).setdefault(h, []).append(ds)
     return out
 
 
-def _compare(ctx, D, h, base, runs_h, ch):
+def _compare(cfg, h0, D, h, base, runs_D, runs_h, ch, z_hi):
     """One fill height's curve against the primary's: z-scores, window, fits, points."""
-    cfg, h0 = ctx.cfg, ctx.selection.primary_H0
-    cmp, window = agreement_window(base, ch, D, ctx.default[D][1], cfg)
+    cmp, window = agreement_window(base, ch, D, z_hi, cfg)
     if window is not None:
-        cmp["fits"] = {str(h0): fit_window(ctx.groups[D], window, cfg.n_boot, cfg.seed),
-                       str(h): fit_window(runs_h, window, cfg.n_boot, cfg.seed)}
+        cmp["fits"] = {str(h0): fit_window(runs_D, window, cfg),
+                       str(h): fit_window(runs_h, window, cfg)}
     cmp["points"] = {str(zq): {str(h0): list(value_at(zq, base.z, base.mean, base.se**2)),
                                str(h): list(value_at(zq, ch.z, ch.mean, ch.se**2))}
                      for zq in cfg.history_points}
     return cmp, window
 
 
-def _size_entry(ctx, D, per_h, runs_of):
-    h0 = ctx.selection.primary_H0
-    bw = max(ctx.cfg.history_bin_width, ctx.cfg.bin_width)
-    base = MeanForce(bw).compute(ctx.groups[D]).curves[D]
+def _size_entry(cfg, h0, D, runs_D, z_hi, per_h, runs_of):
+    """The history entry of size D and the windows its taller neighbour sets (or None)."""
+    bw = max(cfg.history_bin_width, cfg.bin_width)
+    base = MeanForce(bw).compute(runs_D).curves[D]
     entry = {"H0": [h0] + sorted(per_h), "bin_width": bw,
              "curves": {str(h0): curve_dict(base)}, "comparisons": {}}
     # Each fill height is checked against the next taller one: the primary's
@@ -52,51 +104,67 @@ def _size_entry(ctx, D, per_h, runs_of):
         ch = MeanForce(bw).compute(runs_h).curves[D]
         runs_of.setdefault(D, {})[h] = (runs_h, ch)
         entry["curves"][str(h)] = curve_dict(ch)
-        if len(runs_h) < 2 or len(ctx.groups[D]) < 2:
+        if len(runs_h) < 2 or len(runs_D) < 2:
             continue
-        cmp, window = _compare(ctx, D, h, base, runs_h, ch)
+        cmp, window = _compare(cfg, h0, D, h, base, runs_D, runs_h, ch, z_hi)
         if h == neighbour:
             windows.append(window)
         entry["comparisons"][str(h)] = cmp
-    if windows:
-        ctx.checked[D] = True
-        ok = windows and all(w is not None for w in windows)
-        lo = max(w[0] for w in windows) if ok else None
-        hi = min(w[1] for w in windows) if ok else None
-        ctx.trusted[D] = (lo, hi) if ok and hi > lo else None
-    return entry
+    return entry, windows
+
+
+def _checked_window(windows):
+    """The window every comparison allows, or None where one agrees nowhere."""
+    if not all(w is not None for w in windows):
+        return None
+    lo, hi = max(w[0] for w in windows), min(w[1] for w in windows)
+    return (lo, hi) if hi > lo else None
+
+
+def depth_windows(selection, groups: dict, cfg, notes: list) -> DepthWindows:
+    """The windows of the primary sizes ``groups`` (``{D: [Run]}``), from the
+    other fill heights of ``selection``; what cannot be checked is added to ``notes``."""
+    default = {D: default_window(g, D, cfg.z_min_D, cfg.floor_D) for D, g in groups.items()}
+    trusted, checked = dict(default), {D: False for D in groups}
+    history, runs_of, h0 = {}, {}, selection.primary_H0
+    for D, per_h in sorted(_other_fill_heights(selection).items()):
+        if D not in groups:
+            continue
+        entry, windows = _size_entry(cfg, h0, D, groups[D], default[D][1], per_h, runs_of)
+        history[str(D)] = entry
+        if windows:
+            checked[D], trusted[D] = True, _checked_window(windows)
+    compared = deep_windows(runs_of, h0, cfg, notes)
+    for D, e in compared.items():
+        history[str(D)]["deep"] = {k: v for k, v in e.items() if k != "runs"}
+    if not history:
+        notes.append("no size has runs from two fill heights: the start at the floor is cut "
+                     f"only {cfg.floor_D:g} D above the floor (not checked for history)")
+    for D in groups:
+        if checked[D] and trusted[D] is None:
+            notes.append(f"D={D}: the curves from different fill heights agree nowhere (no "
+                         f"{cfg.history_min_bins} consecutive bins); no history-free window")
+    return DepthWindows(MappingProxyType(default), MappingProxyType(trusted),
+                        MappingProxyType(checked), MappingProxyType(compared), history or None)
 
 
 def history(ctx) -> dict | None:
-    """Per size with a second fill height: both curves, their comparison, its window.
+    """The history section, as the windows stage found it."""
+    return ctx.windows.history
 
-    Sets ``ctx.trusted``, ``ctx.checked`` and ``ctx.compared`` (the deep
-    windows of the two tallest fill heights).
-    """
-    out, runs_of = {}, {}
-    for D, per_h in sorted(_other_fill_heights(ctx).items()):
-        if D in ctx.groups:
-            out[str(D)] = _size_entry(ctx, D, per_h, runs_of)
-    ctx.compared = deep_windows(runs_of, ctx.selection.primary_H0, ctx.cfg, ctx.notes)
-    for D, e in ctx.compared.items():
-        out[str(D)]["deep"] = {k: v for k, v in e.items() if k != "runs"}
-    if not out:
-        ctx.notes.append("no size has runs from two fill heights: the start at the floor is "
-                         f"cut only {ctx.cfg.floor_D:g} D above the floor (not checked for "
-                         f"history)")
-        return None
-    for D in ctx.sizes:
-        if ctx.checked[D] and ctx.trusted[D] is None:
-            ctx.notes.append(f"D={D}: the curves from different fill heights agree nowhere "
-                             f"(no {ctx.cfg.history_min_bins} consecutive bins); no "
-                             f"history-free window")
+
+def history_design(W, H0, sizes, seeds, deep_H0=None, deep_sizes=(), deep_seeds=0):
+    """The ``history`` sweep (a second fill height) and, where sized, the ``deep`` one: a
+    third, taller fill height (interface recorded), checked against the second; where the
+    two agree the force is history-free much deeper, at large ``z / D``."""
+    out = [("history", {"W": W, "H0": H0}, {"D": list(sizes)}, f"0:{seeds}", {})]
+    if deep_H0 and deep_sizes and deep_seeds:
+        out.append(("deep", {"W": W, "H0": deep_H0}, {"D": list(deep_sizes)},
+                    f"0:{deep_seeds}", {"interface": True}))
     return out
 
 
-def windows_summary(ctx) -> dict:
-    """The ensemble's record of each size's window and the deep windows."""
-    return {"deep_window": {str(D): {"H0": e["H0"], "z": list(e["window"])}
-                            for D, e in ctx.deep.items()},
-            "window": {str(D): {"z": None if ctx.trusted[D] is None else list(ctx.trusted[D]),
-                                "history_checked": ctx.checked[D],
-                                "default_z": list(ctx.default[D])} for D in ctx.sizes}}
+HISTORY = Study(
+    "history", "history", history, design=history_design,
+    figures=(Figure("history", "<F>(z) from two fill heights and their difference in standard "
+                    "errors", "tetrisdrag.plot.history:history_figure", "inputs"),))

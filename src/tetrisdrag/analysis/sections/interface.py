@@ -6,8 +6,11 @@ import warnings
 
 import numpy as np
 
+from .. import claims
 from ..interface import InterfaceProfile, lambda_alpha_consistency
-from .context import fit_window
+from ..stats import normal_quantile, percentile_interval, resample_runs
+from ..study import Figure, Study
+from .curves import fit_window
 
 
 def _quiet_alphas(runs, depths, tolerance, **fit_kw):
@@ -23,10 +26,12 @@ def _quiet_alphas(runs, depths, tolerance, **fit_kw):
 
 def _consistency(f, se, g, window, cfg):
     """lambda in a window around the fit's depth against lambda = 1 + 1/alpha."""
-    lw = fit_window(g, window, cfg.n_boot, cfg.seed) if window[1] > window[0] else None
+    lw = fit_window(g, window, cfg) if window[1] > window[0] else None
     if lw is None or not np.isfinite(f.alpha) or not np.isfinite(se):
         return None
-    c = lambda_alpha_consistency(lw["lambda"], (lw["ci"][1] - lw["ci"][0]) / 3.92, f.alpha, se)
+    half = normal_quantile(cfg.level)
+    c = lambda_alpha_consistency(lw["lambda"], (lw["ci"][1] - lw["ci"][0]) / (2 * half), f.alpha,
+                                 se)
     return {"lambda": lw["lambda"], "lambda_ci": lw["ci"], "lambda_window_z": lw["window_z"],
             "lambda_pred": c.lambda_pred, "lambda_pred_se": c.lambda_pred_se,
             "zscore": c.zscore, "consistent": c.consistent}
@@ -34,7 +39,7 @@ def _consistency(f, se, g, window, cfg):
 
 def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
     col = col[np.isfinite(col)]
-    ci = list(np.percentile(col, [2.5, 97.5])) if len(col) >= 10 else [np.nan, np.nan]
+    ci = list(percentile_interval(col, cfg.level)) if len(col) >= 10 else [np.nan, np.nan]
     se = float(np.std(col, ddof=1)) if len(col) >= 10 else np.nan
     ncol = int(f.r_range[1] - f.r_range[0] + 1) if np.isfinite(f.r_range[0]) else 0
     e = {"depth": f.depth, "depth_D": f.depth / D, "alpha": f.alpha,
@@ -60,10 +65,9 @@ def _size(runs, g, D, trusted, cfg, rng):
     # Sensitivity to the first fitted column (the object's corner bends the profile).
     alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min,
                         min_fraction=cfg.interface_min_fraction)
-    boot = np.array([_quiet_alphas([runs[i] for i in rng.integers(len(runs), size=len(runs))],
-                                   depths, cfg.interface_tolerance,
+    boot = np.array([_quiet_alphas([runs[i] for i in rows], depths, cfg.interface_tolerance,
                                    min_fraction=cfg.interface_min_fraction)
-                     for _ in range(cfg.n_boot)], float)
+                     for rows in resample_runs(len(runs), cfg.n_boot, rng)], float)
     entries = [_fit_entry(f, D, boot[:, j], alt[j], len(runs), g, trusted, cfg)
                for j, f in enumerate(fits)]
     # The mean profile itself, for plots and the report.
@@ -107,3 +111,17 @@ def interface(ctx) -> dict | None:
     # After the primary profiles, which win for a size with both.
     out.update({D: e for D, e in deep.items() if D not in out})
     return out or None
+
+
+def extras_design(W, H0, sizes, seeds, seed0=10_000, tracers=(128, 24)):
+    """The ``extras`` sweep: more seeds at the primary fill height, with the interface,
+    tracers, surface and wake recorded (seeds from ``seed0``: distinct from the primary
+    sweep's, so they add runs); the tracers, heave and stick-slip read them too."""
+    return [("extras", {"W": W, "H0": H0}, {"D": list(sizes)}, f"{seed0}:{seed0 + seeds}",
+             {"interface": True, "tracers": tuple(tracers), "surface": True, "wake": True})]
+
+
+INTERFACE = Study(
+    "interface", "interface", interface, claims=(claims.ALPHA,), design=extras_design,
+    figures=(Figure("interface", "interface z_I(r) with poweroid fits",
+                    "tetrisdrag.plot.paper:interface_figure", "inputs"),))

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats
 
+from .. import claims
 from ..stickslip import WakeSlips
+from ..study import Figure, Study
 
 ALIGNMENT = ("slip k (drop F_k -> F_{k+1}) coincides with a void collapse when the "
              "wake void shrinks in step k or k+1 (wake_void[k] < wake_void[k-1] or "
@@ -64,3 +66,9 @@ def stickslip(ctx) -> dict | None:
             out["relative_size_hist"] = {"edges": edges, "density": dens}
         out["events_z_D"] = ev.z / np.array([ws.inside[i].D for i in ev.run])
     return out
+
+
+STICKSLIP = Study(
+    "stickslip", "stick-slip", stickslip, claims=(claims.STICKSLIP,),
+    figures=(Figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around the "
+                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs"),))

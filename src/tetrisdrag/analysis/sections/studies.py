@@ -3,8 +3,9 @@
 Each function takes the results files (every finished run of the input,
 of any family: it finds its own ensemble with :mod:`..designs`) or, for
 the fluctuations, the primary sweep's runs, and returns a dict of plain
-values, or ``None`` when the data hold no such ensemble; :func:`studies`
-runs them all on an analysis's context. The settings are those of the analysis's
+values, or ``None`` when the data hold no such ensemble. Each is declared
+as a :class:`~tetrisdrag.analysis.study.Study` with its claim, figures and
+the sweeps of its design. The settings are those of the analysis's
 :class:`~tetrisdrag.analysis.config.AnalysisConfig`.
 """
 
@@ -12,17 +13,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..config import AnalysisConfig
-from ..designs import (cap_series, drive_series, other_widths, shape_series, similar_design,
-                       start_series)
+from .. import claims
 from ..cluster import ClusterShape
+from ..config import AnalysisConfig
+from ..designs import (angle_sweeps, cap_series, drive_series, other_widths, scale_sweeps,
+                       shape_series, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
+                       start_series, start_sweeps)
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
-from ..runs import Run, as_runs, by_size
+from ..runs import Run, as_runs, by_size, floor_edge
 from ..similarity import SizeSpread, start_depths_D
 from ..speed import CapResponse
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
+from ..study import Figure, Study
 
 
 def _acf_dict(a: RelativeChangeACF) -> dict:
@@ -45,7 +49,7 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
     if plain and len(plain) < len(runs):
         runs, pool = plain, "runs without extras"
     kw = dict(max_lag=cfg.dff_max_lag, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
-              n_boot=cfg.n_boot, seed=cfg.seed)
+              n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed)
     try:
         pooled = RelativeChangeACF(**kw).compute(runs)
     except ValueError:
@@ -60,7 +64,7 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
         except ValueError:
             continue
     fd = ForceDecomposition(cfg.slow_lags, cfg.noise_lags, cfg.noise_smooth, cfg.z_min_D,
-                            cfg.floor_D).compute([r for g in ensembles.values() for r in g])
+                            cfg.floor_D, cfg.level).compute([r for g in ensembles.values() for r in g])
     for D, s in fd.sizes.items():
         out["decomposition"][str(D)] = {
             "residual_acf": s.residual_acf, "slow_fraction": s.slow_fraction,
@@ -78,7 +82,7 @@ def _spread_dict(sp: SizeSpread) -> dict:
 
 def _size_spread(runs, cfg, z_D):
     """Plain and effective-size spreads of ``runs`` at the depths inside every size's window."""
-    top = min(r.h_s / r.D for r in runs) - 2 - cfg.floor_D
+    top = min(floor_edge(r.h_s, r.D, cfg.floor_D, r.shape) / r.D for r in runs)
     q = tuple(x for x in z_D if x <= top)
     if not q:
         return None
@@ -143,8 +147,9 @@ def _fields(obj, names) -> dict:
 
 def _grouped(cfg: AnalysisConfig) -> dict:
     """The settings every per-group study shares: depths, bootstrap, depth window, bins."""
-    return dict(at_D=cfg.study_at_D, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                floor_D=cfg.floor_D, bin_width=cfg.bin_width)
+    return dict(at_D=cfg.study_at_D, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed,
+                z_min_D=cfg.z_min_D, floor_D=cfg.floor_D, bin_width=cfg.bin_width,
+                interval=cfg.interval)
 
 
 def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
@@ -229,29 +234,62 @@ def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
     return out
 
-#: ``(results field, progress label, function of (ctx))``, in the order they run.
-STUDIES = (
-    ("step_changes", "dF/F and the force decomposition",
-     lambda ctx: step_changes(ctx.primary, ctx.cfg)),
-    ("similar", "collapse at H0 = c D", lambda ctx: similar_collapse(_all(ctx), ctx.cfg)),
-    ("history_study", "start depth", lambda ctx: history_study(_all(ctx), ctx.cfg)),
-    ("speed", "relaxation cap", lambda ctx: speed_study(_all(ctx), ctx.cfg)),
-    ("angle", "drive angle", lambda ctx: angle_study(_all(ctx), ctx.cfg)),
-    ("shape", "object shape", lambda ctx: shape_study(_all(ctx), ctx.cfg)),
-)
-
-
 def _all(ctx):
+    """Every finished run, of any family: each study finds its own ensemble in it."""
     return ctx.selection.finished
 
 
-def studies(ctx, say=lambda s: None) -> dict:
-    """``{results field: section}`` of every study (``None`` where its ensemble is missing)."""
-    out = {}
-    for name, label, fn in STUDIES:
-        say(label)
-        out[name] = fn(ctx)
-        if out[name] is None:
-            ctx.notes.append(f"{label}: no such ensemble among the runs; the {name} section is "
-                             f"empty")
-    return out
+def _on_all(fn):
+    return lambda ctx: fn(_all(ctx), ctx.cfg)
+
+
+def _figure(stem, caption, draw):
+    return Figure(stem, caption, f"tetrisdrag.plot.studies:{draw}")
+
+
+STEP_CHANGES = Study(
+    "step_changes", "dF/F and the force decomposition",
+    lambda ctx: step_changes(ctx.primary, ctx.cfg), claims=(claims.FLUCTUATIONS,),
+    empty_note=True,
+    figures=(_figure("study_step_changes", "autocorrelation of dF/F (the paper's Fig. 4 "
+                     "quantity) with the white-noise-on-a-trend reference; the residual's slow "
+                     "part and the step noise per size", "step_changes_plot"),))
+
+SIMILAR = Study(
+    "similar", "collapse at H0 = c D", _on_all(similar_collapse), claims=(claims.COLLAPSE,),
+    design=lambda W, designs: similar_sweeps(W, designs), empty_note=True,
+    figures=(_figure("study_similar_collapse", "F/D^2 at fixed z/D across sizes started at "
+                     "H0 = c D, and its relative spread (also in D + d0)",
+                     "similar_collapse_plot"),))
+
+HISTORY_STUDY = Study(
+    "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
+    design=start_sweeps, empty_note=True,
+    figures=(_figure("study_history", "<F> at fixed depth against the start depth z0/D; "
+                     "mismatch of consecutive starts' curves in z, distance travelled and "
+                     "immersion depth", "history_study_plot"),))
+
+SPEED = Study(
+    "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
+    design=speed_sweeps, empty_note=True,
+    figures=(_figure("study_speed", "force, exponent, wake void and heave against the "
+                     "relaxation cap max_sweeps", "speed_plot"),))
+
+ANGLE = Study(
+    "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
+    design=angle_sweeps, empty_note=True,
+    figures=(_figure("study_angle", "force per row risen and exponent against the drive's "
+                     "angle", "angle_plot"),
+             _figure("study_angle_detail", "force per row risen against depth, and the lifted "
+                     "cluster's shape per drive", "angle_detail_plot")))
+
+#: The scale study's designs: sizes to D = 128 at H0 = c D (the collapse's finder reads
+#: them), starts to H0 = 6400 (the start depth's), and the width check.
+SCALE = Study("scale", "the scale study's designs", None,
+              design=lambda W: scale_sweeps())
+
+SHAPE = Study(
+    "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
+    design=shape_sweeps, empty_note=True,
+    figures=(_figure("study_shape", "exponent and prefactor of each shape at one width, "
+                     "beside the experiment's", "shape_plot"),))

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import claims
 from ..runs import by_size
+from ..stats import percentile_interval, resample_runs
+from ..study import Figure, Study
 from ..tracers import DisplacementField, tracks
 
 ZONES = ("axis", "near", "flank", "far")
@@ -71,9 +74,9 @@ def _zones(parts, zones_D):
     return res, (res["near"][0] / far if n_far else np.nan)
 
 
-def _ci(a):
+def _ci(a, level):
     a = a[np.isfinite(a)]
-    return list(np.percentile(a, [2.5, 97.5])) if len(a) >= 10 else [np.nan, np.nan]
+    return list(percentile_interval(a, level)) if len(a) >= 10 else [np.nan, np.nan]
 
 
 def _half_width(edges, prof_abs, near):
@@ -134,9 +137,8 @@ def _size(g, D, cfg, rng):
     zones_D = tracer_zones(wedge)
     res, ratio = _zones(per_run, zones_D)
     boot_ratio, boot_dy = [], []
-    for _ in range(cfg.n_boot):
-        rb, qb = _zones([per_run[i] for i in rng.integers(len(per_run), size=len(per_run))],
-                        zones_D)
+    for rows in resample_runs(len(per_run), cfg.n_boot, rng):
+        rb, qb = _zones([per_run[i] for i in rows], zones_D)
         boot_ratio.append(qb)
         boot_dy.append([rb[k][1] for k in ZONES])
     boot_ratio, boot_dy = np.array(boot_ratio, float), np.array(boot_dy, float)
@@ -145,9 +147,9 @@ def _size(g, D, cfg, rng):
         "n_runs": len(g), "n_tracers": int(len(x)), "profile": prof,
         "zones_D": {k: list(v) for k, v in zones_D.items()},
         "zones": {k: {"mean_abs": v[0], "mean_dy": v[1], "count": v[2]} for k, v in res.items()},
-        "ratio_near_far": ratio, "ratio_ci": _ci(boot_ratio),
+        "ratio_near_far": ratio, "ratio_ci": _ci(boot_ratio, cfg.level),
         "zone_half_width_D": zone, "zone_half_width": zone * D, "wedge_half_width_D": wedge,
-        "mean_dy_ci": {k: _ci(boot_dy[:, j]) for j, k in enumerate(ZONES)},
+        "mean_dy_ci": {k: _ci(boot_dy[:, j], cfg.level) for j, k in enumerate(ZONES)},
         "field": field(g),
     }
 
@@ -161,3 +163,11 @@ def tracers(ctx) -> dict | None:
     out = {str(D): _size(g, D, ctx.cfg, rng) for D, g in by_size(runs).items()}
     out["definition"] = DEFINITION.format(y0_min_D=ctx.cfg.tracer_y0_min_D)
     return out
+
+
+TRACERS = Study(
+    "tracers", "tracers", tracers, claims=(claims.CONVECTIVE,),
+    figures=(Figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the object's "
+                    "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs"),
+             Figure("displacement_field", "mean tracer displacement over initial positions",
+                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs")))

@@ -1,6 +1,5 @@
 """reproduce: sweeps -> analysis -> figures -> report.md, end to end on the tiny preset."""
 
-import dataclasses
 import json
 import re
 import shutil
@@ -11,7 +10,10 @@ import pandas as pd
 import pytest
 
 from tetrisdrag import reproduce as rp
+from tetrisdrag.analysis.registry import figures
 from tetrisdrag.cli.errors import UserError
+from tetrisdrag.cli.figures import add_parser as add_figures_parser
+from tetrisdrag.cli.figures import cmd_figures
 from tetrisdrag.cli.options import Parser as _Parser
 from tetrisdrag.cli.reproduce import add_parser as add_reproduce_parser
 from tetrisdrag.cli.reproduce import cmd_reproduce
@@ -80,8 +82,24 @@ def test_tiny_end_to_end(tiny):
     assert by_key["shape"]["numbers"]["shapes"] == ["diamond", "disk"]
     for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
         assert f"{stem}.png" in links
+    # every figure carries its study's caption
+    captions = {f.stem: f.caption for _, f in figures()}
+    for link in links:
+        assert f"*{captions[Path(link).stem]}* (`{link}`)" in text
     meta = json.loads((out / "reproduce.json").read_text())
     assert meta["sweeps"]["force"]["ran"] == 6 and meta["estimate"]["total_s"] > 0
+
+
+def test_the_figures_command_draws_every_figure_reproduce_draws(tiny, tmp_path):
+    out, _, _ = tiny
+    drawn = {Path(p).stem for p in json.loads((out / "reproduce.json").read_text())["figures"]}
+    assert {"history", "study_speed", "study_shape", "fig5_stick_slip"} <= drawn
+    top = _Parser(prog="tetrisdrag")
+    add_figures_parser(top.add_subparsers(dest="command", required=True, parser_class=_Parser))
+    args = top.parse_args(["figures", str(out / "runs"), "-o", str(tmp_path / "figs"),
+                           "--format", "png", "--analysis", str(out / "analysis.json"), "-q"])
+    assert cmd_figures(args) == 0
+    assert {p.stem for p in (tmp_path / "figs").glob("*.png")} == drawn
 
 
 def test_rerun_resumes_and_survives_broken_figures(tiny, tmp_path, monkeypatch):
@@ -103,8 +121,7 @@ def test_rerun_resumes_and_survives_broken_figures(tiny, tmp_path, monkeypatch):
     text = path.read_text()
     assert "make_figures failed: RuntimeError: figures are being rewritten" in text
     assert "| claim | paper | measured | interval | verdict |" in text
-    # the report's own figures are still drawn
-    assert (copy / "history.png").is_file()
+    assert (copy / "claims.json").is_file()
 
 
 def test_make_figures_stub_gets_the_primary_runs(tiny, tmp_path, monkeypatch):
@@ -124,74 +141,6 @@ def test_make_figures_stub_gets_the_primary_runs(tiny, tmp_path, monkeypatch):
     text = rp.reproduce(copy, "tiny", workers=1, progress=False).read_text()
     assert seen["H0"] == {40}                # the history runs are not plotted as the ensemble
     assert "](fig3_force_collapse.png)" in text
-
-
-def test_estimate_runtime_arithmetic():
-    idx = pd.DataFrame({"D": [2, 2, 4, 4], "wall_time_s": [1.0, 3.0, 4.0, 4.0],
-                        "status": ["done"] * 4})
-    hist = pd.DataFrame({"D": [2], "wall_time_s": [10.0], "status": ["done"]})
-    sweeps = {"force": {"index": idx, "wall_s": 6.0, "ran": 4},
-              "history": {"index": hist, "wall_s": 5.0, "ran": 1}}
-    small = rp.Preset("s", W=64, H0=40, sizes=(2, 4), seeds=2, history_H0=56,
-                      history_sizes=(2,), history_seeds=1, extras_sizes=(), extras_seeds=0)
-    big = rp.Preset("b", W=64, H0=40, sizes=(2, 4), seeds=10, history_H0=56,
-                    history_sizes=(2, 4), history_seeds=5, extras_sizes=(), extras_seeds=0)
-    est = rp.estimate_runtime(sweeps, small, big, workers=2, analysis_s=3.0, n_files=5)
-    # ideal = (12 + 10) / 2 = 11 s, measured 11 s: no overhead
-    assert est["overhead"] == pytest.approx(1.0)
-    rows = {(r["sweep"], r["D"]): r for r in est["rows"]}
-    assert rows[("force", 2)]["s_per_run"] == pytest.approx(2.0)
-    # history at D=4 is scaled from D=2 by the force sweep's ratio 4/2
-    assert rows[("history", 4)]["s_per_run"] == pytest.approx(20.0)
-    total = 10 * 2.0 + 10 * 4.0 + 5 * 10.0 + 5 * 20.0
-    assert est["sweeps_s"] == pytest.approx(total / 2)
-    assert est["analysis_s"] == pytest.approx(3.0 * 30 / 5)
-    # A sweep at a fill height not measured: the time at the nearest size and fill
-    # height measured, times the H0 ratio cubed.
-    deep = dataclasses.replace(big, deep_H0=80, deep_sizes=(4,), deep_seeds=3)
-    est = rp.estimate_runtime(sweeps, small, deep, workers=2, analysis_s=3.0, n_files=5)
-    row = next(r for r in est["rows"] if r["sweep"] == "deep")
-    assert row["s_per_run"] == pytest.approx(4.0 * 8) and "rough" in row["how"]  # 40 -> 80
-    taller = dataclasses.replace(big, history_H0=112)
-    est = rp.estimate_runtime(sweeps, small, taller, workers=2, analysis_s=3.0, n_files=5)
-    rows = {(r["sweep"], r["D"]): r for r in est["rows"]}
-    assert rows[("history", 2)]["s_per_run"] == pytest.approx(10.0 * 8)  # 56 -> 112
-
-
-def test_presets_reach_the_depths_they_promise():
-    full, quick = rp.PRESETS["full"], rp.PRESETS["quick"]
-    for p in (full, quick):
-        D = min(p.sizes)
-        # z/D >= 100 at the smallest size, 2D above the floor (h_s ~ H0)
-        assert p.H0 - 4 * D >= 100 * D
-        assert 4 in p.history_sizes and p.history_H0 > p.H0
-        assert p.W >= p.history_H0 + 4 * max(p.history_sizes)    # no wrap-around warning
-        assert {4, 16} <= set(p.extras_sizes)
-    assert full.W >= full.deep_H0 + 4 * max(full.deep_sizes)
-    assert full.deep_H0 > full.history_H0 and min(full.sizes) in full.deep_sizes
-    assert full.seeds >= 5 * quick.seeds // 2 and set(full.history_sizes) == set(full.sizes)
-
-
-def test_the_presets_hold_every_study():
-    for p in (rp.PRESETS["full"], rp.PRESETS["quick"]):
-        names = [s[0] for s in p.sweeps()]
-        similar = [s for s in p.sweeps() if s[0].startswith("similar-D")]
-        # H0 = c D for one c, three sizes or more, no wrap-around warning
-        assert len({s[1]["H0"] // s[2]["D"][0] for s in similar}) == 1 and len(similar) >= 3
-        assert all(s[1]["W"] >= s[1]["H0"] + 4 * s[2]["D"][0] for s in similar)
-        assert sum(n.startswith("starts-H0-") for n in names) >= 2
-        speed = next(s for s in p.sweeps() if s[0] == "speed")
-        assert speed[2]["max_sweeps"] == list(rp.CAPS) and speed[4] == {"surface": True,
-                                                                         "wake": True}
-        # every cap's runs are counted
-        assert p.n_runs()[("speed", 4)] == len(rp.CAPS) * int(speed[3].split(":")[1])
-        angle = next(s for s in p.sweeps() if s[0] == "angle")
-        assert angle[2]["drive"] == list(rp.DRIVES) and angle[1]["H"] > 2 * angle[1]["H0"]
-        assert angle[4] == {"interface": True}
-        width = next(s for s in p.sweeps() if s[0] == "angle-width")
-        assert width[1] == {**angle[1], "W": angle[1]["W"] // 2}
-        assert set(width[2]["drive"]) <= set(angle[2]["drive"])
-        assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(rp.SHAPES)
 
 
 # -- the command -------------------------------------------------------------------------

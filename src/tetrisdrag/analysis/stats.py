@@ -1,0 +1,142 @@
+"""The statistics of the analysis, in one place: resampling over runs and its intervals.
+
+A run is the unit of independence: every interval comes from resampling
+whole runs with replacement. The resampling is
+:func:`scipy.stats.bootstrap` over run indices, drawn once for every depth
+(a ``(n_boot, n_runs)`` matrix from one generator call), and a statistic
+is evaluated on all resamples at once. Paired resampling (groups that
+share their seeds) draws one index matrix for every group. The interval
+is the percentile interval (NaN samples left out) or scipy's BCa, at the
+level of :class:`~.config.AnalysisConfig` (``level``, ``interval``).
+
+Examples
+--------
+>>> import numpy as np
+>>> from tetrisdrag.analysis.stats import bootstrap, resampled_means
+>>> F = np.array([[1.0, 2.0], [3.0, 4.0], [5.0, np.nan]])    # 3 runs, 2 depths
+>>> lo, hi = bootstrap(lambda idx: resampled_means(F, idx), 3, n_boot=200, seed=0)
+>>> bool(lo[0] < 3.0 < hi[0]), bool(lo[1] <= 3.0 <= hi[1])
+(True, True)
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from scipy import stats as _stats
+
+from .errors import AnalysisError
+
+#: The interval methods :func:`bootstrap` knows.
+METHODS = ("percentile", "BCa")
+
+
+def resample_runs(n_runs: int, n_boot: int, seed) -> np.ndarray:
+    """``(n_boot, n_runs)`` run indices drawn with replacement, in one draw.
+
+    ``seed`` is an int or a :class:`numpy.random.Generator`; the draws are
+    those of ``n_boot`` successive ``integers(n_runs, size=n_runs)`` calls.
+    """
+    rng = np.random.default_rng(seed)
+    return rng.integers(n_runs, size=(n_boot, n_runs))
+
+
+def counts(idx: np.ndarray, n_runs: int) -> np.ndarray:
+    """How often each run is drawn in each resample: ``(n_boot, n_runs)``."""
+    idx = np.atleast_2d(idx)
+    rows = np.repeat(np.arange(idx.shape[0]), idx.shape[1])
+    out = np.zeros((idx.shape[0], n_runs))
+    np.add.at(out, (rows, idx.ravel()), 1.0)
+    return out
+
+
+def resampled_means(values: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Mean over the drawn runs of ``values`` (``(n_runs, m)``, NaN = no value) for each
+    resample in ``idx`` (``(n_boot, n_runs)``): ``(n_boot, m)``, NaN where no drawn run
+    has a value. One matrix product for every resample and column."""
+    values = np.asarray(values, float)
+    have = ~np.isnan(values)
+    c = counts(idx, values.shape[0])
+    n = c @ have
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (c @ np.where(have, values, 0.0)) / np.where(n > 0, n, np.nan)
+
+
+def percentile_interval(samples, level: float, axis: int = 0) -> np.ndarray:
+    """``(2, ...)``: the central ``level`` percentile interval of ``samples`` over ``axis``,
+    NaN samples left out (NaN where every sample is NaN)."""
+    q = 50 * (1 - level)
+    with warnings.catch_warnings():  # depths outside a group's window are NaN in every sample
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.stack([np.nanpercentile(samples, q, axis=axis),
+                         np.nanpercentile(samples, 100 - q, axis=axis)])
+
+
+def bootstrap(statistic, n_runs: int, *, n_boot: int, seed, level: float = 0.95,
+              method: str = "percentile", samples: bool = False):
+    """The interval of ``statistic`` over resamples of ``n_runs`` runs.
+
+    Parameters
+    ----------
+    statistic : callable
+        ``statistic(idx)`` of an index array ``(k, n_runs)`` returns the
+        statistic of each of the ``k`` resamples, ``(k, ...)``.
+    n_runs, n_boot : int
+    seed : int or Generator
+    level : float
+        Confidence level of the interval.
+    method : {"percentile", "BCa"}
+        ``percentile`` leaves NaN samples out; ``BCa`` is scipy's.
+    samples : bool
+        Also return the resampled statistic ``(n_boot, ...)``.
+
+    Returns
+    -------
+    (lo, hi) arrays, and the samples if asked for.
+    """
+    if method not in METHODS:
+        raise AnalysisError(f"interval method must be one of {', '.join(METHODS)}, got "
+                            f"{method!r}")
+
+    def vectorised(idx, axis=-1):
+        out = np.asarray(statistic(np.atleast_2d(idx)), float)
+        return np.moveaxis(out, 0, -1) if np.ndim(idx) > 1 else out[0]
+
+    with warnings.catch_warnings(), np.errstate(invalid="ignore", divide="ignore"):
+        warnings.simplefilter("ignore")          # degenerate or NaN resamples: handled below
+        res = _stats.bootstrap((np.arange(n_runs),), vectorised, n_resamples=n_boot,
+                               vectorized=True, confidence_level=level,
+                               method="percentile" if method == "percentile" else "BCa",
+                               random_state=np.random.default_rng(seed))
+    boot = np.moveaxis(np.asarray(res.bootstrap_distribution), -1, 0)
+    if method == "percentile":
+        lo, hi = percentile_interval(boot, level)
+    else:
+        lo, hi = np.asarray(res.confidence_interval.low), np.asarray(res.confidence_interval.high)
+    return (lo, hi, boot) if samples else (lo, hi)
+
+
+def normal_quantile(level: float) -> float:
+    """The two-sided standard normal quantile of ``level`` (1.96 at 95 %)."""
+    return float(_stats.norm.ppf(0.5 + level / 2))
+
+
+def interpolate(x, xp, yp, vp):
+    """Linear interpolation of values ``yp`` with variances ``vp`` at ``x`` (``xp`` sorted)."""
+    i = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, len(xp) - 2)
+    t = (x - xp[i]) / (xp[i + 1] - xp[i])
+    return (1 - t) * yp[i] + t * yp[i + 1], (1 - t) ** 2 * vp[i] + t**2 * vp[i + 1]
+
+
+def value_at(x, xp, yp, vp=None):
+    """A curve's value (and its standard error) at ``x`` by linear interpolation; NaN
+    outside the curve or with fewer than two finite points."""
+    xp, yp = np.asarray(xp, float), np.asarray(yp, float)
+    ok = np.isfinite(xp) & np.isfinite(yp)
+    xp, yp = xp[ok], yp[ok]
+    if len(xp) < 2 or not (xp[0] <= x <= xp[-1]):
+        return np.nan, np.nan
+    vp = np.zeros(len(xp)) if vp is None else np.nan_to_num(np.asarray(vp, float)[ok], nan=0.0)
+    m, v = interpolate(np.array([x]), xp, yp, vp)
+    return float(m[0]), float(np.sqrt(v[0]))

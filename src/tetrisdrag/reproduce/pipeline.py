@@ -1,0 +1,194 @@
+"""Reproduce the paper's claims: sweep -> analyze -> figures -> ``report.md``.
+
+:func:`reproduce` runs the sweeps of a :class:`~.presets.Preset` (each
+study's design, sized by the preset) under ``OUT/runs/``, one sweep
+directory each, analyses them with
+:func:`tetrisdrag.analysis.report.analyze`, draws every registered figure
+with :func:`tetrisdrag.plot.figures.make_figures` and writes
+``OUT/report.md`` (figures beside it, linked relatively),
+``OUT/analysis.json`` and ``OUT/claims.json``. Every run is fixed by its
+parameters and seed; a second call with the same preset resumes the sweeps
+(finished runs are kept) and redoes the analysis.
+
+>>> reproduce("report", preset="quick", workers=2)      # doctest: +SKIP
+PosixPath('report/report.md')
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import os
+import time
+from pathlib import Path
+
+from .estimate import estimate_runtime
+from .presets import PRESETS, Preset, ReproduceError
+from .presets import preset as _preset
+from .report import _hms, render_report, versions
+
+log = logging.getLogger(__name__)
+
+__all__ = ["Preset", "ReproduceError", "reproduce", "run_sweeps"]
+
+
+def run_sweeps(preset: Preset, runs_dir, workers: int = 2, progress: bool = True) -> dict:
+    """Run (or resume) the preset's sweeps; ``{name: {"wall_s", "ran", "index", "ledger"}}``.
+
+    ``ledger`` is the sweep's wall time and runs summed over every call that
+    ran some of its runs, kept in ``runs_dir/timings.json``: a resumed or
+    repeated call reports the time the runs took when they ran, not ~0.
+    """
+    from ..io import atomic_write
+    from ..sweep import Sweep
+    runs_dir = Path(runs_dir)
+    ledger_path = runs_dir / "timings.json"
+    ledger = json.loads(ledger_path.read_text()) if ledger_path.is_file() else {}
+    out = {}
+    for name, base, grid, seeds, options in preset.sweeps():
+        sweep = Sweep(base, grid, seeds, runs_dir / name, **options)
+        t0 = time.perf_counter()
+        result = sweep.run(workers=workers, progress=progress)
+        wall = time.perf_counter() - t0
+        entry = ledger.setdefault(name, {"wall_s": 0.0, "ran": 0, "workers": workers})
+        if result.ran:
+            entry.update(wall_s=entry["wall_s"] + wall, ran=entry["ran"] + result.ran,
+                         workers=workers)
+            with atomic_write(ledger_path) as tmp:
+                tmp.write_text(json.dumps(ledger, indent=1) + "\n")
+        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index,
+                     "ledger": dict(entry)}
+        log.info("sweep %s: %d runs ran in %.1f s", name, result.ran, wall)
+    return out
+
+
+def reproduce(out_dir, preset="quick", workers: int | None = None, progress: bool = True,
+              estimate_for: str | None = "full") -> Path:
+    """Sweep, analyze, draw and write ``out_dir/report.md``; returns its path.
+
+    Parameters
+    ----------
+    out_dir : path
+        Created if needed; the runs go to ``out_dir/runs/``.
+    preset : str or Preset
+        ``"quick"``, ``"full"``, ``"tiny"`` or a :class:`Preset`.
+    workers : int, optional
+        Worker processes (default: the number of cores).
+    progress : bool
+        Progress bars of the sweeps; the phases are logged (logger
+        ``tetrisdrag.reproduce``) either way.
+    estimate_for : str, optional
+        A preset whose wall time to estimate from this run's per-run times
+        (skipped when it is the preset being run).
+    """
+    from ..analysis.selection import load_results
+    preset = _preset(preset)
+    workers = workers or os.cpu_count() or 1
+    out = _output_dir(out_dir)
+    timings, t_all = {"workers": workers, "notes": []}, time.perf_counter()
+
+    log.info("preset %s: sweeps into %s", preset.name, out / "runs")
+    sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress)
+    if not preset.analysed:
+        return _status(preset, out)
+    with _timed(timings, "load_s"):
+        log.info("loading the runs")
+        datasets = load_results(out / "runs")
+    with _timed(timings, "analysis_s"):
+        res, rows = _analyze(datasets, preset, out)
+    with _timed(timings, "figures_s"):
+        figures = _figures(datasets, res, preset, out, timings["notes"])
+    timings["total_s"] = time.perf_counter() - t_all
+    estimate = _estimate(sweeps, preset, estimate_for, workers, timings, len(datasets))
+    text = render_report(res, rows, preset=preset, figures=figures, timings=timings,
+                         estimate=estimate, sweeps=sweeps, out_dir=out)
+    _write(out / "report.md", text + "\n")
+    _write(out / "reproduce.json", json.dumps(
+        _record(preset, timings, sweeps, estimate, figures, out), indent=1, default=str) + "\n")
+    log.info("wrote %s in %s", out / "report.md", _hms(timings["total_s"]))
+    return out / "report.md"
+
+
+def _status(preset, out) -> Path:
+    """``status.md`` of a preset whose analysis is not built."""
+    from ..status import preset_status, render_status
+    _write(out / "status.md", render_status(preset_status(preset, out / "runs")) + "\n")
+    log.info("the %s preset's analysis is not built; its runs are in %s", preset.name,
+             out / "runs")
+    return out / "status.md"
+
+
+def _output_dir(out_dir) -> Path:
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ReproduceError(f"{out}: exists and is not a directory; give a directory for the "
+                             f"report")
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+class _timed:
+    """``with _timed(timings, key):`` records the block's wall time in ``timings[key]``."""
+
+    def __init__(self, timings, key):
+        self.timings, self.key = timings, key
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+
+    def __exit__(self, *exc):
+        self.timings[self.key] = time.perf_counter() - self.t0
+
+
+def _write(path, text):
+    from ..io import atomic_write
+    with atomic_write(path) as tmp:
+        tmp.write_text(text)
+
+
+def _analyze(datasets, preset, out):
+    """The analysis and the claims table, written to ``analysis.json`` and ``claims.json``."""
+    from ..analysis.report import analyze, claims
+    log.info("analyzing %d runs", len(datasets))
+    res = analyze(datasets, n_boot=preset.n_boot, n_boot_exponents=preset.n_boot_exponents,
+                  seed=0, progress=lambda s: log.info("  %s", s))
+    rows = claims(res)
+    res.to_json(out / "analysis.json")
+    _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows], indent=1)
+           + "\n")
+    return res, rows
+
+
+def _figures(datasets, res, preset, out, notes) -> list:
+    """Every registered figure; a failure is a note (the report must still appear)."""
+    from ..analysis.selection import select_runs
+    log.info("figures")
+    try:
+        from ..plot.figures import make_figures
+        logging.getLogger("tetrisdrag.plot.figures").setLevel(logging.ERROR)
+        return make_figures(select_runs(datasets).primary, out, formats=preset.formats,
+                            analysis=res)
+    except Exception as e:  # noqa: BLE001 -- any failure of the drawing is reported
+        notes.append(f"make_figures failed: {type(e).__name__}: {e}")
+        log.warning("make_figures failed: %s", e)
+        return []
+
+
+def _estimate(sweeps, preset, estimate_for, workers, timings, n_files):
+    if not estimate_for or estimate_for == preset.name or estimate_for not in PRESETS:
+        return None
+    spent = sum(timings[k] for k in ("load_s", "analysis_s", "figures_s"))
+    estimate = estimate_runtime(sweeps, preset, PRESETS[estimate_for], workers, spent, n_files)
+    estimate["target"] = estimate_for
+    return estimate
+
+
+def _record(preset, timings, sweeps, estimate, figures, out) -> dict:
+    """The contents of ``reproduce.json``."""
+    return {"preset": dataclasses.asdict(preset), "timings": timings,
+            "sweeps": {k: {"wall_s": v["wall_s"], "ran": v["ran"], "ledger": v["ledger"]}
+                       for k, v in sweeps.items()},
+            "estimate": estimate, "versions": versions(),
+            "figures": [str(Path(p).relative_to(out)) if Path(p).is_relative_to(out)
+                        else str(p) for p in figures]}

@@ -1,0 +1,60 @@
+"""The statistics module against naive loops (the oracle: one resample at a time)."""
+
+import numpy as np
+import pytest
+
+from tetrisdrag.analysis import stats
+from tetrisdrag.analysis.errors import AnalysisError
+
+
+def _naive_draws(n, n_boot, seed):
+    rng = np.random.default_rng(seed)
+    return np.array([rng.integers(n, size=n) for _ in range(n_boot)])
+
+
+@pytest.mark.parametrize("n", [1, 3, 17, 40])
+def test_one_draw_is_the_successive_draws(n):
+    assert np.array_equal(stats.resample_runs(n, 30, 5), _naive_draws(n, 30, 5))
+
+
+def test_resampled_means_are_the_mean_of_each_resample():
+    rng = np.random.default_rng(0)
+    F = rng.normal(size=(7, 5))
+    F[rng.random(F.shape) < 0.3] = np.nan
+    F[:, 4] = np.nan                                # a depth no run reaches
+    idx = stats.resample_runs(7, 50, 1)
+    with np.errstate(invalid="ignore"), pytest.warns(RuntimeWarning):
+        naive = np.array([np.nanmean(F[rows], axis=0) for rows in idx])
+    got = stats.resampled_means(F, idx)
+    assert np.allclose(got, naive, equal_nan=True, rtol=1e-12, atol=1e-12)
+    assert np.isnan(got[:, 4]).all()
+
+
+def test_percentile_bootstrap_is_the_hand_loop():
+    rng = np.random.default_rng(2)
+    F = rng.poisson(5.0, size=(12, 3)).astype(float)
+    lo, hi = stats.bootstrap(lambda idx: F[idx].mean(axis=1), 12, n_boot=200, seed=4)
+    boot = np.array([F[rows].mean(axis=0) for rows in _naive_draws(12, 200, 4)])
+    assert np.allclose([lo, hi], np.nanpercentile(boot, [2.5, 97.5], axis=0))
+    lo90, hi90 = stats.bootstrap(lambda idx: F[idx].mean(axis=1), 12, n_boot=200, seed=4,
+                                 level=0.9)
+    assert np.all(lo90 >= lo) and np.all(hi90 <= hi) and np.any(hi90 < hi)
+
+
+def test_bca_interval_holds_the_mean_of_skewed_runs():
+    x = np.random.default_rng(3).exponential(size=40)
+    lo, hi = stats.bootstrap(lambda idx: x[idx].mean(axis=1, keepdims=True), 40, n_boot=400,
+                             seed=0, method="BCa")
+    plo, phi = stats.bootstrap(lambda idx: x[idx].mean(axis=1, keepdims=True), 40,
+                               n_boot=400, seed=0)
+    assert lo[0] < x.mean() < hi[0] and (lo[0], hi[0]) != (plo[0], phi[0])
+    with pytest.raises(AnalysisError, match="one of percentile, BCa"):
+        stats.bootstrap(lambda idx: x[idx].mean(axis=1), 40, n_boot=10, seed=0, method="bca")
+
+
+def test_normal_quantile_and_value_at():
+    assert stats.normal_quantile(0.95) == pytest.approx(1.959964, abs=1e-6)
+    assert stats.normal_quantile(0.68) == pytest.approx(0.994458, abs=1e-6)
+    m, se = stats.value_at(1.5, [0, 1, 2, np.nan], [0, 10, 20, 5], [0, 4, 4, 1])
+    assert m == pytest.approx(15.0) and se == pytest.approx(np.sqrt(0.25 * 4 + 0.25 * 4))
+    assert np.isnan(stats.value_at(3.0, [0, 1, 2], [0, 1, 2])[0])
