@@ -8,11 +8,12 @@ Examples
 .. code-block:: console
 
     $ tetrisdrag reproduce --quick -o report/
+    $ tetrisdrag reproduce --preset scale -o /data/scale      # resumes where it stopped
+    $ tetrisdrag reproduce --preset scale --status /data/scale
 """
 
 from __future__ import annotations
 
-import argparse
 import logging
 import sys
 from pathlib import Path
@@ -29,11 +30,17 @@ def add_parser(subparsers):
         description="Run the ensembles every study needs (into OUT/runs/; rerunning resumes "
                     "them), analyze them, draw every study's figures and write OUT/report.md "
                     "with the claims table, parameters, seeds, runtime and versions. Without "
-                    f"--quick: the full ensemble, {full} runs (its measured run times are in "
-                    "the benchmarks' records).")
+                    f"--quick or --preset: the full ensemble, {full} runs. A run in flight is "
+                    "checkpointed every few minutes, so a killed call loses little.")
     p.add_argument("--quick", action="store_true",
                    help=f"the quick ensemble ({quick} runs, every claim)")
-    p.add_argument("--preset", choices=sorted(PRESETS), help=argparse.SUPPRESS)
+    p.add_argument("--preset", choices=sorted(PRESETS),
+                   help="the ensemble to run: quick, full (the default), scale (the "
+                        "asymptotic study: CPU hours; run it in the background) or tiny "
+                        "(seconds, for tests)")
+    p.add_argument("--status", metavar="OUT",
+                   help="print what of the preset's runs in OUT is done, in flight and "
+                        "pending, and the CPU time left; run nothing")
     p.add_argument("-o", "--output", metavar="OUT", default="report",
                    help="the report's directory (default report/)")
     p.add_argument("--workers", type=int, metavar="N",
@@ -50,6 +57,8 @@ def cmd_reproduce(args) -> int:
     preset = args.preset or ("quick" if args.quick else "full")
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
+    if args.status is not None:
+        return _print_status(preset, Path(args.status))
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
@@ -68,4 +77,14 @@ def cmd_reproduce(args) -> int:
         log.removeHandler(handler)
         log.setLevel(old_level)
     print(f"wrote {path}")
+    return 0
+
+
+def _print_status(preset: str, out: Path) -> int:
+    from ..reproduce import PRESETS
+    from ..status import preset_status, render_status
+    if not (out / "runs").is_dir():
+        raise UserError(f"--status {out}: no runs/ directory there; give the -o directory of a "
+                        f"reproduce call")
+    print(render_status(preset_status(PRESETS[preset], out / "runs")))
     return 0
