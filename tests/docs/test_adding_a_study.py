@@ -28,17 +28,17 @@ def reach():
     del sys.modules[MODULE]
 
 
-def _runs(sizes=(2, 4), n=3, depth_D=40):
-    """Runs started ``depth_D`` D deep: their windows end ``2 + floor_D`` D above the floor."""
+def _runs(sizes=(2, 4), n=3, H0=160):
+    """Runs of one family (one W, one fill height): their windows end ``2 + floor_D`` D
+    above the floor."""
     rng, out = np.random.default_rng(0), []
     for D in sizes:
         for seed in range(n):
-            H0 = depth_D * D
             h_s = H0 - rng.uniform(0.0, 2.0)
             z = h_s - 2 * D - 2.0 * np.arange(int((H0 + 2 * D) // 2))
             F = rng.poisson(np.maximum(0.4 * z**2 / D, 0.0))
             out.append(xr.Dataset({"z": ("step", z), "F": ("step", F)},
-                                  attrs={"W": 8 * D + 8, "H": H0 + 4 * D, "H0": H0, "D": D,
+                                  attrs={"W": 64, "H": H0 + 4 * D, "H0": H0, "D": D,
                                          "p_right": 0.5, "seed": seed, "h_s": h_s}))
     return out
 
@@ -48,9 +48,9 @@ def test_the_worked_example_runs_as_written(reach, tmp_path):
     env = {"REACH": reach.REACH, "datasets": _runs(), "out_dir": tmp_path}
     exec(compile(_blocks()[1], str(PAGE), "exec"), env)
     res, row, paths = env["res"], env["row"], env["paths"]
-    # every size's window ends 2 + floor_D = 4 D above the floor: z/D just below 40 - 4
-    assert set(res.reach["z_D"]) == {"2", "4"}
-    assert all(34 < v < 36 for v in res.reach["z_D"].values())
+    # every size's window ends 2 + floor_D = 4 D above the floor: z/D just below 160/D - 4
+    reach_D = res.reach["z_D"]
+    assert set(reach_D) == {"2", "4"} and 75 < reach_D["2"] < 76 and 35 < reach_D["4"] < 36
     assert row.verdict == "supported" and row.rule.endswith("reaches z/D = 20")
     assert "reach" in res.to_dict()
     png = tmp_path / "reach.png"

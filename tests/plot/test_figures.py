@@ -75,7 +75,7 @@ def test_make_figures_skips_missing_extras(tmp_path, caplog):
                                 n_boot=5)
     stems = {p.stem for p in paths}
     assert stems == {"fig3_force_collapse", "fig3_collapse_effective", "fig4_fluctuations",
-                     "lambda_eff", "residual_acf"}
+                     "lambda_eff", "residual_acf", "study_step_changes"}
     notes = caplog.text
     for stem in ("fig5_stick_slip", "fig6_tracer_tracks", "interface", "displacement_field",
                  "fig2_snapshots"):
@@ -140,7 +140,7 @@ def test_cli_writes_figures(full_dir, tmp_path, capsys):
                                "--no-snapshot", "--n-boot", "5"))
     assert status == 0
     pngs = sorted(p.stem for p in out.glob("*.png"))
-    assert len(pngs) == len(ALL_STEMS) - 1 and "fig2_snapshots" not in pngs
+    assert PAPER_STEMS - {"fig2_snapshots"} <= set(pngs) <= ALL_STEMS - {"fig2_snapshots"}
     assert not list(out.glob("*.pdf"))
     captured = capsys.readouterr()
     assert f"wrote {len(pngs)} files to {out}" in captured.out

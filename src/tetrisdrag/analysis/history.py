@@ -20,7 +20,7 @@ Examples
 >>> import numpy as np
 >>> from tetrisdrag.analysis import Run
 >>> from tetrisdrag.analysis.history import StartDependence
->>> rng = np.random.default_rng(0)
+>>> rng = np.random.default_rng(seed=0)
 >>> def run(H0):                    # F = z^2 (z0 / 100)^-0.3: history exponent -0.3
 ...     z = H0 - 4.0 - 2.0 * np.arange(H0 // 2 - 2)
 ...     return Run(z=z, F=rng.poisson(z**2 * (z[0] / 100) ** -0.3), D=2, H0=H0)

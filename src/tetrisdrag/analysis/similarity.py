@@ -19,10 +19,10 @@ Examples
 >>> import numpy as np
 >>> from tetrisdrag.analysis import Run
 >>> from tetrisdrag.analysis.similarity import SizeSpread
->>> rng = np.random.default_rng(0)
 >>> def run(D):
 ...     z = 40.0 * D - 2.0 * np.arange(20 * D)
 ...     return Run(z=z, F=rng.poisson(0.5 * z**2), D=D)
+>>> rng = np.random.default_rng(0)
 >>> sp = SizeSpread(z_D=(5, 10), n_boot=50).compute([run(D) for D in (2, 4, 8) for _ in range(20)])
 >>> bool(np.all(sp.spread < 0.05))
 True

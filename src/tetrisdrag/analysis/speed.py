@@ -16,8 +16,7 @@ Examples
 >>> import numpy as np
 >>> from tetrisdrag.analysis import Run
 >>> from tetrisdrag.analysis.speed import CapResponse
->>> rng = np.random.default_rng(0)
->>> z = 200.5 - 2.0 * np.arange(100)
+>>> rng, z = np.random.default_rng(0), 200.5 - 2.0 * np.arange(100)
 >>> def run(c):                      # a faster drive (smaller cap) lifts more
 ...     k = 1.0 if c is None else 1.0 + 1.0 / c
 ...     return Run(z=z, F=rng.poisson(k * np.maximum(z, 0) ** 2 / 10), D=4,
