@@ -20,7 +20,6 @@ array([10.5,  8.5,  6.5])
 from __future__ import annotations
 
 import functools
-import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,8 +35,6 @@ FLOOR_D = 2.0
 _STATIC = ("r", "tracer_x0", "tracer_y0")
 # Per-step variables of a results file that are records, not extras.
 _RECORDS = ("k", "yc", "moves", "sweeps")
-# The run built from each live Dataset: ``{id(ds): (weak reference to ds, Run)}``.
-_BUILT: dict = {}
 
 
 @functools.cache
@@ -104,8 +101,7 @@ class Run:
 
     @classmethod
     def from_dataset(cls, ds) -> "Run":
-        """The run of an :class:`xarray.Dataset` as written by the simulator, built once
-        per Dataset (a run is immutable: every study that asks gets the same one).
+        """Build a run from an :class:`xarray.Dataset` as written by the simulator.
 
         Extras are the per-step variables (first dimension ``step``) and the
         tracers' starting positions.  The file's ``surface_above_object``
@@ -113,15 +109,6 @@ class Run:
         *before* each step's move: step 0's is the settled surface over the
         object's starting columns.
         """
-        key = id(ds)
-        if key in _BUILT and _BUILT[key][0]() is ds:
-            return _BUILT[key][1]
-        run = cls._build(ds)
-        _BUILT[key] = (weakref.ref(ds, lambda _, key=key: _BUILT.pop(key, None)), run)
-        return run
-
-    @classmethod
-    def _build(cls, ds) -> "Run":
         extras = {name: ds[name].values for name in ds.data_vars
                   if name not in _CORE + _RECORDS and ds[name].dims[:1] == ("step",)}
         for name in _STATIC:
