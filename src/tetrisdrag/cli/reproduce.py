@@ -14,8 +14,6 @@ Examples
 
 from __future__ import annotations
 
-import logging
-import sys
 from pathlib import Path
 
 from .errors import UserError
@@ -62,20 +60,10 @@ def cmd_reproduce(args) -> int:
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
-    log = logging.getLogger("tetrisdrag.reproduce")
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("reproduce: %(message)s"))
-    old_level = log.level
-    if not args.quiet:
-        log.addHandler(handler)
-        log.setLevel(logging.INFO)
     try:
         path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet)
     except ReproduceError as e:
         raise UserError(str(e)) from None
-    finally:
-        log.removeHandler(handler)
-        log.setLevel(old_level)
     print(f"wrote {path}")
     return 0
 
