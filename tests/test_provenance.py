@@ -122,12 +122,12 @@ def test_checkpoint_records_version_commit_and_dirty_flag(tmp_path):
 
 
 def test_analysis_json_records_provenance(tmp_path):
-    names = [f for f in AnalysisResults.__dataclass_fields__ if f not in ("notes", "config")]
-    res = AnalysisResults(**{name: None for name in names})
+    res = AnalysisResults(ensemble=None, checks=None, sections={"force": None})
     path = res.to_json(tmp_path / "analysis.json")
     d = json.loads(path.read_text())
     assert d["provenance"] == tetrisdrag.provenance()
-    assert AnalysisResults.from_dict(d).ensemble is None
+    back = AnalysisResults.from_dict(d)
+    assert back.ensemble is None and back.sections == {"force": None}
 
 
 def test_report_versions_name_the_commit():

@@ -1,10 +1,10 @@
 """status: a preset's sweeps read from their files: done, in flight, pending, CPU time left."""
 
-import dataclasses
-
 import pytest
 
 from tetrisdrag import reproduce as rp
+from tetrisdrag.analysis.designs import study_sweep
+from tetrisdrag.analysis.study import Study
 from tetrisdrag import status as st
 from tetrisdrag.runner import RunSpec, SaveCheckpoint, drive, prepare
 from tetrisdrag.sweep import Sweep, checkpoint_path
@@ -12,10 +12,9 @@ from tetrisdrag.sweep import Sweep, checkpoint_path
 
 @pytest.fixture
 def preset():
-    return dataclasses.replace(
-        rp.PRESETS["tiny"], sizes=(), seeds=0, history_sizes=(), extras_sizes=(),
-        analysed=False, studies=(rp.study_sweep("small", 32, 20, 2, 3),
-                                 rp.study_sweep("big", 64, 40, 2, 2)))
+    two = Study("two", "two sweeps", None, design=lambda W: [study_sweep("small", 32, 20, 2, 3),
+                                                            study_sweep("big", 64, 40, 2, 2)])
+    return rp.Preset("two", W=64, sizing={"two": {}}, analysed=False, studies=(two,))
 
 
 def test_nothing_run_is_all_pending_at_the_prior(preset, tmp_path):

@@ -14,7 +14,6 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from .errors import UserError
@@ -22,16 +21,17 @@ from .errors import UserError
 
 def add_parser(subparsers):
     """Add ``reproduce`` to the ``tetrisdrag`` subcommands."""
-    from ..reproduce import PRESETS
+    from ..reproduce import PRESETS, target_files
+    full, quick = target_files(PRESETS["full"]), target_files(PRESETS["quick"])
     p = subparsers.add_parser(
         "reproduce", help="sweep, analyze and draw: report.md with the paper's claims",
-        description="Run the ensembles (into OUT/runs/; rerunning resumes them), analyze "
-                    "them, draw the figures and write OUT/report.md with the claims table, "
-                    "parameters, seeds, runtime and versions. Without --quick or --preset: the "
-                    "full ensemble (about an hour on two cores). A run in flight is "
+        description="Run the ensembles every study needs (into OUT/runs/; rerunning resumes "
+                    "them), analyze them, draw every study's figures and write OUT/report.md "
+                    "with the claims table, parameters, seeds, runtime and versions. Without "
+                    f"--quick or --preset: the full ensemble, {full} runs. A run in flight is "
                     "checkpointed every few minutes, so a killed call loses little.")
     p.add_argument("--quick", action="store_true",
-                   help="the quick ensemble (every row in minutes)")
+                   help=f"the quick ensemble ({quick} runs, every claim)")
     p.add_argument("--preset", choices=sorted(PRESETS),
                    help="the ensemble to run: quick, full (the default), scale (the "
                         "asymptotic study: CPU hours; run it in the background) or tiny "
