@@ -161,8 +161,67 @@ def _freed(ai, b, bits, cands, W2, NW, NS):
     _wake(wrap(ai + 1, W2), b, lft, lft, cands, W2, NW, NS)
 
 
-freed_inline = inline_once(_freed)  # for apply_move, the hot path
 _freed_at = nogc(_freed)
+
+
+@nogc
+def _at(bits, row, xi, W2):
+    """Bit ``xi`` (index in its row) of row ``row`` of the bitmap ``bits``, as 0 or 1."""
+    i = np.uintp(row * W2 + xi)
+    return (bits[i >> 6] >> np.uint64(i & 63)) & U1
+
+
+@nogc
+def _mark(xi, y, t, cand, csum, NW, NS):
+    """Set the candidate bit of ``(xi, y)`` and its word's summary bit to ``t`` (0 or
+    1; 0 sets nothing); the row's bit is the caller's."""
+    cand[np.uintp(y * NW + (xi >> 6))] |= t << np.uint64(xi & 63)
+    csum[np.uintp(y * NS + (xi >> 12))] |= t << np.uint64((xi >> 6) & 63)
+
+
+@inline_once
+def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS):
+    """The dimer with lower site ``(xi, y)`` and leaning ``s`` left its upper site and,
+    if ``lower_freed`` (1, else 0: it slid along its axis onto it), its lower site:
+    every dimer that needs one of them may now move.
+
+    :func:`_freed` of both sites names ten lower sites, of which three are the same
+    twice or the freed upper site itself; these are the seven others, in rows ``y``
+    to ``y + 3``, and the four rows' bits are set in one go.  With ``x`` the column
+    and ``u = x + s``: ``(x, y + 2)``, ``(x + 2s, y + 2)``, ``(u, y + 3)`` (any leaning;
+    they need the upper site), ``(u + 2s, y + 1)`` (leaning ``-s``), ``(x - s, y + 1)``
+    (leaning ``s``, or any if the lower site is free), and if it is, ``(x - 2, y)``
+    (leaning right) and ``(x + 2, y)`` (leaning left).
+    """
+    cand, csum, rowbits = cands
+    rgt, lft = bits[1], bits[2]
+    same, other = (rgt, lft) if s > 0 else (lft, rgt)
+    p = y & 1
+    iu = wrap(xi + p - (1 if s < 0 else 0), W2)   # column x + s in rows y +- 1
+    ib = wrap(xi + p - (1 if s > 0 else 0), W2)   # column x - s
+    keep = np.uint64(lower_freed)
+    t = _at(rgt, y + 2, xi, W2) | _at(lft, y + 2, xi, W2)
+    _mark(xi, y + 2, t, cand, csum, NW, NS)
+    i2 = wrap(xi + s, W2)
+    t2 = _at(rgt, y + 2, i2, W2) | _at(lft, y + 2, i2, W2)
+    _mark(i2, y + 2, t2, cand, csum, NW, NS)
+    t3 = _at(rgt, y + 3, iu, W2) | _at(lft, y + 3, iu, W2)
+    _mark(iu, y + 3, t3, cand, csum, NW, NS)
+    iw = wrap(iu + s, W2)
+    t1 = _at(other, y + 1, iw, W2)
+    _mark(iw, y + 1, t1, cand, csum, NW, NS)
+    tb = _at(same, y + 1, ib, W2) | (_at(other, y + 1, ib, W2) & keep)
+    _mark(ib, y + 1, tb, cand, csum, NW, NS)
+    il, ir = wrap(xi - 1, W2), wrap(xi + 1, W2)
+    tl = _at(rgt, y, il, W2) & keep
+    _mark(il, y, tl, cand, csum, NW, NS)
+    tr = _at(lft, y, ir, W2) & keep
+    _mark(ir, y, tr, cand, csum, NW, NS)
+    rows = (tl | tr) | (t1 | tb) << U1 | (t | t2) << np.uint64(2) | t3 << np.uint64(3)
+    sh = np.uint64(y & 63)
+    rowbits[np.uintp(y >> 6)] |= rows << sh
+    if sh > 60:  # rows y + 1 .. y + 3 may be in the next word
+        rowbits[np.uintp((y >> 6) + 1)] |= rows >> (np.uint64(64) - sh)
 
 
 @nogc

@@ -3,8 +3,7 @@
 import numpy as np
 
 from ._numba import nogc
-from .pcg import random as draw
-from .pcg import shuffle
+from .pcg import IH, IL, SH, SL, advance, shuffled
 from .sites import EVENT, N_FIELDS, S, X, Y, has, lean, put, set_ids, wrap
 
 
@@ -23,17 +22,19 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
     occ = bits[0]
     n = 0
     c = 0
+    sh, sl, ih, il = rs[SH], rs[SL], rs[IH], rs[IL]  # the generator, in locals
     for y in range(H0):
         p = y & 1
         for i in range(W2):  # the row's sites by index: x = 2 i + p
             row[i] = i
-        shuffle(row, W2, rs)
+        sh, sl = shuffled(row, W2, sh, sl, ih, il)
         for i in range(W2):
             xi = row[i]
             lo = np.uintp(y * W2 + xi)
             if has(occ, lo):
                 continue
-            s = 1 if draw(rs) < p_right else -1
+            sh, sl, u = advance(sh, sl, ih, il)
+            s = 1 if u < p_right else -1
             up = np.uintp((y + 1) * W2 + wrap(xi + p - (1 if s < 0 else 0), W2))  # (x + s, y + 1)
             if not has(occ, up):
                 put(occ, lo)
@@ -55,4 +56,5 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
                     ext[c] = pid[xi]
                     int_of[pid[xi]] = c
                     c += 1
+    rs[SH], rs[SL] = sh, sl
     return n

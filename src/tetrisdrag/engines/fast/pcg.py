@@ -43,18 +43,24 @@ def _mulhi(typingctx, a, b):
 
 
 @nogc
-def random(rs):
-    """The next ``Generator.random()`` of the generator whose state is ``rs``."""
-    sh, sl = rs[SH], rs[SL]
+def advance(sh, sl, ih, il):
+    """One draw from the state ``(sh, sl)`` with increment ``(ih, il)``: the new state
+    and the ``Generator.random()`` it gives, ``(sh, sl, u)``."""
     lo = sl * MULT_LO
     hi = _mulhi(sl, MULT_LO) + sl * MULT_HI + sh * MULT_LO
-    nl = lo + rs[IL]
-    nh = hi + rs[IH] + (np.uint64(1) if nl < lo else np.uint64(0))
-    rs[SH], rs[SL] = nh, nl
+    nl = lo + il
+    nh = hi + ih + (np.uint64(1) if nl < lo else np.uint64(0))
     v = nh ^ nl
     r = nh >> np.uint64(58)
     out = v >> r | v << ((np.uint64(64) - r) & np.uint64(63))
-    return np.float64(out >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+    return nh, nl, np.float64(out >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@nogc
+def random(rs):
+    """The next ``Generator.random()`` of the generator whose state is ``rs``."""
+    rs[SH], rs[SL], u = advance(rs[SH], rs[SL], rs[IH], rs[IL])
+    return u
 
 
 def load(rng: np.random.Generator, rs: np.ndarray | None = None) -> np.ndarray:
@@ -76,10 +82,23 @@ def store(rs: np.ndarray, rng: np.random.Generator) -> None:
 
 
 @nogc
-def shuffle(a, n, rs):
-    """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the PCG64 state ``rs``."""
+def shuffled(a, n, sh, sl, ih, il):
+    """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the state ``(sh, sl)``
+    (increment ``(ih, il)``), held in locals; returns the new state ``(sh, sl)``."""
     for i in range(n - 1, 0, -1):
-        j = int(random(rs) * (i + 1))
+        sh, sl, u = advance(sh, sl, ih, il)
+        j = int(u * (i + 1))
         t = a[i]
         a[i] = a[j]
         a[j] = t
+    return sh, sl
+
+
+@nogc
+def shuffle(a, n, rs):
+    """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the PCG64 state ``rs``.
+
+    The state is held in locals while it runs (``rs`` could alias ``a`` as far as
+    the compiler knows, so it would load and store it around every swap)."""
+    if n > 1:
+        rs[SH], rs[SL] = shuffled(a, n, rs[SH], rs[SL], rs[IH], rs[IL])

@@ -5,7 +5,7 @@ import numpy as np
 from ...model import FREE
 from ._numba import inline_once, nogc
 from .candidates import (
-    add_candidate, freed_inline, is_candidate, next_row, remove_candidate, take_row, words,
+    add_candidate, is_candidate, moved_away, next_row, remove_candidate, take_row, words,
 )
 from .pcg import shuffle
 from .sites import (
@@ -54,9 +54,8 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
             moved[n_moved] = d
             n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
-    # made it the new upper one.  A loop, so that numba inlines one copy of freed.
-    for j in range(1 if code == ALONG else 2):
-        freed_inline(iu if j == 0 else xi, y + 1 - j, bits, cands, W2, NW, NS)
+    # made it the new upper one.
+    moved_away(xi, y, s, 0 if code == ALONG else 1, bits, cands, W2, NW, NS)
     add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
