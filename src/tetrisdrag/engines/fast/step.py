@@ -25,11 +25,8 @@ def _tag_site(x, y, bits, W, W2, cluster, n):
     """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
 
     A tagged dimer's leaning bit is cleared (its sites stay covered), so that
-    its sites no longer name it: that is its mark.  A free site (where
-    propagation stops, as often as not) is told by one bit.
+    its sites no longer name it: that is its mark.
     """
-    if not has(bits[0], site(x, y, W, W2)):
-        return n
     x0, y0, s = dimer_at(bits, x, y, W, W2)
     if s == 0:
         return n
