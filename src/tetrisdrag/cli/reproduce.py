@@ -43,8 +43,15 @@ def add_parser(subparsers):
                    help="the report's directory (default report/)")
     p.add_argument("--workers", type=int, metavar="N",
                    help="worker processes (default: the number of cores)")
+    p.add_argument("--shard", metavar="I/N",
+                   help="run only shard I of N of every sweep (0 <= I < N), or 'slurm' for "
+                        "the task of a SLURM job array; the shards fill OUT together, and a "
+                        "call without --shard analyses once they are done")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the sweeps on a running dask.distributed scheduler, e.g. "
+                        "tcp://head:8786 (its workers see OUT at the same path)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress")
-    p.set_defaults(func=cmd_reproduce)
+    p.set_defaults(func=cmd_reproduce, dask_workers=None)
     return p
 
 
@@ -60,8 +67,16 @@ def cmd_reproduce(args) -> int:
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise UserError(f"-o {out}: exists and is not a directory; give a directory")
+    from ..sweep import Shard, SweepError
+    from .sweep import dask_client
     try:
-        path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet)
+        shard = None if args.shard is None else Shard.parse(args.shard)
+    except SweepError as e:
+        raise UserError(str(e)) from None
+    try:
+        with dask_client(args) as client:
+            path = reproduce(out, preset=preset, workers=args.workers, progress=not args.quiet,
+                             shard=shard, client=client)
     except ReproduceError as e:
         raise UserError(str(e)) from None
     print(f"wrote {path}")

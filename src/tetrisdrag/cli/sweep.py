@@ -100,7 +100,7 @@ def _raise_interrupt(signum, frame):
 
 
 @contextlib.contextmanager
-def _cluster(args):
+def dask_client(args):
     """A dask Client if asked for one (closing what it started), else None."""
     if not (args.scheduler or args.dask_workers):
         yield None
@@ -155,7 +155,7 @@ def cmd_sweep(args) -> int:
     # SIGTERM (a batch system's kill) cancels the sweep cleanly, like Ctrl-C.
     previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
-        with _cluster(args) as client:
+        with dask_client(args) as client:
             result = sweep.run(workers=args.workers, client=client, progress=not args.quiet,
                                shard=shard)
     except SweepInterrupted as e:

@@ -33,38 +33,54 @@ log = logging.getLogger(__name__)
 __all__ = ["Preset", "ReproduceError", "reproduce", "run_sweeps"]
 
 
-def run_sweeps(preset: Preset, runs_dir, workers: int = 2, progress: bool = True) -> dict:
+def run_sweeps(preset: Preset, runs_dir, workers: int | None = 2, progress: bool = True,
+               shard=None, client=None) -> dict:
     """Run (or resume) the preset's sweeps; ``{name: {"wall_s", "ran", "index", "ledger"}}``.
 
     ``ledger`` is the sweep's wall time and runs summed over every call that
     ran some of its runs, kept in ``runs_dir/timings.json``: a resumed or
     repeated call reports the time the runs took when they ran, not ~0.
+    ``shard`` (a :class:`~tetrisdrag.sweep.Shard`) runs only its share of
+    every sweep, so that the tasks of a job array fill ``runs_dir`` together;
+    ``client`` (a ``dask.distributed.Client``) runs them on its cluster.
     """
-    from ..io import atomic_write
     from ..sweep import Sweep
     runs_dir = Path(runs_dir)
-    ledger_path = runs_dir / "timings.json"
-    ledger = json.loads(ledger_path.read_text()) if ledger_path.is_file() else {}
     out = {}
     for name, base, grid, seeds, options in preset.sweeps():
         sweep = Sweep(base, grid, seeds, runs_dir / name, **options)
         t0 = time.perf_counter()
-        result = sweep.run(workers=workers, progress=progress)
+        result = sweep.run(workers=None if client is not None else workers, client=client,
+                           progress=progress, shard=shard)
         wall = time.perf_counter() - t0
-        entry = ledger.setdefault(name, {"wall_s": 0.0, "ran": 0, "workers": workers})
-        if result.ran:
-            entry.update(wall_s=entry["wall_s"] + wall, ran=entry["ran"] + result.ran,
-                         workers=workers)
-            with atomic_write(ledger_path) as tmp:
-                tmp.write_text(json.dumps(ledger, indent=1) + "\n")
-        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index,
-                     "ledger": dict(entry)}
+        entry = _ledger(runs_dir, name, wall, result.ran, workers)
+        out[name] = {"wall_s": wall, "ran": result.ran, "index": result.index, "ledger": entry}
         log.info("sweep %s: %d runs ran in %.1f s", name, result.ran, wall)
     return out
 
 
+def _ledger(runs_dir: Path, name: str, wall: float, ran: int, workers) -> dict:
+    """Add a call's wall time and runs to sweep ``name``'s entry of ``timings.json``.
+
+    Read and written under the directory's lock, as shards of one preset
+    write it at once.
+    """
+    from ..io import atomic_write
+    from ..sweep.directory import locked
+    path = runs_dir / "timings.json"
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    with locked(runs_dir):
+        ledger = json.loads(path.read_text()) if path.is_file() else {}
+        entry = ledger.setdefault(name, {"wall_s": 0.0, "ran": 0, "workers": workers})
+        if ran:
+            entry.update(wall_s=entry["wall_s"] + wall, ran=entry["ran"] + ran, workers=workers)
+            with atomic_write(path) as tmp:
+                tmp.write_text(json.dumps(ledger, indent=1) + "\n")
+    return dict(entry)
+
+
 def reproduce(out_dir, preset="quick", workers: int | None = None, progress: bool = True,
-              estimate_for: str | None = "full") -> Path:
+              estimate_for: str | None = "full", shard=None, client=None) -> Path:
     """Sweep, analyze, draw and write ``out_dir/report.md``; returns its path.
 
     Parameters
@@ -81,6 +97,13 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     estimate_for : str, optional
         A preset whose wall time to estimate from this run's per-run times
         (skipped when it is the preset being run).
+    shard : tetrisdrag.sweep.Shard, optional
+        Run only this shard's share of every sweep and write the preset's
+        status (``status.md``), not the report: the tasks of a job array each
+        run one shard, and one call without a shard, once they are done,
+        analyses (it finds every run finished).
+    client : dask.distributed.Client, optional
+        Run the sweeps on its cluster instead of a local pool.
     """
     from ..analysis.selection import load_results
     preset = _preset(preset)
@@ -89,8 +112,9 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     timings, t_all = {"workers": workers, "notes": []}, time.perf_counter()
 
     log.info("preset %s: sweeps into %s", preset.name, out / "runs")
-    sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress)
-    if not preset.analysed:
+    sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress, shard=shard,
+                        client=client)
+    if shard is not None or not preset.analysed:
         return _status(preset, out)
     with _timed(timings, "load_s"):
         log.info("loading the runs")
@@ -111,11 +135,12 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
 
 
 def _status(preset, out) -> Path:
-    """``status.md`` of a preset whose analysis is not built."""
+    """``status.md`` of a shard's call, or of a preset whose analysis is not built."""
     from ..status import preset_status, render_status
     _write(out / "status.md", render_status(preset_status(preset, out / "runs")) + "\n")
-    log.info("the %s preset's analysis is not built; its runs are in %s", preset.name,
-             out / "runs")
+    log.info("the %s preset's runs are in %s; %s", preset.name, out / "runs",
+             "its analysis is not built" if not preset.analysed else
+             "once every shard is done, the same call without --shard analyses them")
     return out / "status.md"
 
 
