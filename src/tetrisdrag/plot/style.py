@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import sys
 from pathlib import Path
 
 import matplotlib as mpl
@@ -51,10 +52,27 @@ def size_colors(sizes) -> dict:
 
 
 def new_axes(ax, figsize=None):
+    """``ax``, or the axes of a new figure.
+
+    Inside a Jupyter kernel the figure is made through pyplot, so that it
+    shows in its cell as every matplotlib figure there does; elsewhere it is
+    a bare :class:`~matplotlib.figure.Figure` (no GUI backend, no global
+    figure list for scripts and the report to close).
+    """
     if ax is not None:
         return ax
-    fig = Figure(figsize=figsize or STYLE["figsize"], layout="constrained")
-    return fig.add_subplot()
+    size = figsize or STYLE["figsize"]
+    if _in_kernel():
+        import matplotlib.pyplot as plt
+        return plt.figure(figsize=size, layout="constrained").add_subplot()
+    return Figure(figsize=size, layout="constrained").add_subplot()
+
+
+def _in_kernel() -> bool:
+    """Whether this runs in a Jupyter kernel (IPython's ZMQ shell)."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return type(shell).__name__ == "ZMQInteractiveShell"
 
 
 def gfmt(v) -> str:
