@@ -44,3 +44,13 @@ def test_a_bad_shard_is_one_line(tmp_path, capsys):
                  "3/2"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "shard" in err
+
+
+@pytest.mark.parametrize("command", [["reproduce", "--preset", "tiny", "-q"],
+                                     ["sweep", "--W", "32", "--H0", "20", "--D", "2",
+                                      "--seeds", "0:1", "-q"]])
+@pytest.mark.parametrize("address", ["ü", "a b", "1/2/3"])
+def test_a_scheduler_address_that_is_none_is_one_line(command, address, tmp_path, capsys):
+    assert main(command + ["-o", str(tmp_path / "r"), "--scheduler", address]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "not an address" in err

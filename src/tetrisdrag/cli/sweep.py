@@ -115,6 +115,9 @@ def dask_client(args):
         if args.scheduler:
             try:
                 client = stack.enter_context(Client(args.scheduler))
+            except ValueError as e:
+                raise UserError(f"--scheduler {args.scheduler}: not an address ({e}); give "
+                                f"one like tcp://HOST:8786") from None
             except (OSError, TimeoutError) as e:
                 raise UserError(f"--scheduler {args.scheduler}: cannot connect ({e}); is the "
                                 f"scheduler running there?") from None
