@@ -18,9 +18,21 @@ def test_a_file_the_rerun_does_not_reproduce_is_refused(run_files, tmp_path, cap
     bad.write_bytes(run_files[1].read_bytes())
     with h5py.File(bad, "r+") as f:
         f["F"][0] = f["F"][0] + 1
+        # As a file of older code, without a checksum, which would refuse it first.
+        del f.attrs["data_sha256"]
     assert main(["view", str(bad), "--export", str(tmp_path / "v.html")]) == 2
     err = capsys.readouterr().err.strip()
     assert "does not give its records" in err and "\n" not in err
+
+
+def test_an_edited_file_is_refused_by_its_checksum(run_files, tmp_path, capsys):
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(run_files[1].read_bytes())
+    with h5py.File(bad, "r+") as f:
+        f["F"][0] = f["F"][0] + 1
+    assert main(["view", str(bad), "--export", str(tmp_path / "v.html")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "data_sha256" in err and "\n" not in err
 
 
 def test_parameters_and_a_file_do_not_mix(run_files, capsys):

@@ -10,6 +10,7 @@ page, BokehJS's own assets and the session's websocket, nothing else.
 
 from __future__ import annotations
 
+import logging
 import math
 import socket
 
@@ -227,6 +228,28 @@ def free_port(host: str) -> int:
         return s.getsockname()[1]
 
 
+#: Bokeh's loggers of the messages a page sends that it cannot parse or apply.
+#: Bokeh answers them by closing that page's connection and serves the others
+#: on: they are the page's errors, not the server's, so they are kept at debug
+#: level instead of filling the server's log with tracebacks.
+PAGE_ERROR_LOGGERS = ("bokeh.server.views.ws", "bokeh.server.protocol_handler", "bokeh.protocol")
+
+
+class _PageErrors(logging.Filter):
+    """Demote a record of :data:`PAGE_ERROR_LOGGERS` to debug level."""
+
+    def filter(self, record):
+        record.levelno, record.levelname = logging.DEBUG, "DEBUG"
+        return logging.getLogger(record.name).isEnabledFor(logging.DEBUG)
+
+
+def _quiet_page_errors():
+    for name in PAGE_ERROR_LOGGERS:
+        logger = logging.getLogger(name)
+        if not any(isinstance(f, _PageErrors) for f in logger.filters):
+            logger.addFilter(_PageErrors())
+
+
 def make_server(run, *, mode="lifted", host="127.0.0.1", port=0, crop="full"):
     """A started-not-yet Bokeh server for ``run`` on ``host:port`` (0: a free port).
 
@@ -247,6 +270,7 @@ def make_server(run, *, mode="lifted", host="127.0.0.1", port=0, crop="full"):
     port = port or free_port(host)
     app = Application(FunctionHandler(lambda doc: Session(doc, run, mode, crop)))
     origins = [f"{host}:{port}"] + ([f"localhost:{port}"] if host == "127.0.0.1" else [])
+    _quiet_page_errors()
     # No extra_patterns, no static directory of ours: only the app, BokehJS and the websocket.
     return Server({"/": app}, address=host, port=port, allow_websocket_origin=origins,
                   websocket_max_message_size=MAX_MESSAGE_BYTES)
