@@ -76,7 +76,7 @@ def pooled_acf(series, max_lag: int, scale: bool = True) -> tuple[np.ndarray, np
     --------
     >>> rho, pairs = pooled_acf([np.array([1.0, -1, 1, -1]), np.array([2.0, -2])], 2)
     >>> rho.round(3), pairs
-    (array([ 1.   , -0.833,  0.333]), array([6, 4, 2]))
+    (array([ 1.   , -0.667,  0.333]), array([6, 4, 2]))
     """
     if max_lag < 0:
         raise ValueError(f"max_lag must be >= 0, got {max_lag}")
