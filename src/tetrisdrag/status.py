@@ -72,9 +72,9 @@ def _cpu_times(sweep_dir: Path, done: list) -> np.ndarray:
     if not done or not index.is_file():
         return np.zeros(0)
     rows = pd.read_csv(index).set_index("file")
-    names = [p.name for p in done if p.name in rows.index]
-    cpu = rows.reindex(names).get("cpu_time_s", pd.Series(np.nan, index=names))
-    t = cpu.fillna(rows.reindex(names).wall_time_s).to_numpy(dtype=float)
+    rows = rows.loc[[p.name for p in done if p.name in rows.index]]
+    cpu = rows.get("cpu_time_s", pd.Series(np.nan, index=rows.index))
+    t = cpu.fillna(rows.wall_time_s).to_numpy(dtype=float)
     return t[np.isfinite(t)]
 
 

@@ -65,7 +65,8 @@ def resumed(spec: RunSpec, ckpt: Path):
     except (OSError, TetrisError) as e:
         why = str(e)
     else:
-        wanted = sorted(type(o).__name__ for o in _observers_of(spec, sim))
+        wanted = sorted(observables.registry()[key].__name__
+                        for key, value in spec.recording.items() if value)
         got = sorted(type(o).__name__ for o in sim.observers)
         if sim.params == spec.params and sim.engine_name == spec.engine and wanted == got:
             return sim, before
@@ -74,8 +75,3 @@ def resumed(spec: RunSpec, ckpt: Path):
     ckpt.unlink(missing_ok=True)
     return None, (0.0, 0.0)
 
-
-def _observers_of(spec: RunSpec, sim) -> list:
-    """The observers ``spec`` asks for (made, not attached)."""
-    return [observables.registry()[key].from_option(value, sim)
-            for key, value in spec.recording.items() if value]
