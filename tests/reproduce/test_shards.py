@@ -54,3 +54,10 @@ def test_a_scheduler_address_that_is_none_is_one_line(command, address, tmp_path
     assert main(command + ["-o", str(tmp_path / "r"), "--scheduler", address]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "not an address" in err
+
+
+@pytest.mark.parametrize("address", ["tcp://127.0.0.1:8786", "head:8786", "tls://[::1]:8786",
+                                     "node-07.cluster.local", "ws://10.0.0.2:8786"])
+def test_an_address_of_every_form_dask_takes_passes_the_check(address):
+    from tetrisdrag.cli.sweep import _check_address
+    _check_address(address)

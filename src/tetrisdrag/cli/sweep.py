@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import re
 import signal
 import sys
 from pathlib import Path
@@ -113,6 +114,7 @@ def dask_client(args):
     with contextlib.ExitStack() as stack:
         stack.enter_context(_distributed_quiet())
         if args.scheduler:
+            _check_address(args.scheduler)
             try:
                 client = stack.enter_context(Client(args.scheduler))
             except ValueError as e:
@@ -129,6 +131,19 @@ def dask_client(args):
                 host="127.0.0.1", dashboard_address=None))
             client = stack.enter_context(Client(cluster))
         yield client
+
+
+#: A dask.distributed address: an optional protocol, then a host (a name, an IPv4
+#: address or a bracketed IPv6 one) and an optional port, in ASCII.
+_ADDRESS = re.compile(r"((tcp|tls|ws|wss|ucx)://)?"
+                      r"([A-Za-z0-9._-]+|\[[0-9A-Fa-f:.]+\])(:[0-9]{1,5})?")
+
+
+def _check_address(address):
+    """Refuse what cannot be a scheduler's address before dask tries to connect to it."""
+    if not _ADDRESS.fullmatch(address):
+        raise UserError(f"--scheduler {address}: not an address; give one like "
+                        f"tcp://HOST:8786")
 
 
 @contextlib.contextmanager
