@@ -105,6 +105,19 @@ class AnalysisConfig:
         Depths (z/D) of the history, speed, angle and shape comparisons.
     experiment_lambda : float
         The experiment's withdrawal exponent the shapes are compared with.
+    scale_bin_D : float
+        Bin width (in z/D) of the scale study's F/D^2 curves.
+    scale_z_D : tuple of float
+        Depths (z/D) at which the scale study tabulates F ~ D^a.
+    scale_depths : tuple of float
+        Depths (rows) at which the scale study compares starts and reads the column.
+    scale_u : tuple of float
+        Depths relative to the start, z/z0, of the scale study's exponents.
+    scale_tolerance : float
+        Relative half-width of the depth band averaged at one depth (``|z/z_k - 1| <= tol``).
+    scale_agree_rel : float
+        Relative difference of consecutive sizes' or starts' forces below which they agree
+        even where the intervals are too narrow to hold zero.
     """
 
     n_boot: int = 200
@@ -146,6 +159,12 @@ class AnalysisConfig:
     similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
     study_at_D: tuple = (10.0, 20.0, 40.0)
     experiment_lambda: float = EXPERIMENT_LAMBDA
+    scale_bin_D: float = 1.0
+    scale_z_D: tuple = (4.0, 8.0, 16.0, 32.0)
+    scale_depths: tuple = (50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0)
+    scale_u: tuple = (0.1, 0.2, 0.3, 0.5, 0.7)
+    scale_tolerance: float = 0.05
+    scale_agree_rel: float = 0.02
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "AnalysisConfig":

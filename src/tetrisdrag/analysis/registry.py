@@ -17,7 +17,8 @@ from .sections.force import FORCE, HEAVE, IMMERSION
 from .sections.history import HISTORY
 from .sections.interface import INTERFACE
 from .sections.stickslip import STICKSLIP
-from .sections.studies import ANGLE, HISTORY_STUDY, SCALE, SHAPE, SIMILAR, SPEED, STEP_CHANGES
+from .sections.scale import SCALE
+from .sections.studies import ANGLE, HISTORY_STUDY, SHAPE, SIMILAR, SPEED, STEP_CHANGES
 from .sections.tracers import TRACERS
 
 STUDIES = (

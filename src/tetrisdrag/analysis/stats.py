@@ -140,3 +140,20 @@ def value_at(x, xp, yp, vp=None):
     vp = np.zeros(len(xp)) if vp is None else np.nan_to_num(np.asarray(vp, float)[ok], nan=0.0)
     m, v = interpolate(np.array([x]), xp, yp, vp)
     return float(m[0]), float(np.sqrt(v[0]))
+
+
+def group_means(groups, n_boot: int, seed) -> list:
+    """Resampled means of independent groups of runs, each drawn on its own.
+
+    ``groups`` is a sequence of ``(n_runs_g, m)`` arrays (NaN = no value);
+    returns, per group, its ``(n_boot, m)`` resampled means
+    (:func:`resampled_means`), the groups' indices drawn one after another
+    from one generator. Groups of different parameters share no bed, so
+    their resamples are independent even where their seeds coincide.
+
+    >>> a, b = group_means([np.ones((3, 2)), np.zeros((5, 2))], n_boot=4, seed=0)
+    >>> a.shape, b.shape, float(a.mean()), float(b.mean())
+    ((4, 2), (4, 2), 1.0, 0.0)
+    """
+    rng = np.random.default_rng(seed)
+    return [resampled_means(g, resample_runs(len(g), n_boot, rng)) for g in groups]

@@ -81,6 +81,9 @@ class Study:
     empty_note : bool
         Whether a missing section is noted (the studies whose ensemble is an
         addition to the primary sweep).
+    summary : callable, optional
+        ``summary(section)``: the Markdown of the study's results for the
+        report (for a study whose results are more than claim rows).
     """
 
     key: str
@@ -90,6 +93,7 @@ class Study:
     figures: tuple = ()
     design: Callable | None = None
     empty_note: bool = False
+    summary: Callable | None = None
 
     def sweeps(self, W: int, sizing: dict | None) -> tuple:
         """The sweeps of this study at width ``W`` (unless ``sizing`` sets its own) for a

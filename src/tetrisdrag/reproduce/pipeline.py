@@ -30,7 +30,7 @@ from .report import _hms, render_report, versions
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Preset", "ReproduceError", "reproduce", "run_sweeps"]
+__all__ = ["Preset", "ReproduceError", "report_runs", "reproduce", "run_sweeps"]
 
 
 def run_sweeps(preset: Preset, runs_dir, workers: int | None = 2, progress: bool = True,
@@ -105,31 +105,48 @@ def reproduce(out_dir, preset="quick", workers: int | None = None, progress: boo
     client : dask.distributed.Client, optional
         Run the sweeps on its cluster instead of a local pool.
     """
-    from ..analysis.selection import load_results
     preset = _preset(preset)
     workers = workers or os.cpu_count() or 1
     out = _output_dir(out_dir)
-    timings, t_all = {"workers": workers, "notes": []}, time.perf_counter()
+    t_all = time.perf_counter()
 
     log.info("preset %s: sweeps into %s", preset.name, out / "runs")
     sweeps = run_sweeps(preset, out / "runs", workers=workers, progress=progress, shard=shard,
                         client=client)
     if shard is not None or not preset.analysed:
         return _status(preset, out)
+    return report_runs(out, preset, sweeps=sweeps, workers=workers, estimate_for=estimate_for,
+                  started=t_all)
+
+
+def report_runs(out_dir, preset="quick", runs_dir=None, *, sweeps=None, workers=None,
+           estimate_for=None, started=None) -> Path:
+    """Analyse the runs already in ``runs_dir`` (default ``out_dir/runs``), draw the figures
+    and write ``out_dir/report.md``; run nothing. ``runs_dir`` is only read, so a report
+    can be made of a directory another process is still filling (what has finished).
+    """
+    from ..analysis.selection import load_results
+    preset = _preset(preset)
+    out = _output_dir(out_dir)
+    runs_dir = Path(runs_dir) if runs_dir is not None else out / "runs"
+    t_all = time.perf_counter() if started is None else started
+    timings = {"workers": workers or os.cpu_count() or 1, "notes": []}
     with _timed(timings, "load_s"):
         log.info("loading the runs")
-        datasets = load_results(out / "runs")
+        datasets = load_results(runs_dir)
     with _timed(timings, "analysis_s"):
         res, rows = _analyze(datasets, preset, out)
     with _timed(timings, "figures_s"):
         figures = _figures(datasets, res, preset, out, timings["notes"])
     timings["total_s"] = time.perf_counter() - t_all
-    estimate = _estimate(sweeps, preset, estimate_for, workers, timings, len(datasets))
+    estimate = (_estimate(sweeps, preset, estimate_for, timings["workers"], timings,
+                          len(datasets)) if sweeps else None)
     text = render_report(res, rows, preset=preset, figures=figures, timings=timings,
                          estimate=estimate, sweeps=sweeps, out_dir=out)
     _write(out / "report.md", text + "\n")
     _write(out / "reproduce.json", json.dumps(
-        _record(preset, timings, sweeps, estimate, figures, out), indent=1, default=str) + "\n")
+        _record(preset, timings, sweeps or {}, estimate, figures, out), indent=1, default=str)
+        + "\n")
     log.info("wrote %s in %s", out / "report.md", _hms(timings["total_s"]))
     return out / "report.md"
 
@@ -177,12 +194,17 @@ def _analyze(datasets, preset, out):
     from ..analysis.report import analyze, claims
     log.info("analyzing %d runs", len(datasets))
     res = analyze(datasets, n_boot=preset.n_boot, n_boot_exponents=preset.n_boot_exponents,
-                  seed=0, progress=lambda s: log.info("  %s", s))
+                  seed=0, progress=lambda s: log.info("  %s", s), studies=_studies(preset))
     rows = claims(res)
     res.to_json(out / "analysis.json")
     _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows], indent=1)
            + "\n")
     return res, rows
+
+
+def _studies(preset):
+    from ..analysis.registry import STUDIES
+    return preset.studies or STUDIES
 
 
 def _figures(datasets, res, preset, out, notes) -> list:
@@ -193,7 +215,7 @@ def _figures(datasets, res, preset, out, notes) -> list:
         from ..plot.figures import make_figures
         logging.getLogger("tetrisdrag.plot.figures").setLevel(logging.ERROR)
         return make_figures(select_runs(datasets).primary, out, formats=preset.formats,
-                            analysis=res)
+                            analysis=res, studies=_studies(preset))
     except Exception as e:  # noqa: BLE001 -- any failure of the drawing is reported
         notes.append(f"make_figures failed: {type(e).__name__}: {e}")
         log.warning("make_figures failed: %s", e)

@@ -9,7 +9,7 @@ sweeps in registry order. A study a preset does not size runs no sweep
 Presets: ``quick`` (minutes on two cores, every claim), ``full`` (sized to
 reach ``z/D >= 100`` at the smallest D in a history-checked window, with
 intervals narrow enough to decide the claims), ``scale`` (the asymptotic
-regime: its sweeps only, the analysis of them is not built yet) and
+regime: its own study only, analysed from whatever of it has finished) and
 ``tiny`` (seconds, for the tests).
 """
 
@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.registry import STUDIES
+from ..analysis.registry import STUDIES, study
 from ..model import TetrisError
 
 
@@ -123,7 +123,7 @@ PRESETS = {
         "shape": dict(H0=800, D=8, seeds=16)}),
     # The asymptotic regime: sizes to D = 128, starts to z0 = 6400; CPU hours.
     "scale": Preset("scale", W=0, sizing={"scale": {}}, n_boot=500, formats=("png", "pdf"),
-                    analysed=False),
+                    studies=(study("scale"),)),
     # For the tests: seconds.
     "tiny": Preset("tiny", W=64, n_boot=20, n_boot_exponents=3, sizing={
         "force": dict(H0=40, sizes=(2, 4), seeds=3),

@@ -60,32 +60,37 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
              f"`runs/` (one sweep directory each; rerunning resumes them); numbers: "
              f"`analysis.json`, `claims.json`.")
     L.append("")
-    L.append("## Claims")
-    L.append("")
-    L.append("| claim | paper | measured | interval | verdict |")
-    L.append("|---|---|---|---|---|")
-    for c in claim_rows:
-        L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.paper)} | {_md_escape(c.measured)} | "
-                 f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |")
-    L.append("")
-    L.append("### How each verdict is decided")
-    L.append("")
-    for c in claim_rows:
-        L.append(f"- **{c.claim}**: {c.rule}.")
-    L.append("")
-    L.append(f"The experiment's exponent, lambda ~ {experiment.lambda_:g}, is the one the "
-             f"paper quotes from {experiment.reference} (a horizontal bar of width D "
-             f"withdrawn from a bed of glass beads); it is shown for comparison, not tested.")
-    L.append("")
-    L.append("Depth windows: the surface layer z < 2D is left out of every fit. The start at "
-             "the floor is cut where the curves from two fill heights stop agreeing (the "
-             "history window: the primary fill height against the next taller one, for the "
-             "sizes that have one), otherwise 2D above the floor (z > h_s - 4D), flagged as "
-             "not checked for history. Where a size has two taller fill heights (the `deep` "
-             "sweep), the window where those two agree is history-free too, reaching much "
-             "deeper; the exponent lambda and the interface are also fitted there, in the "
-             "tallest runs.")
-    L.append("")
+    if claim_rows:
+        L.append("## Claims")
+        L.append("")
+        L.append("| claim | paper | measured | interval | verdict |")
+        L.append("|---|---|---|---|---|")
+        for c in claim_rows:
+            L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.paper)} | {_md_escape(c.measured)} | "
+                     f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |")
+        L.append("")
+        L.append("### How each verdict is decided")
+        L.append("")
+        for c in claim_rows:
+            L.append(f"- **{c.claim}**: {c.rule}.")
+        L.append("")
+        L.append(f"The experiment's exponent, lambda ~ {experiment.lambda_:g}, is the one the "
+                 f"paper quotes from {experiment.reference} (a horizontal bar of width D "
+                 f"withdrawn from a bed of glass beads); it is shown for comparison, not tested.")
+        L.append("")
+        L.append("Depth windows: the surface layer z < 2D is left out of every fit. The start at "
+                 "the floor is cut where the curves from two fill heights stop agreeing (the "
+                 "history window: the primary fill height against the next taller one, for the "
+                 "sizes that have one), otherwise 2D above the floor (z > h_s - 4D), flagged as "
+                 "not checked for history. Where a size has two taller fill heights (the `deep` "
+                 "sweep), the window where those two agree is history-free too, reaching much "
+                 "deeper; the exponent lambda and the interface are also fitted there, in the "
+                 "tallest runs.")
+        L.append("")
+    for study in preset.studies or ():
+        if study.summary is not None:
+            L += [f"## {study.label[0].upper()}{study.label[1:]}", "",
+                  study.summary(r["sections"].get(study.key)), ""]
     # figures
     L.append("## Figures")
     L.append("")

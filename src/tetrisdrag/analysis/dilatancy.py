@@ -1,0 +1,161 @@
+"""The column above the object against the force: a test of dilatancy.
+
+The processed column, the material the object has pushed through, may be
+looser than the settled bed and heaped above the original surface, and a
+looser column may lift less: a mechanism for the force's memory of its
+start. The column observer (:class:`~tetrisdrag.observables.ColumnProfile`)
+records per step the column's sites and those covered (its packing
+fraction ``phi = covered / sites``) and its surface now and after settling
+(the heave). :class:`ColumnMechanism` reads them per start at fixed depths
+and relates them to ``F``:
+
+- within a start, the correlation over runs of ``F`` with the heave and
+  with ``phi`` at one depth (does a run that heaved more lift less?);
+- across starts, the slope of ``<F>`` against ``<heave>`` and ``<phi>`` at
+  one depth (does the start change the force as it changes the column?).
+
+Intervals resample the runs of each start.
+
+Examples
+--------
+>>> import numpy as np
+>>> from tetrisdrag.analysis import Run
+>>> rng = np.random.default_rng(0)
+>>> def run(H0):
+...     z = H0 - 2.0 * np.arange(H0 // 2 - 4)
+...     heave = rng.normal(size=len(z))
+...     ex = {"column_sites": np.full(len(z), 100), "column_covered": np.full(len(z), 90),
+...           "column_surface": H0 + heave, "column_surface0": np.full(len(z), H0)}
+...     return Run(z=z, F=np.round(5 * z - 20 * heave).astype(int), D=2, H0=H0, extras=ex)
+>>> cm = ColumnMechanism(depths=(40.0, 80.0), n_boot=20).compute([run(h) for h in (100, 200)
+...                                                              for _ in range(20)])
+>>> bool(np.all(cm.r_heave[:, 0] < -0.5)), round(float(cm.phi[0, 0]), 3)
+(True, 0.9)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .depths import at_depths
+from .errors import AnalysisError
+from .runs import FLOOR_D, Z_MIN_D, as_runs, select
+from .stats import group_means, percentile_interval, resample_runs
+
+#: The per-step variables of the column observer.
+COLUMN = ("column_sites", "column_covered", "column_surface", "column_surface0")
+
+
+def has_column(run) -> bool:
+    """Whether a run recorded the column above the object."""
+    return all(k in run.extras for k in COLUMN)
+
+
+def _correlation(X, Y, axis):
+    """Pearson's r of ``X`` and ``Y`` along ``axis``, pairs with a NaN left out."""
+    ok = np.isfinite(X) & np.isfinite(Y)
+    n = ok.sum(axis)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mx = np.where(ok, X, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
+        my = np.where(ok, Y, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
+        dx, dy = np.where(ok, X - mx, 0), np.where(ok, Y - my, 0)
+        r = (dx * dy).sum(axis) / np.sqrt((dx**2).sum(axis) * (dy**2).sum(axis))
+    return np.where(n >= 3, r, np.nan)
+
+
+def _slope(x, y, axis):
+    """Least-squares slope of ``y`` on ``x`` along ``axis`` (NaN with fewer than 2 points)."""
+    ok = np.isfinite(x) & np.isfinite(y)
+    n = ok.sum(axis)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mx = np.where(ok, x, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
+        my = np.where(ok, y, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
+        dx, dy = np.where(ok, x - mx, 0), np.where(ok, y - my, 0)
+        s = (dx * dy).sum(axis) / (dx**2).sum(axis)
+    return np.where(n >= 2, s, np.nan)
+
+
+class ColumnMechanism:
+    """Packing and heave of the column above the object against ``F``, per start, at depths.
+
+    Parameters
+    ----------
+    depths : tuple of float
+        Depths (rows).
+    tol, z_min_D, floor_D, n_boot, level, seed
+        As for :class:`~.start_depth.StartConvergence`.
+
+    Attributes
+    ----------
+    D : int
+    starts : list of int
+        Fill heights, ascending.
+    depths_used : list of float
+        Depths some start reaches.
+    F, phi, heave : ndarray ``(n_starts, n_depths)``, with ``*_ci`` ``(2, ...)``
+    r_heave, r_phi : ndarray ``(n_starts, n_depths)``, with ``*_ci``
+        Correlation over runs of ``F`` with the heave, with ``phi``.
+    slope_heave, slope_phi : ndarray ``(n_depths,)``, with ``*_ci``
+        ``d<F>/d<heave>`` and ``d<F>/d<phi>`` across starts.
+    """
+
+    def __init__(self, depths=(50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0), tol=0.05,
+                 z_min_D=Z_MIN_D, floor_D=FLOOR_D, n_boot=200, level=0.95, seed=0):
+        self.depths, self.tol = tuple(depths), tol
+        self.z_min_D, self.floor_D = z_min_D, floor_D
+        self.n_boot, self.level, self.seed = n_boot, level, seed
+
+    def compute(self, runs) -> "ColumnMechanism":
+        """``runs``: one size, each with the column recorded."""
+        runs = [r for r in as_runs(runs) if has_column(r)]
+        if not runs or len({r.D for r in runs}) != 1:
+            raise AnalysisError("the column mechanism needs runs of one size with the column "
+                                "recorded (--column)")
+        by_h0: dict = {}
+        for r in select(runs, self.z_min_D, self.floor_D):
+            by_h0.setdefault(int(r.H0), []).append(r)
+        by_h0 = dict(sorted((h, g) for h, g in by_h0.items() if len(g) >= 3))
+        if not by_h0:
+            raise AnalysisError("the column mechanism needs three runs or more of one start")
+        self.D, self.starts = runs[0].D, list(by_h0)
+        self.n_runs = {h: len(g) for h, g in by_h0.items()}
+        mats = {name: [self._at(g, name) for g in by_h0.values()] for name in ("F", "phi",
+                                                                               "heave")}
+        reached = np.any([np.sum(np.isfinite(M), 0) >= 3 for M in mats["F"]], axis=0)
+        self.depths_used = [d for d, c in zip(self.depths, reached) if c]
+        mats = {k: [M[:, reached] for M in v] for k, v in mats.items()}
+        boots = {k: np.stack(group_means(v, self.n_boot, self.seed), axis=1)
+                 for k, v in mats.items()}
+        for k, v in mats.items():
+            with np.errstate(invalid="ignore", divide="ignore"):
+                setattr(self, k, np.array([np.nanmean(M, 0) for M in v]))
+            setattr(self, k + "_ci", percentile_interval(boots[k], self.level))
+        self._within(mats)
+        for k in ("heave", "phi"):
+            setattr(self, "slope_" + k, _slope(getattr(self, k), self.F, 0))
+            setattr(self, "slope_" + k + "_ci",
+                    percentile_interval(_slope(boots[k], boots["F"], 1), self.level))
+        return self
+
+    def _at(self, g, name):
+        def value(r):
+            e = r.extras
+            if name == "F":
+                return r.F
+            if name == "heave":
+                return np.asarray(e["column_surface"], float) - e["column_surface0"]
+            sites = np.asarray(e["column_sites"], float)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                return np.where(sites > 0, e["column_covered"] / sites, np.nan)
+        return at_depths([r.z for r in g], [value(r) for r in g], self.depths, self.tol)
+
+    def _within(self, mats):
+        rng = np.random.default_rng(self.seed + 2)
+        for k in ("heave", "phi"):
+            r, ci = [], []
+            for F, X in zip(mats["F"], mats[k]):
+                r.append(_correlation(F, X, 0))
+                idx = resample_runs(len(F), self.n_boot, rng)
+                ci.append(percentile_interval(_correlation(F[idx], X[idx], 1), self.level))
+            setattr(self, "r_" + k, np.array(r))
+            setattr(self, "r_" + k + "_ci", np.stack(ci, axis=1))

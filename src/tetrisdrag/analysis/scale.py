@@ -1,0 +1,193 @@
+"""The scale study's section: finite-size scaling, start depth, width check, column.
+
+:func:`scale_study` finds the runs of each design of
+:func:`~.designs.scale_sweeps` among the finished runs by their parameters
+(a run of two designs of equal parameters counts for both), says which
+designs are complete and which are missing or partial, and analyses what
+there is:
+
+- ``fss``: per family ``H0 = c D``, :class:`~.finite_size.FiniteSizeScaling`;
+- ``history``: per size of the start-depth design,
+  :class:`~.start_depth.StartConvergence`;
+- ``width``: per width-check design, the force at fixed depths at twice the
+  width over that at the width, flagged where it changed;
+- ``column``: per size, :class:`~.dilatancy.ColumnMechanism`.
+
+A design with no runs leaves its part empty; nothing fails on a partial
+directory.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .depths import at_depths
+from .designs import _plain, finished, lattice_width, scale_sweeps, value
+from .dilatancy import ColumnMechanism, has_column
+from .errors import AnalysisError
+from .finite_size import FiniteSizeScaling
+from .runs import Run, select
+from .start_depth import StartConvergence
+from .stats import group_means, percentile_interval
+
+#: The families of the finite-size scaling: ``H0 = c D``.
+FAMILIES = (25, 50)
+#: The sizes of the start-depth design.
+HISTORY_SIZES = (2, 4, 8)
+
+
+def _key(ds):
+    return tuple(int(value(ds, k)) for k in ("W", "H0", "D", "seed"))
+
+
+def _runs(datasets) -> dict:
+    """``{(W, H0, D, seed): Dataset}`` of the finished plain runs, the copy with the most
+    variables kept."""
+    out = {}
+    for ds in finished(datasets):
+        if _plain(ds) and (_key(ds) not in out
+                           or len(ds.data_vars) > len(out[_key(ds)].data_vars)):
+            out[_key(ds)] = ds
+    return out
+
+
+def inventory(runs: dict) -> list:
+    """Per design sweep: its parameters, runs expected and found, ``complete``."""
+    out = []
+    for name, base, grid, seeds, options in scale_sweeps():
+        a, b = (int(s) for s in seeds.split(":"))
+        W, H0, D = base["W"], base["H0"], grid["D"][0]
+        found = sum(1 for s in range(a, b) if (W, H0, D, s) in runs
+                    and (not options.get("column") or "column_sites" in runs[(W, H0, D, s)]))
+        out.append({"sweep": name, "W": W, "H0": H0, "D": D, "expected": b - a,
+                    "found": found, "complete": found == b - a})
+    return out
+
+
+def _select(runs: dict, keep) -> list:
+    return [Run.from_dataset(ds) for (W, H0, D, _), ds in sorted(runs.items())
+            if keep(W, H0, D)]
+
+
+def _fss(runs, cfg) -> dict:
+    out = {}
+    for c in FAMILIES:
+        group = _select(runs, lambda W, H0, D: H0 == c * D and W == lattice_width(H0, D))
+        try:
+            f = FiniteSizeScaling(cfg.scale_bin_D, cfg.scale_z_D, cfg.z_min_D, cfg.floor_D,
+                                  cfg.n_boot, cfg.level, cfg.seed,
+                                  cfg.scale_agree_rel).compute(group)
+        except AnalysisError:
+            out[str(c)] = None
+            continue
+        fit = f.fit
+        out[str(c)] = {
+            "sizes": f.sizes, "n_runs": {str(D): n for D, n in f.n_runs.items()},
+            "z_D": f.x, "F_D2": f.F_D2, "F_D2_ci": f.F_D2_ci,
+            "fit": None if fit is None else {
+                "omega": fit.omega, "omega_ci": f.omega_ci, "y": fit.y, "y_ci": f.y_ci,
+                "b": fit.b, "chi2_per_dof": fit.chi2_per_dof, "at_bound": fit.at_bound,
+                "correction": fit.correction(f.sizes)},
+            "a": f.a, "a_ci": f.a_ci, "a_table": f.tabulated(),
+            "d": f.d, "d_ci": f.d_ci, "agree": f.agree, "converging": f.converging,
+            "converged_from": f.converged_from}
+    return out
+
+
+def _history_runs(runs, D):
+    return _select(runs, lambda W, H0, D_: D_ == D and W == lattice_width(H0, D)
+                   and H0 >= 400 and H0 % 400 == 0 or (D_ == D and H0 == 6400 and W == 8192))
+
+
+def _history(runs, cfg) -> dict:
+    out = {}
+    for D in HISTORY_SIZES:
+        try:
+            s = StartConvergence(cfg.scale_depths, cfg.scale_u, cfg.scale_tolerance,
+                                 cfg.z_min_D, cfg.floor_D, cfg.n_boot, cfg.level, cfg.seed,
+                                 cfg.scale_agree_rel).compute(_history_runs(runs, D))
+        except AnalysisError:
+            out[str(D)] = None
+            continue
+        out[str(D)] = {
+            "starts": s.starts, "z0": s.z0, "n_runs": {str(h): n for h, n in s.n_runs.items()},
+            "depths": s.depths_used, "common_depths": s.common_depths,
+            "F": s.F, "F_ci": s.F_ci, "ratio": s.ratio, "ratio_ci": s.ratio_ci,
+            "d": s.d, "d_ci": s.d_ci, "agree": s.agree, "converging": s.converging,
+            "converged_from": s.converged_from, "u": list(s.u),
+            "lambda_u": s.lambda_u, "lambda_u_ci": s.lambda_u_ci,
+            "lambda_pooled": s.lambda_pooled, "lambda_pooled_ci": s.lambda_pooled_ci,
+            "lambda_eff": s.lambda_eff, "lambda_eff_ci": s.lambda_eff_ci,
+            "curves": {str(h): c for h, c in s.curves.items()}}
+    return out
+
+
+def width_ratio(narrow, wide, depths, cfg) -> dict | None:
+    """``<F>`` at ``depths`` of the ``wide`` runs over the ``narrow`` ones, less 1, with the
+    interval of independent resamples of each; ``flagged`` where it holds no 0 and exceeds
+    ``cfg.scale_agree_rel``."""
+    mats = [at_depths([r.z for r in g], [r.F for r in g], depths, cfg.scale_tolerance)
+            for g in (select(narrow, cfg.z_min_D, cfg.floor_D),
+                      select(wide, cfg.z_min_D, cfg.floor_D))]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        F = [np.nanmean(M, 0) for M in mats]
+        boot = group_means(mats, cfg.n_boot, cfg.seed)
+        ratio, samples = F[1] / F[0] - 1, boot[1] / boot[0] - 1
+    ok = np.isfinite(ratio)
+    if not ok.any():
+        return None
+    lo, hi = percentile_interval(samples[:, ok], cfg.level)
+    flagged = ((lo > 0) | (hi < 0)) & (np.abs(ratio[ok]) > cfg.scale_agree_rel)
+    return {"depths": [d for d, k in zip(depths, ok) if k], "ratio": ratio[ok],
+            "ratio_ci": [lo, hi], "flagged": flagged, "any_flagged": bool(flagged.any())}
+
+
+def _width(runs, cfg) -> dict:
+    out = {}
+    for name, base, grid, *_ in scale_sweeps():
+        if not name.startswith("width2x-"):
+            continue
+        W2, H0, D = base["W"], base["H0"], grid["D"][0]
+        narrow = _select(runs, lambda W, h, d: (W, h, d) == (W2 // 2, H0, D))
+        wide = _select(runs, lambda W, h, d: (W, h, d) == (W2, H0, D))
+        res = None
+        if len(narrow) >= 2 and len(wide) >= 2:
+            res = width_ratio(narrow, wide, [x * D for x in cfg.study_at_D]
+                              + [d for d in cfg.scale_depths if d > max(cfg.study_at_D) * D],
+                              cfg)
+        out[name] = None if res is None else {"W": W2 // 2, "H0": H0, "D": D,
+                                              "n_runs": [len(narrow), len(wide)], **res}
+    return out
+
+
+def _column(runs, cfg) -> dict:
+    out = {}
+    for D in HISTORY_SIZES:
+        group = [r for r in _history_runs(runs, D) if has_column(r)]
+        try:
+            m = ColumnMechanism(cfg.scale_depths, cfg.scale_tolerance, cfg.z_min_D,
+                                cfg.floor_D, cfg.n_boot, cfg.level, cfg.seed).compute(group)
+        except AnalysisError:
+            out[str(D)] = None
+            continue
+        out[str(D)] = {"starts": m.starts, "n_runs": {str(h): n for h, n in m.n_runs.items()},
+                       "depths": m.depths_used,
+                       **{k: getattr(m, k) for k in (
+                           "F", "F_ci", "phi", "phi_ci", "heave", "heave_ci", "r_heave",
+                           "r_heave_ci", "r_phi", "r_phi_ci", "slope_heave", "slope_heave_ci",
+                           "slope_phi", "slope_phi_ci")}}
+    return out
+
+
+def scale_study(datasets, cfg) -> dict | None:
+    """The scale study's section (see the module docstring); None where no run of any of its
+    designs is among ``datasets``."""
+    runs = _runs(datasets)
+    inv = inventory(runs)
+    if not any(row["found"] for row in inv):
+        return None
+    return {"level": cfg.level, "n_boot": cfg.n_boot, "interval": "percentile",
+            "agree_rel": cfg.scale_agree_rel, "inventory": inv,
+            "missing": [row["sweep"] for row in inv if not row["complete"]],
+            "fss": _fss(runs, cfg), "history": _history(runs, cfg),
+            "width": _width(runs, cfg), "column": _column(runs, cfg)}

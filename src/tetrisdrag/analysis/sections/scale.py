@@ -1,0 +1,35 @@
+"""The scale study as a registered study: its design, its section, figures and page."""
+
+from __future__ import annotations
+
+from ..designs import scale_sweeps
+from ..scale import scale_study
+from ..scale_text import scale_summary
+from ..study import Figure, Study
+
+
+def _figure(stem, caption, draw):
+    return Figure(stem, caption + " Intervals: percentile bootstrap over runs, each ensemble "
+                  "resampled on its own, at the analysis's level (95 % by default).",
+                  f"tetrisdrag.plot.scale:{draw}")
+
+
+#: Sizes to D = 128 at H0 = 25 D and 50 D, starts to H0 = 6400, the width check, and the
+#: column above the object; analysed from whatever of it has finished.
+SCALE = Study(
+    "scale", "the scale study", lambda ctx: scale_study(ctx.selection.finished, ctx.cfg),
+    design=lambda W: scale_sweeps(), empty_note=True, summary=scale_summary,
+    figures=(
+        _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
+                "intervals of the mean), with the one-omega fit's limit y(z/D); below, the "
+                "exponent a of F ~ D^a between consecutive sizes (2 where F/D^2 collapses).",
+                "fss_plot"),
+        _figure("scale_history", "per size, <F>(z) from each start H0; F/z^lambda against "
+                "z/z0 with lambda from the slope across starts; lambda_eff at fixed z/z0 "
+                "per start.", "history_plot"),
+        _figure("scale_column", "the column above the object per size and start: its "
+                "packing fraction and surface heave against depth, and <F> against the "
+                "heave at the tabulated depths.", "column_plot"),
+        _figure("scale_width", "F at twice the width over F at the width, less 1, at "
+                "fixed depths, per width-check design (flagged where it excludes 0 and "
+                "exceeds the agreement tolerance).", "width_plot")))
