@@ -123,6 +123,8 @@ class ColumnMechanism:
                                                                                "heave")}
         reached = np.any([np.sum(np.isfinite(M), 0) >= 3 for M in mats["F"]], axis=0)
         self.depths_used = [d for d, c in zip(self.depths, reached) if c]
+        if not self.depths_used:
+            raise AnalysisError("no start reaches any of the column's depths with three runs")
         mats = {k: [M[:, reached] for M in v] for k, v in mats.items()}
         boots = {k: np.stack(group_means(v, self.n_boot, self.seed), axis=1)
                  for k, v in mats.items()}

@@ -9,8 +9,9 @@ there is:
 - ``fss``: per family ``H0 = c D``, :class:`~.finite_size.FiniteSizeScaling`;
 - ``history``: per size of the start-depth design,
   :class:`~.start_depth.StartConvergence`;
-- ``width``: per width-check design, the force at fixed depths at twice the
-  width over that at the width, flagged where it changed;
+- ``width``: per ``(H0, D)`` run at the design's width and at twice it (the
+  width check), the force at fixed depths at ``2W`` over that at ``W``,
+  flagged where it changed;
 - ``column``: per size, :class:`~.dilatancy.ColumnMechanism`.
 
 A design with no runs leaves its part empty; nothing fails on a partial
@@ -18,6 +19,8 @@ directory.
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 
@@ -95,8 +98,10 @@ def _fss(runs, cfg) -> dict:
 
 
 def _history_runs(runs, D):
-    return _select(runs, lambda W, H0, D_: D_ == D and W == lattice_width(H0, D)
-                   and H0 >= 400 and H0 % 400 == 0 or (D_ == D and H0 == 6400 and W == 8192))
+    """The start-depth design's runs of size ``D``: those that recorded the column, at the
+    design's widths."""
+    return [r for r in _select(runs, lambda W, H0, D_: D_ == D and W == lattice_width(H0, D))
+            if has_column(r)]
 
 
 def _history(runs, cfg) -> dict:
@@ -129,7 +134,8 @@ def width_ratio(narrow, wide, depths, cfg) -> dict | None:
     mats = [at_depths([r.z for r in g], [r.F for r in g], depths, cfg.scale_tolerance)
             for g in (select(narrow, cfg.z_min_D, cfg.floor_D),
                       select(wide, cfg.z_min_D, cfg.floor_D))]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)      # depths a width does not reach
         F = [np.nanmean(M, 0) for M in mats]
         boot = group_means(mats, cfg.n_boot, cfg.seed)
         ratio, samples = F[1] / F[0] - 1, boot[1] / boot[0] - 1
@@ -143,27 +149,27 @@ def width_ratio(narrow, wide, depths, cfg) -> dict | None:
 
 
 def _width(runs, cfg) -> dict:
+    """Per ``(H0, D)`` with runs at the design's width and at twice it, the width check."""
     out = {}
-    for name, base, grid, *_ in scale_sweeps():
-        if not name.startswith("width2x-"):
-            continue
-        W2, H0, D = base["W"], base["H0"], grid["D"][0]
-        narrow = _select(runs, lambda W, h, d: (W, h, d) == (W2 // 2, H0, D))
-        wide = _select(runs, lambda W, h, d: (W, h, d) == (W2, H0, D))
+    pairs = sorted({(H0, D) for (W, H0, D, _) in runs if W == 2 * lattice_width(H0, D)})
+    for H0, D in pairs:
+        W = lattice_width(H0, D)
+        narrow = _select(runs, lambda w, h, d: (w, h, d) == (W, H0, D))
+        wide = _select(runs, lambda w, h, d: (w, h, d) == (2 * W, H0, D))
         res = None
         if len(narrow) >= 2 and len(wide) >= 2:
             res = width_ratio(narrow, wide, [x * D for x in cfg.study_at_D]
                               + [d for d in cfg.scale_depths if d > max(cfg.study_at_D) * D],
                               cfg)
-        out[name] = None if res is None else {"W": W2 // 2, "H0": H0, "D": D,
-                                              "n_runs": [len(narrow), len(wide)], **res}
+        out[f"H0-{H0}-D{D}"] = None if res is None else {
+            "W": W, "H0": H0, "D": D, "n_runs": [len(narrow), len(wide)], **res}
     return out
 
 
 def _column(runs, cfg) -> dict:
     out = {}
     for D in HISTORY_SIZES:
-        group = [r for r in _history_runs(runs, D) if has_column(r)]
+        group = _history_runs(runs, D)
         try:
             m = ColumnMechanism(cfg.scale_depths, cfg.scale_tolerance, cfg.z_min_D,
                                 cfg.floor_D, cfg.n_boot, cfg.level, cfg.seed).compute(group)
@@ -180,14 +186,14 @@ def _column(runs, cfg) -> dict:
 
 
 def scale_study(datasets, cfg) -> dict | None:
-    """The scale study's section (see the module docstring); None where no run of any of its
-    designs is among ``datasets``."""
+    """The scale study's section (see the module docstring); None where ``datasets`` hold
+    no ensemble of any of its designs."""
     runs = _runs(datasets)
     inv = inventory(runs)
-    if not any(row["found"] for row in inv):
+    parts = {"fss": _fss(runs, cfg), "history": _history(runs, cfg),
+             "width": _width(runs, cfg), "column": _column(runs, cfg)}
+    if not any(v for part in parts.values() for v in part.values()):
         return None
     return {"level": cfg.level, "n_boot": cfg.n_boot, "interval": "percentile",
             "agree_rel": cfg.scale_agree_rel, "inventory": inv,
-            "missing": [row["sweep"] for row in inv if not row["complete"]],
-            "fss": _fss(runs, cfg), "history": _history(runs, cfg),
-            "width": _width(runs, cfg), "column": _column(runs, cfg)}
+            "missing": [row["sweep"] for row in inv if not row["complete"]], **parts}

@@ -109,9 +109,11 @@ def _history(sec) -> list:
 
 def _width(sec) -> list:
     L = ["## Width check", ""]
+    if not sec["width"]:
+        L.append("- No design has finished runs at twice its width yet.")
     for name, w in sec["width"].items():
         if not w:
-            L.append(f"- {name}: not finished (needs its runs and its partner's).")
+            L.append(f"- {name}: too few runs at one of the two widths.")
             continue
         vals = "; ".join(f"z = {z:g}: {_f(r)} {_ci(lo, hi)}{' **flagged**' if fl else ''}"
                          for z, r, lo, hi, fl in zip(w["depths"], w["ratio"], w["ratio_ci"][0],

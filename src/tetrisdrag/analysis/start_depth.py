@@ -31,6 +31,8 @@ Examples
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from .depths import at_depths, binned
@@ -50,7 +52,9 @@ def _pooled_slope(lnF, lnz0):
     """Slope of ``lnF[..., s, u]`` on ``lnz0[s]`` across starts, per ``u`` and pooled over
     the ``u`` every start has: ``(per_u, pooled)``."""
     c = lnz0 - lnz0.mean()
-    dev = lnF - np.nanmean(lnF, axis=-2, keepdims=True)
+    with warnings.catch_warnings():      # a u no start reaches: NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        dev = lnF - np.nanmean(lnF, axis=-2, keepdims=True)
     per_u = np.sum(dev * c[:, None], axis=-2) / np.sum(c**2)
     full = np.all(np.isfinite(lnF), axis=-2)
     with np.errstate(invalid="ignore", divide="ignore"):

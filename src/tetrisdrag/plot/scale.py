@@ -70,7 +70,7 @@ def fss_plot(section, axes=None):
         bottom.set(xscale="log", xlabel="z / D", ylabel="a  (F ~ D$^a$)", ylim=(1.0, 3.0))
         bottom.legend()
     _plain_ticks(ax)
-    return ax
+    return list(ax.ravel())
 
 
 def _plain_ticks(axes):
@@ -113,7 +113,7 @@ def history_plot(section, axes=None):
         for a in ax[row]:
             a.legend()
     _plain_ticks(ax)
-    return ax
+    return list(ax.ravel())
 
 
 @styled
@@ -144,7 +144,7 @@ def column_plot(section, axes=None):
         for a in ax[row]:
             a.legend()
     _plain_ticks(ax)
-    return ax
+    return list(ax.ravel())
 
 
 @styled
@@ -164,4 +164,4 @@ def width_plot(section, axes=None):
     ax.axhline(0.0, color=STYLE["ref_color"], lw=0.8, ls=":")
     ax.set(xscale="log", xlabel="z", ylabel="F(2W) / F(W) - 1")
     ax.legend()
-    return ax
+    return [ax]

@@ -195,7 +195,7 @@ def _analyze(datasets, preset, out):
     log.info("analyzing %d runs", len(datasets))
     res = analyze(datasets, n_boot=preset.n_boot, n_boot_exponents=preset.n_boot_exponents,
                   seed=0, progress=lambda s: log.info("  %s", s), studies=_studies(preset))
-    rows = claims(res)
+    rows = claims(res, studies=_studies(preset))
     res.to_json(out / "analysis.json")
     _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows], indent=1)
            + "\n")

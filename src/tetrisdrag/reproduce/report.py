@@ -90,7 +90,7 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     for study in preset.studies or ():
         if study.summary is not None:
             L += [f"## {study.label[0].upper()}{study.label[1:]}", "",
-                  study.summary(r["sections"].get(study.key)), ""]
+                  study.summary(r.get(study.key)), ""]
     # figures
     L.append("## Figures")
     L.append("")
@@ -171,12 +171,8 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     L.append(", ".join(f"{k} {v}" for k, v in versions().items()))
     L.append("")
     # details
-    L.append("## The numbers")
-    L.append("")
-    L.append("```")
-    L.append(format_table(res))
-    L.append("```")
-    L.append("")
+    if claim_rows:                # the claims' table of numbers (a study's own page is above)
+        L += ["## The numbers", "", "```", format_table(res), "```", ""]
     if r.get("notes") or timings.get("notes"):
         L.append("## Notes")
         L.append("")
