@@ -35,6 +35,8 @@ Examples
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from .depths import at_depths
@@ -129,7 +131,8 @@ class ColumnMechanism:
         boots = {k: np.stack(group_means(v, self.n_boot, self.seed), axis=1)
                  for k, v in mats.items()}
         for k, v in mats.items():
-            with np.errstate(invalid="ignore", divide="ignore"):
+            with warnings.catch_warnings():    # depths a start does not reach: NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
                 setattr(self, k, np.array([np.nanmean(M, 0) for M in v]))
             setattr(self, k + "_ci", percentile_interval(boots[k], self.level))
         self._within(mats)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from .inputs import SkipFigure
 from .style import STYLE, size_colors, styled
@@ -74,10 +74,13 @@ def fss_plot(section, axes=None):
 
 
 def _plain_ticks(axes):
-    """Major tick labels only (log axes label their minor ticks too)."""
+    """Log axes labelled at 1, 2 and 5 times the powers of ten, in plain numbers."""
     for a in np.ravel(axes):
-        a.xaxis.set_minor_formatter(NullFormatter())
-        a.yaxis.set_minor_formatter(NullFormatter())
+        for axis, scale in ((a.xaxis, a.get_xscale()), (a.yaxis, a.get_yscale())):
+            if scale == "log":
+                axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+                axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                axis.set_minor_formatter(NullFormatter())
 
 
 def _start_colors(starts):
@@ -164,4 +167,5 @@ def width_plot(section, axes=None):
     ax.axhline(0.0, color=STYLE["ref_color"], lw=0.8, ls=":")
     ax.set(xscale="log", xlabel="z", ylabel="F(2W) / F(W) - 1")
     ax.legend()
+    _plain_ticks(ax)
     return [ax]
