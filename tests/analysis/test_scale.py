@@ -165,7 +165,7 @@ def test_a_partial_directory_reports_what_it_has(tiny_scale, tmp_path):
 
 @pytest.mark.slow
 def test_report_runs_of_the_scale_preset_on_a_partial_directory(tiny_scale, tmp_path):
-    from tetrisdrag.reproduce import PRESETS, report_runs
+    from tetrisdrag.reproduce import PRESETS, publish_study, report_runs
     preset = PRESETS["scale"].__class__(**{**PRESETS["scale"].__dict__, "n_boot": 20,
                                            "formats": ("png",)})
     path = report_runs(tmp_path / "report", preset, runs_dir=tiny_scale)
@@ -173,3 +173,7 @@ def test_report_runs_of_the_scale_preset_on_a_partial_directory(tiny_scale, tmp_
     assert "## The scale study" in text and "**Partial**" in text and "## Claims" not in text
     drawn = {p.stem for p in (tmp_path / "report").glob("*.png")}
     assert {"scale_fss", "scale_history", "scale_column", "scale_width"} <= drawn
+    page = publish_study(tmp_path / "report" / "analysis.json", tmp_path / "docs").read_text()
+    assert page.startswith("# The scale study: results (partial)")
+    assert page.count("](scale_") == 4 and "\\<F>" in page
+    assert {p.name for p in (tmp_path / "docs").iterdir()} >= {"results.md", "scale_fss.png"}

@@ -161,3 +161,4 @@ def scale_summary(sec) -> str:
     L += _fss(sec) + _history(sec) + _width(sec) + _column(sec)
     L += ["## Sweeps", ""] + _status(sec)
     return "\n".join(L)
+

@@ -58,7 +58,7 @@ from .paper import windows_of
 from .style import STYLE, save_figure
 from .tracers import displacement_field_plot, tracer_tracks_plot
 
-__all__ = ["FIGURES", "NoResultsError", "collapse_plot", "displacement_field_plot",
+__all__ = ["FIGURES", "NoResultsError", "collapse_plot", "displacement_field_plot", "draw_study",
            "find_results", "fluctuations_plot", "force_vs_depth", "interface_plot",
            "lambda_eff_plot", "make_figures", "residual_acf_plot", "snapshot_panels",
            "stick_slip_plot", "tracer_tracks_plot", "windows_of"]
@@ -206,3 +206,19 @@ def _as_figure(drawn):
     if isinstance(drawn, (list, tuple)):
         drawn = drawn[0]
     return drawn if isinstance(drawn, Figure) else drawn.figure
+
+
+def draw_study(study, analysis, out_dir, formats=("png",), dpi: int | None = None) -> list:
+    """The figures of ``study`` drawn from its section of ``analysis`` alone (no runs):
+    ``[(path, caption)]`` of the PNGs (or first format) written, in its order; a figure the
+    section does not support is skipped with a logged reason."""
+    res = AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    inputs = FigureInputs(res, [], out, None)
+    written = []
+    for spec in (f for f in study.figures if f.on == "section"):
+        fig = _draw(study, spec, inputs, None)
+        if fig is not None:
+            written.append((save_figure(fig, out / spec.stem, formats, dpi)[0], spec.caption))
+    return written

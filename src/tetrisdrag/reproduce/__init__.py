@@ -7,9 +7,9 @@ Markdown.
 """
 
 from .estimate import estimate_runtime, target_files
-from .pipeline import report_runs, reproduce, run_sweeps
+from .pipeline import publish_study, report_runs, reproduce, run_sweeps
 from .presets import PRESETS, Preset, ReproduceError, preset
 from .report import VERSIONS, render_report, versions
 
 __all__ = ["PRESETS", "Preset", "ReproduceError", "VERSIONS", "estimate_runtime", "preset",
-           "render_report", "report_runs", "reproduce", "run_sweeps", "target_files", "versions"]
+           "publish_study", "render_report", "report_runs", "reproduce", "run_sweeps", "target_files", "versions"]

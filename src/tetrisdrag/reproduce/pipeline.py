@@ -30,7 +30,7 @@ from .report import _hms, render_report, versions
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Preset", "ReproduceError", "report_runs", "reproduce", "run_sweeps"]
+__all__ = ["Preset", "ReproduceError", "publish_study", "report_runs", "reproduce", "run_sweeps"]
 
 
 def run_sweeps(preset: Preset, runs_dir, workers: int | None = 2, progress: bool = True,
@@ -149,6 +149,28 @@ def report_runs(out_dir, preset="quick", runs_dir=None, *, sweeps=None, workers=
         + "\n")
     log.info("wrote %s in %s", out / "report.md", _hms(timings["total_s"]))
     return out / "report.md"
+
+
+def publish_study(analysis, out_dir, key: str = "scale") -> Path:
+    """The page of one study with a ``summary`` (its results and figures, PNG) in
+    ``out_dir/results.md``, from ``analysis`` (``analysis.json``'s path or dict, or the
+    results): what the docs publish of a preset's report."""
+    from ..analysis.registry import study
+    from ..analysis.results import AnalysisResults
+    from ..plot.figures import draw_study
+    if isinstance(analysis, (str, Path)):
+        analysis = json.loads(Path(analysis).read_text())
+    res = AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
+    s, out = study(key), _output_dir(out_dir)
+    section = res.sections.get(key)
+    partial = " (partial)" if section and section.get("missing") else ""
+    L = [f"# {s.label[0].upper()}{s.label[1:]}: results{partial}", "", s.summary(section), "",
+         "## Figures", ""]
+    for path, caption in draw_study(s, res, out):
+        caption = caption.replace("<", "\\<")       # <F> is not an HTML tag
+        L += [f"![{caption}]({Path(path).name})", "", f"*{caption}*", ""]
+    _write(out / "results.md", "\n".join(L))
+    return out / "results.md"
 
 
 def _status(preset, out) -> Path:
