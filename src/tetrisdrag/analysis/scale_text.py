@@ -88,11 +88,13 @@ def _history(sec) -> list:
                                            h["d_ci"][1], h["agree"]))
         verdict = {True: "converging", False: "not converging", None: "one pair: no trend"}[
             h["converging"]]
+        since = (f"; every pair agrees from H0 = {h['converged_from']}" if h["converged_from"]
+                 else "; the deepest starts do not agree yet")
         lam = ", ".join(f"{u:g}: {_f(v)} {_ci(lo, hi)}" for u, v, lo, hi in zip(
             h["u"], h["lambda_u"], h["lambda_u_ci"][0], h["lambda_u_ci"][1]))
         L += [f"**D = {D}**, starts H0 = {', '.join(map(str, h['starts']))}. F(z; z0) at the "
               f"depths every start reaches ({', '.join(f'{z:g}' for z in h['common_depths'])}): "
-              f"{pairs}. **{verdict}**.",
+              f"{pairs}. **{verdict}**{since}.",
               f"lambda from F = z^lambda g(z/z0) (slope of ln F across starts at fixed u = "
               f"z/z0): pooled {_f(h['lambda_pooled'])} {_ci(*h['lambda_pooled_ci'])}; per u "
               f"{lam}.", "",
