@@ -18,7 +18,7 @@ def _figure(stem, caption, draw):
 #: column above the object; analysed from whatever of it has finished.
 SCALE = Study(
     "scale", "the scale study", lambda ctx: scale_study(ctx.selection.finished, ctx.cfg),
-    design=lambda W: scale_sweeps(), empty_note=True, summary=scale_summary,
+    design=lambda W: scale_sweeps(), summary=scale_summary,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
                 "intervals of the mean), with the one-omega fit's limit y(z/D); below, the "
