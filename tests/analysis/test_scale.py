@@ -2,6 +2,7 @@
 tiny scale-like directory made by the sweep code, whole and partial."""
 
 import shutil
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -155,7 +156,13 @@ def test_a_partial_directory_reports_what_it_has(tiny_scale, tmp_path):
     part = tmp_path / "runs"
     shutil.copytree(tiny_scale / "fss25-D1", part / "fss25-D1")
     shutil.copytree(tiny_scale / "z0-D2-H0-64", part / "z0-D2-H0-64")
-    sec = scale_study(load_results(part), AnalysisConfig(n_boot=20))
+    # a run in flight: its checkpoint is not a result, and is passed over without a warning
+    (part / "fss25-D1" / "checkpoints").mkdir(exist_ok=True)
+    (part / "fss25-D1" / "checkpoints" / "W32_seed9.nc.ckpt.h5").write_bytes(b"\x89HDF")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        datasets = load_results(part)
+    sec = scale_study(datasets, AnalysisConfig(n_boot=20))
     assert sec["fss"] == {"25": None, "50": None}
     assert sec["history"]["2"] is None and sec["width"] == {}
     assert sec["column"]["2"]["starts"] == [64]

@@ -41,7 +41,7 @@ def load_results(path) -> list:
     ``path`` is a results file, a sweep directory (with ``index.csv``: its
     finished runs, :func:`~tetrisdrag.sweep.load_sweep`), or a directory
     holding sweep directories and/or results files at any depth (hidden
-    temporaries are skipped).
+    temporaries and a sweep's checkpoints of runs in flight are skipped).
     """
     from ..io import ResultsFileError, read_results
     path = Path(path)
@@ -53,9 +53,10 @@ def load_results(path) -> list:
     out = _sweep_runs(path)
     listed = out is not None
     out = out or []
+    from ..sweep.worker import CHECKPOINTS
     for child in sorted(path.iterdir()):
-        if child.name.startswith("."):
-            continue
+        if child.name.startswith(".") or (listed and child.name == CHECKPOINTS):
+            continue                  # a sweep's checkpoints are runs in flight, not results
         if child.is_dir():
             out += load_results(child)
         elif not listed and child.suffix in (".nc", ".h5"):
