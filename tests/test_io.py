@@ -15,11 +15,11 @@ import xarray as xr
 
 from tetrisdrag.io import (NONE_IS, REQUIRED_ATTRS, ResultsFileError, atomic_write,
                            params_from_results, read_results, write_results)
-from tetrisdrag.model import PROTOCOL, LatticeOverflow, Params
+from tetrisdrag.model import PROTOCOL, RECORD_FIELDS, LatticeOverflow, Params
 from tetrisdrag import observables
 from tetrisdrag.observables import InterfaceProfile, Snapshots, Tracers
 from tetrisdrag.runner import RunSpec, run_to_file
-from tetrisdrag.simulation import RECORD_FIELDS, Simulation
+from tetrisdrag.simulation import Simulation
 from tetrisdrag.trace import config_sha256
 
 PARAMS = Params(W=32, H0=20, D=2, seed=1)

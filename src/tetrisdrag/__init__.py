@@ -31,7 +31,7 @@ except ImportError:  # run from a source tree that was never built
 _EXPORTS = {
     "PROTOCOL": "model", "InvalidParameters": "model", "LatticeOverflow": "model",
     "Params": "model", "WrapWarning": "model",
-    "Simulation": "simulation", "State": "simulation", "StepRecord": "simulation",
+    "Simulation": "simulation", "State": "state", "StepRecord": "state",
     "provenance": "_provenance",
 }
 

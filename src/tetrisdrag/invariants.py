@@ -33,7 +33,7 @@ def check(state, grid=None, n_dimers=None, uncapped=True, F=None, newly_free=Non
 
     Parameters
     ----------
-    state : tetrisdrag.simulation.State
+    state : tetrisdrag.state.State
     grid : ndarray, optional
         The engine's own ``(H, W)`` occupancy grid (``engine.occupancy()``),
         checked against the dimer arrays; default ``state.occupancy()``.

@@ -121,7 +121,7 @@ class Observer:
         """Called when attached to ``sim``."""
 
     def update(self, sim, record):
-        """Called after every step with its :class:`~tetrisdrag.simulation.StepRecord`."""
+        """Called after every step with its :class:`~tetrisdrag.state.StepRecord`."""
         raise NotImplementedError
 
     def to_dataset(self):

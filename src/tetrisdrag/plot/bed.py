@@ -98,7 +98,7 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
     -------
     Figure
         With the attribute ``caption`` (str) saying what the panels show,
-        and ``states``, the three :class:`~tetrisdrag.simulation.State` drawn.
+        and ``states``, the three :class:`~tetrisdrag.state.State` drawn.
     """
     from ..simulation import Simulation
     sim = Simulation(sim_or_params, engine=engine) if isinstance(sim_or_params, Params) \

@@ -104,7 +104,7 @@ def window(replay, state, crop="auto"):
     Parameters
     ----------
     replay : tetrisdrag.replay.Replay
-    state : tetrisdrag.simulation.State
+    state : tetrisdrag.state.State
         The frame's state: ``"auto"`` centres the window on its object.
     crop : "auto", "full" or tuple of int
         ``"auto"``: columns around the object, wide enough for every lifted

@@ -66,7 +66,7 @@ def draw_bed(state, ax=None, *, crop="auto", mode="auto", show_lifted=True, show
 
     Parameters
     ----------
-    state : tetrisdrag.simulation.State
+    state : tetrisdrag.state.State
         The configuration (``Simulation.state``); only ``x, y, s, xc, yc, D,
         W, H, last_cluster, last_moved`` are read.
     ax : matplotlib.axes.Axes, optional
@@ -166,7 +166,7 @@ def save_snapshot(state, path, *, dpi=150, **kw):
 
     Parameters
     ----------
-    state : tetrisdrag.simulation.State
+    state : tetrisdrag.state.State
     path : str or os.PathLike
         The format follows the suffix (``.png``, ``.pdf``, ...; PNG if none).
         The picture goes to a temporary file in the same directory first, then
