@@ -62,8 +62,10 @@ def test_no_import_cycle():
 
 
 def test_engines_import_no_orchestration():
-    """Kernels <- wrappers <- orchestration: the engines see only the model and the RNG."""
-    allowed = {"tetrisdrag.model", "tetrisdrag.rng"}
+    """Kernels <- wrappers <- orchestration: the engines see only the model, the RNG and
+    the trace format (MODEL.md section 10), which imports no engine."""
+    assert not GRAPH["tetrisdrag.trace"]
+    allowed = {"tetrisdrag.model", "tetrisdrag.rng", "tetrisdrag.trace"}
     for name, deps in GRAPH.items():
         if name.startswith("tetrisdrag.engines"):
             upward = {d for d in deps if not d.startswith("tetrisdrag.engines")} - allowed

@@ -51,7 +51,6 @@ import xarray as xr
 from . import cf
 from ._provenance import provenance_attrs
 from .model import RECORD_FIELDS, SHAPES, Params, TetrisError
-from .trace import config_sha256
 
 SUFFIXES = (".nc", ".h5")
 
@@ -154,7 +153,7 @@ def _version(dist: str) -> str:
 
 
 def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> dict:
-    p, settled, state = sim.params, sim.settled, sim.state
+    p, settled = sim.params, sim.settled
     protocol = 1 if p.is_v1 else 2
     created = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     code = provenance_attrs()
@@ -172,7 +171,7 @@ def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> d
         numba_version=_version("numba"), xarray_version=_version("xarray"),
         h5py_version=_version("h5py"), python_version=platform.python_version(),
         wall_time_s=float(wall_time_s), created_utc=created,
-        final_config_sha256=config_sha256(state.x, state.y, state.s))
+        final_config_sha256=sim.config_sha256())
     if cpu_time_s is not None:
         attrs["cpu_time_s"] = float(cpu_time_s)
     if error is not None:

@@ -19,7 +19,7 @@ import itertools
 import numpy as np
 
 from . import _html, invariants
-from .engines import engine_class
+from .engines import Engine, engine_class
 from .model import LatticeOverflow, Params, drive_path, push_vector
 from .rng import make_rng, rng_from_state_json
 from .state import Settled, State, StepRecord, StepRecords
@@ -44,7 +44,9 @@ class Simulation:
         engine relaxes on its bitmaps alone and is faster, but only the
         records, :meth:`config_sha256`, ``h_s`` and the column tops can be read:
         no :attr:`state`, no observers, no checkpoints (``tetrisdrag trace``
-        runs so).  The run itself is the same.
+        runs so).  The run itself is the same.  An engine that always keeps
+        the ids (the reference: not
+        :attr:`~tetrisdrag.engines.base.Capabilities.untracked`) keeps them.
 
     Notes
     -----
@@ -61,8 +63,10 @@ class Simulation:
         params.warn_if_wrapping(stacklevel=3)
         self._setup(params, engine, check)
         self.rng = make_rng(params.seed)
-        extra = {} if ids or engine != "fast" else {"ids": False}
-        self._engine = engine_class(engine)(params, self.rng, **extra)
+        cls = engine_class(engine)
+        # An engine that always keeps ids makes the same run without being asked.
+        extra = {"ids": False} if not ids and cls.capabilities.untracked else {}
+        self._engine: Engine = cls(params, self.rng, **extra)
         self.settled: Settled | None = None
         self.records = StepRecords()
         self.finished = params.steps == 0
@@ -193,10 +197,12 @@ class Simulation:
     def advance(self, max_steps: int | None = None) -> list[StepRecord]:
         """The next steps, as many as one batch makes (at most ``max_steps``, >= 1); their records.
 
-        The fast engine makes a batch in one compiled call, with no Python
-        between the steps, when nothing reads the run between them: no
-        observers, no ``check``.  Otherwise, and on the reference engine, a
-        batch is one :meth:`step`.  The run is the same either way, bit for bit.
+        An engine that batches (the fast one:
+        :attr:`~tetrisdrag.engines.base.Capabilities.batches`) makes a batch
+        in one compiled call, with no Python between the steps, when nothing
+        reads the run between them: no observers, no ``check``.  Otherwise,
+        and on the reference engine, a batch is one :meth:`step`.  The run is
+        the same either way, bit for bit.
 
         Raises
         ------
@@ -206,7 +212,7 @@ class Simulation:
         """
         if max_steps is not None and max_steps < 1:
             raise ValueError(f"max_steps must be at least 1, got {max_steps}")
-        if self.observers or self.check or not hasattr(self._engine, "steps"):
+        if self.observers or self.check or not self._engine.capabilities.batches:
             return [self.step()]
         k = self._before_steps()
         left = None if self.params.steps is None else self.params.steps - k
@@ -283,7 +289,7 @@ class Simulation:
 
     def attach(self, observer):
         """Call ``observer.update(sim, record)`` after every step; returns it."""
-        if not getattr(self._engine, "track", True):
+        if not self._engine.tracks_ids:
             raise ValueError("observers read the dimers' ids: make the Simulation with ids=True")
         self.observers.append(observer)
         if getattr(observer, "needs_lifted_positions", False):
@@ -321,10 +327,7 @@ class Simulation:
 
     def config_sha256(self) -> str:
         """MODEL.md section 10's ``config_sha256`` of the configuration now."""
-        if hasattr(self._engine, "config_sha256"):
-            return self._engine.config_sha256()
-        from .trace import config_sha256
-        return config_sha256(*self._engine.configuration())
+        return self._engine.config_sha256()
 
     # Cheap reads for observers: each costs what it returns, not the lattice.
 

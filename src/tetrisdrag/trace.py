@@ -1,39 +1,47 @@
-"""The JSON-lines trace of MODEL.md section 10, and the configuration hash."""
+"""The JSON-lines trace of MODEL.md section 10, and the configuration hash.
+
+Engine-neutral: plain Python on what any engine reports.  The reference
+engine hashes its configuration with :func:`config_sha256`; the fast engine
+writes the same text from its bitmaps in compiled code
+(:meth:`~tetrisdrag.engines.fast.FastEngine.config_sha256`), and the tests
+hold the two to each other.
+"""
 
 from __future__ import annotations
 
 import hashlib
 import json
 
-import numpy as np
-
-from .engines.fast.kernels import MAX_LINE, config_text, row_major_order
-
-#: Bytes of text hashed at a time (the text of a large bed is larger).
-CHUNK = 1 << 20
+#: Lines of text hashed at a time (the text of a large bed is hundreds of megabytes).
+CHUNK = 1 << 16
 
 
-def config_sha256(x: np.ndarray, y: np.ndarray, s: np.ndarray, chunk: int = CHUNK) -> str:
-    """SHA-256 of the lines ``"{x} {y} {s}\\n"`` sorted by ``(y, x)``.
-
-    The text is written ``chunk`` bytes at a time by compiled code and never
-    held whole (a large bed's is hundreds of megabytes).
+def config_lines(x, y, s) -> list[str]:
+    """MODEL.md section 10's configuration text: one line ``"{x} {y} {s}\n"`` per
+    dimer, sorted by ``(y, x)``.
 
     Examples
     --------
-    >>> import numpy as np
-    >>> h = config_sha256(np.array([2, 0]), np.array([0, 0]), np.array([1, -1]))
-    >>> h == hashlib.sha256(b"0 0 -1\\n2 0 1\\n").hexdigest()
+    >>> config_lines([2, 0], [0, 0], [1, -1])
+    ['0 0 -1\n', '2 0 1\n']
+    """
+    rows = sorted(zip((int(v) for v in y), (int(v) for v in x), (int(v) for v in s)))
+    return [f"{a} {b} {c}\n" for b, a, c in rows]
+
+
+def config_sha256(x, y, s, chunk: int = CHUNK) -> str:
+    """SHA-256 (hex) of :func:`config_lines`' text, hashed ``chunk`` lines at a time.
+
+    Examples
+    --------
+    >>> h = config_sha256([2, 0], [0, 0], [1, -1])
+    >>> h == hashlib.sha256(b"0 0 -1\n2 0 1\n").hexdigest()
     True
     """
-    x, y, s = (np.ascontiguousarray(a, dtype=np.int64) for a in (x, y, s))
-    order = row_major_order(x, y)
+    lines, step = config_lines(x, y, s), max(chunk, 1)
     h = hashlib.sha256()
-    buf = np.empty(max(chunk, MAX_LINE), np.uint8)
-    i = 0
-    while i < len(order):
-        i, nbytes = config_text(x, y, s, order, i, buf)
-        h.update(buf[:nbytes])
+    for i in range(0, len(lines), step):
+        h.update("".join(lines[i:i + step]).encode())
     return h.hexdigest()
 
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import FALL_MOVES, FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, push_vector
+from ..trace import config_sha256
+from .base import Capabilities
 
 
 class ReferenceEngine:
@@ -23,10 +25,13 @@ class ReferenceEngine:
         The run's generator; every draw is ``rng.random()`` (MODEL.md section 4).
 
     The constructor places the object and deposits the bed (section 5, steps
-    1-2); call :meth:`settle` next.
+    1-2); call :meth:`settle` next.  It implements
+    :class:`~tetrisdrag.engines.base.Engine`: one step a call, dimer ids always.
     """
 
     name = "reference"
+    capabilities = Capabilities(batches=False, untracked=False)
+    tracks_ids = True
 
     def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True):
         self.p = params
@@ -39,7 +44,8 @@ class ReferenceEngine:
         self.dimers: list[list[int]] = []  # dimer id -> [x, y, s]
         self.h_s = 0.0
         self.last_cluster: list[int] = []
-        self._lifted: list[list[int]] = []  # the cluster's positions right after the lift
+        self.record_lifted = False  # keep the cluster's positions right after the lift
+        self._lifted: list[list[int]] = []
         self.last_moved: list[int] = []
         for site in self.object_sites():
             self.occ[site] = OBJECT
@@ -188,7 +194,8 @@ class ReferenceEngine:
         cluster = self.tag(v)
         self.lift(k, cluster, v)
         self.last_cluster = cluster
-        self._lifted = [list(self.dimers[d]) for d in cluster]
+        if self.record_lifted:
+            self._lifted = [list(self.dimers[d]) for d in cluster]
         moves, sweeps = self.relax(max_sweeps)
         finished = min(y for _, y in self.object_sites()) > self.h_s
         return xc, yc, z, len(cluster), moves, sweeps, finished
@@ -199,6 +206,11 @@ class ReferenceEngine:
         """Dimer arrays ``x, y, s`` (int32, indexed by dimer id)."""
         a = np.array(self.dimers, dtype=np.int32).reshape(-1, 3)
         return a[:, 0].copy(), a[:, 1].copy(), a[:, 2].copy()
+
+    def config_sha256(self):
+        """MODEL.md section 10's hash of the configuration, in plain Python
+        (:func:`tetrisdrag.trace.config_sha256`)."""
+        return config_sha256(*self.configuration())
 
     def lifted_positions(self):
         """``x, y, s`` of ``last_cluster`` (same order) right after the lift, before relaxing."""

@@ -9,6 +9,7 @@ import numpy as np
 
 from ...model import FREE, NOT_A_SITE, OBJECT, LatticeOverflow, Params, drive_path, \
     object_edges, push_vector
+from ..base import Capabilities
 from . import kernels as K
 from . import loop, pcg
 
@@ -39,16 +40,20 @@ class FastEngine:
     row, which would spread a step's work over memory in proportion to the
     width.  ``ext[i]`` is the persistent id (deposition order, as in MODEL.md)
     of internal dimer ``i``; everything this class returns speaks persistent ids.
+
+    It implements :class:`~tetrisdrag.engines.base.Engine` and
+    :class:`~tetrisdrag.engines.base.Batching`.
     """
 
     name = "fast"
+    capabilities = Capabilities(batches=True, untracked=True)
 
     def __init__(self, params: Params, rng: np.random.Generator, *, deposit: bool = True,
                  ids: bool = True):
         self.p = params
         self.rng = rng
         self._rs = np.empty(4, np.uint64)  # the kernels' copy of its state: pcg.load, pcg.store
-        self.track = ids
+        self.tracks_ids = ids
         W, H = params.W, params.H
         self.W, self.H = W, H
         self.xc, self.yc = params.xc, params.yc0
@@ -76,18 +81,19 @@ class FastEngine:
         i = (self.yc + self.obj_off[:, 1]) * W2 + x // 2
         occ = self.bits[0]
         np.bitwise_or.at(occ, i // 64, np.uint64(1) << (i % 64).astype(np.uint64))
-        if self.track:
+        if self.tracks_ids:
             self.owner[i] = OBJECT
 
     def _deposit(self):
         """MODEL.md section 5's deposition; with ids, numbered by position in the kernel."""
         W2 = self.W // 2
-        cap = (self.p.H0 + 1) * W2 // 2 if self.track else 0  # each covers 2 sites of rows <= H0
+        # Each dimer covers 2 sites of rows <= H0.
+        cap = (self.p.H0 + 1) * W2 // 2 if self.tracks_ids else 0
         # np.empty: pages the bed does not fill are never touched, so never resident.
         dim = np.empty(cap * K.N_FIELDS, np.int32)
         ext, int_of = np.empty(cap, np.int32), np.empty(cap, np.int32)
         n = K.deposit(self.bits, self.W, self.p.H0, self.p.p_right, pcg.load(self.rng, self._rs),
-                      np.empty(W2, np.int64), self.track, self.owner, dim, ext, int_of,
+                      np.empty(W2, np.int64), self.tracks_ids, self.owner, dim, ext, int_of,
                       np.empty(W2, np.int32))
         pcg.store(self._rs, self.rng)
         self._index(n, dim[:n * K.N_FIELDS], ext[:n], int_of[:n])
@@ -96,7 +102,7 @@ class FastEngine:
         """Take the dimers ``x, y, s`` (by persistent id), numbered by position."""
         n = len(x)
         K.load_dimers(self.bits, x, y, s, self.W)
-        if not self.track:
+        if not self.tracks_ids:
             return self._index(n, *(np.zeros(0, np.int32) for _ in range(3)))
         order = np.lexsort((x, y))
         int_of = np.empty(n, np.int32)
@@ -109,7 +115,7 @@ class FastEngine:
     def _index(self, n, flat, ext, int_of):
         """Adopt ``n`` dimers (records ``flat``, ids ``ext``, inverse ``int_of``);
         find the movable."""
-        H, m = self.H, n if self.track else 0
+        H, m = self.H, n if self.tracks_ids else 0
         self._n = n
         self.flat, self.ext, self.int_of = flat, ext, int_of
         self.dim = flat.reshape(m, K.N_FIELDS)
@@ -138,7 +144,7 @@ class FastEngine:
         return self._n
 
     def _need_ids(self, what):
-        if not self.track:
+        if not self.tracks_ids:
             raise RuntimeError(f"{what} needs the dimers' ids, which this run does not keep "
                                f"(made with ids=False)")
 
@@ -151,7 +157,7 @@ class FastEngine:
 
     def relax(self, max_sweeps):
         moves, sweeps, self.n_moved = K.relax(
-            self.bits, self.cands, self.track, self.ids, self.W, self.H,
+            self.bits, self.cands, self.tracks_ids, self.ids, self.W, self.H,
             0 if max_sweeps is None else max_sweeps, pcg.load(self.rng, self._rs), self.buf,
             self._next_event())
         pcg.store(self._rs, self.rng)
@@ -178,7 +184,7 @@ class FastEngine:
         if top >= self.H:
             K.untag(self.bits, self.W, self.tagged, n)
             raise LatticeOverflow(k, self.H, top + 1)
-        K.lift(self.bits, self.cands, self.track, self.ids, self.cluster, self.W, self.H,
+        K.lift(self.bits, self.cands, self.tracks_ids, self.ids, self.cluster, self.W, self.H,
                xc, yc, freed_off, new_off, vx, vy, self.tagged, n)
         self.n_cluster = n
         if self.record_lifted:
@@ -210,7 +216,7 @@ class FastEngine:
         edges = tuple(a for v in vectors * (2 // len(vectors)) for a in self.edges(v))
         out = np.zeros((len(push), 5), np.int64)
         made, why, top, xc, yc, self.event, n_cluster, n_moved, self.tagged = \
-            loop.run_steps(self.bits, self.cands, self.track, self.ids, self.cluster, self.W,
+            loop.run_steps(self.bits, self.cands, self.tracks_ids, self.ids, self.cluster, self.W,
                            self.H, self.xc, self.yc, self.h_s, self.obj_top, self.obj_bot, push,
                            which, edges, 0 if max_sweeps is None else max_sweeps, budget,
                            pcg.load(self.rng, self._rs), self.buf, self.event, self.tagged, out)
@@ -245,7 +251,7 @@ class FastEngine:
 
     def configuration(self):
         """``x, y, s`` by persistent id (with ids), else by row, then column."""
-        if not self.track:
+        if not self.tracks_ids:
             return K.lower_sites(self.bits, self.W, self.n)
         out = tuple(np.empty(self.n, np.int32) for _ in range(3))
         for a, field in zip(out, (K.X, K.Y, K.S)):
@@ -291,7 +297,7 @@ class FastEngine:
             b[:] = 0
         self._place_object()
         self._records(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
-        if not self.track:
+        if not self.tracks_ids:
             return
         self.n_cluster, self.n_moved = len(last_cluster), len(last_moved)
         self.cluster[:self.n_cluster] = self.int_of[np.asarray(last_cluster, dtype=np.int64)]

@@ -46,11 +46,11 @@ from .sites import (
     lower_sites, rows_allocated, site_words,
 )
 from .step import lift, tag, untag
-from .text import MAX_LINE, config_text, config_text_bits, row_major_order
+from .text import MAX_LINE, config_text_bits
 
 __all__ = [
     "add_movable", "next_row", "words", "deposit", "shuffle", "relax", "EVENT", "N_FIELDS", "S",
     "X", "Y", "column_tops", "column_tops_from", "cover_all", "first_move", "load_dimers",
     "lower_sites", "rows_allocated", "site_words", "lift", "tag", "untag", "MAX_LINE",
-    "config_text", "config_text_bits", "row_major_order",
+    "config_text_bits",
 ]

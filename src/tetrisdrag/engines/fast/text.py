@@ -3,33 +3,8 @@
 import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from ._numba import kernel, nogc
+from ._numba import nogc
 from .sites import U1, has
-
-
-@kernel
-def row_major_order(x, y):
-    """The indices that sort ``(y, x)`` pairs (non-negative) by ``y``, then ``x``.
-
-    Two stable counting sorts (by ``x``, then by ``y``): O(n + max x + max y),
-    where a comparison sort of a large bed costs more than hashing it.
-    """
-    n = x.shape[0]
-    by_x = np.empty(n, np.int64)
-    out = np.empty(n, np.int64)
-    if n == 0:
-        return out
-    for keys, src, dst in ((x, np.arange(n), by_x), (y, by_x, out)):
-        count = np.zeros(keys.max() + 2, np.int64)
-        for i in range(n):
-            count[keys[i] + 1] += 1
-        for k in range(1, count.shape[0]):
-            count[k] += count[k - 1]
-        for i in range(n):
-            j = src[i]
-            dst[count[keys[j]]] = j
-            count[keys[j]] += 1
-    return out
 
 
 @nogc
@@ -58,25 +33,6 @@ def _write_int(buf, at, v):
 
 #: The longest line ``"{x} {y} {s}\n"`` of int32 values.
 MAX_LINE = 11 + 1 + 11 + 1 + 2 + 1
-
-
-@nogc
-def config_text(x, y, s, order, start, buf):
-    """Write the lines ``"{x} {y} {s}\\n"`` of dimers ``order[start:]`` into ``buf``
-    while they surely fit; return ``(next start, bytes written)``."""
-    at = 0
-    i = start
-    while i < order.shape[0] and at + MAX_LINE <= buf.shape[0]:
-        d = order[i]
-        at = _write_int(buf, at, x[d])
-        buf[at] = 32
-        at = _write_int(buf, at + 1, y[d])
-        buf[at] = 32
-        at = _write_int(buf, at + 1, s[d])
-        buf[at] = 10
-        at += 1
-        i += 1
-    return i, at
 
 
 @nogc
