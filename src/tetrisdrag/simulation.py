@@ -14,6 +14,7 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -91,6 +92,7 @@ class Simulation:
         self.engine_name = engine
         self.check = check
         self.observers: list = []
+        self._lifted_from: int | None = None  # the step from which lifted positions are kept
 
     @classmethod
     def from_checkpoint(cls, path, check: bool | None = None) -> "Simulation":
@@ -212,7 +214,8 @@ class Simulation:
         """
         if max_steps is not None and max_steps < 1:
             raise ValueError(f"max_steps must be at least 1, got {max_steps}")
-        if self.observers or self.check or not self._engine.capabilities.batches:
+        if self.observers or self.check or self._lifted_from is not None \
+                or not self._engine.capabilities.batches:
             return [self.step()]
         k = self._before_steps()
         left = None if self.params.steps is None else self.params.steps - k
@@ -293,7 +296,7 @@ class Simulation:
             raise ValueError("observers read the dimers' ids: make the Simulation with ids=True")
         self.observers.append(observer)
         if getattr(observer, "needs_lifted_positions", False):
-            self._engine.record_lifted = True
+            self.keep_lifted_positions()
         if hasattr(observer, "start"):
             observer.start(self)
         return observer
@@ -345,13 +348,62 @@ class Simulation:
     def object_center(self) -> tuple[int, int]:
         return int(self._engine.xc), int(self._engine.yc)
 
+    def keep_lifted_positions(self):
+        """Keep, from the next step on, where each step lifted its cluster, for
+        :meth:`lifted_positions` and :meth:`lifted_state`.
+
+        It costs a copy of the cluster a step, and the steps are made one at a
+        time (:meth:`advance`).  Attaching an observer that declares
+        ``needs_lifted_positions`` calls it.
+        """
+        if self._lifted_from is None:
+            self._lifted_from = self.k
+            self._engine.record_lifted = True
+
     def lifted_positions(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``x, y, s`` of :attr:`last_cluster` (same order) as lifted, before the relaxation.
 
-        Available once an observer that declares ``needs_lifted_positions``
-        is attached (keeping them costs a copy of the cluster every step).
+        Raises
+        ------
+        RuntimeError
+            Unless :meth:`keep_lifted_positions` was called before the last step.
         """
+        if self._lifted_from is None or self.k <= self._lifted_from:
+            raise RuntimeError("the lifted positions of a step are kept only after "
+                               "sim.keep_lifted_positions(): call it before the step")
         return self._engine.lifted_positions()
+
+    def lifted_state(self, before: State) -> State:
+        """The bed right after the last step's lift, before its relaxation.
+
+        MODEL.md section 7 moves the object and exactly the lifted cluster
+        before relaxing, so that bed is ``before`` with :attr:`last_cluster`
+        at :meth:`lifted_positions` and the object at :attr:`object_center`;
+        its ``last_cluster`` is the cluster, its ``last_moved`` empty.
+
+        Parameters
+        ----------
+        before : State
+            :attr:`state` taken just before the last step.
+
+        Examples
+        --------
+        >>> sim = Simulation(Params(W=32, H0=12, D=2, seed=1))
+        >>> _ = sim.settle(); sim.keep_lifted_positions()
+        >>> before = sim.state; rec = sim.step()
+        >>> lifted = sim.lifted_state(before)
+        >>> len(lifted.last_cluster) == rec.F and lifted.yc == before.yc + 2
+        True
+        """
+        if before.n_dimers != self.settled.n_dimers:
+            raise ValueError(f"before has {before.n_dimers} dimers, this run "
+                             f"{self.settled.n_dimers}: pass sim.state from before the step")
+        C = self.last_cluster
+        x, y, s = (np.array(a, copy=True) for a in (before.x, before.y, before.s))
+        x[C], y[C], s[C] = self.lifted_positions()
+        xc, yc = self.object_center
+        return dataclasses.replace(before, x=x, y=y, s=s, xc=xc, yc=yc, last_cluster=C,
+                                   last_moved=np.zeros(0, dtype=np.int64))
 
     def positions(self, ids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``x, y, s`` of the dimers ``ids`` now."""

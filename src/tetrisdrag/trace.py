@@ -17,13 +17,13 @@ CHUNK = 1 << 16
 
 
 def config_lines(x, y, s) -> list[str]:
-    """MODEL.md section 10's configuration text: one line ``"{x} {y} {s}\n"`` per
+    """MODEL.md section 10's configuration text: one line ``"{x} {y} {s}\\n"`` per
     dimer, sorted by ``(y, x)``.
 
     Examples
     --------
     >>> config_lines([2, 0], [0, 0], [1, -1])
-    ['0 0 -1\n', '2 0 1\n']
+    ['0 0 -1\\n', '2 0 1\\n']
     """
     rows = sorted(zip((int(v) for v in y), (int(v) for v in x), (int(v) for v in s)))
     return [f"{a} {b} {c}\n" for b, a, c in rows]
@@ -35,7 +35,7 @@ def config_sha256(x, y, s, chunk: int = CHUNK) -> str:
     Examples
     --------
     >>> h = config_sha256([2, 0], [0, 0], [1, -1])
-    >>> h == hashlib.sha256(b"0 0 -1\n2 0 1\n").hexdigest()
+    >>> h == hashlib.sha256(b"0 0 -1\\n2 0 1\\n").hexdigest()
     True
     """
     lines, step = config_lines(x, y, s), max(chunk, 1)

@@ -15,9 +15,9 @@ from matplotlib.colors import to_rgba  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from plot_helpers import H0, W  # noqa: E402
 
-from tetrisdrag.model import Params  # noqa: E402
+from tetrisdrag.model import Params, push_vector  # noqa: E402
 from tetrisdrag.plot import COLORS  # noqa: E402
-from tetrisdrag.plot.bed import lifted_state, snapshot_panels  # noqa: E402
+from tetrisdrag.plot.bed import snapshot_panels  # noqa: E402
 from tetrisdrag.simulation import Simulation  # noqa: E402
 
 # -- Fig. 2 ---------------------------------------------------------------------------
@@ -31,28 +31,29 @@ def _bars(ax):
 @pytest.mark.filterwarnings("ignore::tetrisdrag.model.WrapWarning")
 @pytest.mark.parametrize("shape,drive,k", [("diamond", (0, 1), 5), ("disk", (1, 1), 5),
                                            ("plate", (-3, 1), 9), ("diamond", (2, 5), 12)])
-def test_lifted_state_is_the_bed_between_lift_and_relaxation(shape, drive, k):
-    """Also for slanted pushes and across the periodic boundary (-3:1 wraps): the
-    lifted dimers are where the engine put them before relaxing."""
-    sim = Simulation(Params(W=W, H0=H0, D=4, seed=3, shape=shape, drive=drive))
+def test_panel_a_is_the_bed_between_lift_and_relaxation(shape, drive, k):
+    """Also for slanted pushes and across the periodic boundary (-3:1 wraps): panel
+    (a) is the bed before the step with the cluster and the object moved by the
+    step's push (MODEL.md section 7), nothing else moved, no site covered twice."""
+    p = Params(W=W, H0=H0, D=4, seed=3, shape=shape, drive=drive)
+    sim = Simulation(p)
     sim.settle()
-    sim._engine.record_lifted = True  # the engine's own positions, to compare with
     for _ in range(k):
         sim.step()
     before = sim.state
-    sim.step()
-    after = sim.state
-    lifted = lifted_state(before, after)
-    grid = lifted.occupancy()  # raises or miscounts if two things cover a site
-    covered = np.sum(grid >= 0)
-    assert covered == 2 * lifted.n_dimers
-    assert np.sum(grid == -2) == len(sim.params.offsets())
-    C = after.last_cluster
-    assert len(C) > 0
-    x, y, _ = sim.lifted_positions()
-    np.testing.assert_array_equal(lifted.x[C], x)
-    np.testing.assert_array_equal(lifted.y[C], y)
-    assert (lifted.xc, lifted.yc) == (after.xc, after.yc) and len(lifted.last_moved) == 0
+    vx, vy = push_vector(*p.drive, *sim.drive_progress)
+    lifted, after = snapshot_panels(sim, k, mode="vector").states[:2]
+    C = lifted.last_cluster
+    assert len(C) > 0 and np.array_equal(C, after.last_cluster)
+    want_x, want_y = before.x.copy(), before.y.copy()
+    want_x[C], want_y[C] = (want_x[C] + vx) % W, want_y[C] + vy
+    np.testing.assert_array_equal(lifted.x, want_x)
+    np.testing.assert_array_equal(lifted.y, want_y)
+    np.testing.assert_array_equal(lifted.s, before.s)
+    assert (lifted.xc, lifted.yc) == ((before.xc + vx) % W, before.yc + vy)
+    grid = lifted.occupancy()
+    assert np.sum(grid >= 0) == 2 * lifted.n_dimers
+    assert np.sum(grid == -2) == len(p.offsets()) and len(lifted.last_moved) == 0
 
 
 def test_snapshot_panels_three_panels_one_legend():

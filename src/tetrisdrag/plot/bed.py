@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -33,35 +31,6 @@ def _common_crop(states, margin=6):
     return xc - half, xc - half + min(2 * half, W), 0, min(st.H, top + 3)
 
 
-def lifted_state(before, after):
-    """The bed right after the lift of a step, before its relaxation.
-
-    MODEL.md section 7 moves the object and exactly the tagged cluster ``C``
-    by the step's push ``v`` and changes nothing else before relaxing, so that
-    bed is ``before`` (the state after the previous step, or the settled bed)
-    with the dimers ``C = after.last_cluster`` and the object moved by ``v``,
-    which is where the object went (``(0, 2)`` when pulled straight up).
-
-    Parameters
-    ----------
-    before, after : State
-        ``sim.state`` just before and just after one step.
-
-    Returns
-    -------
-    State
-        With ``last_cluster = C`` and no ``last_moved``.
-    """
-    C = np.asarray(after.last_cluster, dtype=np.int64)
-    W = before.W
-    vx = (after.xc - before.xc + W // 2) % W - W // 2  # a push moves at most 2 columns
-    x, y = np.array(before.x, copy=True), np.array(before.y, copy=True)
-    x[C] = (x[C] + vx) % W
-    y[C] += after.yc - before.yc
-    return dataclasses.replace(before, x=x, y=y, xc=after.xc, yc=after.yc, last_cluster=C,
-                               last_moved=np.zeros(0, dtype=np.int64))
-
-
 @styled
 def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: str = "auto",
                     exact: bool = True, panel_width: float = 3.3) -> Figure:
@@ -72,16 +41,18 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
     relaxation of step ``k``, the dimers it moved orange; (c) the bed right
     after the lift of step ``k + 1``, its cluster green.
 
-    The engine exposes beds after whole steps only; the lifted beds of (a)
-    and (c) are rebuilt exactly from the bed before the step
-    (:func:`lifted_state`). With ``exact=False`` they are the beds after the
-    step instead, the lifted dimers shown where the relaxation left them.
+    The lifted beds of (a) and (c) are the simulation's
+    (:meth:`~tetrisdrag.simulation.Simulation.lifted_state`, from where the
+    engine lifted each cluster). With ``exact=False`` they are the beds
+    after the steps instead, the lifted dimers shown where the relaxation
+    left them.
 
     Parameters
     ----------
     sim_or_params : Simulation or Params
         A simulation at most ``at_step`` steps in (it is stepped on, to step
-        ``at_step + 1``), or parameters to start one.
+        ``at_step + 1``, and with ``exact`` keeps the lifted positions from
+        then on), or parameters to start one.
     at_step : int
         ``k``; the run must have a step ``k + 1``.
     engine : str
@@ -115,16 +86,17 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
         sim.step()
     if sim.finished:
         raise ValueError(f"the run ended after {sim.k} steps, before step {at_step + 1}")
+    if exact:
+        sim.keep_lifted_positions()
     s0 = sim.state
     rec_a = sim.step()
-    s1 = sim.state
+    b = sim.state
+    a = sim.lifted_state(s0) if exact else b
     if sim.finished:
         raise ValueError(f"the run ends at step {at_step}; panel (c) needs step {at_step + 1}")
     rec_c = sim.step()
-    s2 = sim.state
+    c = sim.lifted_state(b) if exact else sim.state
     k = at_step
-    a, c = (lifted_state(s0, s1), lifted_state(s1, s2)) if exact else (s1, s2)
-    b = s1
     crop = _common_crop([a, b, c])
     x0, x1, y0, y1 = crop
     fig = Figure(figsize=(3 * panel_width + 0.6, panel_width * (y1 - y0) / (x1 - x0) + 1.2),
@@ -134,7 +106,7 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
     draw_bed(a, axes[0], crop=crop, mode=mode, show_moved=False, legend=False,
              title=f"(a) step {k} (z = {rec_a.z:.0f}), {when}: F = {rec_a.F}")
     draw_bed(b, axes[1], crop=crop, mode=mode, show_lifted=False, legend=False,
-             title=f"(b) step {k}, relaxed: {len(s1.last_moved)} moved")
+             title=f"(b) step {k}, relaxed: {len(b.last_moved)} moved")
     draw_bed(c, axes[2], crop=crop, mode=mode, show_moved=False, legend=False,
              title=f"(c) step {k + 1} (z = {rec_c.z:.0f}), {when}: F = {rec_c.F}")
     for ax in axes[1:]:
@@ -154,13 +126,13 @@ def snapshot_panels(sim_or_params, at_step: int, *, engine: str = "fast", mode: 
         body = (f"(a) Step {k}: the object has moved one lattice step and pushed the "
                 f"{rec_a.F} green dimers up with it (the force F = {rec_a.F}); bed before the "
                 f"relaxation. (b) After the relaxation of step {k}: orange, the "
-                f"{len(s1.last_moved)} dimers that moved. (c) Step {k + 1}: the cluster of "
+                f"{len(b.last_moved)} dimers that moved. (c) Step {k + 1}: the cluster of "
                 f"{rec_c.F} dimers lifted next (green), before its relaxation.")
     else:
         body = (f"(a) After step {k}: green, the {rec_a.F} dimers lifted in that step (the "
                 f"force F), drawn at their positions after the step's relaxation (the bed "
                 f"between the lift and the relaxation is not shown). (b) The same bed: orange, "
-                f"the {len(s1.last_moved)} dimers moved in the relaxation of step {k}. (c) "
+                f"the {len(b.last_moved)} dimers moved in the relaxation of step {k}. (c) "
                 f"After step {k + 1}: green, the {rec_c.F} dimers lifted in it, also after "
                 f"its relaxation.")
     fig.caption = head + body
