@@ -28,6 +28,7 @@ def diamond_sites(xc: int, yc: int, D: int, W: int) -> set:
 
 
 #: MODEL.md section 3's shapes: whether an offset ``(|dx|, dy)`` is inside, for size D.
+#: A shape is one entry: its start row and its sites follow (:func:`start_yc`).
 SHAPES = {"diamond": lambda dx, dy, D: dx + abs(dy) <= D,
           "disk": lambda dx, dy, D: dx * dx + dy * dy <= D * D,
           "plate": lambda dx, dy, D: dx <= D and 0 <= dy <= 1}
@@ -35,9 +36,15 @@ SHAPES = {"diamond": lambda dx, dy, D: dx + abs(dy) <= D,
 
 def shape_sites(shape: str, xc: int, yc: int, D: int, W: int) -> set:
     """Every lattice site whose offset from ``(xc, yc)`` is inside ``shape`` (``dx``
-    periodic), by brute force over the rows near ``yc``."""
-    return {(x, y) for y in range(yc - D, yc + D + 1) for x in range(W)
+    periodic), by brute force over the rows that a shape ``2D + 1`` high can reach."""
+    return {(x, y) for y in range(yc - 2 * D, yc + 2 * D + 1) for x in range(W)
             if (x + y) % 2 == 0 and y >= 0 and SHAPES[shape](periodic_distance(x, xc, W), y - yc, D)}
+
+
+def start_yc(shape: str, D: int) -> int:
+    """MODEL.md section 3's start row: the one that puts the lowest site of the centre
+    column, ``(xc, 0)``, on row 0; by brute force from the shape's test."""
+    return max(t for t in range(2 * D + 1) if SHAPES[shape](0, -t, D))
 
 
 def start_xc(W: int) -> int:

@@ -50,7 +50,7 @@ import xarray as xr
 
 from . import cf
 from ._provenance import provenance_attrs
-from .model import RECORD_FIELDS, SHAPES, Params, TetrisError
+from .model import DEFAULT_SHAPE, RECORD_FIELDS, Params, TetrisError
 
 SUFFIXES = (".nc", ".h5")
 
@@ -63,7 +63,7 @@ PARAM_ATTRS = ("W", "H", "H0", "D", "p_right", "seed", "max_sweeps", "steps")
 
 #: Protocol v2's parameters (MODEL.md section 3): the shape's name, the drive as "a:b".
 #: A file without them (protocol 1) is a diamond pulled straight up.
-V2_ATTRS = {"shape": SHAPES[0], "drive": "0:1"}
+V2_ATTRS = {"shape": DEFAULT_SHAPE, "drive": "0:1"}
 
 #: The per-step variables every results file has; ``xc`` came with protocol 2.
 V1_RECORDS = ("k", "yc", "z", "F", "moves", "sweeps")

@@ -1,9 +1,9 @@
 """Parameters of the model and their validation (MODEL.md sections 1-3).
 
 Everything a user can get wrong about a run is checked here, once, before
-anything runs.  The geometry that every engine shares (which sites the object
-covers, where it starts, the move vectors) lives here too, so that a reader
-finds each rule of MODEL.md in one place.
+anything runs.  The geometry that every engine shares (the move vectors, the
+drive's pushes, the object's sites from its shape in :mod:`tetrisdrag.shapes`)
+lives here too, so that a reader finds each rule of MODEL.md in one place.
 
 Examples
 --------
@@ -26,10 +26,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import InvalidParameters, TetrisError
+from .shapes import DEFAULT_SHAPE, SHAPES, shape_named
+
 PROTOCOL = 2
 
-#: The object's shapes (MODEL.md section 3); the first is the default (v1's).
-SHAPES = ("diamond", "disk", "plate")
+__all__ = ["DEFAULT_SHAPE", "FALL_MOVES", "FREE", "InvalidParameters", "LatticeOverflow",
+           "MAX_SLOPE", "NOT_A_SITE", "OBJECT", "PROTOCOL", "PUSH", "Params", "RECORD_FIELDS",
+           "SHAPES", "TetrisError", "VERTICAL", "WrapWarning", "default_H", "diamond_offsets",
+           "drive_path", "object_edges", "parse_drive", "push_vector", "shape_offsets"]
 
 #: The default drive: straight up (MODEL.md section 7).
 VERTICAL = (0, 1)
@@ -51,14 +56,6 @@ RECORD_FIELDS = ("k", "xc", "yc", "z", "F", "moves", "sweeps")
 
 #: The vertical push vector (MODEL.md section 2): one vertical lattice step.
 PUSH = (0, 2)
-
-
-class TetrisError(Exception):
-    """Base of the errors this package raises on purpose."""
-
-
-class InvalidParameters(TetrisError, ValueError):
-    """A parameter or a combination of parameters is outside MODEL.md section 3."""
 
 
 class LatticeOverflow(TetrisError):
@@ -127,8 +124,10 @@ class Params:
         None relaxes fully. Settling is never capped.
     steps : int or None
         Stop after this many steps at most (a step count only shortens a run).
-    shape : {"diamond", "disk", "plate"}
-        The object's shape (MODEL.md section 3).
+    shape : str
+        The object's shape, a name in :data:`~tetrisdrag.shapes.SHAPES`:
+        ``"diamond"`` (the default), ``"disk"``, ``"plate"`` (MODEL.md section 3)
+        or a registered one.
     drive : (int, int) or str
         The direction ``(a, b)`` of the object's motion, ``b >= 1`` and
         ``abs(a) <= 1000 b`` (MODEL.md section 7); ``"a:b"`` is read too.
@@ -148,7 +147,7 @@ class Params:
     p_right: float = 0.5
     max_sweeps: int | None = None
     steps: int | None = None
-    shape: str = SHAPES[0]
+    shape: str = DEFAULT_SHAPE
     drive: tuple[int, int] = VERTICAL
 
     def __post_init__(self):
@@ -189,9 +188,7 @@ class Params:
                                     f"got {self.max_sweeps!r}")
         if self.steps is not None and (not _is_int(self.steps) or self.steps < 0):
             raise InvalidParameters(f"steps must be none or an integer >= 0, got {self.steps!r}")
-        if self.shape not in SHAPES:
-            raise InvalidParameters(f"shape must be one of {', '.join(SHAPES)}, got "
-                                    f"{self.shape!r}; pass --shape {SHAPES[0]} (the default)")
+        shape_named(self.shape)
 
     def warn_if_wrapping(self, stacklevel: int = 2) -> bool:
         """Warn (:class:`WrapWarning`) if ``W < H0 + 4D``, and if the drive travels
@@ -224,7 +221,7 @@ class Params:
     @property
     def yc0(self) -> int:
         """The object's starting centre row: its lowest site on row 0 (MODEL.md section 3)."""
-        return 0 if self.shape == "plate" else self.D
+        return shape_named(self.shape).start_row(self.D)
 
     @property
     def drive_text(self) -> str:
@@ -235,14 +232,14 @@ class Params:
     def is_v1(self) -> bool:
         """Whether shape and drive are v1's, as written: ``drive = 0:2`` is not
         (MODEL.md section 10 marks it as a v2 run)."""
-        return self.shape == SHAPES[0] and self.drive == VERTICAL
+        return self.shape == DEFAULT_SHAPE and self.drive == VERTICAL
 
     @property
     def v2_tag(self) -> str:
         """What file names add for a shape or a drive that is not v1's, e.g.
         ``"_disk_drivem1x2"`` (``m`` for a minus sign); ``""`` for a v1 run."""
         a, b = self.drive
-        return ("" if self.shape == SHAPES[0] else f"_{self.shape}") + \
+        return ("" if self.shape == DEFAULT_SHAPE else f"_{self.shape}") + \
             ("" if self.drive == VERTICAL else f"_drive{'m' * (a < 0)}{abs(a)}x{b}")
 
     @property
@@ -328,8 +325,9 @@ def drive_path(a: int, b: int, X: int = 0, Y: int = 0):
 def shape_offsets(shape: str, D: int) -> np.ndarray:
     """Site offsets ``(dx, dy)`` of ``shape`` of size ``D`` (MODEL.md section 3).
 
-    The centre column is even and the lowest site is on row 0 at the start, so
-    the offsets that are sites have ``dx + dy + yc0`` even.  Rows ascend, then
+    The registered shape's :meth:`~tetrisdrag.shapes.Shape.offsets`: the centre
+    column is even and the lowest site is on row 0 at the start, so the
+    offsets that are sites have ``dx + dy + yc0`` even.  Rows ascend, then
     columns.
 
     Examples
@@ -339,17 +337,7 @@ def shape_offsets(shape: str, D: int) -> np.ndarray:
     >>> len(shape_offsets("disk", 5)), len(shape_offsets("diamond", 5))
     (44, 36)
     """
-    if shape == "diamond":
-        return diamond_offsets(D)
-    if shape == "disk":
-        inside, yc0 = (lambda dx, dy: dx * dx + dy * dy <= D * D), D
-    elif shape == "plate":
-        inside, yc0 = (lambda dx, dy: abs(dx) <= D and 0 <= dy <= 1), 0
-    else:
-        raise InvalidParameters(f"shape must be one of {', '.join(SHAPES)}, got {shape!r}")
-    out = [(dx, dy) for dy in range(-D, D + 1) for dx in range(-D, D + 1)
-           if inside(dx, dy) and (dx + dy + yc0) % 2 == 0]
-    return np.array(out, dtype=np.int64).reshape(-1, 2)
+    return shape_named(shape).offsets(D)
 
 
 def diamond_offsets(D: int) -> np.ndarray:
@@ -364,9 +352,7 @@ def diamond_offsets(D: int) -> np.ndarray:
     >>> diamond_offsets(1).tolist()
     [[0, -1], [-1, 0], [1, 0], [0, 1]]
     """
-    out = [(dx, dy) for dy in range(-D, D + 1) for dx in range(-D, D + 1)
-           if abs(dx) + abs(dy) <= D and (dx + dy + D) % 2 == 0]
-    return np.array(out, dtype=np.int64).reshape(-1, 2)
+    return shape_offsets("diamond", D)
 
 
 def object_edges(offsets: np.ndarray, push=PUSH) -> tuple[np.ndarray, np.ndarray]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _html
-from .model import FREE, NOT_A_SITE, OBJECT, RECORD_FIELDS, SHAPES, shape_offsets
+from .model import DEFAULT_SHAPE, FREE, NOT_A_SITE, OBJECT, RECORD_FIELDS, shape_offsets
 
 
 @dataclass(frozen=True)
@@ -114,7 +114,7 @@ class State:
     H: int
     last_cluster: np.ndarray
     last_moved: np.ndarray
-    shape: str = SHAPES[0]
+    shape: str = DEFAULT_SHAPE
 
     @property
     def n_dimers(self) -> int:

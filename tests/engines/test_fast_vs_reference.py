@@ -163,7 +163,7 @@ def v2_params(draw):
     steps = p.steps
     if abs(a) > b and (steps is None or steps > 24):
         steps = draw(st.integers(0, 24))  # shallow drives take many steps to leave the bed
-    return p.replace(shape=draw(st.sampled_from(SHAPES)), drive=drive, steps=steps)
+    return p.replace(shape=draw(st.sampled_from(list(SHAPES))), drive=drive, steps=steps)
 
 
 def lockstep_settings(max_examples: int):
@@ -392,7 +392,7 @@ def packings(draw, max_half_W=20, max_H=30, start=False, shapes=None):
     D = draw(st.integers(1, 4))
     W = 2 * draw(st.integers(max(4, D + 2), max_half_W))
     H = draw(st.integers(4 * D + 4, max(4 * D + 4, max_H)))
-    xc0, yc0 = naive.start_xc(W), 0 if shape == "plate" else D
+    xc0, yc0 = naive.start_xc(W), naive.start_yc(shape, D)
     if shapes is None:
         xc, yc = xc0, D if start else D + 2 * draw(st.integers(0, (H - 2 * D - 1) // 2))
     else:
@@ -473,7 +473,7 @@ def test_engines_agree_on_unphysical_configurations(case, seed, cap):
 
 
 @settings(max_examples=60, deadline=None, print_blob=True)
-@given(packings(max_half_W=32, max_H=20, shapes=SHAPES), st.integers(0, 2**32),
+@given(packings(max_half_W=32, max_H=20, shapes=list(SHAPES)), st.integers(0, 2**32),
        st.sampled_from([None, 1, 2]), drives())
 def test_engines_agree_on_unphysical_configurations_any_shape_and_drive(case, seed, cap, drive):
     """The same from any shape anywhere (across the periodic boundary too), any drive."""
@@ -582,7 +582,7 @@ def test_tag_matches_brute_force(case, cap):
 
 
 @settings(max_examples=200, deadline=None, print_blob=True)
-@given(packings(shapes=SHAPES), st.sampled_from(sorted(FIRST_PUSH)))
+@given(packings(shapes=list(SHAPES)), st.sampled_from(sorted(FIRST_PUSH)))
 def test_tag_matches_brute_force_any_shape_and_push(case, push):
     """Tagging for each of the five push vectors, from any shape anywhere: brute
     force's cluster on both engines, and the object moves by the push."""

@@ -12,7 +12,7 @@ import sys
 
 from .. import observables
 from ..engines import ENGINE_NAMES
-from ..model import SHAPES, Params
+from ..model import DEFAULT_SHAPE, SHAPES, Params
 from .errors import EXIT_USER_ERROR, UserError, one_line
 
 #: The default withdrawal of ``tetrisdrag run``: seconds on a laptop.
@@ -52,7 +52,7 @@ PARAMETERS = {
     "max_sweeps": (int_or_none, "sweep cap{s} per step's relaxation (finite drive speed), an "
                                 "integer or 'none' (default none)"),
     "steps": (int_or_none, "stop after this many steps (default none)"),
-    "shape": (str, f"the object{{s}}: {', '.join(SHAPES)} (default {SHAPES[0]})"),
+    "shape": (str, f"the object{{s}}: {', '.join(SHAPES)} (default {DEFAULT_SHAPE})"),
     "drive": (str, "direction{s} of motion a:b, b >= 1, abs(a) <= 1000 b (default 0:1, "
                    "straight up; a negative a as --drive=-1:2)"),
 }

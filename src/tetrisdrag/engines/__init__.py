@@ -10,6 +10,10 @@ do is stated by their class's :class:`~tetrisdrag.engines.base.Capabilities`:
   trace`` reads needs none).
 - ``reference`` (:mod:`tetrisdrag.engines.reference`): MODEL.md read
   literally in plain Python, the oracle; one step per call, always with ids.
+
+Both take the object as its table of site offsets
+(:meth:`~tetrisdrag.model.Params.offsets`), so every registered shape
+(:mod:`tetrisdrag.shapes`) runs on both.
 """
 
 from __future__ import annotations

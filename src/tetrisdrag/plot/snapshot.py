@@ -3,8 +3,8 @@
 Each dimer is a bar along its link, from its lower site ``(x, y)`` to its
 upper site ``(x + s, y + 1)``: red leans left (``s = -1``), blue leans right
 (``s = +1``), green was lifted in the last step, orange moved in the last
-relaxation (green wins when both), and the object is black, drawn as its shape
-(diamond, disk or plate) in every periodic image that shows. Free
+relaxation (green wins when both), and the object is black, drawn as its
+shape's outline in every periodic image that shows. Free
 sites are white, so voids show as gaps between the bars.
 
 Examples
@@ -25,8 +25,10 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle, Patch, Polygon, Rectangle
+from matplotlib.patches import Patch, Polygon
 from matplotlib.ticker import MaxNLocator
+
+from ..shapes import shape_named
 
 #: Colours of the picture; ``void`` is the dot drawn on a free site below the surface.
 COLORS = {
@@ -149,16 +151,10 @@ def draw_bed(state, ax=None, *, crop="auto", mode="auto", show_lifted=True, show
 
 
 def _object_patch(shape, xc, yc, D):
-    """The object drawn as its shape, half a bar beyond its outermost sites so that
-    it looks as solid as a bar: a diamond, a disk, or the plate's band (its sites
-    zigzag between rows ``yc`` and ``yc + 1``)."""
-    h, style = BAR_WIDTH / 2, dict(color=COLORS["object"], zorder=3)
-    if shape == "disk":
-        return Circle((xc, yc), D + h, **style)
-    if shape == "plate":
-        return Rectangle((xc - D - h, yc - h), 2 * (D + h), 1 + 2 * h, **style)
-    r = D + h
-    return Polygon([(xc - r, yc), (xc, yc - r), (xc + r, yc), (xc, yc + r)], **style)
+    """The object drawn as its shape's outline (:attr:`~tetrisdrag.shapes.Shape.outline`),
+    half a bar beyond its outermost sites so that it looks as solid as a bar."""
+    return Polygon(shape_named(shape).outline_at(xc, yc, D, BAR_WIDTH / 2),
+                   color=COLORS["object"], zorder=3)
 
 
 def save_snapshot(state, path, *, dpi=150, **kw):
