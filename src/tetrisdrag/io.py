@@ -50,8 +50,7 @@ import xarray as xr
 
 from . import cf
 from ._provenance import provenance_attrs
-from .model import RECORD_FIELDS, SHAPES, Params, TetrisError
-from .trace import config_sha256
+from .model import DEFAULT_SHAPE, RECORD_FIELDS, Params, TetrisError
 
 SUFFIXES = (".nc", ".h5")
 
@@ -64,7 +63,7 @@ PARAM_ATTRS = ("W", "H", "H0", "D", "p_right", "seed", "max_sweeps", "steps")
 
 #: Protocol v2's parameters (MODEL.md section 3): the shape's name, the drive as "a:b".
 #: A file without them (protocol 1) is a diamond pulled straight up.
-V2_ATTRS = {"shape": SHAPES[0], "drive": "0:1"}
+V2_ATTRS = {"shape": DEFAULT_SHAPE, "drive": "0:1"}
 
 #: The per-step variables every results file has; ``xc`` came with protocol 2.
 V1_RECORDS = ("k", "yc", "z", "F", "moves", "sweeps")
@@ -154,7 +153,7 @@ def _version(dist: str) -> str:
 
 
 def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> dict:
-    p, settled, state = sim.params, sim.settled, sim.state
+    p, settled = sim.params, sim.settled
     protocol = 1 if p.is_v1 else 2
     created = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     code = provenance_attrs()
@@ -172,7 +171,7 @@ def _attrs(sim, wall_time_s: float, error, cpu_time_s: float | None = None) -> d
         numba_version=_version("numba"), xarray_version=_version("xarray"),
         h5py_version=_version("h5py"), python_version=platform.python_version(),
         wall_time_s=float(wall_time_s), created_utc=created,
-        final_config_sha256=config_sha256(state.x, state.y, state.s))
+        final_config_sha256=sim.config_sha256())
     if cpu_time_s is not None:
         attrs["cpu_time_s"] = float(cpu_time_s)
     if error is not None:
@@ -371,7 +370,9 @@ def read_results(path) -> xr.Dataset:
                                f"written by tetrisdrag")
     _check_stored_checksum(path)
     try:
-        ds = xr.load_dataset(path, engine="h5netcdf", phony_dims="access")
+        # Read through netCDF-C (netCDF4-python): the same Dataset as h5netcdf's,
+        # in a quarter of the time, most of a sweep's loading being per-file.
+        ds = xr.load_dataset(path, engine="netcdf4")
     except Exception as e:
         raise ResultsFileError(f"{path}: HDF5 but not readable as netCDF4 ({e}); pass a "
                                f"file written by tetrisdrag") from e
