@@ -16,7 +16,7 @@ import numpy as np
 from .. import claims
 from ..cluster import ClusterShape
 from ..config import AnalysisConfig
-from ..designs import (angle_sweeps, cap_series, drive_series, other_widths, scale_sweeps,
+from ..designs import (angle_sweeps, cap_series, drive_series, other_widths,
                        shape_series, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
                        start_series, start_sweeps)
 from ..geometry import DriveComparison, ShapeComparison
@@ -282,11 +282,6 @@ ANGLE = Study(
                      "angle", "angle_plot"),
              _figure("study_angle_detail", "force per row risen against depth, and the lifted "
                      "cluster's shape per drive", "angle_detail_plot")))
-
-#: The scale study's designs: sizes to D = 128 at H0 = c D (the collapse's finder reads
-#: them), starts to H0 = 6400 (the start depth's), and the width check.
-SCALE = Study("scale", "the scale study's designs", None,
-              design=lambda W: scale_sweeps())
 
 SHAPE = Study(
     "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
