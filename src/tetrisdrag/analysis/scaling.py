@@ -154,3 +154,76 @@ def size_exponents(D, F) -> np.ndarray:
         raise ValueError("the sizes must increase")
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.diff(np.log(F), axis=0) / np.diff(np.log(D))[:, None]
+
+
+def _omega(D, y, se):
+    """The one-omega fit of ``y`` (sizes x depths), or None where it cannot be made."""
+    try:
+        return fit_corrections(D, y, se)
+    except ValueError:
+        return None
+
+
+def size_scaling(D, y, samples, level: float) -> dict:
+    """``F ~ D^a`` between consecutive sizes and the one-omega fit, with intervals over runs.
+
+    Parameters
+    ----------
+    D : 1-D array of the sizes, increasing, length ``n``
+    y : ndarray, shape (m, n)
+        ``F / D^2`` at ``m`` values of ``z / D`` (as :class:`~.similarity.SizeSpread`'s
+        ``value``).
+    samples : ndarray, shape (n_boot, m, n)
+        The same from resampled runs (each size resampled on its own).
+    level : float
+        Level of the percentile intervals.
+
+    Returns
+    -------
+    dict
+        ``a`` and ``a_ci`` ``(m, n - 1)`` (``(2, m, n - 1)``): the exponent between
+        consecutive sizes (2 where ``F / D^2`` collapses); ``drift_change`` and its
+        interval ``(m,)``: ``|a - 2|`` of the largest pair less that of the pair
+        below (negative where the drift shrinks as ``D`` grows; NaN with fewer than
+        three sizes); ``omega``, ``omega_ci``, ``chi2``, ``dof``, ``p_value``,
+        ``at_bound``, ``y_inf`` of :func:`fit_corrections` on ``y`` weighted by the
+        samples' spread (None where it cannot be made).
+
+    Examples
+    --------
+    >>> D = np.array([4.0, 8, 16, 32])
+    >>> y = np.ones((2, 4))
+    >>> boot = y + np.random.default_rng(0).normal(0, 0.01, (100, 2, 4))
+    >>> s = size_scaling(D, y, boot, 0.95)
+    >>> s["a"].round(6).tolist()
+    [[2.0, 2.0, 2.0], [2.0, 2.0, 2.0]]
+    """
+    from scipy import stats as _st
+
+    from .stats import percentile_interval
+    D = np.asarray(D, dtype=float)
+    y, samples = np.asarray(y, dtype=float), np.asarray(samples, dtype=float)
+
+    def exps(v):
+        return 2.0 + size_exponents(D, v.T).T            # (m, n - 1)
+
+    def change(a):
+        if a.shape[-1] < 2:
+            return np.full(a.shape[:-1], np.nan)
+        return np.abs(a[..., -1] - 2) - np.abs(a[..., -2] - 2)
+
+    a = exps(y)
+    a_boot = np.array([exps(s) for s in samples])
+    out = {"sizes": D, "a": a, "a_ci": percentile_interval(a_boot, level),
+           "drift_change": change(a),
+           "drift_change_ci": percentile_interval(change(a_boot), level)}
+    se = np.nanstd(samples, axis=0, ddof=1).T
+    fit = _omega(D, y.T, se)
+    if fit is None:
+        return dict(out, omega=None)
+    boot = [_omega(D, s.T, se) for s in samples]
+    om = np.array([f.omega for f in boot if f is not None])
+    p = float(_st.chi2.sf(fit.chi2, fit.dof)) if fit.dof > 0 else float("nan")
+    return dict(out, omega=fit.omega, omega_ci=percentile_interval(om, level),
+                chi2=fit.chi2, dof=fit.dof, p_value=p, at_bound=fit.at_bound, y_inf=fit.y,
+                b=fit.b)

@@ -85,6 +85,8 @@ class SizeSpread:
     value : ndarray, shape (n_z, n_sizes)
         ``<F> / D^2`` at each depth and size (NaN outside a size's window).
     value_ci : ndarray, shape (2, n_z, n_sizes)
+    samples : ndarray, shape (n_boot, n_z, n_sizes)
+        ``value`` from each resample of runs (each size resampled on its own).
     spread, spread_ci : ndarray, shape (n_z,), (2, n_z)
         Relative spread across all sizes and its interval.
     deviation, deviation_ci : ndarray, shape (n_z, n_sizes), (2, n_z, n_sizes)
@@ -110,7 +112,7 @@ class SizeSpread:
 
     def _evaluate(self):
         self.value = self._values(self.d0)
-        samples = self._samples(self.d0)
+        self.samples = samples = self._samples(self.d0)
         self.value_ci = self._interval(samples)
         self._derived(self.value, samples)
 

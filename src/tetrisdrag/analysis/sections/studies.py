@@ -23,6 +23,7 @@ from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
 from ..runs import Run, as_runs, by_size, floor_edge
+from ..scaling import size_scaling
 from ..similarity import SizeSpread, start_depths_D
 from ..speed import CapResponse
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
@@ -86,9 +87,10 @@ def _size_spread(runs, cfg, z_D):
     q = tuple(x for x in z_D if x <= top)
     if not q:
         return None
-    sp = SizeSpread(q, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+    sp = SizeSpread(q, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed, z_min_D=cfg.z_min_D,
                     floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(runs)
-    out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp)}
+    out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp),
+           "fss": size_scaling(sp.sizes, sp.value, sp.samples, cfg.level)}
     try:
         sp.fit_d0()
         out["effective"] = _spread_dict(sp)
