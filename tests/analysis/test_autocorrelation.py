@@ -82,3 +82,10 @@ def test_bad_arguments():
         pooled_acf([np.zeros(4)], -1)
     with pytest.raises(ValueError, match="c must"):
         integrated_time([np.zeros(4)], c=0)
+
+
+def test_uncentred_residuals_keep_a_runs_offset_as_memory():
+    rng = np.random.default_rng(3)
+    runs = [rng.normal(size=200) + rng.normal(0, 2) for _ in range(30)]
+    assert integrated_time(runs).converged
+    assert not integrated_time(runs, center=False).converged

@@ -33,15 +33,17 @@ import numpy as np
 from scipy import stats
 
 
-def _prepared(series, scale: bool) -> list[np.ndarray]:
-    """The finite part of each series, centred (and scaled to unit variance if ``scale``)."""
+def _prepared(series, scale: bool, center: bool = True) -> list[np.ndarray]:
+    """The finite part of each series, centred if ``center`` (and scaled to unit variance
+    if ``scale``)."""
     out = []
     for s in series:
         s = np.asarray(s, dtype=float)
         s = s[np.isfinite(s)]
         if len(s) < 2:
             continue
-        s = s - s.mean()
+        if center:
+            s = s - s.mean()
         sd = s.std()
         if scale:
             if sd == 0:
@@ -51,7 +53,8 @@ def _prepared(series, scale: bool) -> list[np.ndarray]:
     return out
 
 
-def pooled_acf(series, max_lag: int, scale: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def pooled_acf(series, max_lag: int, scale: bool = True,
+               center: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """The autocorrelation of several series pooled, and the pairs behind each lag.
 
     Parameters
@@ -63,6 +66,11 @@ def pooled_acf(series, max_lag: int, scale: bool = True) -> tuple[np.ndarray, np
     scale : bool
         Scale each series to unit variance first (each run weighs by its
         length, not its variance).
+    center : bool
+        Remove each series' own mean first. Leave it off for residuals
+        against an ensemble mean: they have mean zero already, and a run's
+        own mean is part of its memory (removing it biases ``rho`` low by
+        about ``tau / n`` at every lag of a run of ``n`` steps).
 
     Returns
     -------
@@ -80,7 +88,7 @@ def pooled_acf(series, max_lag: int, scale: bool = True) -> tuple[np.ndarray, np
     """
     if max_lag < 0:
         raise ValueError(f"max_lag must be >= 0, got {max_lag}")
-    xs = _prepared(series, scale)
+    xs = _prepared(series, scale, center)
     num = np.zeros(max_lag + 1)
     pairs = np.zeros(max_lag + 1, dtype=np.int64)
     for x in xs:
@@ -154,6 +162,10 @@ def portmanteau(series, lags=range(2, 11), scale: bool = True) -> Portmanteau:
                        float(np.nanmax(np.abs(r))))
 
 
+#: Sokal's window factor: the window ``M`` is the smallest with ``M >= SOKAL_C tau(M)``.
+SOKAL_C = 5.0
+
+
 @dataclass(frozen=True)
 class IntegratedTime:
     """The integrated autocorrelation time of an ensemble of series.
@@ -175,8 +187,8 @@ class IntegratedTime:
     converged: bool
 
 
-def integrated_time(series, c: float = 5.0, max_lag: int | None = None,
-                    scale: bool = False) -> IntegratedTime:
+def integrated_time(series, c: float = SOKAL_C, max_lag: int | None = None,
+                    scale: bool = False, center: bool = True) -> IntegratedTime:
     """Integrated autocorrelation time with Sokal's window (as emcee's ``integrated_time``).
 
     Parameters
@@ -190,13 +202,15 @@ def integrated_time(series, c: float = 5.0, max_lag: int | None = None,
     scale : bool
         See :func:`pooled_acf`; off by default, so each series counts with
         its variance, as the pooled estimator of an ensemble of chains does.
+    center : bool
+        See :func:`pooled_acf`.
     """
     if not c > 0:
         raise ValueError(f"c must be > 0, got {c}")
     lengths = [len(np.asarray(s)) for s in series]
     if max_lag is None:
         max_lag = max(1, max(lengths, default=4) // 4)
-    rho, _ = pooled_acf(series, max_lag, scale)
+    rho, _ = pooled_acf(series, max_lag, scale, center)
     taus = 2.0 * np.cumsum(rho) - 1.0
     ok = np.arange(len(taus)) >= c * taus
     if ok.any():

@@ -155,17 +155,7 @@ class RelativeChangeACF:
 
     def compute(self, runs) -> "RelativeChangeACF":
         """The pooled autocorrelation and its intervals; returns self."""
-        series = []
-        for group in by_size(select(runs, self.z_min_D, self.floor_D)).values():
-            group = [r for r in group if len(r.z) > 1]
-            trend = _mean_curve(group) if self.detrend and len(group) > 1 else None
-            for r in group:
-                d = relative_changes(r.z, r.F)[1]
-                if trend is not None:
-                    m = trend(r.z)
-                    with np.errstate(invalid="ignore", divide="ignore"):
-                        d = d - np.diff(m) / m[:-1]
-                series.append(d)
+        series = change_series(runs, self.z_min_D, self.floor_D, self.detrend)
         if not series:
             raise AnalysisError("no run has two steps in the depth window")
         pool = _Pool.of(series, self.max_lag)
@@ -177,6 +167,23 @@ class RelativeChangeACF:
         self.n_runs = len(series)
         self.reference = white_difference_acf(self.max_lag)
         return self
+
+
+def change_series(runs, z_min_D=Z_MIN_D, floor_D=FLOOR_D, detrend=False) -> list:
+    """Each run's ``dF/F`` in its depth window (as :class:`RelativeChangeACF` pools them),
+    less the relative change of its size's ensemble mean if ``detrend``."""
+    series = []
+    for group in by_size(select(runs, z_min_D, floor_D)).values():
+        group = [r for r in group if len(r.z) > 1]
+        trend = _mean_curve(group) if detrend and len(group) > 1 else None
+        for r in group:
+            d = relative_changes(r.z, r.F)[1]
+            if trend is not None:
+                m = trend(r.z)
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    d = d - np.diff(m) / m[:-1]
+            series.append(d)
+    return series
 
 
 def _mean_curve(runs):

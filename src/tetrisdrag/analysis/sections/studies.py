@@ -23,6 +23,7 @@ from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
 from ..runs import Run, as_runs, by_size, floor_edge
+from .fluctuations import memory, step_correlation, taller_runs
 from ..scaling import size_scaling
 from ..similarity import SizeSpread, start_depths_D
 from ..speed import CapResponse
@@ -35,8 +36,10 @@ def _acf_dict(a: RelativeChangeACF) -> dict:
             "n_runs": a.n_runs}
 
 
-def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
-    """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition.
+def step_changes(primary, cfg: AnalysisConfig, longer=None) -> dict | None:
+    """``dF/F``'s pooled autocorrelation (plain, detrended, per size), the decomposition,
+    the portmanteau test and the residuals' integrated time (beside that of the runs in
+    ``longer``, ``{D: runs}`` of a taller fill height).
 
     ``None`` when no run has two steps in the depth window; sizes whose runs
     are too short for a measure are left out of it.
@@ -57,7 +60,8 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
         return None
     out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled), "pool": pool,
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
-           "per_size": {}, "decomposition": {}}
+           "per_size": {}, "decomposition": {},
+           "correlation": step_correlation(runs, cfg), "memory": memory(runs, longer or {}, cfg)}
     ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
     for D, group in ensembles.items():
         try:
@@ -251,7 +255,8 @@ def _figure(stem, caption, draw):
 
 STEP_CHANGES = Study(
     "step_changes", "dF/F and the force decomposition",
-    lambda ctx: step_changes(ctx.primary, ctx.cfg), claims=(claims.FLUCTUATIONS,),
+    lambda ctx: step_changes(ctx.primary, ctx.cfg, taller_runs(ctx)),
+    claims=(claims.FLUCTUATIONS,),
     empty_note=True,
     figures=(_figure("study_step_changes", "autocorrelation of dF/F (the paper's Fig. 4 "
                      "quantity) with the white-noise-on-a-trend reference; the residual's slow "
