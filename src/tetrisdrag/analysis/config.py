@@ -103,6 +103,9 @@ class AnalysisConfig:
         window are dropped).
     study_at_D : tuple of float
         Depths (z/D) of the history, speed, angle and shape comparisons.
+    start_fractions : tuple of float
+        Depths ``z / z0`` (as a fraction of the start depth) at which
+        ``lambda_eff`` is measured across the starts of the history family.
     experiment_lambda : float
         The experiment's withdrawal exponent the shapes are compared with.
     """
@@ -145,6 +148,7 @@ class AnalysisConfig:
     noise_smooth: int = 9
     similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
     study_at_D: tuple = (10.0, 20.0, 40.0)
+    start_fractions: tuple = (0.25, 0.5)
     experiment_lambda: float = EXPERIMENT_LAMBDA
 
     @classmethod

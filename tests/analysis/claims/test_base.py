@@ -66,7 +66,7 @@ def test_the_rule_and_the_decision_use_the_same_thresholds(with_sections, result
     lam["asymptotic"] = {"D": 2, "history_checked": True, "window_z": [100, 200],
                          "window_z_D": [50, 100], "lambda": 2.35, "ci": [2.3, 2.4],
                          "n_runs": 40, "previous": None}
-    lam["history_dependent"] = {}
+    lam["history_dependent"], lam["fixed_start"], lam["two_term"] = {}, {}, None
     r = with_sections(lambda_=lam)
     wide = LAMBDA.with_thresholds(LambdaThresholds(band=(2.0, 2.5)))
     default_row, wide_row = (claim_row(c, r) for c in (LAMBDA, wide))

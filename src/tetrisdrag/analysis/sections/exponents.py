@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from .. import claims
+from ..designs import start_series
 from ..exponents import LocalExponent, fit_two_term, windowed_power_law
+from ..force import BinnedRuns
+from ..history import _curve_at, by_start
+from ..runs import Run, select
+from ..stats import percentile_interval, resample_runs
 from ..study import Figure, Study
 from ..windows import in_windows
 from .curves import fit_window
@@ -104,6 +109,59 @@ def _two_term(ctx):
                               for q in cfg.table_depths_D}}
 
 
+def _pair_exponents(val, log_z0):
+    """``d log <F> / d log z0`` between consecutive starts, per fraction: ``(n_q, n - 1)``."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.diff(np.log(val), axis=-1) / np.diff(log_z0)
+
+
+def fixed_start(runs, cfg) -> dict | None:
+    """lambda_eff at fixed ``z / z0`` from runs of one size started at several depths.
+
+    Where ``F(z; z0) = z^lambda Phi(z / z0)``, ``<F>`` at ``z = q z0`` grows as
+    ``z0^lambda`` whatever ``Phi``: the exponent between consecutive starts at
+    each fraction ``q`` of ``cfg.start_fractions`` (only depths inside every
+    run's window, ``z >= z_min_D D`` and above the floor cut), with intervals
+    from the runs of each start resampled on their own. None with fewer than
+    two starts.
+    """
+    starts = by_start(runs)
+    if len(starts) < 2:
+        return None
+    D = runs[0].D
+    H0s = sorted(starts)
+    z0 = np.array([np.mean([r.z[0] for r in starts[h]]) for h in H0s])
+    binned = [BinnedRuns([r.z for r in g], [r.F for r in g], cfg.bin_width)
+              for g in (select(starts[h], cfg.z_min_D, cfg.floor_D) for h in H0s)]
+    q = np.asarray(cfg.start_fractions, float)
+    at = q[:, None] * z0[None, :]                       # (n_q, n_starts) depths
+
+    def values(rows):
+        return np.stack([_curve_at(b, r, at[:, i]) for i, (b, r) in
+                         enumerate(zip(binned, rows))], axis=-1)
+
+    log_z0 = np.log(z0)
+    val = values([None] * len(binned))
+    rng = np.random.default_rng(cfg.seed)
+    boot = np.array([_pair_exponents(values([resample_runs(b.F.shape[0], 1, rng)[0]
+                                             for b in binned]), log_z0)
+                     for _ in range(cfg.n_boot)])
+    return {"D": D, "H0": H0s, "z0": z0, "z0_D": z0 / D, "fractions": q, "value": val,
+            "depth_z": at, "lambda": _pair_exponents(val, log_z0),
+            "ci": percentile_interval(boot, cfg.level),
+            "n_runs": [len(starts[h]) for h in H0s]}
+
+
+def fixed_starts(ctx) -> dict:
+    """``{str(D): fixed_start}`` of every size of the history family (every finished run)."""
+    out = {}
+    for D, dss in start_series(ctx.selection.finished).items():
+        fs = fixed_start([Run.from_dataset(ds) for ds in dss], ctx.cfg)
+        if fs is not None:
+            out[str(D)] = fs
+    return out
+
+
 def whole_window(ctx) -> dict:
     """``{str(D): fit}``: the power law over each size's whole trusted window."""
     cfg, out = ctx.cfg, {}
@@ -128,12 +186,14 @@ def lambda_(ctx) -> dict:
                                 for w in windowed_fits(g, trusted[D], D, cfg)]
     lam["asymptotic"] = _asymptotic(ctx)
     # Sizes whose two tallest fill heights agree at no depth: <F>(z) depends on the
-    # start everywhere; the tallest runs' exponents show how much.
+    # start everywhere; the tallest runs' exponents show how much (reported: a force
+    # z^lambda Phi(z / z0) depends on its start and still has an exponent).
     lam["history_dependent"] = {
         str(D): {"H0": e["H0"], "fraction_agree": e["comparison"]["fraction_agree"],
                  "windowed": windowed_fits(e["runs"], e["default_window"], D, cfg)}
         for D, e in ctx.compared.items() if e["window"] is None}
     lam["two_term"] = _two_term(ctx)
+    lam["fixed_start"] = fixed_starts(ctx)
     lam["exclusions"] = (f"surface layer z < {cfg.z_min_D:g} D left out; where a second H0 "
                          f"exists, only the history window (where the two <F>(z) agree) is "
                          f"kept, which cuts the start at the floor; elsewhere z > h_s - "
