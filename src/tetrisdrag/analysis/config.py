@@ -80,6 +80,9 @@ class AnalysisConfig:
     interface_alt_r_min : float
         The first fitted column of the sensitivity fit is ``r = D + interface_alt_r_min``
         (the object's corner bends the profile near ``r = D``).
+    interface_r_mins : tuple of float
+        The first fitted columns ``r = D + x`` of the tied poweroid's sensitivity to
+        its lower cut, one fit per ``x`` (the first is the fit reported).
     min_interface_columns : int
         Fewest columns a poweroid fit needs to count in a verdict.
     table_depths_D : tuple of float
@@ -136,6 +139,7 @@ class AnalysisConfig:
     interface_lambda_factor: float = 1.5
     interface_min_fraction: float = 0.9
     interface_alt_r_min: float = 4.0
+    interface_r_mins: tuple = (1.0, 3.0, 5.0, 9.0)
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
     immersion_tolerance: float = 2.0

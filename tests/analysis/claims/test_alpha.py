@@ -1,28 +1,82 @@
-"""The alpha claim's rule."""
+"""The alpha claim's rule: the tied poweroid on synthetic interfaces of known shape."""
 
+import numpy as np
 import pytest
 
+from tetrisdrag.analysis.claims.alpha import ALPHA, AlphaThresholds
+from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.runs import Run
+from tetrisdrag.analysis.sections.interface import _size
 
-@pytest.mark.parametrize("cis, verdict", [
-    ([(0.9, 1.1), (0.85, 1.15)], "supported"),
-    ([(0.9, 1.1), (1.3, 1.6)], "not supported"),
-    ([(0.9, 1.1), (0.7, 1.1)], "inconclusive"),     # resolving, and straddles 0.8
-    ([(0.9, 1.1), (0.5, 1.7)], "supported"),        # too wide to resolve alpha: not counted
-    ([(0.5, 1.7)], "inconclusive"),                 # no depth resolves alpha
-])
-def test_alpha_rule(row, cis, verdict):
-    fits = [{"depth": 40.0 * (i + 1), "depth_D": 10.0 * (i + 1), "alpha": sum(c) / 2,
-             "alpha_ci": list(c), "usable": True} for i, c in enumerate(cis)]
-    # An unusable fit (too few columns) never counts, however far off.
-    fits.append({"depth": 8.0, "depth_D": 2.0, "alpha": 5.0, "alpha_ci": [4.0, 6.0],
-                 "usable": False})
-    assert row("alpha", interface={"4": {"fits": fits}}).verdict == verdict
+CFG = AnalysisConfig(n_boot=30, interface_depths_D=(10.0, 20.0, 30.0))
+D, R = 4, 130
+_SECTIONS = {}
 
 
-def test_a_failing_lambda_relation_is_reported_not_decided(row):
-    fit = {"depth": 80.0, "depth_D": 20.0, "alpha": 1.0, "alpha_ci": [0.9, 1.1], "usable": True,
-           "consistency": {"lambda_pred": 2.0, "lambda": 1.7, "consistent": False}}
-    r = row("alpha", interface={"4": {"fits": [fit]}})
-    assert r.verdict == "supported"
-    assert "relation lambda = 1 + 1/alpha: 2.00 vs measured 1.70, fails" in r.measured
-    assert "the verdict is on alpha alone" in r.measured
+def _runs(make_runs, drop, n_runs=10):
+    """Runs whose interface is ``z - drop(r)`` beside the object (noise of one row)."""
+    rng = np.random.default_rng(5)
+    r = np.arange(-R, R + 1)
+    out = []
+    for ds in make_runs((D,), n_runs, lambda z, D: 0.5 * z**2, H0=200):
+        z = ds.z.values[:, None]
+        z_I = np.where(np.abs(r) <= D, z, z - drop(np.abs(r).astype(float)))
+        z_I = z_I + rng.normal(0, 1.0, z_I.shape)
+        y = np.where((z_I > 0) & (z > 0), np.round(ds.attrs["h_s"] - z_I), -1).astype(np.int64)
+        out.append(Run.from_dataset(ds.assign(interface_y=(("step", "r"), y), r=("r", r))))
+    return out
+
+
+def _section(make_runs, drop):
+    """The interface section of ``drop``'s runs (computed once per shape)."""
+    if drop not in _SECTIONS:
+        runs = _runs(make_runs, drop)
+        _SECTIONS[drop] = {str(D): _size(runs, runs, D, (8.0, 180.0), CFG,
+                                         np.random.default_rng(0))}
+    return _SECTIONS[drop]
+
+
+def _decide(sec, claim=ALPHA):
+    return claim.decide(claim.thresholds, sec, {}, CFG)
+
+
+def linear(r):
+    return 1.0 * r
+
+
+def steep(r):
+    return 0.3 * r**1.5
+
+
+def from_the_edge(r):
+    """A straight wedge from the object's edge: no power of r from the axis."""
+    return 1.0 * (r - D)
+
+
+@pytest.mark.parametrize("drop, verdict", [(linear, "supported"), (steep, "not supported"),
+                                           (from_the_edge, "inconclusive")])
+def test_alpha_rule_on_synthetic_interfaces(make_runs, drop, verdict):
+    d = _decide(_section(make_runs, drop))
+    assert d.verdict.value == verdict, d.measured
+    fits = d.numbers["fits"]
+    assert fits and all(len(f["alpha_ci"]) == 2 for f in fits)
+    if drop is from_the_edge:
+        assert all(f["moves_with_r_min"] and not f["resolves"] for f in fits)
+    else:
+        true = 1.0 if drop is linear else 1.5
+        # within the rounding of the interface to rows
+        assert all(abs(f["alpha"] - true) < 0.03 for f in fits)
+
+
+def test_self_similarity_is_measured(make_runs):
+    lin = _section(make_runs, linear)[str(D)]["self_similarity"]
+    assert lin and all(p["offset_ci"][0] <= 0 <= p["offset_ci"][1] for p in lin)
+    steep_ = _section(make_runs, steep)[str(D)]["self_similarity"]
+    assert any(not p["offset_ci"][0] <= 0 <= p["offset_ci"][1] for p in steep_)
+    assert "self-similarity" in _decide({str(D): {"fits": [], "self_similarity": lin}}).measured
+
+
+def test_the_rule_names_its_band_and_cuts():
+    wide = ALPHA.with_thresholds(AlphaThresholds(band=(0.5, 2.0)))
+    text = wide.rule(AnalysisConfig(interface_r_mins=(1.0, 6.0)))
+    assert "[0.5, 2]" in text and "r_min = D + 1, 6" in text and "z - A r^alpha" in text

@@ -8,9 +8,75 @@ import numpy as np
 
 from .. import claims
 from ..interface import InterfaceProfile, lambda_alpha_consistency
+from ..interface_scaling import fit_tied_poweroid, rescaled_profiles
 from ..stats import normal_quantile, percentile_interval, resample_runs
 from ..study import Figure, Study
 from .curves import fit_window
+
+
+def _columns(prof, j, cfg, r_min):
+    """The columns fitted at depth ``j``: lifted in enough steps, with an error, r >= r_min."""
+    return ((prof.r >= r_min) & (prof.fraction[j] >= cfg.interface_min_fraction)
+            & np.isfinite(prof.se[j]) & (prof.se[j] > 0))
+
+
+def _tied_alpha(prof, j, cfg, r_min):
+    """The paper's poweroid ``z - A r^alpha`` at depth ``j`` from ``r_min`` (its apex the
+    object's depth ``z``, the steps' mean), or None."""
+    ok = _columns(prof, j, cfg, r_min)
+    try:
+        return fit_tied_poweroid(prof.r[ok], prof.z_I[j, ok], prof.se[j, ok],
+                                 apex=prof.z[j], r_min=r_min)
+    except (ValueError, RuntimeError):
+        return None
+
+
+def _grids(prof, cfg, n=20):
+    """Per consecutive pair of depths, the ``u = r / z`` both profiles cover (or None)."""
+    out = []
+    for j in range(len(prof.depths) - 1):
+        us = []
+        for k in (j, j + 1):
+            ok = _columns(prof, k, cfg, prof.D + 1)
+            us.append(prof.r[ok] / prof.z[k] if ok.sum() >= 2 else np.array([]))
+        lo, hi = (max(u.min() for u in us), min(u.max() for u in us)) if all(
+            len(u) for u in us) else (np.nan, np.nan)
+        out.append(np.linspace(lo, hi, n) if hi > lo else None)
+    return out
+
+
+def _offsets(prof, grids, cfg):
+    """Per pair of consecutive depths, the mean of ``z_I / z`` of the deeper less the
+    shallower over their common ``r / z``: 0 where the interface is self-similar."""
+    z_I = np.array([np.where(_columns(prof, j, cfg, prof.D + 1), prof.z_I[j], np.nan)
+                    for j in range(len(prof.depths))])
+    out = []
+    for j, grid in enumerate(grids):
+        if grid is None:
+            out.append(np.nan)
+            continue
+        v = rescaled_profiles(prof.z[j:j + 2], prof.r, z_I[j:j + 2], grid)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            out.append(float(np.nanmean(v[1] - v[0])))
+    return out
+
+
+def _measures(runs, depths, cfg, grids):
+    """Free and tied alphas at each depth, and the self-similarity offsets, of ``runs``;
+    NaN where a fit fails."""
+    nan = [np.nan] * len(depths)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            prof = InterfaceProfile(depths, cfg.interface_tolerance).compute(runs)
+            free = [f.alpha for f in prof.fit(min_fraction=cfg.interface_min_fraction)]
+        except (RuntimeError, ValueError):
+            return nan, nan, [np.nan] * len(grids)
+        tied = [_tied_alpha(prof, j, cfg, prof.D + cfg.interface_r_mins[0])
+                for j in range(len(depths))]
+        return (free, [np.nan if t is None else t.alpha for t in tied],
+                _offsets(prof, grids, cfg))
 
 
 def _quiet_alphas(runs, depths, tolerance, **fit_kw):
@@ -37,9 +103,16 @@ def _consistency(f, se, g, window, cfg):
             "zscore": c.zscore, "consistent": c.consistent}
 
 
+def _interval(samples, cfg):
+    samples = samples[np.isfinite(samples)]
+    if len(samples) < 10:
+        return [np.nan, np.nan]
+    return [float(v) for v in percentile_interval(samples, cfg.level)]
+
+
 def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
+    ci = _interval(col, cfg)
     col = col[np.isfinite(col)]
-    ci = list(percentile_interval(col, cfg.level)) if len(col) >= 10 else [np.nan, np.nan]
     se = float(np.std(col, ddof=1)) if len(col) >= 10 else np.nan
     ncol = int(f.r_range[1] - f.r_range[0] + 1) if np.isfinite(f.r_range[0]) else 0
     e = {"depth": f.depth, "depth_D": f.depth / D, "alpha": f.alpha,
@@ -56,6 +129,30 @@ def _fit_entry(f, D, col, alt, n_runs, g, trusted, cfg):
     return e
 
 
+def _tied_entry(prof, j, col, cfg):
+    """The tied poweroid at depth ``j``: alpha, its interval over runs, alpha against r_min."""
+    fits = {x: _tied_alpha(prof, j, cfg, prof.D + x) for x in cfg.interface_r_mins}
+    first = fits[cfg.interface_r_mins[0]]
+    ci = _interval(col, cfg)
+    by_r_min = {f"{prof.D + x:g}": (None if t is None else t.alpha) for x, t in fits.items()}
+    moved = [a for a in by_r_min.values() if a is not None and not ci[0] <= a <= ci[1]]
+    return {"alpha": None if first is None else first.alpha, "alpha_ci": ci,
+            "apex": float(prof.z[j]), "A": None if first is None else first.A,
+            "n_columns": 0 if first is None else first.n_points, "alpha_by_r_min": by_r_min,
+            "moves_with_r_min": bool(moved),
+            "usable": bool(first is not None and first.n_points >= cfg.min_interface_columns
+                           and np.isfinite(ci[0]))}
+
+
+def _similarity(prof, grids, boot, cfg):
+    """Each consecutive pair of depths' offset of ``z_I / z`` at common ``r / z``."""
+    full = _offsets(prof, grids, cfg)
+    return [{"z_D": [float(prof.z[j] / prof.D), float(prof.z[j + 1] / prof.D)],
+             "offset": full[j], "offset_ci": _interval(boot[:, j], cfg),
+             "u_range": None if g is None else [float(g[0]), float(g[-1])]}
+            for j, g in enumerate(grids)]
+
+
 def _size(runs, g, D, trusted, cfg, rng):
     depths = [q * D for q in cfg.interface_depths_D if trusted[0] <= q * D <= trusted[1]]
     if not depths:
@@ -65,14 +162,17 @@ def _size(runs, g, D, trusted, cfg, rng):
     # Sensitivity to the first fitted column (the object's corner bends the profile).
     alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min,
                         min_fraction=cfg.interface_min_fraction)
-    boot = np.array([_quiet_alphas([runs[i] for i in rows], depths, cfg.interface_tolerance,
-                                   min_fraction=cfg.interface_min_fraction)
-                     for rows in resample_runs(len(runs), cfg.n_boot, rng)], float)
-    entries = [_fit_entry(f, D, boot[:, j], alt[j], len(runs), g, trusted, cfg)
+    grids = _grids(prof, cfg)
+    boot = [_measures([runs[i] for i in rows], depths, cfg, grids)
+            for rows in resample_runs(len(runs), cfg.n_boot, rng)]
+    free, tied, offsets = (np.array([b[k] for b in boot], float).reshape(len(boot), -1)
+                           for k in range(3))
+    entries = [dict(_fit_entry(f, D, free[:, j], alt[j], len(runs), g, trusted, cfg),
+                    tied=_tied_entry(prof, j, tied[:, j], cfg))
                for j, f in enumerate(fits)]
     # The mean profile itself, for plots and the report.
     return {"fits": entries, "r": prof.r, "z": prof.z, "z_I": prof.z_I, "se": prof.se,
-            "fraction": prof.fraction}
+            "fraction": prof.fraction, "self_similarity": _similarity(prof, grids, offsets, cfg)}
 
 
 def interface_fits(groups, windows, cfg) -> dict:
