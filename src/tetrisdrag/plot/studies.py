@@ -55,12 +55,12 @@ def _depth_colors(n):
 @styled
 def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
     """Left: ACF of ``dF/F`` with intervals, the white-noise-on-a-trend reference and the
-    claim's tolerance (default: the registered fluctuations claim's); right: each size's
-    residual ACF (slow part) and noise ACF."""
+    effect the claim calls negligible (default: the registered fluctuations claim's);
+    right: each size's residual ACF (slow part) and noise ACF."""
     if tolerance is None:
         from ..analysis.registry import owner
         claim = next(c for c in owner("fluctuations").claims if c.key == "fluctuations")
-        tolerance = claim.thresholds.tolerance
+        tolerance = claim.thresholds.negligible
     ax1, ax2 = _panels(axes, 2)
     lags = np.asarray(sec["lags"])
     ref = np.asarray(sec["reference"])
