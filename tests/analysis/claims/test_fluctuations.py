@@ -63,3 +63,11 @@ def test_rule_and_decision_share_the_negligible_effect(make_runs):
     text = loose.rule(AnalysisConfig(dff_max_lag=7, floor_D=3.0))
     assert "lags 2-7" in text and "h_s - 5 D" in text and "at most 0.9" in text
     assert "M >= 5 tau" in text and "+-0.1" not in text
+
+
+def test_the_analysis_compares_the_taller_fill_height(result):
+    """The small real ensemble has D = 2 at H0 = 40 and 56: both lengths are measured."""
+    res, _ = result
+    mem = res.to_dict()["step_changes"]["memory"]
+    assert mem["2"]["H0"] == [40, 56] and len(mem["2"]["tau"]) == 2
+    assert mem["4"]["H0"] == [40]
