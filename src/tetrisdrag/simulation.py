@@ -14,142 +14,18 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import _html, invariants
-from .engines import engine_class
-from .model import FREE, NOT_A_SITE, OBJECT, RECORD_FIELDS, SHAPES, LatticeOverflow, Params, \
-    drive_path, push_vector, shape_offsets
+from .engines import Engine, engine_class
+from .model import LatticeOverflow, Params, drive_path, push_vector
 from .rng import make_rng, rng_from_state_json
+from .state import Settled, State, StepRecord, StepRecords
 
-
-@dataclass(frozen=True)
-class Settled:
-    """The bed after settling (MODEL.md section 5)."""
-
-    h_s: float
-    n_dimers: int
-    settle_moves: int
-    settle_sweeps: int
-
-
-@dataclass(frozen=True)
-class StepRecord:
-    """What MODEL.md section 8 reports for one step."""
-
-    k: int
-    xc: int
-    yc: int
-    z: float
-    F: int
-    moves: int
-    sweeps: int
-
-
-class StepRecords:
-    """Per-step records, one growing column per field, read as NumPy arrays.
-
-    ``records.F`` (and ``k, yc, z, moves, sweeps``) is an array over the steps
-    so far; ``records[i]`` is step ``i``'s :class:`StepRecord`.  ``xc`` and
-    ``yc`` are the object's centre before the step's move.
-    """
-
-    def __init__(self):
-        self._columns = {name: [] for name in RECORD_FIELDS}
-
-    def append(self, r: StepRecord):
-        for name in RECORD_FIELDS:
-            self._columns[name].append(getattr(r, name))
-
-    def __len__(self):
-        return len(self._columns["k"])
-
-    def __getitem__(self, i) -> StepRecord:
-        return StepRecord(*(self._columns[name][i] for name in RECORD_FIELDS))
-
-    def __getattr__(self, name):
-        if name in RECORD_FIELDS:
-            return np.array(self._columns[name], dtype=np.float64 if name == "z" else np.int64)
-        raise AttributeError(name)
-
-    def as_arrays(self) -> dict[str, np.ndarray]:
-        """``{"k": ..., "xc": ..., "yc": ..., "z": ..., "F": ..., "moves": ..., "sweeps": ...}``."""
-        return {name: getattr(self, name) for name in RECORD_FIELDS}
-
-    def _repr_html_(self) -> str:
-        """The first and last steps as a table (a notebook's display)."""
-        n = len(self)
-        shown = list(range(n)) if n <= 6 else [0, 1, 2, None, n - 3, n - 2, n - 1]
-        rows = [("...",) * len(RECORD_FIELDS) if i is None else
-                tuple(self._columns[name][i] for name in RECORD_FIELDS) for i in shown]
-        return _html.table(rows, header=RECORD_FIELDS, caption=f"StepRecords: {n} steps")
-
-    @classmethod
-    def from_arrays(cls, arrays: dict) -> "StepRecords":
-        out = cls()
-        for name in RECORD_FIELDS:
-            out._columns[name] = [v.item() for v in np.asarray(arrays[name])]
-        return out
-
-
-@dataclass(frozen=True)
-class State:
-    """A snapshot of the configuration: copies, unaffected by later steps.
-
-    Attributes
-    ----------
-    x, y, s : ndarray of int32
-        Dimer lower sites and leanings, indexed by persistent dimer id.
-    xc, yc : int
-        The object's centre.
-    D, W, H : int
-    shape : str
-        The object's shape (MODEL.md section 3).
-    last_cluster : ndarray of int
-        Ids of the dimers lifted in the last step.
-    last_moved : ndarray of int
-        Ids of the dimers moved in the last relaxation (settling, before step 0).
-    """
-
-    x: np.ndarray
-    y: np.ndarray
-    s: np.ndarray
-    xc: int
-    yc: int
-    D: int
-    W: int
-    H: int
-    last_cluster: np.ndarray
-    last_moved: np.ndarray
-    shape: str = SHAPES[0]
-
-    @property
-    def n_dimers(self) -> int:
-        return len(self.x)
-
-    def object_sites(self) -> np.ndarray:
-        """``(n, 2)`` array of the object's sites ``(x, y)``."""
-        off = shape_offsets(self.shape, self.D)
-        return np.stack([(self.xc + off[:, 0]) % self.W, self.yc + off[:, 1]], axis=1)
-
-    def occupancy(self) -> np.ndarray:
-        """``(H, W)`` int32 grid of what covers each site, from these arrays.
-
-        Values: dimer id, ``FREE`` (-1), ``OBJECT`` (-2), ``NOT_A_SITE`` (-3)
-        (constants in :mod:`tetrisdrag.model`).
-        """
-        grid = np.full((self.H, self.W), FREE, dtype=np.int32)
-        grid[0::2, 1::2] = NOT_A_SITE
-        grid[1::2, 0::2] = NOT_A_SITE
-        ids = np.arange(self.n_dimers, dtype=np.int32)
-        grid[self.y, self.x] = ids
-        grid[self.y + 1, (self.x + self.s) % self.W] = ids
-        o = self.object_sites()
-        grid[o[:, 1], o[:, 0]] = OBJECT
-        return grid
+__all__ = ["Settled", "Simulation", "State", "StepRecord", "StepRecords"]
 
 
 class Simulation:
@@ -169,7 +45,9 @@ class Simulation:
         engine relaxes on its bitmaps alone and is faster, but only the
         records, :meth:`config_sha256`, ``h_s`` and the column tops can be read:
         no :attr:`state`, no observers, no checkpoints (``tetrisdrag trace``
-        runs so).  The run itself is the same.
+        runs so).  The run itself is the same.  An engine that always keeps
+        the ids (the reference: not
+        :attr:`~tetrisdrag.engines.base.Capabilities.untracked`) keeps them.
 
     Notes
     -----
@@ -186,8 +64,10 @@ class Simulation:
         params.warn_if_wrapping(stacklevel=3)
         self._setup(params, engine, check)
         self.rng = make_rng(params.seed)
-        extra = {} if ids or engine != "fast" else {"ids": False}
-        self._engine = engine_class(engine)(params, self.rng, **extra)
+        cls = engine_class(engine)
+        # An engine that always keeps ids makes the same run without being asked.
+        extra = {"ids": False} if not ids and cls.capabilities.untracked else {}
+        self._engine: Engine = cls(params, self.rng, **extra)
         self.settled: Settled | None = None
         self.records = StepRecords()
         self.finished = params.steps == 0
@@ -212,6 +92,7 @@ class Simulation:
         self.engine_name = engine
         self.check = check
         self.observers: list = []
+        self._lifted_from: int | None = None  # the step from which lifted positions are kept
 
     @classmethod
     def from_checkpoint(cls, path, check: bool | None = None) -> "Simulation":
@@ -318,10 +199,12 @@ class Simulation:
     def advance(self, max_steps: int | None = None) -> list[StepRecord]:
         """The next steps, as many as one batch makes (at most ``max_steps``, >= 1); their records.
 
-        The fast engine makes a batch in one compiled call, with no Python
-        between the steps, when nothing reads the run between them: no
-        observers, no ``check``.  Otherwise, and on the reference engine, a
-        batch is one :meth:`step`.  The run is the same either way, bit for bit.
+        An engine that batches (the fast one:
+        :attr:`~tetrisdrag.engines.base.Capabilities.batches`) makes a batch
+        in one compiled call, with no Python between the steps, when nothing
+        reads the run between them: no observers, no ``check``.  Otherwise,
+        and on the reference engine, a batch is one :meth:`step`.  The run is
+        the same either way, bit for bit.
 
         Raises
         ------
@@ -331,7 +214,8 @@ class Simulation:
         """
         if max_steps is not None and max_steps < 1:
             raise ValueError(f"max_steps must be at least 1, got {max_steps}")
-        if self.observers or self.check or not hasattr(self._engine, "steps"):
+        if self.observers or self.check or self._lifted_from is not None \
+                or not self._engine.capabilities.batches:
             return [self.step()]
         k = self._before_steps()
         left = None if self.params.steps is None else self.params.steps - k
@@ -408,11 +292,11 @@ class Simulation:
 
     def attach(self, observer):
         """Call ``observer.update(sim, record)`` after every step; returns it."""
-        if not getattr(self._engine, "track", True):
+        if not self._engine.tracks_ids:
             raise ValueError("observers read the dimers' ids: make the Simulation with ids=True")
         self.observers.append(observer)
         if getattr(observer, "needs_lifted_positions", False):
-            self._engine.record_lifted = True
+            self.keep_lifted_positions()
         if hasattr(observer, "start"):
             observer.start(self)
         return observer
@@ -446,10 +330,7 @@ class Simulation:
 
     def config_sha256(self) -> str:
         """MODEL.md section 10's ``config_sha256`` of the configuration now."""
-        if hasattr(self._engine, "config_sha256"):
-            return self._engine.config_sha256()
-        from .trace import config_sha256
-        return config_sha256(*self._engine.configuration())
+        return self._engine.config_sha256()
 
     # Cheap reads for observers: each costs what it returns, not the lattice.
 
@@ -467,13 +348,62 @@ class Simulation:
     def object_center(self) -> tuple[int, int]:
         return int(self._engine.xc), int(self._engine.yc)
 
+    def keep_lifted_positions(self):
+        """Keep, from the next step on, where each step lifted its cluster, for
+        :meth:`lifted_positions` and :meth:`lifted_state`.
+
+        It costs a copy of the cluster a step, and the steps are made one at a
+        time (:meth:`advance`).  Attaching an observer that declares
+        ``needs_lifted_positions`` calls it.
+        """
+        if self._lifted_from is None:
+            self._lifted_from = self.k
+            self._engine.record_lifted = True
+
     def lifted_positions(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``x, y, s`` of :attr:`last_cluster` (same order) as lifted, before the relaxation.
 
-        Available once an observer that declares ``needs_lifted_positions``
-        is attached (keeping them costs a copy of the cluster every step).
+        Raises
+        ------
+        RuntimeError
+            Unless :meth:`keep_lifted_positions` was called before the last step.
         """
+        if self._lifted_from is None or self.k <= self._lifted_from:
+            raise RuntimeError("the lifted positions of a step are kept only after "
+                               "sim.keep_lifted_positions(): call it before the step")
         return self._engine.lifted_positions()
+
+    def lifted_state(self, before: State) -> State:
+        """The bed right after the last step's lift, before its relaxation.
+
+        MODEL.md section 7 moves the object and exactly the lifted cluster
+        before relaxing, so that bed is ``before`` with :attr:`last_cluster`
+        at :meth:`lifted_positions` and the object at :attr:`object_center`;
+        its ``last_cluster`` is the cluster, its ``last_moved`` empty.
+
+        Parameters
+        ----------
+        before : State
+            :attr:`state` taken just before the last step.
+
+        Examples
+        --------
+        >>> sim = Simulation(Params(W=32, H0=12, D=2, seed=1))
+        >>> _ = sim.settle(); sim.keep_lifted_positions()
+        >>> before = sim.state; rec = sim.step()
+        >>> lifted = sim.lifted_state(before)
+        >>> len(lifted.last_cluster) == rec.F and lifted.yc == before.yc + 2
+        True
+        """
+        if before.n_dimers != self.settled.n_dimers:
+            raise ValueError(f"before has {before.n_dimers} dimers, this run "
+                             f"{self.settled.n_dimers}: pass sim.state from before the step")
+        C = self.last_cluster
+        x, y, s = (np.array(a, copy=True) for a in (before.x, before.y, before.s))
+        x[C], y[C], s[C] = self.lifted_positions()
+        xc, yc = self.object_center
+        return dataclasses.replace(before, x=x, y=y, s=s, xc=xc, yc=yc, last_cluster=C,
+                                   last_moved=np.zeros(0, dtype=np.int64))
 
     def positions(self, ids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``x, y, s`` of the dimers ``ids`` now."""
