@@ -80,6 +80,9 @@ class AnalysisConfig:
     interface_alt_r_min : float
         The first fitted column of the sensitivity fit is ``r = D + interface_alt_r_min``
         (the object's corner bends the profile near ``r = D``).
+    interface_r_mins : tuple of float
+        The first fitted columns ``r = D + x`` of the tied poweroid's sensitivity to
+        its lower cut, one fit per ``x`` (the first is the fit reported).
     min_interface_columns : int
         Fewest columns a poweroid fit needs to count in a verdict.
     table_depths_D : tuple of float
@@ -103,6 +106,9 @@ class AnalysisConfig:
         window are dropped).
     study_at_D : tuple of float
         Depths (z/D) of the history, speed, angle and shape comparisons.
+    start_fractions : tuple of float
+        Depths ``z / z0`` (as a fraction of the start depth) at which
+        ``lambda_eff`` is measured across the starts of the history family.
     experiment_lambda : float
         The experiment's withdrawal exponent the shapes are compared with.
     scale_bin_D : float
@@ -146,6 +152,7 @@ class AnalysisConfig:
     interface_lambda_factor: float = 1.5
     interface_min_fraction: float = 0.9
     interface_alt_r_min: float = 4.0
+    interface_r_mins: tuple = (1.0, 3.0, 5.0, 9.0)
     min_interface_columns: int = 8
     table_depths_D: tuple = (5.0, 10.0, 20.0, 50.0, 100.0)
     immersion_tolerance: float = 2.0
@@ -158,6 +165,7 @@ class AnalysisConfig:
     noise_smooth: int = 9
     similar_z_D: tuple = (5.0, 10.0, 20.0, 40.0)
     study_at_D: tuple = (10.0, 20.0, 40.0)
+    start_fractions: tuple = (0.25, 0.5)
     experiment_lambda: float = EXPERIMENT_LAMBDA
     scale_bin_D: float = 1.0
     scale_z_D: tuple = (4.0, 8.0, 16.0, 32.0)

@@ -23,6 +23,8 @@ from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
 from ..runs import Run, as_runs, by_size, floor_edge
+from .fluctuations import memory, step_correlation, taller_runs
+from ..scaling import size_scaling
 from ..similarity import SizeSpread, start_depths_D
 from ..speed import CapResponse
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
@@ -34,8 +36,10 @@ def _acf_dict(a: RelativeChangeACF) -> dict:
             "n_runs": a.n_runs}
 
 
-def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
-    """``dF/F``'s pooled autocorrelation (plain, detrended, per size) and the decomposition.
+def step_changes(primary, cfg: AnalysisConfig, longer=None) -> dict | None:
+    """``dF/F``'s pooled autocorrelation (plain, detrended, per size), the decomposition,
+    the portmanteau test and the residuals' integrated time (beside that of the runs in
+    ``longer``, ``{D: runs}`` of a taller fill height).
 
     ``None`` when no run has two steps in the depth window; sizes whose runs
     are too short for a measure are left out of it.
@@ -56,7 +60,8 @@ def step_changes(primary, cfg: AnalysisConfig) -> dict | None:
         return None
     out = {"lags": pooled.lags, "reference": pooled.reference, **_acf_dict(pooled), "pool": pool,
            "detrended": _acf_dict(RelativeChangeACF(detrend=True, **kw).compute(runs)),
-           "per_size": {}, "decomposition": {}}
+           "per_size": {}, "decomposition": {},
+           "correlation": step_correlation(runs, cfg), "memory": memory(runs, longer or {}, cfg)}
     ensembles = {D: g for D, g in by_size(runs).items() if len(g) >= 2}
     for D, group in ensembles.items():
         try:
@@ -86,9 +91,10 @@ def _size_spread(runs, cfg, z_D):
     q = tuple(x for x in z_D if x <= top)
     if not q:
         return None
-    sp = SizeSpread(q, n_boot=cfg.n_boot, seed=cfg.seed, z_min_D=cfg.z_min_D,
+    sp = SizeSpread(q, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed, z_min_D=cfg.z_min_D,
                     floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(runs)
-    out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp)}
+    out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp),
+           "fss": size_scaling(sp.sizes, sp.value, sp.samples, cfg.level)}
     try:
         sp.fit_d0()
         out["effective"] = _spread_dict(sp)
@@ -249,7 +255,8 @@ def _figure(stem, caption, draw):
 
 STEP_CHANGES = Study(
     "step_changes", "dF/F and the force decomposition",
-    lambda ctx: step_changes(ctx.primary, ctx.cfg), claims=(claims.FLUCTUATIONS,),
+    lambda ctx: step_changes(ctx.primary, ctx.cfg, taller_runs(ctx)),
+    claims=(claims.FLUCTUATIONS,),
     empty_note=True,
     figures=(_figure("study_step_changes", "autocorrelation of dF/F (the paper's Fig. 4 "
                      "quantity) with the white-noise-on-a-trend reference; the residual's slow "
