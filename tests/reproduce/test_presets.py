@@ -111,4 +111,9 @@ def test_the_presets_hold_every_study():
         width = next(s for s in p.sweeps() if s[0] == "angle-width")
         assert width[1] == {**angle[1], "W": angle[1]["W"] // 2}
         assert set(width[2]["drive"]) <= set(angle[2]["drive"])
-        assert next(s for s in p.sweeps() if s[0] == "shape")[2]["shape"] == list(SHAPES)
+        # the speed study at two sizes, the shapes at two sizes and two fill heights
+        assert len(speed[2]["D"]) == 2
+        shapes = [s for s in p.sweeps() if s[0].startswith("shape")]
+        assert len(shapes) == 2 and all(s[2]["shape"] == list(SHAPES) for s in shapes)
+        assert len({s[1]["H0"] for s in shapes}) == 2 and all(len(s[2]["D"]) == 2
+                                                             for s in shapes)

@@ -161,8 +161,9 @@ def other_widths(datasets, series) -> list:
 
 # -- the sweeps that make each design ----------------------------------------------------
 
-#: The caps of the speed study: a sweep per step up to no cap at all.
-CAPS = (1, 2, 4, 8, 16, 64, "none")
+#: The caps of the speed study: a sweep per step up to no cap at all, about two per octave
+#: (so that a non-monotonic response between neighbouring caps is resolved).
+CAPS = (1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 64, "none")
 #: The drives of the angle study (90 degrees down to 27, and their mirrors) and the shapes.
 DRIVES = ("0:1", "1:4", "-1:4", "1:2", "-1:2", "1:1", "-1:1", "2:1", "-2:1")
 SHAPES = ("diamond", "disk", "plate")
@@ -171,12 +172,18 @@ SHAPES = ("diamond", "disk", "plate")
 WIDTH_DRIVES = ("0:1", "1:1", "2:1")
 
 
-def study_sweep(name: str, W: int, H0: int, D: int, seeds: int, seed0: int = 0, grid=None,
+def _sizes(D) -> list:
+    """One size or several, as the list of a sweep's ``D`` axis."""
+    return [int(d) for d in np.atleast_1d(D)]
+
+
+def study_sweep(name: str, W: int, H0: int, D, seeds: int, seed0: int = 0, grid=None,
                 H: int | None = None, **options) -> tuple:
-    """One sweep ``(name, base, grid, seeds, options)`` of one ``(W, H0, D)`` over ``grid``
-    (e.g. ``{"max_sweeps": [...]}``), on a lattice of height ``H`` (default: the runs')."""
+    """One sweep ``(name, base, grid, seeds, options)`` of one ``(W, H0)`` and the size ``D``
+    (or sizes) over ``grid`` (e.g. ``{"max_sweeps": [...]}``), on a lattice of height ``H``
+    (default: the runs')."""
     base = {"W": W, "H0": H0} if H is None else {"W": W, "H0": H0, "H": H}
-    return (name, base, {"D": [D], **(grid or {})}, f"{seed0}:{seed0 + seeds}", options)
+    return (name, base, {"D": _sizes(D), **(grid or {})}, f"{seed0}:{seed0 + seeds}", options)
 
 
 def similar_sweeps(W: int, designs) -> list:
@@ -202,8 +209,13 @@ def start_sweeps(W: int, fill_heights, D: int, seeds: int, seed0: int = 20_000) 
             for H0 in fill_heights]
 
 
-def speed_sweeps(W: int, H0: int, D: int, seeds: int, caps=CAPS) -> list:
-    """The speed study: one ``(W, H0, D)`` at every relaxation cap, surface and wake recorded."""
+def speed_sweeps(W: int, H0: int, D, seeds: int, caps=CAPS) -> list:
+    """The speed study: one ``(W, H0)`` and one size or more (``D``) at every relaxation cap,
+    surface and wake recorded.
+
+    The bed is settled without a cap (MODEL.md), so the runs of one seed share
+    their bed at every cap: the force's ratios between caps are paired.
+    """
     return [study_sweep("speed", W, H0, D, seeds, grid={"max_sweeps": list(caps)},
                         surface=True, wake=True)]
 
@@ -225,9 +237,15 @@ def angle_sweeps(W: int, H0: int, D: int, seeds: int) -> list:
                         grid={"drive": list(WIDTH_DRIVES)}, H=H)]
 
 
-def shape_sweeps(W: int, H0: int, D: int, seeds: int, shapes=SHAPES) -> list:
-    """The shape study: one ``(W, H0, D)`` with each shape."""
-    return [study_sweep("shape", W, H0, D, seeds, grid={"shape": list(shapes)})]
+def shape_sweeps(W: int, H0, D, seeds: int, shapes=SHAPES) -> list:
+    """The shape study: each shape at one fill height ``H0`` or several, at one size ``D``
+    or several (one sweep ``shape`` for one fill height, else ``shape-H0-{H0}`` each).
+
+    The shapes of one seed share their bed, so their prefactor ratios are paired.
+    """
+    heights = _sizes(H0)
+    return [study_sweep("shape" if len(heights) == 1 else f"shape-H0-{h}", W, h, D, seeds,
+                        grid={"shape": list(shapes)}) for h in heights]
 
 
 def lattice_width(H0: int, D: int) -> int:

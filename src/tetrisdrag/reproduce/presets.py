@@ -101,9 +101,9 @@ PRESETS = {
         "similar": dict(designs=((50, (2, 4, 8, 16), 40, "similar"),)),
         "interface": dict(H0=420, sizes=(4, 16), seeds=6),
         "history_study": dict(fill_heights=(200, 800), D=4, seeds=8),
-        "speed": dict(W=512, H0=200, D=4, seeds=12),
+        "speed": dict(W=512, H0=200, D=(2, 4), seeds=10),
         "angle": dict(H0=200, D=4, seeds=8),
-        "shape": dict(H0=400, D=8, seeds=8)}),
+        "shape": dict(H0=(200, 400), D=(4, 8), seeds=6)}),
     # 200 seeds per size (the standard errors shrink ~3x from quick), a second fill height
     # at every size, a third for D = 2 (z/D >= 100 inside the window where H0 = 800 and
     # 1600 agree; W = 2048 holds its wedge), 64 seeds with extras at D = 4 and 16, and the
@@ -118,9 +118,9 @@ PRESETS = {
                                  (100, (2, 4, 8, 16), 24, "similar100"))),
         "interface": dict(H0=420, sizes=(4, 16), seeds=64, tracers=(512, 24)),
         "history_study": dict(fill_heights=(200, 800, 1600), D=4, seeds=16),
-        "speed": dict(W=1024, H0=400, D=4, seeds=32),
+        "speed": dict(W=1024, H0=400, D=(4, 8), seeds=32),
         "angle": dict(H0=400, D=4, seeds=16),
-        "shape": dict(H0=800, D=8, seeds=16)}),
+        "shape": dict(H0=(400, 800), D=(4, 8), seeds=16)}),
     # The asymptotic regime: sizes to D = 128, starts to z0 = 6400; CPU hours.
     "scale": Preset("scale", W=0, sizing={"scale": {}}, n_boot=500, formats=("png", "pdf"),
                     analysed=False),
