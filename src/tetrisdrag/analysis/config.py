@@ -51,6 +51,8 @@ class AnalysisConfig:
         Quantile of relative force changes a slip must exceed.
     slip_window : int
         Steps of the local mean a slip is measured against.
+    n_surrogates : int
+        Surrogates of the run-level tests by circular shifts (stick-slip).
     history_bin_width : float
         Least bin width of the curves compared across fill heights.
     heave_bin_width : float
@@ -120,6 +122,7 @@ class AnalysisConfig:
     max_lag: int = 20
     slip_quantile: float = 0.9
     slip_window: int = 9
+    n_surrogates: int = 999
     history_bin_width: float = 4.0
     heave_bin_width: float = 4.0
     history_threshold: float = 2.0

@@ -25,6 +25,13 @@ from .errors import AnalysisError
 from .runs import as_runs
 
 
+def local_mean(F, window: int) -> np.ndarray:
+    """The mean of ``F`` in a centred window of ``window`` steps (shorter at the ends)."""
+    F = np.asarray(F, float)
+    kernel = np.ones(min(window, len(F)))  # "same" needs it no longer than F
+    return np.convolve(F, kernel, "same") / np.convolve(np.ones(len(F)), kernel, "same")
+
+
 class SlipEvents:
     """Detect slip events in runs.
 
@@ -63,8 +70,7 @@ class SlipEvents:
         self.require_void_collapse = require_void_collapse
 
     def _local_mean(self, F):
-        kernel = np.ones(min(self.window, len(F)))  # "same" needs it no longer than F
-        return np.convolve(F, kernel, "same") / np.convolve(np.ones(len(F)), kernel, "same")
+        return local_mean(F, self.window)
 
     def compute(self, runs) -> "SlipEvents":
         """Find the events of the runs; returns self."""
@@ -176,6 +182,24 @@ class WakeSlips:
         self.events = SlipEvents(quantile=self.quantile, window=self.window).compute(
             self.inside) if self.inside else None
         return self
+
+    def collapse_windows(self) -> list:
+        """Per run, whether the wake void shrinks in step ``k`` or ``k + 1``, for ``k = 1 ..
+        n - 2`` (index ``k - 1``): the window a slip ``k`` is tested in."""
+        out = []
+        for r in self.inside:
+            v = np.asarray(r.extras["wake_void"], float)
+            shrink = np.concatenate([[False], v[1:] < v[:-1], [False]])  # shrink[k]: in step k
+            out.append((shrink[:-1] | shrink[1:])[1:len(v) - 1])
+        return out
+
+    def tested_slips(self) -> list:
+        """Per run, the slips ``k`` with both neighbours (``1 <= k <= n - 2``)."""
+        out = []
+        for i, r in enumerate(self.inside):
+            ks = self.events.k[self.events.run == i]
+            out.append(ks[(ks >= 1) & (ks <= len(r.z) - 2)])
+        return out
 
     def coincidence(self) -> dict:
         """How often a slip coincides with a collapse of the wake void, against chance.

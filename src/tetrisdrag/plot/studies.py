@@ -12,6 +12,7 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`angle_plot`          force per row risen and exponent against the drive's angle
 :func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
+:func:`stick_slip_triggered_plot` force and wake void averaged around the slips; drop per size
 ==========================  ==========================================================
 
 Each is registered as a figure of its study (:mod:`tetrisdrag.analysis.registry`);
@@ -323,3 +324,44 @@ def shape_plot(sec: dict, ax=None):
     ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
     ax.legend()
     return ax
+
+
+def _band(ax, x, mean, ci, color, label, **kw):
+    mean, ci = _arr(mean), _arr(ci)
+    ax.fill_between(x, ci[0], ci[1], color=color, alpha=STYLE["band_alpha"], lw=0)
+    return ax.plot(x, mean, "o-", color=color, ms=STYLE["ms"], label=label, **kw)
+
+
+@styled
+def stick_slip_triggered_plot(sec: dict, axes=None):
+    """Force over its local mean and the wake void averaged around the slips (lag 0 is the
+    step before the drop), and the mean drop per size."""
+    tr = sec["triggered"]
+    per = sec.get("per_size") or {}
+    ax1, ax2, ax3 = _panels(axes, 3)
+    lags = np.asarray(tr["lags"])
+    for ax, key, color, ylabel in (
+            (ax1, "force", "tab:blue", r"$F_{k+j}$ / local mean"),
+            (ax2, "void", "tab:orange", "wake void under the object at lift $k+j$ (sites)")):
+        _band(ax, lags, tr[key]["mean"], tr[key]["ci"], color, "mean over slips")
+        ax.axhline(tr[key]["baseline"], color=STYLE["ref_color"], ls=":",
+                   label="mean over all steps")
+        ax.axvspan(0, 1, color="0.88", lw=0, zorder=0)
+        ax.set_xlabel("steps $j$ from the slip (drop from $j$ = 0 to 1)")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+    ax1.set_title(f"{sec['n_events']} slips in {sec['n_runs']} runs")
+    sizes = sorted(per, key=int)
+    if sizes:
+        D = np.array([int(s) for s in sizes], float)
+        _errorbar(ax3, D, [per[s]["mean_size"] for s in sizes],
+                  np.array([per[s]["mean_size_ci"] for s in sizes], float).T, fmt="o",
+                  color="k", label="mean drop")
+        ax3.set_xscale("log", base=2)
+        ax3.set_yscale("log")
+        ax3.set_xticks(D, [f"{d:g}" for d in D])
+        if "size_exponent" in sec:
+            ax3.set_title(f"mean drop $\sim D^{{{sec['size_exponent']:.2f}}}$")
+    ax3.set_xlabel("object size $D$")
+    ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
+    return [ax1, ax2, ax3]

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.claims.experiment import ExperimentThresholds
+from ..analysis.config import AnalysisConfig
 from ..analysis.registry import figures as registered_figures
 from ..analysis.text import format_table
 from .presets import Preset
@@ -46,9 +47,11 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
                   sweeps=None, out_dir=None) -> str:
     """The Markdown of ``report.md``."""
     experiment = ExperimentThresholds()
-    captions = {f.stem: f.caption for _, f in registered_figures()}
-    out_dir = Path(out_dir) if out_dir else None
     r = res.to_dict()
+    # a caption names the interval's level as "{level}": the one this analysis used
+    level = f"{100 * AnalysisConfig.from_dict(r.get('config')).level:g} %"
+    captions = {f.stem: f.caption.replace("{level}", level) for _, f in registered_figures()}
+    out_dir = Path(out_dir) if out_dir else None
     L = [f"# Tetris model for granular drag: the paper's claims, reproduced ({preset.name})", ""]
     ran = sum((s.get("ledger") or {}).get("wall_s", 0.0) for s in (sweeps or {}).values())
     rest = sum(timings.get(k, 0.0) for k in ("load_s", "analysis_s", "figures_s"))

@@ -13,10 +13,12 @@ from .base import Claim, Decision, Verdict
 
 @dataclass(frozen=True)
 class StickSlipThresholds:
-    """``min_slips``: fewest tested slips for a verdict; ``level`` of the binomial test."""
+    """``min_slips`` and ``min_runs``: fewest tested slips, and runs with slips, for a
+    verdict; ``level``: the p-value below which the run-level test rejects chance."""
 
     min_slips: int = 20
     level: float = 0.05
+    min_runs: int = 5
 
 
 def wilson(k, n, level=0.95):
@@ -34,39 +36,74 @@ def wilson(k, n, level=0.95):
 RULE = """
 slips: drops F_k - F_(k+1) above the {quantile_pct:g} % quantile of |dF| / local mean; a slip k
 coincides with a wake-void collapse if the void (measured after each relaxation) shrinks in step
-k or k+1; supported if >= {t.min_slips} slips and the fraction coinciding exceeds the base rate
-of that two-step window over all steps (one-sided binomial test, p < {t.level:g}); not supported
-if >= {t.min_slips} slips and p >= {t.level:g}; inconclusive otherwise
+k or k+1; the test takes runs as the unit: p is the fraction of {cfg.n_surrogates} surrogates,
+each run's collapse windows shifted circularly by its own random offset (every run keeps its
+events and their spacing), whose coincidence fraction reaches the observed one, and the effect is
+the coincidence fraction minus the base rate of that two-step window over all steps, with its
+{level_pct:g} % {cfg.interval} bootstrap interval over runs; supported if >= {t.min_slips}
+slips in >= {t.min_runs} runs, p < {t.level:g} and the effect's interval lies above 0; not
+supported with as many slips if p >= {t.level:g} and the interval reaches 0; inconclusive
+otherwise (fewer slips or runs, or the two disagree)
 """
 
 
 def values(cfg):
-    return {"quantile_pct": 100 * cfg.slip_quantile}
+    return {"quantile_pct": 100 * cfg.slip_quantile, "level_pct": 100 * cfg.level}
+
+
+def _verdict(t, n, runs, p, lo):
+    if n < t.min_slips or runs < t.min_runs or not np.isfinite(p):
+        return Verdict.INCONCLUSIVE
+    if p < t.level and lo > 0:
+        return Verdict.SUPPORTED
+    if p >= t.level and not lo > 0:
+        return Verdict.NOT_SUPPORTED
+    return Verdict.INCONCLUSIVE
+
+
+def _sizes_text(st):
+    per = st.get("per_size") or {}
+    parts = [f"D={D}: mean drop {fmt(num(e['mean_size']), 1)} {fmt_ci(e['mean_size_ci'], 1)} "
+             f"dimers, {fmt(num(e['mean_relative']), 2)} {fmt_ci(e['mean_relative_ci'], 2)} of "
+             f"the local mean, {fmt(num(100 * e['rate']), 1)} slips per 100 steps"
+             for D, e in sorted(per.items(), key=lambda kv: int(kv[0]))]
+    if "size_exponent" in st:
+        parts.append(f"mean drop ~ D^{fmt(num(st['size_exponent']), 2)} "
+                     f"{fmt_ci(st['size_exponent_ci'], 2)}")
+    return "; ".join(parts)
 
 
 def decide(t, st, res, cfg):
-    n, p = st["n_events_tested"], num(st["p_value"])
-    if n < t.min_slips:
-        verdict = Verdict.INCONCLUSIVE
-    else:
-        verdict = Verdict.SUPPORTED if p < t.level else Verdict.NOT_SUPPORTED
+    n = st["n_events_tested"]
+    rl = st.get("run_level") or {}
+    p, (lo, hi) = num(rl.get("p_value")), [num(v) for v in rl.get("excess_ci", [None, None])]
+    runs = rl.get("n_runs_with_slips", 0)
+    verdict = _verdict(t, n, runs, p, lo)
     frac, base = num(st["fraction_coincide"]), num(st["base_rate_void_collapse"])
-    meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends); "
-            f"{st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a wake-void "
-            f"collapse vs base rate {fmt(100 * base, 1)} %, p = {fmt(p, 2)}")
-    rel = st.get("relative_size")
-    if rel:
-        meas += (f"; drop / local mean: median {fmt(num(rel['median']))}, "
-                 f"max {fmt(num(rel['max']))}")
-    lo, hi = wilson(st["coincide_void_collapse"], n, cfg.level)
-    numbers = {"n_events": st["n_events"], "n_events_tested": n,
-               "coincide": st["coincide_void_collapse"], "fraction": frac,
-               "fraction_ci": [lo, hi], "base_rate": base, "p_value": p,
-               "quantile": st["quantile"]}
-    return Decision(verdict, meas, f"fraction {fmt_ci([lo, hi])} (95 % Wilson)", numbers)
+    meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends, in "
+            f"{runs} runs); {st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a "
+            f"wake-void collapse vs base rate {fmt(100 * base, 1)} %: excess "
+            f"{fmt(100 * num(rl.get('excess')), 1)} points, run-level p = {fmt(p, 3)} "
+            f"({rl.get('n_surrogates', 'n/a')} circular shifts; the pooled binomial p = "
+            f"{fmt(num(st['p_value']), 2)} treats slips as independent)")
+    sizes = _sizes_text(st)
+    if sizes:
+        meas += "; " + sizes
+    flo, fhi = wilson(st["coincide_void_collapse"], n, cfg.level)
+    numbers = {"n_events": st["n_events"], "n_events_tested": n, "n_runs": st["n_runs"],
+               "n_runs_with_slips": runs, "coincide": st["coincide_void_collapse"],
+               "fraction": frac, "fraction_ci": [flo, fhi], "base_rate": base,
+               "excess": rl.get("excess"), "excess_ci": [lo, hi], "p_value_runs": p,
+               "p_value_pooled": num(st["p_value"]), "quantile": st["quantile"],
+               "per_size": st.get("per_size"), "size_exponent": st.get("size_exponent"),
+               "size_exponent_ci": st.get("size_exponent_ci")}
+    pct = f"{100 * cfg.level:g} %"
+    return Decision(verdict, meas, f"excess {fmt_ci([100 * lo, 100 * hi], 1)} points ({pct} "
+                    f"{cfg.interval} bootstrap over runs); fraction {fmt_ci([flo, fhi])} "
+                    f"({pct} Wilson, pooled)", numbers)
 
 
-#: Tested on whether slips coincide with wake-void collapses more than chance.
+#: Tested run by run on whether slips coincide with wake-void collapses more than chance.
 STICKSLIP = Claim("stickslip", statement="stick-slip in the wake",
                   paper="jams in the wake, slips when they resolve (Fig. 5)", template=RULE,
                   decide=decide, thresholds=StickSlipThresholds(), values=values)

@@ -6,8 +6,14 @@ import numpy as np
 from scipy import stats
 
 from .. import claims
-from ..stickslip import WakeSlips
+from ..events import coincidence_test, triggered_average
+from ..runs import by_size
+from ..stats import bootstrap, counts
+from ..stickslip import WakeSlips, local_mean
 from ..study import Figure, Study
+
+#: Steps either side of a slip in its triggered averages.
+TRIGGER_SPAN = 10
 
 ALIGNMENT = ("slip k (drop F_k -> F_{k+1}) coincides with a void collapse when the "
              "wake void shrinks in step k or k+1 (wake_void[k] < wake_void[k-1] or "
@@ -28,6 +34,119 @@ def _binomial_greater(k, n, p):
 def _summary(a) -> dict:
     return {"median": float(np.median(a)), "mean": float(a.mean()),
             "p90": float(np.percentile(a, 90)), "max": float(a.max())}
+
+
+def _interval(stat, n_runs, cfg, samples=False):
+    """``bootstrap`` of ``stat`` over ``n_runs`` runs at the config's level; NaN (and no
+    samples) with fewer than two runs, which cannot be resampled."""
+    if n_runs < 2:
+        shape = np.shape(stat(np.zeros((1, max(n_runs, 1)), dtype=np.int64))[0])
+        nan = np.full(shape, np.nan)
+        return (nan, nan, None) if samples else (nan, nan)
+    return bootstrap(stat, n_runs, n_boot=cfg.n_boot, seed=cfg.seed, level=cfg.level,
+                     method="percentile" if samples else cfg.interval, samples=samples)
+
+
+def _weighted(values, weights, idx):
+    """``sum w v / sum w`` over the runs drawn in each resample of ``idx``."""
+    c = counts(idx, len(weights))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (c @ (weights * values)) / (c @ weights)
+
+
+def run_level_test(ws: WakeSlips, cfg) -> dict:
+    """The coincidence of slips and void collapses tested with runs as the unit.
+
+    ``p_value``: circular shifts of each run's collapse windows by its own
+    random offset (:func:`~..events.coincidence_test`), which keep every run's
+    events and their spacing; ``excess``: the coincidence fraction over the
+    base rate of the window, with its bootstrap interval over runs.
+    """
+    windows, slips = ws.collapse_windows(), ws.tested_slips()
+    ct = coincidence_test([k - 1 for k in slips], [np.flatnonzero(w) for w in windows],
+                          [len(w) for w in windows], n_shifts=cfg.n_surrogates, seed=cfg.seed)
+    hits = np.array([w[k - 1].sum() for w, k in zip(windows, slips)], float)
+    tested = np.array([len(k) for k in slips], float)
+    base = np.array([w.sum() for w in windows], float)
+    steps = np.array([len(w) for w in windows], float)
+
+    def excess(idx):
+        c = counts(idx, len(tested))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return (c @ hits) / (c @ tested) - (c @ base) / (c @ steps)
+
+    lo, hi = _interval(excess, len(tested), cfg)
+    value = hits.sum() / tested.sum() - base.sum() / steps.sum() if tested.sum() else np.nan
+    return {"p_value": ct.p_value, "chance": ct.chance, "n_surrogates": cfg.n_surrogates,
+            "excess": float(value), "excess_ci": [float(lo), float(hi)],
+            "n_runs_with_slips": int(np.sum(tested > 0))}
+
+
+def triggered(ws: WakeSlips, cfg) -> dict:
+    """``F`` over its local mean and the wake void under the object, averaged over the
+    tested slips (those with both neighbours) at each step from ``-TRIGGER_SPAN`` to ``+TRIGGER_SPAN`` (the slip's drop is
+    from lag 0 to 1), with bootstrap intervals over runs.
+
+    The void at lag ``j`` is the one present when step ``k + j`` lifts (left by the
+    relaxation of step ``k + j - 1``), so a collapse between the lifts ``k`` and
+    ``k + 1`` shows as a drop from lag 0 to 1, aligned with the force's.
+    """
+    ks = ws.tested_slips()
+    force = [r.F / np.where((m := local_mean(r.F, ws.window)) > 0, m, np.nan)
+             for r in ws.inside]
+    void = [np.concatenate([[np.nan], np.asarray(r.extras["wake_void"], float)[:-1]])
+            for r in ws.inside]
+    out = {"lags": np.arange(-TRIGGER_SPAN, TRIGGER_SPAN + 1)}
+    for name, series in (("force", force), ("void", void)):
+        ta = triggered_average(series, ks, TRIGGER_SPAN, TRIGGER_SPAN)
+        w = ta.events[:, None] * np.isfinite(ta.per_run)
+        v = np.nan_to_num(ta.per_run)
+        lo, hi = _interval(lambda idx: _weighted(v, w, idx), len(ks), cfg)
+        out[name] = {"mean": ta.mean, "ci": [lo, hi],
+                     "baseline": float(np.nanmean(np.concatenate(series)))}
+    return out
+
+
+def sizes_by_D(ws: WakeSlips, cfg) -> dict:
+    """Per size: slips per step and the mean drop (dimers, and over the local mean), with
+    bootstrap intervals over runs; and the slope of ``log`` mean drop against ``log D``."""
+    ev, out, boots = ws.events, {}, {}
+    index = {id(r): i for i, r in enumerate(ws.inside)}
+    for D, group in by_size(ws.inside).items():
+        rows = [index[id(r)] for r in group]
+        size = np.array([ev.size[ev.run == i].sum() for i in rows], float)
+        rel = np.array([ev.relative_size[ev.run == i].sum() for i in rows], float)
+        n = np.array([np.sum(ev.run == i) for i in rows], float)
+        steps = np.array([len(ws.inside[i].z) for i in rows], float)
+
+        def stat(idx):
+            c = counts(idx, len(rows))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                return np.stack([(c @ size) / (c @ n), (c @ rel) / (c @ n),
+                                 (c @ n) / (c @ steps)], axis=-1)
+
+        lo, hi, samples = _interval(stat, len(rows), cfg, samples=True)
+        val = [size.sum() / n.sum() if n.sum() else np.nan,
+               rel.sum() / n.sum() if n.sum() else np.nan, n.sum() / steps.sum()]
+        out[str(D)] = {"n_runs": len(rows), "n_events": int(n.sum()),
+                       **{k: float(val[j]) for j, k in enumerate(("mean_size", "mean_relative",
+                                                                  "rate"))},
+                       **{k + "_ci": [float(lo[j]), float(hi[j])]
+                          for j, k in enumerate(("mean_size", "mean_relative", "rate"))}}
+        if samples is not None:
+            boots[D] = samples[:, 0]
+    res = {"per_size": out}
+    if len(boots) >= 2:
+        D = np.array(sorted(boots), float)
+        m = np.array([out[str(int(d))]["mean_size"] for d in D])
+        slopes = [np.polyfit(np.log(D), np.log(b), 1)[0]
+                  for b in np.stack([boots[int(d)] for d in D], axis=1)
+                  if np.all(np.isfinite(b) & (b > 0))]
+        res["size_exponent"] = float(np.polyfit(np.log(D), np.log(m), 1)[0])
+        res["size_exponent_ci"] = ([float(np.percentile(slopes, 50 * (1 - cfg.level))),
+                                    float(np.percentile(slopes, 50 * (1 + cfg.level)))]
+                                   if slopes else [np.nan, np.nan])
+    return res
 
 
 def stickslip(ctx) -> dict | None:
@@ -65,10 +184,17 @@ def stickslip(ctx) -> dict | None:
             edges, dens = ev.size_distribution(n_bins=min(12, max(3, n // 5)), relative=True)
             out["relative_size_hist"] = {"edges": edges, "density": dens}
         out["events_z_D"] = ev.z / np.array([ws.inside[i].D for i in ev.run])
+        out["run_level"] = run_level_test(ws, ctx.cfg)
+        out["triggered"] = triggered(ws, ctx.cfg)
+        out.update(sizes_by_D(ws, ctx.cfg))
     return out
 
 
 STICKSLIP = Study(
     "stickslip", "stick-slip", stickslip, claims=(claims.STICKSLIP,),
     figures=(Figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around the "
-                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs"),))
+                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs"),
+             Figure("stick_slip_triggered", "force over its local mean and the wake void "
+                    "under the object averaged over every slip (the drop is from lag 0 to "
+                    "1), {level} percentile bootstrap intervals over runs; dotted: the mean over all steps; right: the mean drop per size",
+                    "tetrisdrag.plot.studies:stick_slip_triggered_plot")))
