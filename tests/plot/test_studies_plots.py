@@ -76,7 +76,8 @@ def test_speed_angle_shape_plots(make_runs):
     base = make_runs((4,), 3, law, H0=160)
     capped = [ds.assign_attrs(max_sweeps=2) for ds in make_runs((4,), 3, law, H0=160, seed=1)]
     axes = ps.speed_plot(as_json(studies.speed_study(base + capped, CFG)))
-    assert [t.get_text() for t in axes[0].get_xticklabels()] == ["2", "none"]
+    # speed on a log axis in v = 1/cap; the uncapped drive is the reference line at 1
+    assert axes[0].get_xscale() == "log" and axes[0].lines[0].get_ydata()[0] == 1
     for ds in base:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
     disks = [ds.assign_attrs(shape="disk") for ds in base]

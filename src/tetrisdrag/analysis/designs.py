@@ -9,7 +9,8 @@ least two values of it:
   ``z0 / D`` for every size), at least three sizes;
 - :func:`start_series`: per size, several fill heights;
 - :func:`cap_series`, :func:`drive_series`, :func:`shape_series`: one
-  ``(W, H0, D)`` with several ``max_sweeps``, drives or shapes;
+  ``(W, H0, D)`` with several ``max_sweeps``, drives or shapes (:func:`cap_sizes`
+  and :func:`shape_groups`: every size, and fill height, of such a series);
 - :func:`other_widths`: the runs of a drive series' drives at another ``W``.
 
 Protocol v1 files have no ``shape`` or ``drive``: they read as the
@@ -125,6 +126,22 @@ def cap_series(datasets) -> list:
     """Runs of one ``(W, H0, D)``, straight up, diamond, with several ``max_sweeps``."""
     return _series([d for d in datasets if value(d, "shape") == "diamond" and _default_drive(d)],
                    "max_sweeps", ("W", "H0", "D", "p_right"))
+
+
+def cap_sizes(datasets) -> dict:
+    """``{D: runs}``: the cap series (as :func:`cap_series`) of every size run at the
+    ``(W, H0)`` of the largest one."""
+    first = cap_series(datasets)
+    if not first:
+        return {}
+    ref = {k: value(first[0], k) for k in ("W", "H0", "p_right")}
+    like = [d for d in datasets if all(value(d, k) == v for k, v in ref.items())]
+    out = {}
+    for D in sorted({int(value(d, "D")) for d in like}):
+        dss = cap_series([d for d in like if int(value(d, "D")) == D])
+        if dss:
+            out[D] = dss
+    return out
 
 
 def drive_series(datasets) -> list:

@@ -31,9 +31,15 @@ Examples
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
+from scipy import stats
+from scipy.optimize import curve_fit
 
 from .grouping import ForceByGroup, GroupSettings
+from .runs import select
+from .stats import bootstrap, resampled_means
 
 
 def _run_means(runs, key, reduce):
@@ -122,3 +128,123 @@ class CapResponse(GroupSettings):
             "sweeps_median": float(np.median(sweeps)) if have else np.nan,
             "sweeps_p90": float(np.percentile(sweeps, 90)) if have else np.nan,
         }
+
+
+def band_means(runs, at: np.ndarray, half_width: float = 0.1) -> np.ndarray:
+    """``(n_runs, n_at)``: each run's mean ``F`` over its steps with ``|z / at - 1| <=
+    half_width`` (NaN where it has none)."""
+    out = np.full((len(runs), len(at)), np.nan)
+    for i, r in enumerate(runs):
+        for j, q in enumerate(at):
+            m = np.abs(r.z / q - 1) <= half_width
+            if m.any():
+                out[i, j] = r.F[m].mean()
+    return out
+
+
+def speed_law(v, ratio):
+    """``1 + A v^beta`` at speeds ``v`` (the form fitted to the force's ratios)."""
+    A, beta = ratio
+    return 1 + A * np.asarray(v, float) ** beta
+
+
+def fit_law(v, y, se):
+    """Least-squares ``(A, beta)`` of ``y = 1 + A v^beta`` weighted by ``1 / se``, and its
+    chi^2 (NaNs where it cannot be fitted)."""
+    ok = np.isfinite(y) & np.isfinite(se) & (se > 0)
+    if ok.sum() < 3:
+        return np.array([np.nan, np.nan]), np.nan
+    v, y, se = v[ok], y[ok], se[ok]
+    start = [max(y.max() - 1, 1e-3), 1.0]
+    try:
+        p, _ = curve_fit(lambda x, A, b: speed_law(x, (A, b)), v, y, p0=start, sigma=se,
+                         absolute_sigma=True, maxfev=2000)
+    except (RuntimeError, ValueError):
+        return np.array([np.nan, np.nan]), np.nan
+    return p, float(np.sum(((y - speed_law(v, p)) / se) ** 2))
+
+
+class PairedCaps(GroupSettings):
+    """The force at each cap over the uncapped force, paired by seed, and a law ``F(v)``.
+
+    The bed is settled without a cap, so the runs of one seed share their bed at
+    every cap: each resample draws seeds, and every cap's mean and the uncapped
+    one are taken over the same seeds (a paired ratio). At each depth ``q D`` of
+    ``at_D`` a run's force is its mean over the steps within 10 % of that depth.
+
+    The law is ``<F>_v / <F>_0 = 1 + A v^beta`` with ``v = 1 / cap``, fitted over
+    the finite caps with the resamples' standard errors; it fits where its chi^2
+    has a p-value of at least ``1 - ci``.
+
+    Attributes
+    ----------
+    caps : list
+        Finite caps ascending, then ``None``.
+    speed : ndarray
+        ``1 / cap`` (0 without a cap).
+    ratio, ratio_ci : ndarray, shape (n_caps, n_at), (2, n_caps, n_at)
+    step, step_ci : ndarray, shape (n_caps - 2, n_at), (2, ...)
+        The paired difference of the ratios of consecutive finite caps, the
+        larger cap's minus the smaller's: an interval above 0 is a slower drive
+        lifting more (the response is not monotonic there).
+    difference_ci : ndarray, shape (2, n_caps, n_caps, n_at)
+        The interval of the paired difference ``ratio[i] - ratio[k]`` of every
+        two caps.
+    law, law_ci : ndarray, shape (n_at, 2), (2, n_at, 2)
+        ``(A, beta)`` per depth and their intervals (refitted on each resample).
+    chi2, dof, p_fit : ndarray, shape (n_at,)
+    n_seeds : int
+        Seeds run at every cap.
+    """
+
+    def compute(self, groups: dict) -> "PairedCaps":
+        """``groups``: ``{cap: runs}`` of one size, ``None`` for no cap; returns self."""
+        caps = sorted(groups, key=lambda c: np.inf if c is None else c)
+        if None not in caps or len(caps) < 2:
+            raise ValueError("paired cap ratios need the uncapped runs and a capped group")
+        by_seed = [{r.seed: r for r in select(groups[c], self.z_min_D, self.floor_D)}
+                   for c in caps]
+        seeds = sorted(set.intersection(*(set(b) for b in by_seed)))
+        if len(seeds) < 2:
+            raise ValueError("paired cap ratios need two or more seeds run at every cap")
+        self.D = next(iter(by_seed[0].values())).D
+        self.caps, self.n_seeds = caps, len(seeds)
+        self.speed = np.array([0.0 if c is None else 1.0 / c for c in caps])
+        at = self.at_D * self.D
+        F = np.stack([band_means([b[s] for s in seeds], at) for b in by_seed])  # cap, seed, at
+
+        def ratios(idx):
+            m = np.stack([resampled_means(f, idx) for f in F])     # cap, boot, at
+            return np.moveaxis(m / m[-1], 0, 1)                     # boot, cap, at
+
+        full = ratios(np.arange(len(seeds))[None, :])[0]
+        lo, hi, boot = self._interval(ratios, len(seeds))
+        self.ratio, self.ratio_ci = full, np.stack([lo, hi])
+        steps = lambda r: r[..., 1:-1, :] - r[..., :-2, :]          # noqa: E731
+        self.step = steps(full)
+        self.step_ci = self._percentiles(steps(boot))
+        self.difference_ci = self._percentiles(boot[:, :, None] - boot[:, None, :])
+        v = self.speed[:-1]
+        se = np.nanstd(boot[:, :-1], axis=0)
+        fits = [fit_law(v, full[:-1, j], se[:, j]) for j in range(len(at))]
+        self.law = np.array([f[0] for f in fits])
+        self.chi2 = np.array([f[1] for f in fits])
+        n_fit = np.isfinite(full[:-1]).sum(axis=0)
+        self.dof = n_fit - 2
+        with np.errstate(invalid="ignore"):
+            self.p_fit = np.where(self.dof > 0, stats.chi2.sf(self.chi2, np.maximum(self.dof, 1)),
+                                  np.nan)
+        refits = np.array([[fit_law(v, b[:-1, j], se[:, j])[0] for j in range(len(at))]
+                           for b in boot[: min(len(boot), 100)]])
+        self.law_ci = self._percentiles(refits)
+        return self
+
+    def _percentiles(self, samples):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return np.stack([np.nanpercentile(samples, q, axis=0)
+                             for q in (50 * (1 - self.ci), 50 * (1 + self.ci))])
+
+    def _interval(self, statistic, n):
+        return bootstrap(statistic, n, n_boot=self.n_boot, seed=self.seed, level=self.ci,
+                         method="percentile", samples=True)

@@ -209,40 +209,67 @@ def _scaling_panel(ax, scaling: dict):
     ax.legend(fontsize=6, ncol=2)
 
 
-def _cap_axis(ax, caps):
-    pos = np.arange(len(caps))
-    ax.set_xticks(pos, ["none" if c == -1 else str(c) for c in caps])
-    ax.set_xlabel("max_sweeps (cap on the sweeps of each step's relaxation)")
-    return pos
+def _speed_axis(ax):
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("drive speed $v$ = 1 / cap (lattice steps per sweep)")
 
 
 @styled
 def speed_plot(sec: dict, axes=None):
-    """Force relative to the uncapped drive, exponent, and the bed's response, against the cap."""
-    ax1, ax2, ax3 = _panels(axes, 3)
-    caps = sec["caps"]
-    pos = _cap_axis(ax1, caps)
-    rel, rci = _arr(sec["relative_force"]), _arr(sec["relative_force_ci"])
+    """Per size, the force's paired ratio to the uncapped force against ``v = 1/cap`` (log
+    axis) with the fitted law ``1 + A v^beta``; the exponent and the bed's response.
+
+    The uncapped drive (``v = 0``) has no place on a log axis: it is the reference
+    line at 1.
+    """
+    sizes = sorted(sec["sizes"], key=int)
+    n = len(sizes) + 2
+    if axes is None:
+        w, h = STYLE["figsize"]
+        fig = Figure(figsize=(2 * w, h * ((n + 1) // 2)), layout="constrained")
+        grid = list(fig.subplots((n + 1) // 2, 2).ravel())
+        for extra in grid[n:]:
+            extra.remove()
+        axes = grid[:n]
+    axes = list(axes)
     colors = _depth_colors(len(sec["at_D"]))
-    for i, q in enumerate(sec["at_D"]):
-        _errorbar(ax1, pos + 0.05 * i, rel[:, i], rci[:, :, i], fmt="o-", color=colors[i],
-                  label=f"z/D = {q:g}")
-    ax1.axhline(1, color="k", lw=0.5)
-    ax1.set_ylabel(r"$\langle F\rangle$ / uncapped")
-    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
-    ax1.legend()
-    _cap_axis(ax2, caps)
-    _errorbar(ax2, pos, sec["exponent"], sec["exponent_ci"], fmt="o-", color="k")
-    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle \sim z^\lambda$")
-    _cap_axis(ax3, caps)
-    _errorbar(ax3, pos, sec["wake_void"], sec["wake_void_ci"], fmt="o-", color="tab:red",
-              label="wake void (sites)")
-    _errorbar(ax3, pos, sec["heave"], sec["heave_ci"], fmt="s-", color="tab:blue",
-              label="highest heave (rows)")
-    ax3.plot(pos, 100 * _arr(sec["capped_fraction"]), "k:", label="steps cut short (%)")
-    ax3.set_ylim(bottom=0)
-    ax3.legend()
-    return [ax1, ax2, ax3]
+    sc = size_colors([int(D) for D in sizes])
+    for ax, D in zip(axes, sizes):
+        e, p = sec["sizes"][D], sec["sizes"][D].get("paired")
+        ax.axhline(1, color=STYLE["ref_color"], lw=0.8, ls="--", label="uncapped ($v$ = 0)")
+        ax.set_title(f"D = {D}, H0 = {sec['H0']}"
+                     + (f", {p['n_seeds']} seeds at every cap" if p else ""))
+        _speed_axis(ax)
+        ax.set_ylabel(r"$\langle F\rangle_v / \langle F\rangle_0$ (same seeds)")
+        if not p:
+            continue
+        v = np.asarray(p["speed"][:-1], float)
+        ratio, ci = _arr(p["ratio"]), _arr(p["ratio_ci"])
+        fine = np.geomspace(v.min(), v.max(), 100)
+        for j, q in enumerate(sec["at_D"]):
+            _errorbar(ax, v * (1 + 0.04 * (j - 1)), ratio[:-1, j], ci[:, :-1, j], fmt="o",
+                      color=colors[j], label=f"z/D = {q:g}")
+            A, beta = _arr(p["law"])[j]
+            if np.isfinite(A) and np.isfinite(beta):
+                ax.plot(fine, 1 + A * fine**beta, "-", color=colors[j], lw=0.8)
+        ax.legend(fontsize=6)
+    ax_l, ax_b = axes[len(sizes)], axes[len(sizes) + 1]
+    for D in sizes:
+        e = sec["sizes"][D]
+        v = np.array([1.0 / c for c in e["caps"] if c != -1])
+        k = len(v)
+        lam, lci = _arr(e["exponent"]), _arr(e["exponent_ci"])
+        _errorbar(ax_l, v, lam[:k], lci[:, :k], fmt="o-", color=sc[int(D)], label=f"D = {D}")
+        ax_l.axhline(lam[-1], color=sc[int(D)], ls="--", lw=0.8)
+        void = _arr(e["wake_void"])
+        ax_b.plot(v, void[:k], "o-", color=sc[int(D)], label=f"wake void, D = {D}")
+        ax_b.plot(v, _arr(e["heave"])[:k], "s:", color=sc[int(D)], label=f"heave, D = {D}")
+    for ax in (ax_l, ax_b):
+        _speed_axis(ax)
+        ax.legend(fontsize=6)
+    ax_l.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle \sim z^\lambda$ (dashed: uncapped)")
+    ax_b.set_ylabel("mean wake void (sites), highest heave (rows)")
+    return axes
 
 
 @styled

@@ -72,23 +72,12 @@ def test_history_tolerance_reads_in_rule_and_verdict(with_sections):
     assert claim_row(loose, res).verdict == "supported" and "1 +- 0.15" in loose.rule(AnalysisConfig())
 
 
-def capped(rel, half=0.02):
-    rel = np.array(rel, float)
-    n = len(rel)
-    return {"D": 4, "H0": 200, "caps": [1, 8, -1][-n:], "speed": [1.0, 0.125, 0.0][-n:],
-            "at_D": [10.0, 20.0], "relative_force": rel.tolist(),
-            "relative_force_ci": [(rel - half).tolist(), (rel + half).tolist()],
-            "exponent": [1.0] * n, "exponent_ci": [[0.9] * n, [1.1] * n], "wake_void": [1.0] * n,
-            "heave": [1.0] * n, "capped_fraction": [1.0, 0.5, 0.0][-n:],
-            "sweeps_median": [1, 8, 15][-n:], "sweeps_p90": [1, 8, 27][-n:]}
-
-
-def test_speed_rule(row):
-    assert row("speed", speed=capped([[2.0, 1.2], [1.0, 1.01], [1, 1]])).verdict == "supported"
-    assert row("speed", speed=capped([[2.0, 1.2], [1.3, 1.01], [1, 1]])).verdict == "partly supported"
-    r = row("speed", speed=capped([[1.01, 1.0], [1.0, 1.01], [1, 1]]))
-    assert r.verdict == "not supported" and r.numbers["caps"] == [1, 8, -1]
-    assert SPEED.rule(AnalysisConfig()).count("1 +- 0.05") >= 2
+def test_speed_is_a_comparison(row):
+    r = row("speed", speed={"caps": [1, -1], "speed": [1.0, 0.0], "at_D": [10.0], "H0": 200,
+                            "sizes": {}})
+    assert r.verdict == "comparison: n/a (no capped and uncapped runs)"
+    assert "p >= 0.05" in SPEED.rule(AnalysisConfig()) and "cap 4 above cap 2" in SPEED.rule(
+        AnalysisConfig())
 
 
 def test_angle_and_shape_are_comparisons(row):

@@ -16,7 +16,7 @@ import numpy as np
 from .. import claims
 from ..cluster import ClusterShape
 from ..config import AnalysisConfig
-from ..designs import (angle_sweeps, cap_series, drive_series, other_widths, scale_sweeps,
+from ..designs import (angle_sweeps, cap_sizes, drive_series, other_widths, scale_sweeps,
                        shape_series, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
                        start_series, start_sweeps)
 from ..geometry import DriveComparison, ShapeComparison
@@ -24,7 +24,7 @@ from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
 from ..runs import Run, as_runs, by_size, floor_edge
 from ..similarity import SizeSpread, start_depths_D
-from ..speed import CapResponse
+from ..speed import CapResponse, PairedCaps
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
 from ..study import Figure, Study
 
@@ -152,18 +152,42 @@ def _grouped(cfg: AnalysisConfig) -> dict:
                 interval=cfg.interval)
 
 
-def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
-    """The response to the relaxation cap ``max_sweeps`` (see :class:`~tetrisdrag.analysis.speed.CapResponse`)."""
-    dss = cap_series(datasets)
-    if not dss:
-        return None
-    cr = CapResponse(**_grouped(cfg)).compute(runs_by_attr(dss, "max_sweeps"))
-    out = _fields(cr, ("D", "speed", "force", "force_ci", "relative_force", "relative_force_ci",
-                       "exponent", "exponent_ci", "wake_void", "wake_void_ci", "heave",
-                       "heave_ci", "capped_fraction", "sweeps_median", "sweeps_p90"))
-    out.update(caps=[-1 if c is None else c for c in cr.caps], at_D=cfg.study_at_D,
-               H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+def _cap_size(dss, cfg: AnalysisConfig) -> dict:
+    """One size's response to the cap: per cap (:class:`CapResponse`) and paired by seed
+    against the uncapped runs (:class:`PairedCaps`)."""
+    groups = runs_by_attr(dss, "max_sweeps")
+    cr = CapResponse(**_grouped(cfg)).compute(groups)
+    out = _fields(cr, ("force", "force_ci", "exponent", "exponent_ci", "wake_void",
+                       "wake_void_ci", "heave", "heave_ci", "capped_fraction", "sweeps_median",
+                       "sweeps_p90"))
+    out["caps"] = [-1 if c is None else c for c in cr.caps]
+    out["n_runs"] = len(dss)
+    try:
+        pc = PairedCaps(**_grouped(cfg)).compute(groups)
+    except ValueError:
+        out["paired"] = None
+        return out
+    out["paired"] = {**_fields(pc, ("ratio", "ratio_ci", "step", "step_ci", "difference_ci",
+                                    "law", "law_ci",
+                                    "chi2", "dof", "p_fit", "n_seeds")),
+                     "caps": [-1 if c is None else c for c in pc.caps], "speed": pc.speed}
     return out
+
+
+def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """The response to the relaxation cap ``max_sweeps`` at every size of the cap series
+    (see :class:`~tetrisdrag.analysis.speed.CapResponse` and
+    :class:`~tetrisdrag.analysis.speed.PairedCaps`)."""
+    series = cap_sizes(datasets)
+    if not series:
+        return None
+    sizes = {str(D): _cap_size(dss, cfg) for D, dss in series.items()}
+    first = next(iter(series.values()))[0]
+    caps = sorted({c for e in sizes.values() for c in e["caps"]},
+                  key=lambda c: np.inf if c == -1 else c)
+    return {"caps": caps, "speed": [0.0 if c == -1 else 1.0 / c for c in caps],
+            "at_D": cfg.study_at_D, "H0": int(first.attrs["H0"]), "W": int(first.attrs["W"]),
+            "n_runs": sum(e["n_runs"] for e in sizes.values()), "sizes": sizes}
 
 
 def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
@@ -272,8 +296,11 @@ HISTORY_STUDY = Study(
 SPEED = Study(
     "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
     design=speed_sweeps, empty_note=True,
-    figures=(_figure("study_speed", "force, exponent, wake void and heave against the "
-                     "relaxation cap max_sweeps", "speed_plot"),))
+    figures=(_figure("study_speed", "the force at each relaxation cap over the uncapped "
+                     "force (paired by seed: the same beds at every cap) against the drive "
+                     "speed v = 1/cap on a log axis, per size, with the fitted law 1 + A "
+                     "v^beta (lines) and {level} percentile bootstrap intervals over seeds; "
+                     "the exponent, wake void and heave against v", "speed_plot"),))
 
 ANGLE = Study(
     "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
