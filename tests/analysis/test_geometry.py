@@ -78,3 +78,24 @@ def test_breakout_is_where_the_object_stops_lifting():
     assert 10 <= dc.breakout[i["1:2"]] < 10.5
     lo, hi = dc.breakout_ci[:, i["1:2"]]
     assert lo <= dc.breakout[i["1:2"]] <= hi
+
+
+def test_work_per_row_sideways_flag_and_the_fit_before_the_breakout():
+    rng = np.random.default_rng(4)
+    drives = ["0:1", "1:1", "2:1"]
+    dss = [v2_dataset(rng, d, seed=s) for d in drives for s in range(6)]
+    for ds in dss:
+        if ds.attrs["drive"] == "1:1":        # a crater: nothing lifted above z = 40 (10 D)
+            ds["F"] = ds["F"].where(ds["z"] >= 40, 0)
+    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(dss, "drive", "0:1"))
+    i = {d: dc.drives.index(d) for d in drives}
+    assert list(dc.sideways) == [False, False, True]
+    # straight up the work per row is <F> (every step rises 2 rows): twice the force per row
+    assert dc.work[i["0:1"]] == pytest.approx(2 * dc.per_row[i["0:1"]])
+    # 1:1 rises one row a step, so its work per row is its force per row
+    assert dc.work[i["1:1"]] == pytest.approx(dc.per_row[i["1:1"]])
+    lo, hi = dc.work_ci[:, i["1:1"]]
+    assert lo <= dc.work[i["1:1"]] <= hi
+    # the exponent is fitted below the breakout (z > 40), where F = c z^2 per row risen
+    assert dc.fit_from[i["1:1"]] >= 40 and dc.fit_from[i["0:1"]] == pytest.approx(8)
+    assert dc.exponent[i["1:1"]] == pytest.approx(2.0, abs=0.1)

@@ -86,7 +86,7 @@ def test_speed_angle_shape_plots(make_runs):
     mirrored = [ds.assign_attrs(drive="0:2") for ds in make_runs((4,), 3, law, H0=160, seed=2)]
     for ds in mirrored:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
-    ax1, _ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
+    ax1, *_ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
     assert len(ax1.texts) == 2
 
 

@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from .config import EXPERIMENT_LAMBDA
+from .drives import pushes_sideways
 from .errors import AnalysisError
 from .grouping import ForceByGroup, GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, select
@@ -62,20 +63,22 @@ def _sideways(run) -> np.ndarray:
 
 
 def _rise_sums(runs, width):
-    """Per run and depth bin of ``width`` rows: sums of ``F``, rows risen, ``z`` and steps."""
+    """Per run and depth bin of ``width`` rows: sums of ``F``, rows risen, ``z``, steps and
+    ``F`` times the rows risen (the work against gravity)."""
     idx = [np.floor(r.z[:-1] / width).astype(np.int64) for r in runs]
     lo = min(i.min() for i in idx)
     nb = max(i.max() for i in idx) - lo + 1
-    out = np.zeros((4, len(runs), nb))
+    out = np.zeros((5, len(runs), nb))
     for row, (i, r) in enumerate(zip(idx, runs)):
-        for k, w in enumerate((r.F[:-1], _rise(r), r.z[:-1], np.ones(len(i)))):
+        for k, w in enumerate((r.F[:-1], _rise(r), r.z[:-1], np.ones(len(i)),
+                               r.F[:-1] * _rise(r))):
             out[k, row] = np.bincount(i - lo, weights=np.asarray(w, float), minlength=nb)
     return out
 
 
 def _per_row_curve(sums, rows=None):
     """Depth of each bin and the force per row risen there, over the runs ``rows``."""
-    F, dy, z, n = (x.sum(axis=0) for x in (sums if rows is None else sums[:, rows]))
+    F, dy, z, n, _ = (x.sum(axis=0) for x in (sums if rows is None else sums[:, rows]))
     ok = (n > 0) & (dy > 0)
     return z[ok] / n[ok], F[ok] / dy[ok]
 
@@ -106,6 +109,18 @@ class DriveComparison(GroupSettings):
         ``lambda`` of the force per row risen ``~ z^lambda`` over the window.
     per_row, per_row_ci : ndarray, shape (n,), (2, n)
         Force per row risen over the whole window.
+    work, work_ci : ndarray, shape (n,), (2, n)
+        Work against gravity per row of vertical progress over the window, ``sum F_k
+        dy_k / sum dy_k`` (:func:`~.drives.work_per_row`): the lifted mass times its
+        rise; ``<F>`` straight up.
+    sideways : ndarray of bool, shape (n,)
+        Drives with pushes ``(2g, 0)`` (:func:`~.drives.pushes_sideways`): they push
+        rows through the settled bed around the periodic width, outside the model's
+        applicability (stress relieved at the open surface).
+    fit_from : ndarray, shape (n,)
+        The shallowest depth ``z`` of the exponent's fit: the surface layer's edge or
+        the breakout's deepest bound (its interval's upper end), whichever is deeper,
+        so that the exponent is measured before the object comes out into the open.
     relative_per_row : ndarray
         ``per_row`` over the straight-up drive's (NaN without ``0:1``).
     path_slope : ndarray
@@ -136,13 +151,18 @@ class DriveComparison(GroupSettings):
         self.angle = np.array([drive_angle(d) for d in self.drives])
         runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]
                 for d in groups]
-        parts = [self._one(rs, i) for i, rs in enumerate(runs)]
-        self.curves = [p[6] for p in parts]
         out = [self._breakout(groups[d], i) for i, d in enumerate(groups)]
         self.breakout = np.array([b[0] for b in out])
         self.breakout_ci = np.array([b[1] for b in out]).T
+        self.fit_from = np.array([np.nanmax([self.z_min_D * self.D, hi * self.D])
+                                  for hi in self.breakout_ci[1]])
+        self.sideways = np.array([pushes_sideways(*parse_drive(d)) for d in self.drives])
+        parts = [self._one(rs, i) for i, rs in enumerate(runs)]
+        self.curves = [p[6] for p in parts]
         for k, name in enumerate(("force", "force_ci", "exponent", "exponent_ci", "per_row",
-                                  "per_row_ci")):
+                                  "per_row_ci", None, "work", "work_ci")):
+            if name is None:
+                continue
             vals = np.array([p[k] for p in parts])
             setattr(self, name, np.moveaxis(vals, 0, 1) if name.endswith("_ci") else vals)
         up = [i for i, d in enumerate(self.drives) if parse_drive(d)[0] == 0]
@@ -157,24 +177,24 @@ class DriveComparison(GroupSettings):
             raise AnalysisError(f"drive {self.drives[i]} has no step in the depth window")
         sums = _rise_sums(runs, 2 * self.bin_width)
         v = self.at_D * self.D
-        lo = self.z_min_D * self.D
+        lo = self.fit_from[i]
 
         def measure(rows):
             z, f = _per_row_curve(sums, rows)
             at = np.interp(v, z, f, left=np.nan, right=np.nan) if len(z) > 1 else v * np.nan
             fit = (z >= lo) & (f > 0)
             lam = np.polyfit(np.log(z[fit]), np.log(f[fit]), 1)[0] if fit.sum() >= 2 else np.nan
-            whole = sums[0].sum() / sums[1].sum() if rows is None else \
-                sums[0][rows].sum() / sums[1][rows].sum()
-            return at, lam, whole
+            F, dy, _, _, work = (x.sum() for x in (sums if rows is None else sums[:, rows]))
+            return at, lam, F / dy, work / dy
 
         def flat(rows):
-            at, lam, whole = measure(rows)
-            return np.concatenate([np.atleast_1d(at), [lam, whole]])
+            at, lam, whole, work = measure(rows)
+            return np.concatenate([np.atleast_1d(at), [lam, whole, work]])
 
-        at, lam, whole = measure(None)
+        at, lam, whole, work = measure(None)
         ci = self.interval_of(lambda idx: np.array([flat(r) for r in idx]), len(runs), i)
-        return at, ci[:, :-2], lam, ci[:, -2], whole, ci[:, -1], _per_row_curve(sums)
+        return (at, ci[:, :-3], lam, ci[:, -3], whole, ci[:, -2], _per_row_curve(sums), work,
+                ci[:, -1])
 
     def _breakout(self, runs, i):
         last = np.array([r.z[np.flatnonzero(r.F > 0)[-1]] / r.D if np.any(r.F > 0) else np.nan

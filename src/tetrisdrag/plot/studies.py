@@ -9,7 +9,7 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 :func:`similar_collapse_plot` ``F/D^2`` across sizes at fixed ``z/D``, ``H0 = c D``
 :func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
 :func:`speed_plot`          force, exponent, wake void and heave against the cap
-:func:`angle_plot`          force per row risen and exponent against the drive's angle
+:func:`angle_plot`          work and force per row risen, exponent, against the drive's angle
 :func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
 :func:`stick_slip_triggered_plot` force and wake void averaged around the slips; drop per size
@@ -274,19 +274,33 @@ def speed_plot(sec: dict, axes=None):
 
 @styled
 def angle_plot(sec: dict, axes=None):
-    """Force per row risen (relative to straight up) and exponent against the drive's angle."""
-    ax1, ax2 = _panels(axes, 2)
-    ang = np.asarray(sec["angle"])
-    _errorbar(ax1, ang, sec["per_row"], sec["per_row_ci"], fmt="o", color="k")
-    for a, d, y in zip(ang, sec["drives"], _arr(sec["per_row"])):
-        ax1.annotate(d, (a, y), textcoords="offset points", xytext=(3, 3), fontsize=6)
-    ax1.set_xlabel("drive angle above the horizontal (degrees)")
-    ax1.set_ylabel("force per row of vertical progress")
-    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
-    _errorbar(ax2, ang, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
-    ax2.set_xlabel("drive angle above the horizontal (degrees)")
-    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle(z)$")
-    return [ax1, ax2]
+    """Work against gravity and force per row of vertical progress (log axes) and the
+    exponent before the breakout, against the drive's angle; the drives with sideways
+    pushes ``(2g, 0)``, outside the model's applicability, in open red markers."""
+    has_work = sec.get("work") is not None
+    panels = _panels(axes, 3 if has_work else 2)
+    ang = np.asarray(sec["angle"], float)
+    out = np.asarray(sec.get("sideways") or [False] * len(ang), bool)
+    series = ([("work", "work_ci", "work against gravity per row of vertical progress")]
+              if has_work else [])
+    series += [("per_row", "per_row_ci", "force per row of vertical progress"),
+               ("exponent", "exponent_ci", r"exponent $\lambda$ before the breakout")]
+    for ax, (key, ci_key, label) in zip(panels, series):
+        y, ci = _arr(sec[key]), _arr(sec[ci_key])
+        for mask, style in ((~out, dict(fmt="o", color="k", label="within the model")),
+                            (out, dict(fmt="o", color="tab:red", mfc="none",
+                                       label="pushes (2g, 0): outside the model"))):
+            if mask.any():
+                _errorbar(ax, ang[mask], y[mask], ci[:, mask], **style)
+        for a, d, v in zip(ang, sec["drives"], y):
+            ax.annotate(d, (a, v), textcoords="offset points", xytext=(3, 3), fontsize=6)
+        if key != "exponent":
+            ax.set_yscale("log")
+        ax.set_xlabel("drive angle above the horizontal (degrees)")
+        ax.set_ylabel(label)
+    panels[0].set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
+    panels[0].legend(fontsize=6)
+    return panels
 
 
 def _drive_colors(drives):

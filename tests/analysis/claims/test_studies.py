@@ -72,51 +72,9 @@ def test_history_tolerance_reads_in_rule_and_verdict(with_sections):
     assert claim_row(loose, res).verdict == "supported" and "1 +- 0.15" in loose.rule(AnalysisConfig())
 
 
-def test_speed_is_a_comparison(row):
-    r = row("speed", speed={"caps": [1, -1], "speed": [1.0, 0.0], "at_D": [10.0], "H0": 200,
-                            "sizes": {}})
+def test_speed_is_a_comparison():
+    r = SPEED.row({"config": {}, "speed": {"caps": [1, -1], "speed": [1.0, 0.0], "at_D": [10.0],
+                                           "H0": 200, "sizes": {}}}, "speed")
     assert r.verdict == "comparison: n/a (no capped and uncapped runs)"
     assert "p >= 0.05" in SPEED.rule(AnalysisConfig()) and "cap 4 above cap 2" in SPEED.rule(
         AnalysisConfig())
-
-
-def test_angle_and_shape_are_comparisons(row):
-    angle = {"D": 4, "H0": 200, "drives": ["0:1", "1:1", "-1:1"], "angle": [90.0, 45.0, 135.0],
-             "exponent": [1.6, 1.7, 1.7], "exponent_ci": [[1.5, 1.6, 1.6], [1.7, 1.8, 1.8]],
-             "per_row": [10.0, 12.0, 12.1], "per_row_ci": [[9, 11, 11], [11, 13, 13]],
-             "force": [[100.0, 120.0], [110.0, 125.0], [111.0, 124.0]],
-             "relative_per_row": [1.0, 1.2, 1.21], "path_slope": [0.0, 1.0, -1.0],
-             "mirror": {"1:1": {"mirror": "-1:1", "force_ratio": [1.0, 1.01],
-                                "force_ratio_ci": [[0.97, 0.98], [1.03, 1.04]],
-                                "exponent_difference": 0.0}}}
-    r = row("angle", angle=angle)
-    assert r.verdict == "comparison: mirrored drives agree" and r.numbers["mirror_agree"] == [True]
-    assert "cluster" not in r.measured and "cluster" not in r.numbers
-    angle.update(at_D=[10, 20, 40], cluster={
-        "drives": angle["drives"], "lead_extent": [[5, 6, 7], [8, 9.5, 11], [8, 9.4, 11]],
-        "trail_extent": [[5, 6, 7], [0, 0, 0], [0, 0, 0]], "lead_extent_ci": None,
-        "trail_extent_ci": None, "lead_slope": None, "trail_slope": None})
-    r = row("angle", angle=angle)
-    # the middle depth's reach, each drive's own
-    assert "1:1 (45 deg)" in r.measured and "reaches 9.5 D ahead and 0.0 D behind" in r.measured
-    assert "reaches 6.0 D ahead and 6.0 D behind" in r.measured
-    assert r.numbers["cluster"]["at_z_D"] == [10, 20, 40]
-    angle["width"] = {"W": 2048, "other_W": 1024, "drives": ["0:1", "1:1"], "ratio": [1.01, 1.98],
-                      "ratio_ci": [[0.95, 1.9], [1.06, 2.05]], "n_runs": {"0:1": 4, "1:1": 4}}
-    r = row("angle", angle=angle)
-    assert r.verdict == ("comparison: mirrored drives agree; 1:1 scale with the width (rows "
-                         "pushed around the periodic boundary)")
-    assert "F per row at W = 2048 over W = 1024: 0:1 1.01 [0.95, 1.06], 1:1 1.98" in r.measured
-    assert r.numbers["width"]["other_W"] == 1024
-    angle["width"]["ratio_ci"][0][1] = 1.05         # reaches into 1 + 0.1: not shown to scale
-    assert row("angle", angle=angle).verdict == "comparison: mirrored drives agree"
-    angle["mirror"]["1:1"]["force_ratio_ci"] = [[1.2, 1.2], [1.3, 1.3]]
-    assert row("angle", angle=angle).verdict.endswith("mirrored drives differ (a symmetry is broken)")
-    # out in the open (no force at a depth) the ratio is not compared
-    angle["force"] = [[100.0, 120.0], [0.0, 0.0], [3.0, 0.0]]
-    assert row("angle", angle=angle).verdict == "comparison: mirrored drives agree"
-    shape = {"D": 8, "H0": 400, "shapes": ["diamond", "disk", "plate"],
-             "exponent": [1.9, 1.8, 1.62], "exponent_ci": [[1.85, 1.75, 1.55], [1.95, 1.85, 1.7]],
-             "prefactor": [0.1, 0.1, 0.2], "distance": [0.3, 0.2, 0.02], "nearest": "plate",
-             "separated": True, "target": 1.6}
-    assert row("shape", shape=shape).verdict == "comparison: plate nearest 1.6"

@@ -199,7 +199,7 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
-                       "breakout", "breakout_ci"))
+                       "breakout", "breakout_ci", "work", "work_ci", "sideways", "fit_from"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
                curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
                cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
@@ -305,8 +305,11 @@ SPEED = Study(
 ANGLE = Study(
     "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
     design=angle_sweeps, empty_note=True,
-    figures=(_figure("study_angle", "force per row risen and exponent against the drive's "
-                     "angle", "angle_plot"),
+    figures=(_figure("study_angle", "work against gravity and force per row of vertical "
+                     "progress (log axes) and the exponent before the breakout against the "
+                     "drive's angle, {level} percentile bootstrap intervals over runs; open red "
+                     "markers: drives with sideways pushes (2g, 0), outside the model's "
+                     "applicability", "angle_plot"),
              _figure("study_angle_detail", "force per row risen against depth, and the lifted "
                      "cluster's shape per drive", "angle_detail_plot")))
 
