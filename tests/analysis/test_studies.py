@@ -80,7 +80,8 @@ def test_angle_and_shape_sections(make_runs):
     assert out["drives"] == ["0:1", "1:1"] and out["mirror"] == {}
     disks = [ds.assign_attrs(shape="disk") for ds in runs]
     out = studies.shape_study(runs + disks, CFG)
-    assert out["shapes"] == ["diamond", "disk"] and out["nearest"] in out["shapes"]
+    (g,) = out["groups"].values()
+    assert g["shapes"] == ["diamond", "disk"] and out["nearest"] in (None, "diamond", "disk")
     json.dumps(plain(out))
 
 

@@ -81,8 +81,8 @@ def test_speed_angle_shape_plots(make_runs):
     for ds in base:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
     disks = [ds.assign_attrs(shape="disk") for ds in base]
-    ax = ps.shape_plot(as_json(studies.shape_study(base + disks, CFG)))
-    assert [t.get_text() for t in ax.get_xticklabels()] == ["diamond", "disk"]
+    ax, _ = ps.shape_plot(as_json(studies.shape_study(base + disks, CFG)))
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["H0=160\nD=4"]
     mirrored = [ds.assign_attrs(drive="0:2") for ds in make_runs((4,), 3, law, H0=160, seed=2)]
     for ds in mirrored:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))

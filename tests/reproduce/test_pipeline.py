@@ -53,8 +53,11 @@ def test_tiny_end_to_end(tiny):
             "comparison: model steeper than the experiment",
             "comparison: mixed: some sizes consistent with 1.6 or on either side",
             "comparison: n/a", "comparison: mirrored drives agree",
-            "comparison: mirrored drives differ") or re.fullmatch(
-                r"comparison: (diamond|disk|plate) nearest 1\.6", short), verdict
+            "comparison: no law 1 + A v^beta fits at every depth of a size",
+            "comparison: no shape nearest 1.6 within the intervals") or re.fullmatch(
+                r"comparison: (diamond|disk|plate) nearest 1\.6 at every fill height and size|"
+                r"comparison: 1 \+ A v\^beta fits at every depth at D=\d+(, D=\d+)*",
+                short), verdict
     # every claim's rule is written down
     for claim in CLAIMS:
         assert f"- **{claim}**:" in text
@@ -79,11 +82,12 @@ def test_tiny_end_to_end(tiny):
     assert len(by_key["fluctuations"]["numbers"]["dFF_acf"]) >= 5
     assert by_key["speed"]["numbers"]["caps"] == [1, -1]
     assert by_key["collapse"]["numbers"]["H0_over_D"] == 12
-    assert by_key["shape"]["numbers"]["shapes"] == ["diamond", "disk"]
+    (group,) = by_key["shape"]["numbers"]["groups"].values()
+    assert group["shapes"] == ["diamond", "disk"]
     for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
         assert f"{stem}.png" in links
     # every figure carries its study's caption
-    captions = {f.stem: f.caption for _, f in figures()}
+    captions = {f.stem: f.caption.replace("{level}", "95 %") for _, f in figures()}
     for link in links:
         assert f"*{captions[Path(link).stem]}* (`{link}`)" in text
     meta = json.loads((out / "reproduce.json").read_text())

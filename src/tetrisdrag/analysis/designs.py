@@ -156,6 +156,22 @@ def shape_series(datasets) -> list:
                    "shape", ("W", "H0", "D", "p_right"))
 
 
+def shape_groups(datasets) -> dict:
+    """``{(H0, D): runs}``: every fill height and size with several shapes at the ``W`` (and
+    ``p_right``) of the largest shape series."""
+    first = shape_series(datasets)
+    if not first:
+        return {}
+    ref = {k: value(first[0], k) for k in ("W", "p_right")}
+    like = [d for d in datasets if all(value(d, k) == v for k, v in ref.items())]
+    out = {}
+    for key in sorted({(int(value(d, "H0")), int(value(d, "D"))) for d in like}):
+        dss = shape_series([d for d in like if (int(value(d, "H0")), int(value(d, "D"))) == key])
+        if dss:
+            out[key] = dss
+    return out
+
+
 def other_widths(datasets, series) -> list:
     """Runs like ``series``' (one ``H0, D, shape``, uncapped) at the most common other ``W``.
 

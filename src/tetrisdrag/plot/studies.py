@@ -348,23 +348,41 @@ def angle_detail_plot(sec: dict, axes=None):
     return panels
 
 
+SHAPE_MARKERS = {"diamond": "D", "disk": "o", "plate": "s"}
+
+
 @styled
-def shape_plot(sec: dict, ax=None):
-    """Exponent of each shape with its interval, beside the experiment's."""
-    ax = _panels(None if ax is None else [ax], 1)[0]
-    x = np.arange(len(sec["shapes"]))
-    _errorbar(ax, x, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
-    for xi, p in zip(x, sec["prefactor"]):
-        ax.annotate(f"c = {p:.3g}", (xi, 0), xycoords=("data", "axes fraction"),
-                    xytext=(0, 4), textcoords="offset points", ha="center", fontsize=6)
-    ax.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
-               label=f"experiment, {sec['target']:g}")
-    ax.set_xticks(x, sec["shapes"])
-    ax.set_xlim(-0.5, len(x) - 0.5)
-    ax.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
-    ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
-    ax.legend()
-    return ax
+def shape_plot(sec: dict, axes=None):
+    """Per fill height and size: each shape's exponent beside the experiment's, and its
+    force over the diamond's at the middle comparison depth."""
+    ax1, ax2 = _panels(axes, 2, width=2 * STYLE["figsize"][0])
+    names = list(sec["groups"])
+    shapes = sorted({s for g in sec["groups"].values() for s in g["shapes"]})
+    colors = dict(zip(shapes, _depth_colors(len(shapes))))
+    j = len(sec["at_D"]) // 2
+    for gi, name in enumerate(names):
+        g = sec["groups"][name]
+        for si, s in enumerate(g["shapes"]):
+            x = gi + 0.2 * (si - (len(g["shapes"]) - 1) / 2)
+            kw = dict(fmt=SHAPE_MARKERS.get(s, "o"), color=colors[s],
+                      label=s if gi == 0 else None)
+            _errorbar(ax1, [x], [g["exponent"][si]], [[g["exponent_ci"][0][si]],
+                                                     [g["exponent_ci"][1][si]]], **kw)
+            if s != g["reference"]:
+                _errorbar(ax2, [x], [g["ratio"][si][j]], [[g["ratio_ci"][0][si][j]],
+                                                         [g["ratio_ci"][1][si][j]]], **kw)
+    ax1.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
+                label=f"experiment, {sec['target']:g}")
+    ax2.axhline(1, color=STYLE["ref_color"], ls="--", label="the diamond's")
+    for ax in (ax1, ax2):
+        ax.set_xticks(range(len(names)), [n.replace(", ", "\n") for n in names])
+        ax.set_xlim(-0.5, len(names) - 0.5)
+        ax.legend(fontsize=6)
+    ax1.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
+    ax1.set_title(f"width 2D+1, W = {sec['W']}")
+    ax2.set_ylabel(rf"$\langle F\rangle / \langle F\rangle_{{diamond}}$ at z/D = "
+                   f"{sec['at_D'][j]:g}")
+    return [ax1, ax2]
 
 
 def _band(ax, x, mean, ci, color, label, **kw):
@@ -402,7 +420,7 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
         ax3.set_yscale("log")
         ax3.set_xticks(D, [f"{d:g}" for d in D])
         if "size_exponent" in sec:
-            ax3.set_title(f"mean drop $\sim D^{{{sec['size_exponent']:.2f}}}$")
+            ax3.set_title(f"mean drop $\\sim D^{{{sec['size_exponent']:.2f}}}$")
     ax3.set_xlabel("object size $D$")
     ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
     return [ax1, ax2, ax3]

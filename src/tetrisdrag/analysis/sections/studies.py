@@ -17,14 +17,15 @@ from .. import claims
 from ..cluster import ClusterShape
 from ..config import AnalysisConfig
 from ..designs import (angle_sweeps, cap_sizes, drive_series, other_widths, scale_sweeps,
-                       shape_series, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
+                       shape_groups, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
                        start_series, start_sweeps)
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
 from ..runs import Run, as_runs, by_size, floor_edge
 from ..similarity import SizeSpread, start_depths_D
-from ..speed import CapResponse, PairedCaps
+from ..speed import CapResponse, PairedCaps, band_means
+from ..stats import bootstrap, resampled_means
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
 from ..study import Figure, Study
 
@@ -246,17 +247,67 @@ def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
             **_fields(cs, names + tuple(n + "_ci" for n in names))}
 
 
-def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
-    """Shapes at one width (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
-    dss = shape_series(datasets)
-    if not dss:
-        return None
-    sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(
-        runs_by_attr(dss, "shape", "diamond"))
-    out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
-                       "prefactor", "distance", "nearest", "separated", "target"))
-    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+def _distance_ci(ci, target):
+    """The interval of ``|lambda - target|`` from ``lambda``'s interval."""
+    lo, hi = ci
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return [np.nan, np.nan]
+    return [0.0 if lo <= target <= hi else min(abs(lo - target), abs(hi - target)),
+            max(abs(lo - target), abs(hi - target))]
+
+
+def _prefactor_ratios(groups, sc: ShapeComparison, cfg: AnalysisConfig, reference: str):
+    """``<F>`` of each shape over the reference shape's at each depth of ``at_D``, the
+    runs paired by their rank in seed (a resample draws ranks)."""
+    at = np.asarray(cfg.study_at_D, float) * sc.D
+    by = {s: sorted(groups[s], key=lambda r: (r.seed is None, r.seed)) for s in sc.shapes}
+    n = min(len(v) for v in by.values())
+    F = np.stack([band_means(by[s][:n], at) for s in sc.shapes])      # shape, run, at
+    k = sc.shapes.index(reference)
+
+    def ratios(idx):
+        m = np.stack([resampled_means(f, idx) for f in F])
+        return np.moveaxis(m / m[k], 0, 1)
+
+    value = ratios(np.arange(n)[None, :])[0]
+    lo, hi = bootstrap(ratios, n, n_boot=cfg.n_boot, seed=cfg.seed, level=cfg.level,
+                       method="percentile") if n >= 2 else (value * np.nan,) * 2
+    return value, np.stack([lo, hi]), n
+
+
+def _shape_group(dss, cfg: AnalysisConfig) -> dict:
+    groups = runs_by_attr(dss, "shape", "diamond")
+    sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(groups)
+    reference = "diamond" if "diamond" in sc.shapes else sc.shapes[0]
+    ratio, ratio_ci, n = _prefactor_ratios(groups, sc, cfg, reference)
+    out = _fields(sc, ("shapes", "force", "force_ci", "exponent", "exponent_ci", "prefactor",
+                       "distance"))
+    dist_ci = [_distance_ci(ci, cfg.experiment_lambda) for ci in np.asarray(sc.exponent_ci).T]
+    k = int(np.argmin(sc.distance))
+    others = [d for j, d in enumerate(dist_ci) if j != k]
+    separated = bool(others) and all(dist_ci[k][1] < d[0] for d in others)
+    out.update(reference=reference, ratio=ratio, ratio_ci=ratio_ci, n_paired=n,
+               distance_ci=dist_ci, nearest=sc.shapes[k], separated=separated,
+               n_runs=len(dss))
     return out
+
+
+def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Shapes at one width, at every fill height and size run with several shapes: the
+    exponent, its distance to the experiment's, and the prefactor ratios to the diamond
+    (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
+    series = shape_groups(datasets)
+    if not series:
+        return None
+    groups = {f"H0={H0}, D={D}": _shape_group(dss, cfg) for (H0, D), dss in series.items()}
+    named = {g["nearest"] for g in groups.values()}
+    nearest = named.pop() if len(named) == 1 and all(g["separated"]
+                                                     for g in groups.values()) else None
+    first = next(iter(series.values()))[0]
+    return {"target": cfg.experiment_lambda, "at_D": cfg.study_at_D, "W": int(first.attrs["W"]),
+            "groups": groups, "nearest": nearest,
+            "n_runs": sum(g["n_runs"] for g in groups.values())}
+
 
 def _all(ctx):
     """Every finished run, of any family: each study finds its own ensemble in it."""
@@ -321,5 +372,7 @@ SCALE = Study("scale", "the scale study's designs", None,
 SHAPE = Study(
     "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
     design=shape_sweeps, empty_note=True,
-    figures=(_figure("study_shape", "exponent and prefactor of each shape at one width, "
-                     "beside the experiment's", "shape_plot"),))
+    figures=(_figure("study_shape", "exponent of each shape at one width (2D + 1) per fill "
+                     "height and size, beside the experiment's (dashed), and its force over the "
+                     "diamond's at the comparison depths (runs paired by seed); {level} percentile "
+                     "bootstrap intervals over runs", "shape_plot"),))
