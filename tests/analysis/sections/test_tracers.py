@@ -36,3 +36,52 @@ def test_field_folds_the_sides_and_starts_arrows_at_the_mean_position():
     by_x = dict(zip(f["x_mean"][ok], zip(f["dx"][ok], f["dy"][ok], f["y_mean"][ok])))
     assert by_x[9.0] == (2.0, 1.0, 0.0)      # both outward by 2 once folded
     assert by_x[1.0] == (0.0, 4.0, 8.0)
+
+
+def _tracer_run(rng, roll, interface=True, n=30, W=128):
+    """D = 1, a lifted wedge of half-width 12 columns; tracers inside it rise and (``roll``)
+    move out and fall back, those beyond stay put."""
+    z = 2.0 * n - 2.0 * np.arange(n)
+    h_s = z[0] + 2
+    x0 = np.repeat(np.arange(-30, 31, 2), 2) + W // 2
+    y0 = np.tile([20, 40], 31)
+    off = x0 - W // 2
+    inside = np.abs(off) <= 8
+    t = np.linspace(0, 1, n)[:, None]
+    up = np.where(t < 0.5, 12 * t, 6.0)
+    out = np.where(t >= 0.5, 3 * (t - 0.5) * 2, 0.0) if roll else 0 * t
+    down = np.where(t >= 0.5, -8 * (t - 0.5), 0.0) if roll else 0 * t
+    jitter = rng.integers(-1, 2, size=(n, len(x0))) * (t > 0.9)
+    dx = np.where(inside, np.round(np.sign(off) * out), 0)
+    dy = np.where(inside, np.round(up + down) + jitter, 0)
+    r = np.arange(-40, 41)
+    extras = {"tracer_x0": x0, "tracer_y0": y0, "tracer_x": (x0 + dx).astype(int),
+              "tracer_y": (y0 + dy).astype(int)}
+    if interface:
+        extras["interface_y"] = np.where(np.abs(r) <= 12, (h_s - z)[:, None] + np.abs(r), -1)
+        extras["r"] = r
+    return Run(z=z, F=np.full(n, 10), D=1, W=W, h_s=h_s, extras=extras)
+
+
+@pytest.mark.parametrize("roll, interface, verdict", [
+    (True, True, "supported"),
+    (False, True, "not supported"),        # lifted and left there: no circulation
+    (True, False, "inconclusive"),         # no measured reach to compare the zone with
+])
+def test_the_convective_rule_on_paths_of_known_answer(roll, interface, verdict):
+    from types import SimpleNamespace
+
+    from tetrisdrag.analysis.claims.convective import CONVECTIVE
+    from tetrisdrag.analysis.config import AnalysisConfig
+    from tetrisdrag.analysis.results import plain
+    from tetrisdrag.analysis.sections.tracers import tracers
+    cfg = AnalysisConfig(n_boot=30, z_min_D=2.0, floor_D=2.0)
+    rng = np.random.default_rng(0)
+    sec = tracers(SimpleNamespace(cfg=cfg, primary=[_tracer_run(rng, roll, interface)
+                                                    for _ in range(10)]))
+    row = CONVECTIVE.row({"config": plain(cfg.__dict__), "tracers": plain(sec)}, "tracers")
+    assert row.verdict == verdict, row.measured
+    c = sec["1"]["circulation"]
+    assert (c["area_inside"] > 0) is roll
+    if interface:
+        assert all(b["reach_D"] <= 12 for b in sec["1"]["by_depth"])

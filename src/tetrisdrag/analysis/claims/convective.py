@@ -10,70 +10,98 @@ from .base import Claim, Decision, Verdict
 
 @dataclass(frozen=True)
 class ConvectiveThresholds:
-    """``ratio``: how many times more the tracers near the track must move than far."""
+    """``min_inside``: fewest tracers inside the lifted cluster's reach for a verdict."""
 
-    ratio: float = 2.0
-
-
-def _size_text(D, e, verdict):
-    z = e["zones"]
-    return (f"D={D} ({verdict.value}): |d| near/far = {fmt(num(e['ratio_near_far']), 2)} "
-            f"({fmt(num(z['near']['mean_abs']), 2)} vs {fmt(num(z['far']['mean_abs']), 2)}); "
-            f"mean dy near {fmt(num(z['near']['mean_dy']), 2)}, flank "
-            f"{fmt(num(z['flank']['mean_dy']), 2)}; zone half-width "
-            f"{fmt(num(e.get('zone_half_width_D')), 1)} D vs wedge "
-            f"{fmt(num(e.get('wedge_half_width_D')), 1)} D")
+    min_inside: int = 50
 
 
 RULE = """
-final displacement of tracers vs initial distance |x0| from the axis, in zones that scale with
-the lifted wedge's half-width w = D + z/3 at the tracers' mean depth: near |x0| < max(2D, w/3),
-flanks up to max(6D, w), far beyond max(6D, 2w); supported if mean |d| near exceeds that far by
-more than {t.ratio:g}x (lower bound of the 95 % bootstrap interval over runs) and the mean dy
-near the axis is > 0 while that at the flanks is < 0, both intervals excluding 0, and the zone
-stays inside the lifted wedge (the |x0| where mean |d| halves is below the wedge half-width D +
-z/3 at the tracers' mean depth); not supported if the ratio's upper bound is below {t.ratio:g};
-inconclusive otherwise; with several sizes, the verdict is theirs if they agree, else
+circulation measured from each tracer's whole path (the object passed under it): the signed area
+the path encloses with its chord, folded so that a roll up near the axis and down on the flank
+is positive, averaged over the tracers starting inside the lifted cluster's measured half-width
+R (the mean of its reach ahead and behind, columns lifted in half the steps or more, at the
+tracers' mean depth), and the fraction of paths that rise and fall back by 2 rows or more,
+inside R against beyond 2R; the zone's width (the |x0| where the mean final |displacement|
+halves) per band of initial depth, against R measured at that depth; {level_pct:g} %
+percentile bootstrap over runs; supported if >= {t.min_inside} tracers start inside R, the
+folded area's and the turning-back excess's intervals lie above 0 (circulation, not only
+displacement) and no band's zone width is above the reach (its interval's lower end above the
+reach's upper end); not supported if the area's or the excess's interval lies below 0 or at 0
+(no circulation), or the zone is wider than the reach in a band; inconclusive otherwise, or
+without a measured reach; with several sizes, the verdict is theirs if they agree, else
 inconclusive
 """
 
 
+def values(cfg):
+    return {"level_pct": 100 * cfg.level}
+
+
+def _lo(ci):
+    return num(ci[0]) if ci else float("nan")
+
+
+def _hi(ci):
+    return num(ci[1]) if ci else float("nan")
+
+
 def _size(t, e):
-    rci = [num(v) for v in e["ratio_ci"]]
-    near_ci = [num(v) for v in e["mean_dy_ci"]["near"]]
-    flank_ci = [num(v) for v in e["mean_dy_ci"]["flank"]]
-    pattern = near_ci[0] > 0 and flank_ci[1] < 0
-    confined = num(e.get("zone_half_width_D")) < num(e.get("wedge_half_width_D"))
-    if rci[0] > t.ratio and pattern and confined:
-        return Verdict.SUPPORTED, near_ci, flank_ci
-    if rci[1] < t.ratio:
-        return Verdict.NOT_SUPPORTED, near_ci, flank_ci
-    return Verdict.INCONCLUSIVE, near_ci, flank_ci
+    c = e.get("circulation")
+    if not c or not e.get("reach_measured") or c["n_inside"] < t.min_inside:
+        return Verdict.INCONCLUSIVE
+    wider = [b for b in e.get("by_depth", []) if b["reach_ci"] is not None
+             and _lo(b["half_width_ci"]) > _hi(b["reach_ci"])]
+    rolls = _lo(c["area_inside_ci"]) > 0 and _lo(c["turned_excess_ci"]) > 0
+    none = _hi(c["area_inside_ci"]) <= 0 or _hi(c["turned_excess_ci"]) <= 0
+    if rolls and not wider:
+        return Verdict.SUPPORTED
+    if none or wider:
+        return Verdict.NOT_SUPPORTED
+    return Verdict.INCONCLUSIVE
+
+
+def _size_text(D, e, verdict):
+    c = e.get("circulation") or {}
+    bands = "; ".join(f"z/D {fmt(num(b['z_D']), 0)}: zone {fmt(num(b['half_width_D']), 1)} "
+                      f"{fmt_ci(b['half_width_ci'], 1)} D vs reach {fmt(num(b['reach_D']), 1)} "
+                      f"{fmt_ci(b['reach_ci'], 1)} D" for b in e.get("by_depth", []))
+    return (f"D={D} ({verdict.value}): folded enclosed area inside the reach "
+            f"{fmt(num(c.get('area_inside')), 2)} {fmt_ci(c.get('area_inside_ci'), 2)} D^2 "
+            f"({c.get('n_inside', 0)} tracers), paths turning back "
+            f"{fmt(100 * num(c.get('turned_inside')), 0)} % inside vs "
+            f"{fmt(100 * num(c.get('turned_far')), 0)} % beyond 2R (excess "
+            f"{fmt_ci([100 * _lo(c.get('turned_excess_ci')), 100 * _hi(c.get('turned_excess_ci'))], 0)}"
+            f" points); reach R {fmt(num(e.get('wedge_half_width_D')), 1)} "
+            f"{fmt_ci(e.get('reach_ci'), 1)} D"
+            + ("" if e.get("reach_measured") else " (formula D + z/3: no interface recorded)")
+            + (f"; {bands}" if bands else "")
+            + f"; |d| near/far {fmt(num(e['ratio_near_far']), 2)}")
 
 
 def decide(t, tr, res, cfg):
     per = {D: e for D, e in tr.items() if D != "definition"}
     if not per:
         return Decision(Verdict.INCONCLUSIVE)
-    verdicts, meas, ints, numbers = [], [], [], {}
-    for D, e in sorted(per.items(), key=lambda t: int(t[0])):
-        v, near_ci, flank_ci = _size(t, e)
+    verdicts, meas, numbers = [], [], {}
+    for D, e in sorted(per.items(), key=lambda kv: int(kv[0])):
+        v = _size(t, e)
         verdicts.append(v)
         meas.append(_size_text(D, e, v))
-        ints.append(f"D={D}: ratio {fmt_ci(e['ratio_ci'], 2)}, dy near "
-                    f"{fmt_ci(near_ci, 2)}, flank {fmt_ci(flank_ci, 2)}")
-        numbers[D] = {"verdict": v.value, "ratio": e["ratio_near_far"],
-                      "ratio_ci": e["ratio_ci"], "dy_near_ci": near_ci,
-                      "dy_flank_ci": flank_ci,
-                      "zone_half_width_D": e.get("zone_half_width_D"),
-                      "wedge_half_width_D": e.get("wedge_half_width_D")}
+        numbers[D] = {"verdict": v.value, "circulation": e.get("circulation"),
+                      "by_depth": e.get("by_depth"), "reach_D": e.get("wedge_half_width_D"),
+                      "reach_ci": e.get("reach_ci"), "reach_measured": e.get("reach_measured"),
+                      "ratio": e["ratio_near_far"], "ratio_ci": e["ratio_ci"],
+                      "dy_near_ci": e["mean_dy_ci"]["near"],
+                      "dy_flank_ci": e["mean_dy_ci"]["flank"],
+                      "zone_half_width_D": e.get("zone_half_width_D")}
     verdict = verdicts[0] if len(set(verdicts)) == 1 else Verdict.INCONCLUSIVE
-    return Decision(verdict, "; ".join(meas), "; ".join(ints) + " (95 %)",
-                    {"sizes": numbers})
+    return Decision(verdict, "; ".join(meas),
+                    f"{100 * cfg.level:g} % percentile bootstrap over runs", {"sizes": numbers})
 
 
-#: Tested per size on the tracers' displacement by zone (near against far, up near
-#: the axis and down at the flanks, inside the wedge); the sizes must agree.
+#: Tested per size on circulation measured from the tracers' paths and on the zone's width
+#: against the lifted cluster's measured reach; the sizes must agree.
 CONVECTIVE = Claim("convective", statement="convective zone near the track",
                    paper="convective zone, not penetrating far from the track (Fig. 6)",
-                   template=RULE, decide=decide, thresholds=ConvectiveThresholds())
+                   template=RULE, decide=decide, thresholds=ConvectiveThresholds(),
+                   values=values)

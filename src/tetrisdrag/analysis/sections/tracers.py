@@ -5,10 +5,17 @@ from __future__ import annotations
 import numpy as np
 
 from .. import claims
+from ..circulation import enclosed_area, turned_back
+from ..cluster import ClusterShape
+from ..errors import AnalysisError
 from ..runs import by_size
-from ..stats import percentile_interval, resample_runs
+from ..stats import bootstrap, counts, percentile_interval, resample_runs, resampled_means
 from ..study import Figure, Study
 from ..tracers import DisplacementField, tracks
+
+#: Depth bands (equal numbers of tracers) in which the zone's width is compared with the
+#: lifted cluster's reach.
+N_BANDS = 3
 
 ZONES = ("axis", "near", "flank", "far")
 DEFINITION = ("displacement after the last step of tracers with y0 >= {y0_min_D:g}D, binned "
@@ -18,7 +25,12 @@ DEFINITION = ("displacement after the last step of tracers with y0 >= {y0_min_D:
               "|displacement| near over far (floored at "
               "1 / number of far tracers); zone_half_width: |x0| where the mean "
               "|displacement| falls to half its value near the track; "
-              "wedge_half_width: D + z/3 at the tracers' mean initial depth; "
+              "wedge_half_width: the lifted cluster's measured half-width (mean of its "
+              "reach ahead and behind, columns lifted in half the steps) at the tracers' "
+              "mean initial depth (D + z/3 where the runs hold no interface); circulation: "
+              "the signed area each tracer's path encloses with its chord, folded so that "
+              "a roll up near the axis and down on the flank is positive, in D^2, and the "
+              "fraction of paths that rise and fall back by 2 rows or more; "
               "intervals: bootstrap over runs")
 
 
@@ -125,6 +137,155 @@ def field(g) -> dict:
             "x_mean": x_mean, "y_mean": y_mean, "dx": f.dx, "dy": f.dy, "count": f.count}
 
 
+def _reach(g, D, depths, cfg):
+    """The lifted cluster's half-width (mean of its reach on the two sides, in D) at the
+    depths ``depths`` (rows), with intervals; None where the runs hold no interface."""
+    if not all("interface_y" in r.extras for r in g):
+        return None
+    try:
+        cs = ClusterShape(at_D=np.asarray(depths) / D, n_boot=cfg.n_boot, ci=cfg.level,
+                          seed=cfg.seed, z_min_D=cfg.z_min_D, floor_D=cfg.floor_D,
+                          bin_width=cfg.bin_width).compute({"0:1": g})
+    except AnalysisError:
+        return None
+    half = 0.5 * (cs.lead_extent[0] + cs.trail_extent[0])
+    lo = 0.5 * (cs.lead_extent_ci[0, 0] + cs.trail_extent_ci[0, 0])
+    hi = 0.5 * (cs.lead_extent_ci[1, 0] + cs.trail_extent_ci[1, 0])
+    return half, np.stack([lo, hi])
+
+
+def _paths(g, D, y0_min_D):
+    """Per run: ``|x0| / D``, initial depth ``z0``, the folded enclosed area (D^2), whether
+    the path turned back, and the final ``|d|`` of the tracers the object passed under."""
+    out = []
+    for r in g:
+        t = tracks(r)
+        keep = t.y0 >= y0_min_D * D
+        x = np.vstack([np.zeros(len(t.x0)), t.dx]).astype(float)
+        y = np.vstack([np.zeros(len(t.y0)), t.dy]).astype(float)
+        area = -np.sign(t.x0) * enclosed_area(x, y) / D**2
+        out.append({"x": np.abs(t.x0[keep]) / D, "z0": (r.h_s - t.y0[keep]).astype(float),
+                    "area": area[keep], "back": turned_back(y, 2.0)[keep],
+                    "d": np.hypot(t.dx[-1], t.dy[-1])[keep].astype(float)})
+    return out
+
+
+def _boot(stat, n, cfg):
+    if n < 2:
+        v = stat(np.zeros((1, 1), dtype=np.int64))[0]
+        return np.full((2,) + np.shape(v), np.nan)
+    return np.stack(bootstrap(stat, n, n_boot=cfg.n_boot, seed=cfg.seed, level=cfg.level))
+
+
+def circulation(paths, reach_D, cfg) -> dict:
+    """Folded enclosed area inside the lifted cluster's reach, and the fraction of paths
+    turning back inside it against that beyond twice the reach, over runs."""
+    cols = {k: [] for k in ("area", "n_in", "back_in", "n_far", "back_far")}
+    for p in paths:
+        inside, far = p["x"] < reach_D, p["x"] >= 2 * reach_D
+        cols["area"].append(p["area"][inside].sum())
+        cols["n_in"].append(inside.sum())
+        cols["back_in"].append(p["back"][inside].sum())
+        cols["n_far"].append(far.sum())
+        cols["back_far"].append(p["back"][far].sum())
+    a = {k: np.asarray(v, float) for k, v in cols.items()}
+
+    def stat(idx):
+        c = counts(idx, len(paths))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            inside = (c @ a["back_in"]) / (c @ a["n_in"])
+            far = (c @ a["back_far"]) / (c @ a["n_far"])
+            return np.stack([(c @ a["area"]) / (c @ a["n_in"]), inside, far, inside - far], -1)
+
+    value = stat(np.arange(len(paths))[None, :])[0]
+    ci = _boot(stat, len(paths), cfg)
+    names = ("area_inside", "turned_inside", "turned_far", "turned_excess")
+    return {**{k: float(value[j]) for j, k in enumerate(names)},
+            **{k + "_ci": ci[:, j].tolist() for j, k in enumerate(names)},
+            "n_inside": int(a["n_in"].sum()), "n_far": int(a["n_far"].sum())}
+
+
+def _half_widths(paths, edges, mask_of):
+    """A statistic of run indices: the zone half-width of the tracers ``mask_of(p)``."""
+    centers = 0.5 * (edges[:-1] + edges[1:])
+    sums, ns = [], []
+    for p in paths:
+        m = mask_of(p)
+        b = np.digitize(p["x"][m], edges) - 1
+        ok = (b >= 0) & (b < len(centers))
+        sums.append(np.bincount(b[ok], p["d"][m][ok], len(centers)))
+        ns.append(np.bincount(b[ok], minlength=len(centers)))
+    sums, ns = np.array(sums, float), np.array(ns, float)
+
+    def stat(idx):
+        c = counts(idx, len(paths))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            prof = (c @ sums) / (c @ ns)
+        return np.array([_half_width(edges, row, row[0]) for row in prof])
+    return stat
+
+
+def reach_at_heights(g, D, z0, cfg):
+    """The lifted cluster's half-width at the depths ``z0`` (rows below the initial
+    surface) over the object's passage: per object depth ``z`` of the window (on a grid of
+    ``cfg.tracer_bins_D``-independent depths), the outermost columns lifted in half the
+    steps or more whose cluster's lower boundary lies above ``z0`` (``u(r) <= z - z0``),
+    the largest over ``z > z0``, the two sides averaged; in D, with intervals over runs.
+    None where the runs hold no interface."""
+    if not all("interface_y" in r.extras for r in g):
+        return None
+    top = min(r.z.max() for r in g) / D
+    at = np.geomspace(max(cfg.z_min_D, 1.0), max(top - cfg.floor_D, cfg.z_min_D + 1), 10)
+    cs = ClusterShape(at_D=at, n_boot=2, ci=cfg.level, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                      floor_D=cfg.floor_D, bin_width=cfg.bin_width)
+    try:
+        cs.D, cs.drives = D, ["0:1"]
+        u, frac = cs._per_run(g, "0:1")                      # (runs, at, r), u in rows
+    except AnalysisError:
+        return None
+    r = np.abs(cs.r) / D
+    n = u.shape[0]
+    flat_u = u.reshape(n, -1)
+    flat_f = frac.reshape(n, -1)
+
+    def stat(idx):
+        mu = resampled_means(flat_u, idx).reshape((len(idx),) + u.shape[1:])
+        mf = resampled_means(flat_f, idx).reshape((len(idx),) + u.shape[1:])
+        out = np.zeros((len(idx), len(z0)))
+        for k, h in enumerate(z0):
+            depth = at * D - h                                # rows from the object up to z0
+            ok = (mf >= 0.5) & (mu <= depth[None, :, None]) & (depth[None, :, None] > 0)
+            out[:, k] = np.where(ok, r[None, None, :], 0).max(axis=(1, 2))
+        return out
+
+    value = stat(np.arange(n)[None, :])[0]
+    return value, _boot(stat, n, cfg)
+
+
+def zone_by_depth(paths, g, D, cfg) -> list:
+    """Per depth band of the tracers' initial depth: the zone's half-width (in D) and the
+    lifted cluster's half-width at that depth over the object's passage
+    (:func:`reach_at_heights`), each with its interval."""
+    z0 = np.concatenate([p["z0"] for p in paths])
+    if len(z0) < 3 * N_BANDS:
+        return []
+    edges = np.quantile(z0, np.linspace(0, 1, N_BANDS + 1))
+    bins = np.array(cfg.tracer_bins_D)
+    means = [float(np.mean(z0[(z0 >= lo) & (z0 <= hi)])) for lo, hi in zip(edges[:-1], edges[1:])]
+    reach = reach_at_heights(g, D, means, cfg)
+    out = []
+    for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
+        def band(p, lo=lo, hi=hi):
+            return (p["z0"] >= lo) & (p["z0"] <= hi)
+        stat = _half_widths(paths, bins, band)
+        out.append({"z_D": means[k] / D,
+                    "half_width_D": float(stat(np.arange(len(paths))[None])[0]),
+                    "half_width_ci": _boot(stat, len(paths), cfg).tolist(),
+                    "reach_D": None if reach is None else float(reach[0][k]),
+                    "reach_ci": None if reach is None else reach[1][:, k].tolist()})
+    return out
+
+
 def _size(g, D, cfg, rng):
     per_run = _per_run(g, D, cfg.tracer_y0_min_D)
     x = np.concatenate([p[0] for p in per_run])
@@ -133,8 +294,11 @@ def _size(g, D, cfg, rng):
     edges = np.array(cfg.tracer_bins_D)
     prof = _profile(x, np.hypot(dx, dy), dy, edges)
     depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
-    wedge = (D + float(np.mean(depth0[depth0 >= 0])) / 3) / D
+    mean_depth = float(np.mean(depth0[depth0 >= 0]))
+    reach = _reach(g, D, [mean_depth], cfg)
+    wedge = (D + mean_depth / 3) / D if reach is None else float(reach[0][0])
     zones_D = tracer_zones(wedge)
+    paths = _paths(g, D, cfg.tracer_y0_min_D)
     res, ratio = _zones(per_run, zones_D)
     boot_ratio, boot_dy = [], []
     for rows in resample_runs(len(per_run), cfg.n_boot, rng):
@@ -149,6 +313,10 @@ def _size(g, D, cfg, rng):
         "zones": {k: {"mean_abs": v[0], "mean_dy": v[1], "count": v[2]} for k, v in res.items()},
         "ratio_near_far": ratio, "ratio_ci": _ci(boot_ratio, cfg.level),
         "zone_half_width_D": zone, "zone_half_width": zone * D, "wedge_half_width_D": wedge,
+        "reach_measured": reach is not None,
+        "reach_ci": None if reach is None else reach[1][:, 0].tolist(),
+        "circulation": circulation(paths, wedge, cfg),
+        "by_depth": zone_by_depth(paths, g, D, cfg),
         "mean_dy_ci": {k: _ci(boot_dy[:, j], cfg.level) for j, k in enumerate(ZONES)},
         "field": field(g),
     }
