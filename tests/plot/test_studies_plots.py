@@ -65,11 +65,14 @@ def test_similar_collapse_plot(similar):
 def test_history_study_plot(make_runs):
     runs = make_runs((2,), 4, law, H0=100) + make_runs((2,), 4, law, H0=200, seed=1)
     sec = as_json(studies.history_study(runs, CFG))
-    ax1, ax2 = ps.history_study_plot(sec)
+    panels = ps.history_study_plot(sec)
+    assert [ax.get_title() for ax in panels] == [f"at $z/D$ = {q:g}" for q in CFG.study_at_D]
+    ax2 = ps.history_mismatch_plot(sec)
     assert [t.get_text() for t in ax2.get_legend().get_texts()] == ["z", "travelled"]
-    # one slot per (size, pair of fill heights), both variables' points beside it
-    assert [t.get_text() for t in ax2.get_xticklabels()] == ["D=2\n100-200"]
-    assert [c.lines[0].get_xdata()[0] for c in ax2.containers] == [-0.2, 0.2]
+    # one row per (size, pair of fill heights), labels horizontal, both variables beside it
+    assert [t.get_text() for t in ax2.get_yticklabels()] == ["D=2, H0 100 vs 200"]
+    assert all(t.get_rotation() == 0 for t in ax2.get_yticklabels())
+    assert [c.lines[0].get_ydata()[0] for c in ax2.containers] == [-0.2, 0.2]
 
 
 def test_speed_angle_shape_plots(make_runs):
@@ -116,7 +119,7 @@ def test_history_study_plot_tests_the_start_depth_scaling(make_runs):
             runs += make_runs((D,), 3, law, H0=c * D, seed=c + D)
     sec = as_json(studies.history_study(runs, CFG))
     assert set(sec["scaling"]) == {"25", "50"}
-    _, _, ax3 = ps.history_study_plot(sec)
+    ax3 = ps.history_scaling_plot(sec)
     labels = [t.get_text() for t in ax3.get_legend().get_texts()]
     assert labels == ["D=2", "D=4", "z0/D = 25", "z0/D = 50"]
     # F = 5 z^2 whatever the start: F/D^2 = 5 (z/D)^2 on every curve

@@ -7,7 +7,9 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 ==========================  ==========================================================
 :func:`step_changes_plot`   ACF of ``dF/F`` (paper's Fig. 4 quantity) and the decomposition
 :func:`similar_collapse_plot` ``F/D^2`` across sizes at fixed ``z/D``, ``H0 = c D``
-:func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
+:func:`history_study_plot`  ``<F>`` at fixed depth against the start depth, a panel per depth
+:func:`history_mismatch_plot` mismatch of consecutive starts' curves per size and fill heights
+:func:`history_scaling_plot` ``F/D^2`` at each shared start depth ``z0/D``
 :func:`speed_plot`          force, exponent, wake void and heave against the cap
 :func:`angle_plot`          work and force per row risen, exponent, against the drive's angle
 :func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
@@ -25,6 +27,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from .inputs import SkipFigure
 from .style import STYLE, size_colors, styled
 
 
@@ -137,56 +140,71 @@ def similar_collapse_plot(sec: dict, axes=None):
 
 @styled
 def history_study_plot(sec: dict, axes=None):
-    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; middle: the mismatch
-    between consecutive starts' curves in each depth variable; right (where two or more
-    sizes share a start depth ``z0/D``): ``F/D^2`` against ``z/D`` at each shared ``z0/D``,
-    one marker per size, the test of ``F/D^2 = f(z/D, z0/D)``."""
-    scaling = sec.get("scaling") or {}
-    panels = _panels(axes, 3 if scaling else 2)
-    ax1, ax2 = panels[:2]
+    """``<F>(z = qD)`` against the start depth ``z0/D``: one panel per depth ``q`` of
+    ``at_D``, one colour per size (the few sizes stay distinguishable)."""
     z = sec["variables"]["z"] or {}
+    panels = _panels(axes, len(sec["at_D"]))
     colors = size_colors([int(D) for D in z])
-    markers = "osd^v"
-    for D, e in z.items():
-        value, ci = _arr(e["value"]), _arr(e["value_ci"])
-        for i, q in enumerate(sec["at_D"]):
+    for i, (ax, q) in enumerate(zip(panels, sec["at_D"])):
+        for D, e in z.items():
+            value, ci = _arr(e["value"]), _arr(e["value_ci"])
             ok = np.isfinite(value[i])
-            if ok.sum() >= 2:
-                _errorbar(ax1, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
-                          fmt=markers[i % len(markers)] + "-", color=colors[int(D)],
-                          label=f"D={D}, z/D={q:g}")
-    ax1.set_xscale("log")
-    ax1.set_yscale("log")
-    ax1.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
-    ax1.set_xlabel("start depth $z_0/D$")
-    ax1.set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
-    ax1.legend(fontsize=6, ncol=2)
+            if ok.sum() >= 1:
+                _errorbar(ax, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
+                          fmt="o-", color=colors[int(D)], label=f"D={D}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        ax.set_xlabel("start depth $z_0/D$")
+        ax.set_title(f"at $z/D$ = {q:g}")
+    panels[0].set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
+    panels[0].legend(fontsize=6)
+    return panels
+
+
+@styled
+def history_mismatch_plot(sec: dict, ax=None):
+    """The mismatch between consecutive starts' curves, one row per size and pair of fill
+    heights (labels read horizontally), one marker per depth variable."""
     names = [v for v in sec["variables"] if sec["variables"][v]]
-    width = 0.8 / max(len(names), 1)
-    # one slot per (size, pair of fill heights), shared by the variables that have it
     pairs = sorted({(int(D), e["H0"][k], e["H0"][k + 1]) for v in names
                     for D, e in sec["variables"][v].items() for k in range(len(e["mismatch"]))})
+    if ax is None:
+        w, h = STYLE["figsize"]
+        ax = Figure(figsize=(w, max(h * 0.6, 0.9 + 0.28 * len(pairs))),
+                    layout="constrained").subplots()
     slot = {p: i for i, p in enumerate(pairs)}
-    for j, var in enumerate(names):
-        pos, ys, cis = [], [], []
+    height = 0.8 / max(len(names), 1)
+    for j, (var, marker) in enumerate(zip(names, "osd^")):
+        pos, xs, cis = [], [], []
         for D, e in sec["variables"][var].items():
             for k, m in enumerate(e["mismatch"]):
                 pos.append(slot[(int(D), e["H0"][k], e["H0"][k + 1])])
-                ys.append(m)
+                xs.append(m)
                 cis.append(np.asarray(e["mismatch_ci"])[:, k])
         if pos:
-            cis = _arr(np.array(cis, dtype=object).T.tolist())
-            _errorbar(ax2, np.asarray(pos) + (j - (len(names) - 1) / 2) * width, ys, cis,
-                      fmt="o", label=var)
-    ax2.set_xticks(np.arange(len(pairs)), [f"D={D}\n{a}-{b}" for D, a, b in pairs],
-                   fontsize=5, rotation=90)
-    ax2.set_ylabel("rms relative difference of consecutive starts")
-    ax2.set_xlabel("size, fill heights compared")
-    ax2.set_ylim(bottom=0)
-    ax2.legend(title="depth variable")
-    if scaling:
-        _scaling_panel(panels[2], scaling)
-    return panels
+            x, ci = _arr(xs), _arr(np.array(cis, dtype=object).T.tolist())
+            ax.errorbar(x, np.asarray(pos) + (j - (len(names) - 1) / 2) * height,
+                        xerr=np.abs(np.stack([x - ci[0], ci[1] - x])), fmt=marker,
+                        capsize=2, ms=STYLE["ms"] + 1, label=var)
+    ax.set_yticks(np.arange(len(pairs)), [f"D={D}, H0 {a} vs {b}" for D, a, b in pairs])
+    ax.invert_yaxis()
+    ax.set_xlabel("rms relative difference of consecutive starts' curves")
+    ax.set_xlim(left=0)
+    ax.legend(title="depth variable", fontsize=6)
+    return ax
+
+
+@styled
+def history_scaling_plot(sec: dict, ax=None):
+    """``F/D^2`` against ``z/D`` at each start depth ``z0/D`` shared by two sizes or more,
+    one marker per size: the test of ``F/D^2 = f(z/D, z0/D)``."""
+    scaling = sec.get("scaling") or {}
+    if not scaling:
+        raise SkipFigure("no start depth z0/D is shared by two sizes")
+    ax = _panels(None if ax is None else [ax], 1)[0]
+    _scaling_panel(ax, scaling)
+    return ax
 
 
 def _scaling_panel(ax, scaling: dict):

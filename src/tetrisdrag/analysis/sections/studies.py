@@ -340,9 +340,15 @@ SIMILAR = Study(
 HISTORY_STUDY = Study(
     "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
     design=start_sweeps, empty_note=True,
-    figures=(_figure("study_history", "<F> at fixed depth against the start depth z0/D; "
-                     "mismatch of consecutive starts' curves in z, distance travelled and "
-                     "immersion depth", "history_study_plot"),))
+    figures=(_figure("study_history", "<F> at fixed depth (one panel per z/D) against the "
+                     "start depth z0/D, per size, {level} percentile bootstrap intervals over "
+                     "runs", "history_study_plot"),
+             _figure("study_history_mismatch", "rms relative difference of consecutive "
+                     "starts' curves in z, distance travelled and immersion depth, per size "
+                     "and pair of fill heights, {level} percentile bootstrap intervals over "
+                     "runs", "history_mismatch_plot"),
+             _figure("study_history_scaling", "F/D^2 against z/D at each start depth z0/D "
+                     "shared by two sizes or more (markers: sizes)", "history_scaling_plot")))
 
 SPEED = Study(
     "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
