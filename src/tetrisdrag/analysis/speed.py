@@ -130,6 +130,11 @@ class CapResponse(GroupSettings):
         }
 
 
+#: Resamples the law is refitted on for its parameters' intervals (each a least-squares fit
+#: per depth).
+REFITS = 50
+
+
 def band_means(runs, at: np.ndarray, half_width: float = 0.1) -> np.ndarray:
     """``(n_runs, n_at)``: each run's mean ``F`` over its steps with ``|z / at - 1| <=
     half_width`` (NaN where it has none)."""
@@ -157,8 +162,10 @@ def fit_law(v, y, se):
     v, y, se = v[ok], y[ok], se[ok]
     start = [max(y.max() - 1, 1e-3), 1.0]
     try:
-        p, _ = curve_fit(lambda x, A, b: speed_law(x, (A, b)), v, y, p0=start, sigma=se,
-                         absolute_sigma=True, maxfev=2000)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")      # an inestimable covariance: the fit stands
+            p, _ = curve_fit(lambda x, A, b: speed_law(x, (A, b)), v, y, p0=start, sigma=se,
+                             absolute_sigma=True, maxfev=2000)
     except (RuntimeError, ValueError):
         return np.array([np.nan, np.nan]), np.nan
     return p, float(np.sum(((y - speed_law(v, p)) / se) ** 2))
@@ -235,7 +242,7 @@ class PairedCaps(GroupSettings):
             self.p_fit = np.where(self.dof > 0, stats.chi2.sf(self.chi2, np.maximum(self.dof, 1)),
                                   np.nan)
         refits = np.array([[fit_law(v, b[:-1, j], se[:, j])[0] for j in range(len(at))]
-                           for b in boot[: min(len(boot), 100)]])
+                           for b in boot[:REFITS]])
         self.law_ci = self._percentiles(refits)
         return self
 
