@@ -15,7 +15,7 @@ from tetrisdrag.analysis.report import format_table
 VERDICTS = {"supported", "partly supported", "not supported", "inconclusive"}
 CLAIM_KEYS = ["collapse", "lambda", "alpha", "fluctuations", "history", "stickslip",
               "convective", "speed", "angle", "shape", "experiment"]
-COMPARISONS = {"angle", "shape", "experiment"}
+COMPARISONS = {"speed", "angle", "shape", "experiment"}
 
 
 def test_claims_rows_and_table(result):
