@@ -442,3 +442,48 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
     ax3.set_xlabel("object size $D$")
     ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
     return [ax1, ax2, ax3]
+
+
+@styled
+def convective_plot(sec: dict, axes=None):
+    """Left: the zone's half-width against the lifted cluster's half-width at the same
+    depth, one point per band of initial depth and size, beside the line the rule tests
+    (not wider than the reach); right: per size, the folded enclosed area inside the reach
+    and the fraction of paths turning back inside it and beyond twice it."""
+    ax1, ax2 = _panels(axes, 2)
+    sizes = sorted((D for D in sec if D != "definition"), key=int)
+    colors = size_colors([int(D) for D in sizes])
+    top = 1.0
+    for D in sizes:
+        bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
+        if not bands:
+            continue
+        x, y = _arr([b["reach_D"] for b in bands]), _arr([b["half_width_D"] for b in bands])
+        xci = _arr(np.array([b["reach_ci"] for b in bands], float).T)
+        yci = _arr(np.array([b["half_width_ci"] for b in bands], float).T)
+        ax1.errorbar(x, y, xerr=np.abs(np.stack([x - xci[0], xci[1] - x])),
+                     yerr=np.abs(np.stack([y - yci[0], yci[1] - y])), fmt="o", capsize=2,
+                     color=colors[int(D)], label=f"D = {D}")
+        for b, xi, yi in zip(bands, x, y):
+            ax1.annotate(f"z/D {b['z_D']:.0f}", (xi, yi), textcoords="offset points",
+                         xytext=(3, 3), fontsize=6)
+        top = max(top, np.nanmax(np.concatenate([xci[1], yci[1]])))
+    ax1.plot([0, 1.1 * top], [0, 1.1 * top], color=STYLE["ref_color"], ls="--",
+             label="zone = reach")
+    ax1.set_xlabel("lifted cluster's half-width at the tracers' depth ($D$)")
+    ax1.set_ylabel("zone half-width ($D$)")
+    ax1.legend(fontsize=6)
+    pos = np.arange(len(sizes))
+    for k, (key, label, marker) in enumerate((
+            ("turned_inside", "turning back inside the reach", "o"),
+            ("turned_far", "turning back beyond twice the reach", "s"))):
+        v = [sec[D]["circulation"][key] for D in sizes]
+        ci = np.array([sec[D]["circulation"][key + "_ci"] for D in sizes], float).T
+        _errorbar(ax2, pos + 0.1 * (k - 0.5), v, ci, fmt=marker, color=f"C{k}", label=label)
+    ax2.set_xticks(pos, [f"D = {D}" for D in sizes])
+    ax2.set_ylabel("fraction of tracer paths")
+    ax2.set_ylim(-0.02, 1.02)
+    ax2.set_title("folded enclosed area inside the reach: " + ", ".join(
+        f"{sec[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
+    ax2.legend(fontsize=6)
+    return [ax1, ax2]

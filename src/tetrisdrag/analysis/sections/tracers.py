@@ -338,4 +338,9 @@ TRACERS = Study(
     figures=(Figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the object's "
                     "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs"),
              Figure("displacement_field", "mean tracer displacement over initial positions",
-                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs")))
+                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs"),
+             Figure("convective", "the convective zone's half-width against the lifted "
+                    "cluster's half-width at the same depth (bands of initial depth; dashed: "
+                    "the rule's bound), and the fraction of tracer paths turning back inside "
+                    "the reach and beyond twice it; {level} percentile bootstrap intervals "
+                    "over runs", "tetrisdrag.plot.studies:convective_plot")))
