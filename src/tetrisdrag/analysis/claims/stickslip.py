@@ -66,7 +66,7 @@ def _sizes_text(st):
     parts = [f"D={D}: mean drop {fmt(num(e['mean_size']), 1)} {fmt_ci(e['mean_size_ci'], 1)} "
              f"dimers, {fmt(num(e['mean_relative']), 2)} {fmt_ci(e['mean_relative_ci'], 2)} of "
              f"the local mean, {fmt(num(100 * e['rate']), 1)} slips per 100 steps"
-             for D, e in sorted(per.items(), key=lambda kv: int(kv[0]))]
+             for D, e in sorted(per.items(), key=lambda kv: int(kv[0])) if e["n_events"]]
     if "size_exponent" in st:
         parts.append(f"mean drop ~ D^{fmt(num(st['size_exponent']), 2)} "
                      f"{fmt_ci(st['size_exponent_ci'], 2)}")

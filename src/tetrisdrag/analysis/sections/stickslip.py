@@ -133,7 +133,7 @@ def sizes_by_D(ws: WakeSlips, cfg) -> dict:
                                                                   "rate"))},
                        **{k + "_ci": [float(lo[j]), float(hi[j])]
                           for j, k in enumerate(("mean_size", "mean_relative", "rate"))}}
-        if samples is not None:
+        if samples is not None and n.sum() > 0:
             boots[D] = samples[:, 0]
     res = {"per_size": out}
     if len(boots) >= 2:
