@@ -437,7 +437,7 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
         ax3.set_xscale("log", base=2)
         ax3.set_yscale("log")
         ax3.set_xticks(D, [f"{d:g}" for d in D])
-        if "size_exponent" in sec:
+        if sec.get("size_exponent") is not None:
             ax3.set_title(f"mean drop $\\sim D^{{{sec['size_exponent']:.2f}}}$")
     ax3.set_xlabel("object size $D$")
     ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
