@@ -65,27 +65,31 @@ def test_similar_collapse_plot(similar):
 def test_history_study_plot(make_runs):
     runs = make_runs((2,), 4, law, H0=100) + make_runs((2,), 4, law, H0=200, seed=1)
     sec = as_json(studies.history_study(runs, CFG))
-    ax1, ax2 = ps.history_study_plot(sec)
+    panels = ps.history_study_plot(sec)
+    assert [ax.get_title() for ax in panels] == [f"at $z/D$ = {q:g}" for q in CFG.study_at_D]
+    ax2 = ps.history_mismatch_plot(sec)
     assert [t.get_text() for t in ax2.get_legend().get_texts()] == ["z", "travelled"]
-    # one slot per (size, pair of fill heights), both variables' points beside it
-    assert [t.get_text() for t in ax2.get_xticklabels()] == ["D=2\n100-200"]
-    assert [c.lines[0].get_xdata()[0] for c in ax2.containers] == [-0.2, 0.2]
+    # one row per (size, pair of fill heights), labels horizontal, both variables beside it
+    assert [t.get_text() for t in ax2.get_yticklabels()] == ["D=2, H0 100 vs 200"]
+    assert all(t.get_rotation() == 0 for t in ax2.get_yticklabels())
+    assert [c.lines[0].get_ydata()[0] for c in ax2.containers] == [-0.2, 0.2]
 
 
 def test_speed_angle_shape_plots(make_runs):
     base = make_runs((4,), 3, law, H0=160)
     capped = [ds.assign_attrs(max_sweeps=2) for ds in make_runs((4,), 3, law, H0=160, seed=1)]
     axes = ps.speed_plot(as_json(studies.speed_study(base + capped, CFG)))
-    assert [t.get_text() for t in axes[0].get_xticklabels()] == ["2", "none"]
+    # speed on a log axis in v = 1/cap; the uncapped drive is the reference line at 1
+    assert axes[0].get_xscale() == "log" and axes[0].lines[0].get_ydata()[0] == 1
     for ds in base:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
     disks = [ds.assign_attrs(shape="disk") for ds in base]
-    ax = ps.shape_plot(as_json(studies.shape_study(base + disks, CFG)))
-    assert [t.get_text() for t in ax.get_xticklabels()] == ["diamond", "disk"]
+    ax, _ = ps.shape_plot(as_json(studies.shape_study(base + disks, CFG)))
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["H0=160\nD=4"]
     mirrored = [ds.assign_attrs(drive="0:2") for ds in make_runs((4,), 3, law, H0=160, seed=2)]
     for ds in mirrored:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
-    ax1, _ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
+    ax1, *_ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
     assert len(ax1.texts) == 2
 
 
@@ -115,7 +119,7 @@ def test_history_study_plot_tests_the_start_depth_scaling(make_runs):
             runs += make_runs((D,), 3, law, H0=c * D, seed=c + D)
     sec = as_json(studies.history_study(runs, CFG))
     assert set(sec["scaling"]) == {"25", "50"}
-    _, _, ax3 = ps.history_study_plot(sec)
+    ax3 = ps.history_scaling_plot(sec)
     labels = [t.get_text() for t in ax3.get_legend().get_texts()]
     assert labels == ["D=2", "D=4", "z0/D = 25", "z0/D = 50"]
     # F = 5 z^2 whatever the start: F/D^2 = 5 (z/D)^2 on every curve

@@ -7,11 +7,14 @@ Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
 ==========================  ==========================================================
 :func:`step_changes_plot`   ACF of ``dF/F`` (paper's Fig. 4 quantity) and the decomposition
 :func:`similar_collapse_plot` ``F/D^2`` across sizes at fixed ``z/D``, ``H0 = c D``
-:func:`history_study_plot`  ``<F>`` at fixed depth against the start depth; curve mismatch
+:func:`history_study_plot`  ``<F>`` at fixed depth against the start depth, a panel per depth
+:func:`history_mismatch_plot` mismatch of consecutive starts' curves per size and fill heights
+:func:`history_scaling_plot` ``F/D^2`` at each shared start depth ``z0/D``
 :func:`speed_plot`          force, exponent, wake void and heave against the cap
-:func:`angle_plot`          force per row risen and exponent against the drive's angle
+:func:`angle_plot`          work and force per row risen, exponent, against the drive's angle
 :func:`angle_detail_plot`   force per row risen against depth, and the lifted cluster's shape
 :func:`shape_plot`          exponent and prefactor per shape, against the experiment's
+:func:`stick_slip_triggered_plot` force and wake void averaged around the slips; drop per size
 ==========================  ==========================================================
 
 Each is registered as a figure of its study (:mod:`tetrisdrag.analysis.registry`);
@@ -24,6 +27,7 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from .inputs import SkipFigure
 from .style import STYLE, size_colors, styled
 
 
@@ -136,56 +140,71 @@ def similar_collapse_plot(sec: dict, axes=None):
 
 @styled
 def history_study_plot(sec: dict, axes=None):
-    """Left: ``<F>(z = qD)`` against the start depth ``z0/D`` per size; middle: the mismatch
-    between consecutive starts' curves in each depth variable; right (where two or more
-    sizes share a start depth ``z0/D``): ``F/D^2`` against ``z/D`` at each shared ``z0/D``,
-    one marker per size, the test of ``F/D^2 = f(z/D, z0/D)``."""
-    scaling = sec.get("scaling") or {}
-    panels = _panels(axes, 3 if scaling else 2)
-    ax1, ax2 = panels[:2]
+    """``<F>(z = qD)`` against the start depth ``z0/D``: one panel per depth ``q`` of
+    ``at_D``, one colour per size (the few sizes stay distinguishable)."""
     z = sec["variables"]["z"] or {}
+    panels = _panels(axes, len(sec["at_D"]))
     colors = size_colors([int(D) for D in z])
-    markers = "osd^v"
-    for D, e in z.items():
-        value, ci = _arr(e["value"]), _arr(e["value_ci"])
-        for i, q in enumerate(sec["at_D"]):
+    for i, (ax, q) in enumerate(zip(panels, sec["at_D"])):
+        for D, e in z.items():
+            value, ci = _arr(e["value"]), _arr(e["value_ci"])
             ok = np.isfinite(value[i])
-            if ok.sum() >= 2:
-                _errorbar(ax1, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
-                          fmt=markers[i % len(markers)] + "-", color=colors[int(D)],
-                          label=f"D={D}, z/D={q:g}")
-    ax1.set_xscale("log")
-    ax1.set_yscale("log")
-    ax1.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
-    ax1.set_xlabel("start depth $z_0/D$")
-    ax1.set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
-    ax1.legend(fontsize=6, ncol=2)
+            if ok.sum() >= 1:
+                _errorbar(ax, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
+                          fmt="o-", color=colors[int(D)], label=f"D={D}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        ax.set_xlabel("start depth $z_0/D$")
+        ax.set_title(f"at $z/D$ = {q:g}")
+    panels[0].set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
+    panels[0].legend(fontsize=6)
+    return panels
+
+
+@styled
+def history_mismatch_plot(sec: dict, ax=None):
+    """The mismatch between consecutive starts' curves, one row per size and pair of fill
+    heights (labels read horizontally), one marker per depth variable."""
     names = [v for v in sec["variables"] if sec["variables"][v]]
-    width = 0.8 / max(len(names), 1)
-    # one slot per (size, pair of fill heights), shared by the variables that have it
     pairs = sorted({(int(D), e["H0"][k], e["H0"][k + 1]) for v in names
                     for D, e in sec["variables"][v].items() for k in range(len(e["mismatch"]))})
+    if ax is None:
+        w, h = STYLE["figsize"]
+        ax = Figure(figsize=(w, max(h * 0.6, 0.9 + 0.28 * len(pairs))),
+                    layout="constrained").subplots()
     slot = {p: i for i, p in enumerate(pairs)}
-    for j, var in enumerate(names):
-        pos, ys, cis = [], [], []
+    height = 0.8 / max(len(names), 1)
+    for j, (var, marker) in enumerate(zip(names, "osd^")):
+        pos, xs, cis = [], [], []
         for D, e in sec["variables"][var].items():
             for k, m in enumerate(e["mismatch"]):
                 pos.append(slot[(int(D), e["H0"][k], e["H0"][k + 1])])
-                ys.append(m)
+                xs.append(m)
                 cis.append(np.asarray(e["mismatch_ci"])[:, k])
         if pos:
-            cis = _arr(np.array(cis, dtype=object).T.tolist())
-            _errorbar(ax2, np.asarray(pos) + (j - (len(names) - 1) / 2) * width, ys, cis,
-                      fmt="o", label=var)
-    ax2.set_xticks(np.arange(len(pairs)), [f"D={D}\n{a}-{b}" for D, a, b in pairs],
-                   fontsize=5, rotation=90)
-    ax2.set_ylabel("rms relative difference of consecutive starts")
-    ax2.set_xlabel("size, fill heights compared")
-    ax2.set_ylim(bottom=0)
-    ax2.legend(title="depth variable")
-    if scaling:
-        _scaling_panel(panels[2], scaling)
-    return panels
+            x, ci = _arr(xs), _arr(np.array(cis, dtype=object).T.tolist())
+            ax.errorbar(x, np.asarray(pos) + (j - (len(names) - 1) / 2) * height,
+                        xerr=np.abs(np.stack([x - ci[0], ci[1] - x])), fmt=marker,
+                        capsize=2, ms=STYLE["ms"] + 1, label=var)
+    ax.set_yticks(np.arange(len(pairs)), [f"D={D}, H0 {a} vs {b}" for D, a, b in pairs])
+    ax.invert_yaxis()
+    ax.set_xlabel("rms relative difference of consecutive starts' curves")
+    ax.set_xlim(left=0)
+    ax.legend(title="depth variable", fontsize=6)
+    return ax
+
+
+@styled
+def history_scaling_plot(sec: dict, ax=None):
+    """``F/D^2`` against ``z/D`` at each start depth ``z0/D`` shared by two sizes or more,
+    one marker per size: the test of ``F/D^2 = f(z/D, z0/D)``."""
+    scaling = sec.get("scaling") or {}
+    if not scaling:
+        raise SkipFigure("no start depth z0/D is shared by two sizes")
+    ax = _panels(None if ax is None else [ax], 1)[0]
+    _scaling_panel(ax, scaling)
+    return ax
 
 
 def _scaling_panel(ax, scaling: dict):
@@ -208,57 +227,98 @@ def _scaling_panel(ax, scaling: dict):
     ax.legend(fontsize=6, ncol=2)
 
 
-def _cap_axis(ax, caps):
-    pos = np.arange(len(caps))
-    ax.set_xticks(pos, ["none" if c == -1 else str(c) for c in caps])
-    ax.set_xlabel("max_sweeps (cap on the sweeps of each step's relaxation)")
-    return pos
+def _speed_axis(ax):
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("drive speed $v$ = 1 / cap (lattice steps per sweep)")
 
 
 @styled
 def speed_plot(sec: dict, axes=None):
-    """Force relative to the uncapped drive, exponent, and the bed's response, against the cap."""
-    ax1, ax2, ax3 = _panels(axes, 3)
-    caps = sec["caps"]
-    pos = _cap_axis(ax1, caps)
-    rel, rci = _arr(sec["relative_force"]), _arr(sec["relative_force_ci"])
+    """Per size, the force's paired ratio to the uncapped force against ``v = 1/cap`` (log
+    axis) with the fitted law ``1 + A v^beta``; the exponent and the bed's response.
+
+    The uncapped drive (``v = 0``) has no place on a log axis: it is the reference
+    line at 1.
+    """
+    sizes = sorted(sec["sizes"], key=int)
+    n = len(sizes) + 2
+    if axes is None:
+        w, h = STYLE["figsize"]
+        fig = Figure(figsize=(2 * w, h * ((n + 1) // 2)), layout="constrained")
+        grid = list(fig.subplots((n + 1) // 2, 2).ravel())
+        for extra in grid[n:]:
+            extra.remove()
+        axes = grid[:n]
+    axes = list(axes)
     colors = _depth_colors(len(sec["at_D"]))
-    for i, q in enumerate(sec["at_D"]):
-        _errorbar(ax1, pos + 0.05 * i, rel[:, i], rci[:, :, i], fmt="o-", color=colors[i],
-                  label=f"z/D = {q:g}")
-    ax1.axhline(1, color="k", lw=0.5)
-    ax1.set_ylabel(r"$\langle F\rangle$ / uncapped")
-    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
-    ax1.legend()
-    _cap_axis(ax2, caps)
-    _errorbar(ax2, pos, sec["exponent"], sec["exponent_ci"], fmt="o-", color="k")
-    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle \sim z^\lambda$")
-    _cap_axis(ax3, caps)
-    _errorbar(ax3, pos, sec["wake_void"], sec["wake_void_ci"], fmt="o-", color="tab:red",
-              label="wake void (sites)")
-    _errorbar(ax3, pos, sec["heave"], sec["heave_ci"], fmt="s-", color="tab:blue",
-              label="highest heave (rows)")
-    ax3.plot(pos, 100 * _arr(sec["capped_fraction"]), "k:", label="steps cut short (%)")
-    ax3.set_ylim(bottom=0)
-    ax3.legend()
-    return [ax1, ax2, ax3]
+    sc = size_colors([int(D) for D in sizes])
+    for ax, D in zip(axes, sizes):
+        e, p = sec["sizes"][D], sec["sizes"][D].get("paired")
+        ax.axhline(1, color=STYLE["ref_color"], lw=0.8, ls="--", label="uncapped ($v$ = 0)")
+        ax.set_title(f"D = {D}, H0 = {sec['H0']}"
+                     + (f", {p['n_seeds']} seeds at every cap" if p else ""))
+        _speed_axis(ax)
+        ax.set_ylabel(r"$\langle F\rangle_v / \langle F\rangle_0$ (same seeds)")
+        if not p:
+            continue
+        v = np.asarray(p["speed"][:-1], float)
+        ratio, ci = _arr(p["ratio"]), _arr(p["ratio_ci"])
+        fine = np.geomspace(v.min(), v.max(), 100)
+        for j, q in enumerate(sec["at_D"]):
+            _errorbar(ax, v * (1 + 0.04 * (j - 1)), ratio[:-1, j], ci[:, :-1, j], fmt="o",
+                      color=colors[j], label=f"z/D = {q:g}")
+            A, beta = _arr(p["law"])[j]
+            if np.isfinite(A) and np.isfinite(beta):
+                ax.plot(fine, 1 + A * fine**beta, "-", color=colors[j], lw=0.8)
+        ax.legend(fontsize=6)
+    ax_l, ax_b = axes[len(sizes)], axes[len(sizes) + 1]
+    for D in sizes:
+        e = sec["sizes"][D]
+        v = np.array([1.0 / c for c in e["caps"] if c != -1])
+        k = len(v)
+        lam, lci = _arr(e["exponent"]), _arr(e["exponent_ci"])
+        _errorbar(ax_l, v, lam[:k], lci[:, :k], fmt="o-", color=sc[int(D)], label=f"D = {D}")
+        ax_l.axhline(lam[-1], color=sc[int(D)], ls="--", lw=0.8)
+        void = _arr(e["wake_void"])
+        ax_b.plot(v, void[:k], "o-", color=sc[int(D)], label=f"wake void, D = {D}")
+        ax_b.plot(v, _arr(e["heave"])[:k], "s:", color=sc[int(D)], label=f"heave, D = {D}")
+    for ax in (ax_l, ax_b):
+        _speed_axis(ax)
+        ax.legend(fontsize=6)
+    ax_l.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle \sim z^\lambda$ (dashed: uncapped)")
+    ax_b.set_ylabel("mean wake void (sites), highest heave (rows)")
+    return axes
 
 
 @styled
 def angle_plot(sec: dict, axes=None):
-    """Force per row risen (relative to straight up) and exponent against the drive's angle."""
-    ax1, ax2 = _panels(axes, 2)
-    ang = np.asarray(sec["angle"])
-    _errorbar(ax1, ang, sec["per_row"], sec["per_row_ci"], fmt="o", color="k")
-    for a, d, y in zip(ang, sec["drives"], _arr(sec["per_row"])):
-        ax1.annotate(d, (a, y), textcoords="offset points", xytext=(3, 3), fontsize=6)
-    ax1.set_xlabel("drive angle above the horizontal (degrees)")
-    ax1.set_ylabel("force per row of vertical progress")
-    ax1.set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
-    _errorbar(ax2, ang, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
-    ax2.set_xlabel("drive angle above the horizontal (degrees)")
-    ax2.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle(z)$")
-    return [ax1, ax2]
+    """Work against gravity and force per row of vertical progress (log axes) and the
+    exponent before the breakout, against the drive's angle; the drives with sideways
+    pushes ``(2g, 0)``, outside the model's applicability, in open red markers."""
+    has_work = sec.get("work") is not None
+    panels = _panels(axes, 3 if has_work else 2)
+    ang = np.asarray(sec["angle"], float)
+    out = np.asarray(sec.get("sideways") or [False] * len(ang), bool)
+    series = ([("work", "work_ci", "work against gravity per row of vertical progress")]
+              if has_work else [])
+    series += [("per_row", "per_row_ci", "force per row of vertical progress"),
+               ("exponent", "exponent_ci", r"exponent $\lambda$ before the breakout")]
+    for ax, (key, ci_key, label) in zip(panels, series):
+        y, ci = _arr(sec[key]), _arr(sec[ci_key])
+        for mask, style in ((~out, dict(fmt="o", color="k", label="within the model")),
+                            (out, dict(fmt="o", color="tab:red", mfc="none",
+                                       label="pushes (2g, 0): outside the model"))):
+            if mask.any():
+                _errorbar(ax, ang[mask], y[mask], ci[:, mask], **style)
+        for a, d, v in zip(ang, sec["drives"], y):
+            ax.annotate(d, (a, v), textcoords="offset points", xytext=(3, 3), fontsize=6)
+        if key != "exponent":
+            ax.set_yscale("log")
+        ax.set_xlabel("drive angle above the horizontal (degrees)")
+        ax.set_ylabel(label)
+    panels[0].set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
+    panels[0].legend(fontsize=6)
+    return panels
 
 
 def _drive_colors(drives):
@@ -306,20 +366,124 @@ def angle_detail_plot(sec: dict, axes=None):
     return panels
 
 
+SHAPE_MARKERS = {"diamond": "D", "disk": "o", "plate": "s"}
+
+
 @styled
-def shape_plot(sec: dict, ax=None):
-    """Exponent of each shape with its interval, beside the experiment's."""
-    ax = _panels(None if ax is None else [ax], 1)[0]
-    x = np.arange(len(sec["shapes"]))
-    _errorbar(ax, x, sec["exponent"], sec["exponent_ci"], fmt="o", color="k")
-    for xi, p in zip(x, sec["prefactor"]):
-        ax.annotate(f"c = {p:.3g}", (xi, 0), xycoords=("data", "axes fraction"),
-                    xytext=(0, 4), textcoords="offset points", ha="center", fontsize=6)
-    ax.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
-               label=f"experiment, {sec['target']:g}")
-    ax.set_xticks(x, sec["shapes"])
-    ax.set_xlim(-0.5, len(x) - 0.5)
-    ax.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
-    ax.set_title(f"width 2D+1, D = {sec['D']}, H0 = {sec['H0']}")
-    ax.legend()
-    return ax
+def shape_plot(sec: dict, axes=None):
+    """Per fill height and size: each shape's exponent beside the experiment's, and its
+    force over the diamond's at the middle comparison depth."""
+    ax1, ax2 = _panels(axes, 2, width=2 * STYLE["figsize"][0])
+    names = list(sec["groups"])
+    shapes = sorted({s for g in sec["groups"].values() for s in g["shapes"]})
+    colors = dict(zip(shapes, _depth_colors(len(shapes))))
+    j = len(sec["at_D"]) // 2
+    for gi, name in enumerate(names):
+        g = sec["groups"][name]
+        for si, s in enumerate(g["shapes"]):
+            x = gi + 0.2 * (si - (len(g["shapes"]) - 1) / 2)
+            kw = dict(fmt=SHAPE_MARKERS.get(s, "o"), color=colors[s],
+                      label=s if gi == 0 else None)
+            _errorbar(ax1, [x], [g["exponent"][si]], [[g["exponent_ci"][0][si]],
+                                                     [g["exponent_ci"][1][si]]], **kw)
+            if s != g["reference"]:
+                _errorbar(ax2, [x], [g["ratio"][si][j]], [[g["ratio_ci"][0][si][j]],
+                                                         [g["ratio_ci"][1][si][j]]], **kw)
+    ax1.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
+                label=f"experiment, {sec['target']:g}")
+    ax2.axhline(1, color=STYLE["ref_color"], ls="--", label="the diamond's")
+    for ax in (ax1, ax2):
+        ax.set_xticks(range(len(names)), [n.replace(", ", "\n") for n in names])
+        ax.set_xlim(-0.5, len(names) - 0.5)
+        ax.legend(fontsize=6)
+    ax1.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
+    ax1.set_title(f"width 2D+1, W = {sec['W']}")
+    ax2.set_ylabel(rf"$\langle F\rangle / \langle F\rangle_{{diamond}}$ at z/D = "
+                   f"{sec['at_D'][j]:g}")
+    return [ax1, ax2]
+
+
+def _band(ax, x, mean, ci, color, label, **kw):
+    mean, ci = _arr(mean), _arr(ci)
+    ax.fill_between(x, ci[0], ci[1], color=color, alpha=STYLE["band_alpha"], lw=0)
+    return ax.plot(x, mean, "o-", color=color, ms=STYLE["ms"], label=label, **kw)
+
+
+@styled
+def stick_slip_triggered_plot(sec: dict, axes=None):
+    """Force over its local mean and the wake void averaged around the slips (lag 0 is the
+    step before the drop), and the mean drop per size."""
+    tr = sec["triggered"]
+    per = sec.get("per_size") or {}
+    ax1, ax2, ax3 = _panels(axes, 3)
+    lags = np.asarray(tr["lags"])
+    for ax, key, color, ylabel in (
+            (ax1, "force", "tab:blue", r"$F_{k+j}$ / local mean"),
+            (ax2, "void", "tab:orange", "wake void under the object at lift $k+j$ (sites)")):
+        _band(ax, lags, tr[key]["mean"], tr[key]["ci"], color, "mean over slips")
+        ax.axhline(tr[key]["baseline"], color=STYLE["ref_color"], ls=":",
+                   label="mean over all steps")
+        ax.axvspan(0, 1, color="0.88", lw=0, zorder=0)
+        ax.set_xlabel("steps $j$ from the slip (drop from $j$ = 0 to 1)")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+    ax1.set_title(f"{sec['n_events']} slips in {sec['n_runs']} runs")
+    sizes = sorted(per, key=int)
+    if sizes:
+        D = np.array([int(s) for s in sizes], float)
+        _errorbar(ax3, D, [per[s]["mean_size"] for s in sizes],
+                  np.array([per[s]["mean_size_ci"] for s in sizes], float).T, fmt="o",
+                  color="k", label="mean drop")
+        ax3.set_xscale("log", base=2)
+        ax3.set_yscale("log")
+        ax3.set_xticks(D, [f"{d:g}" for d in D])
+        if sec.get("size_exponent") is not None:
+            ax3.set_title(f"mean drop $\\sim D^{{{sec['size_exponent']:.2f}}}$")
+    ax3.set_xlabel("object size $D$")
+    ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
+    return [ax1, ax2, ax3]
+
+
+@styled
+def convective_plot(sec: dict, axes=None):
+    """Left: the zone's half-width against the lifted cluster's half-width at the same
+    depth, one point per band of initial depth and size, beside the line the rule tests
+    (not wider than the reach); right: per size, the folded enclosed area inside the reach
+    and the fraction of paths turning back inside it and beyond twice it."""
+    ax1, ax2 = _panels(axes, 2)
+    sizes = sorted((D for D in sec if D != "definition"), key=int)
+    colors = size_colors([int(D) for D in sizes])
+    top = 1.0
+    for D in sizes:
+        bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
+        if not bands:
+            continue
+        x, y = _arr([b["reach_D"] for b in bands]), _arr([b["half_width_D"] for b in bands])
+        xci = _arr(np.array([b["reach_ci"] for b in bands], float).T)
+        yci = _arr(np.array([b["half_width_ci"] for b in bands], float).T)
+        ax1.errorbar(x, y, xerr=np.abs(np.stack([x - xci[0], xci[1] - x])),
+                     yerr=np.abs(np.stack([y - yci[0], yci[1] - y])), fmt="o", capsize=2,
+                     color=colors[int(D)], label=f"D = {D}")
+        for b, xi, yi in zip(bands, x, y):
+            ax1.annotate(f"z/D {b['z_D']:.0f}", (xi, yi), textcoords="offset points",
+                         xytext=(3, 3), fontsize=6)
+        top = max(top, np.nanmax(np.concatenate([xci[1], yci[1]])))
+    ax1.plot([0, 1.1 * top], [0, 1.1 * top], color=STYLE["ref_color"], ls="--",
+             label="zone = reach")
+    ax1.set_xlabel("lifted cluster's half-width at the tracers' depth ($D$)")
+    ax1.set_ylabel("zone half-width ($D$)")
+    ax1.legend(fontsize=6)
+    pos = np.arange(len(sizes))
+    for k, (key, label, marker) in enumerate((
+            ("turned_inside", "turning back inside the reach", "o"),
+            ("turned_far", "turning back beyond twice the reach", "s"))):
+        v = [sec[D]["circulation"][key] for D in sizes]
+        ci = np.array([sec[D]["circulation"][key + "_ci"] for D in sizes], float).T
+        _errorbar(ax2, pos + 0.1 * (k - 0.5), v, ci, fmt=marker, color=f"C{k}", label=label)
+    ax2.set_xticks(pos, [f"D = {D}" for D in sizes])
+    ax2.set_ylabel("fraction of tracer paths")
+    ax2.set_ylim(-0.02, 1.02)
+    ax2.set_title("folded enclosed area inside the reach: " + ", ".join(
+        f"{sec[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
+    ax2.legend(fontsize=6)
+    return [ax1, ax2]

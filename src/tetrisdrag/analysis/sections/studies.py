@@ -16,8 +16,8 @@ import numpy as np
 from .. import claims
 from ..cluster import ClusterShape
 from ..config import AnalysisConfig
-from ..designs import (angle_sweeps, cap_series, drive_series, other_widths,
-                       shape_series, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
+from ..designs import (angle_sweeps, cap_sizes, drive_series, other_widths,
+                       shape_groups, shape_sweeps, similar_design, similar_sweeps, speed_sweeps,
                        start_series, start_sweeps)
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
@@ -26,7 +26,8 @@ from ..runs import Run, as_runs, by_size, floor_edge
 from .fluctuations import memory, step_correlation, taller_runs
 from ..scaling import size_scaling
 from ..similarity import SizeSpread, start_depths_D
-from ..speed import CapResponse
+from ..speed import CapResponse, PairedCaps, band_means
+from ..stats import bootstrap, resampled_means
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
 from ..study import Figure, Study
 
@@ -158,18 +159,42 @@ def _grouped(cfg: AnalysisConfig) -> dict:
                 interval=cfg.interval)
 
 
-def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
-    """The response to the relaxation cap ``max_sweeps`` (see :class:`~tetrisdrag.analysis.speed.CapResponse`)."""
-    dss = cap_series(datasets)
-    if not dss:
-        return None
-    cr = CapResponse(**_grouped(cfg)).compute(runs_by_attr(dss, "max_sweeps"))
-    out = _fields(cr, ("D", "speed", "force", "force_ci", "relative_force", "relative_force_ci",
-                       "exponent", "exponent_ci", "wake_void", "wake_void_ci", "heave",
-                       "heave_ci", "capped_fraction", "sweeps_median", "sweeps_p90"))
-    out.update(caps=[-1 if c is None else c for c in cr.caps], at_D=cfg.study_at_D,
-               H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+def _cap_size(dss, cfg: AnalysisConfig) -> dict:
+    """One size's response to the cap: per cap (:class:`CapResponse`) and paired by seed
+    against the uncapped runs (:class:`PairedCaps`)."""
+    groups = runs_by_attr(dss, "max_sweeps")
+    cr = CapResponse(**_grouped(cfg)).compute(groups)
+    out = _fields(cr, ("force", "force_ci", "exponent", "exponent_ci", "wake_void",
+                       "wake_void_ci", "heave", "heave_ci", "capped_fraction", "sweeps_median",
+                       "sweeps_p90"))
+    out["caps"] = [-1 if c is None else c for c in cr.caps]
+    out["n_runs"] = len(dss)
+    try:
+        pc = PairedCaps(**_grouped(cfg)).compute(groups)
+    except ValueError:
+        out["paired"] = None
+        return out
+    out["paired"] = {**_fields(pc, ("ratio", "ratio_ci", "step", "step_ci", "difference_ci",
+                                    "law", "law_ci",
+                                    "chi2", "dof", "p_fit", "n_seeds")),
+                     "caps": [-1 if c is None else c for c in pc.caps], "speed": pc.speed}
     return out
+
+
+def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """The response to the relaxation cap ``max_sweeps`` at every size of the cap series
+    (see :class:`~tetrisdrag.analysis.speed.CapResponse` and
+    :class:`~tetrisdrag.analysis.speed.PairedCaps`)."""
+    series = cap_sizes(datasets)
+    if not series:
+        return None
+    sizes = {str(D): _cap_size(dss, cfg) for D, dss in series.items()}
+    first = next(iter(series.values()))[0]
+    caps = sorted({c for e in sizes.values() for c in e["caps"]},
+                  key=lambda c: np.inf if c == -1 else c)
+    return {"caps": caps, "speed": [0.0 if c == -1 else 1.0 / c for c in caps],
+            "at_D": cfg.study_at_D, "H0": int(first.attrs["H0"]), "W": int(first.attrs["W"]),
+            "n_runs": sum(e["n_runs"] for e in sizes.values()), "sizes": sizes}
 
 
 def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
@@ -181,7 +206,7 @@ def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
     dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
-                       "breakout", "breakout_ci"))
+                       "breakout", "breakout_ci", "work", "work_ci", "sideways", "fit_from"))
     out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
                curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
                cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
@@ -228,17 +253,67 @@ def _cluster(groups, cfg: AnalysisConfig) -> dict | None:
             **_fields(cs, names + tuple(n + "_ci" for n in names))}
 
 
-def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
-    """Shapes at one width (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
-    dss = shape_series(datasets)
-    if not dss:
-        return None
-    sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(
-        runs_by_attr(dss, "shape", "diamond"))
-    out = _fields(sc, ("D", "shapes", "force", "force_ci", "exponent", "exponent_ci",
-                       "prefactor", "distance", "nearest", "separated", "target"))
-    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss))
+def _distance_ci(ci, target):
+    """The interval of ``|lambda - target|`` from ``lambda``'s interval."""
+    lo, hi = ci
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return [np.nan, np.nan]
+    return [0.0 if lo <= target <= hi else min(abs(lo - target), abs(hi - target)),
+            max(abs(lo - target), abs(hi - target))]
+
+
+def _prefactor_ratios(groups, sc: ShapeComparison, cfg: AnalysisConfig, reference: str):
+    """``<F>`` of each shape over the reference shape's at each depth of ``at_D``, the
+    runs paired by their rank in seed (a resample draws ranks)."""
+    at = np.asarray(cfg.study_at_D, float) * sc.D
+    by = {s: sorted(groups[s], key=lambda r: (r.seed is None, r.seed)) for s in sc.shapes}
+    n = min(len(v) for v in by.values())
+    F = np.stack([band_means(by[s][:n], at) for s in sc.shapes])      # shape, run, at
+    k = sc.shapes.index(reference)
+
+    def ratios(idx):
+        m = np.stack([resampled_means(f, idx) for f in F])
+        return np.moveaxis(m / m[k], 0, 1)
+
+    value = ratios(np.arange(n)[None, :])[0]
+    lo, hi = bootstrap(ratios, n, n_boot=cfg.n_boot, seed=cfg.seed, level=cfg.level,
+                       method="percentile") if n >= 2 else (value * np.nan,) * 2
+    return value, np.stack([lo, hi]), n
+
+
+def _shape_group(dss, cfg: AnalysisConfig) -> dict:
+    groups = runs_by_attr(dss, "shape", "diamond")
+    sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(groups)
+    reference = "diamond" if "diamond" in sc.shapes else sc.shapes[0]
+    ratio, ratio_ci, n = _prefactor_ratios(groups, sc, cfg, reference)
+    out = _fields(sc, ("shapes", "force", "force_ci", "exponent", "exponent_ci", "prefactor",
+                       "distance"))
+    dist_ci = [_distance_ci(ci, cfg.experiment_lambda) for ci in np.asarray(sc.exponent_ci).T]
+    k = int(np.argmin(sc.distance))
+    others = [d for j, d in enumerate(dist_ci) if j != k]
+    separated = bool(others) and all(dist_ci[k][1] < d[0] for d in others)
+    out.update(reference=reference, ratio=ratio, ratio_ci=ratio_ci, n_paired=n,
+               distance_ci=dist_ci, nearest=sc.shapes[k], separated=separated,
+               n_runs=len(dss))
     return out
+
+
+def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
+    """Shapes at one width, at every fill height and size run with several shapes: the
+    exponent, its distance to the experiment's, and the prefactor ratios to the diamond
+    (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
+    series = shape_groups(datasets)
+    if not series:
+        return None
+    groups = {f"H0={H0}, D={D}": _shape_group(dss, cfg) for (H0, D), dss in series.items()}
+    named = {g["nearest"] for g in groups.values()}
+    nearest = named.pop() if len(named) == 1 and all(g["separated"]
+                                                     for g in groups.values()) else None
+    first = next(iter(series.values()))[0]
+    return {"target": cfg.experiment_lambda, "at_D": cfg.study_at_D, "W": int(first.attrs["W"]),
+            "groups": groups, "nearest": nearest,
+            "n_runs": sum(g["n_runs"] for g in groups.values())}
+
 
 def _all(ctx):
     """Every finished run, of any family: each study finds its own ensemble in it."""
@@ -272,26 +347,40 @@ SIMILAR = Study(
 HISTORY_STUDY = Study(
     "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
     design=start_sweeps, empty_note=True,
-    figures=(_figure("study_history", "<F> at fixed depth against the start depth z0/D; "
-                     "mismatch of consecutive starts' curves in z, distance travelled and "
-                     "immersion depth", "history_study_plot"),))
+    figures=(_figure("study_history", "<F> at fixed depth (one panel per z/D) against the "
+                     "start depth z0/D, per size, {level} percentile bootstrap intervals over "
+                     "runs", "history_study_plot"),
+             _figure("study_history_mismatch", "rms relative difference of consecutive "
+                     "starts' curves in z, distance travelled and immersion depth, per size "
+                     "and pair of fill heights, {level} percentile bootstrap intervals over "
+                     "runs", "history_mismatch_plot"),
+             _figure("study_history_scaling", "F/D^2 against z/D at each start depth z0/D "
+                     "shared by two sizes or more (markers: sizes)", "history_scaling_plot")))
 
 SPEED = Study(
     "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
     design=speed_sweeps, empty_note=True,
-    figures=(_figure("study_speed", "force, exponent, wake void and heave against the "
-                     "relaxation cap max_sweeps", "speed_plot"),))
+    figures=(_figure("study_speed", "the force at each relaxation cap over the uncapped "
+                     "force (paired by seed: the same beds at every cap) against the drive "
+                     "speed v = 1/cap on a log axis, per size, with the fitted law 1 + A "
+                     "v^beta (lines) and {level} percentile bootstrap intervals over seeds; "
+                     "the exponent, wake void and heave against v", "speed_plot"),))
 
 ANGLE = Study(
     "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
     design=angle_sweeps, empty_note=True,
-    figures=(_figure("study_angle", "force per row risen and exponent against the drive's "
-                     "angle", "angle_plot"),
+    figures=(_figure("study_angle", "work against gravity and force per row of vertical "
+                     "progress (log axes) and the exponent before the breakout against the "
+                     "drive's angle, {level} percentile bootstrap intervals over runs; open red "
+                     "markers: drives with sideways pushes (2g, 0), outside the model's "
+                     "applicability", "angle_plot"),
              _figure("study_angle_detail", "force per row risen against depth, and the lifted "
                      "cluster's shape per drive", "angle_detail_plot")))
 
 SHAPE = Study(
     "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
     design=shape_sweeps, empty_note=True,
-    figures=(_figure("study_shape", "exponent and prefactor of each shape at one width, "
-                     "beside the experiment's", "shape_plot"),))
+    figures=(_figure("study_shape", "exponent of each shape at one width (2D + 1) per fill "
+                     "height and size, beside the experiment's (dashed), and its force over the "
+                     "diamond's at the comparison depths (runs paired by seed); {level} percentile "
+                     "bootstrap intervals over runs", "shape_plot"),))
