@@ -12,7 +12,7 @@ import pytest
 from conftest import assert_same_sweep, one_process_sweep
 from live import LiveCluster
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("machine")]
 pytest.importorskip("dask.distributed")
 
 CONFIG = '[sweep]\nW = 32\nH0 = 20\nD = [2, 3]\nseeds = "{seeds}"\n'

@@ -13,7 +13,7 @@ from conftest import assert_same_sweep, one_process_sweep
 
 from tetrisdrag.sweep import Shard, Sweep, read_sweep_config
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("machine")]
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "guide"
 JOB_SCRIPT = DOCS / "sweep-array.sbatch"

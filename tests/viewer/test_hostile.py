@@ -19,7 +19,7 @@ from test_server import get  # noqa: E402
 
 from tetrisdrag.viewer.server import MAX_MESSAGE_BYTES  # noqa: E402
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("machine")]
 SESSIONS = 16
 
 
