@@ -96,11 +96,14 @@ def test_malformed_or_oversized_websocket_messages(served, messages, driver, rep
 
 def test_sixteen_browsers_seeking_at_once(served, replay):
     _, url = served
+    drivers = []
     with ThreadPoolExecutor(SESSIONS) as pool:
-        drivers = list(pool.map(lambda _: b.make_driver(), range(SESSIONS)))
         try:
-            for d in drivers:  # opened one by one, so that 16 page loads do not time out
-                b.open_page(d, url)
+            # Started and opened one by one: chromedrivers started at once can race for
+            # one free port, and 16 page loads at once can time out.
+            for _ in range(SESSIONS):
+                drivers.append(b.make_driver())
+                b.open_page(drivers[-1], url)
             barrier = threading.Barrier(SESSIONS)
 
             def seek(i):
