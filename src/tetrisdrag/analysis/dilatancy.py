@@ -53,26 +53,29 @@ def has_column(run) -> bool:
     return all(k in run.extras for k in COLUMN)
 
 
-def _correlation(X, Y, axis):
-    """Pearson's r of ``X`` and ``Y`` along ``axis``, pairs with a NaN left out."""
+def _centred(X, Y, axis):
+    """``X`` and ``Y`` less their means along ``axis`` over the pairs without a NaN (0 at
+    the others), and the number of those pairs."""
     ok = np.isfinite(X) & np.isfinite(Y)
     n = ok.sum(axis)
     with np.errstate(invalid="ignore", divide="ignore"):
         mx = np.where(ok, X, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
         my = np.where(ok, Y, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
-        dx, dy = np.where(ok, X - mx, 0), np.where(ok, Y - my, 0)
+    return np.where(ok, X - mx, 0), np.where(ok, Y - my, 0), n
+
+
+def _correlation(X, Y, axis):
+    """Pearson's r of ``X`` and ``Y`` along ``axis``, pairs with a NaN left out."""
+    dx, dy, n = _centred(X, Y, axis)
+    with np.errstate(invalid="ignore", divide="ignore"):
         r = (dx * dy).sum(axis) / np.sqrt((dx**2).sum(axis) * (dy**2).sum(axis))
     return np.where(n >= 3, r, np.nan)
 
 
 def _slope(x, y, axis):
     """Least-squares slope of ``y`` on ``x`` along ``axis`` (NaN with fewer than 2 points)."""
-    ok = np.isfinite(x) & np.isfinite(y)
-    n = ok.sum(axis)
+    dx, dy, n = _centred(x, y, axis)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mx = np.where(ok, x, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
-        my = np.where(ok, y, 0).sum(axis, keepdims=True) / np.expand_dims(n, axis)
-        dx, dy = np.where(ok, x - mx, 0), np.where(ok, y - my, 0)
         s = (dx * dy).sum(axis) / (dx**2).sum(axis)
     return np.where(n >= 2, s, np.nan)
 

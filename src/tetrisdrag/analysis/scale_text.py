@@ -63,17 +63,23 @@ def _fss(sec) -> list:
                 L.append(f"| {D1} -> {D2} | " + " | ".join(
                     f"{_f(tab['a'][i][j])} {_ci(tab['a_ci'][0][i][j], tab['a_ci'][1][i][j])}"
                     for j in range(len(tab["z_D"]))) + " |")
-        pairs = "; ".join(
-            f"{D1} -> {D2}: d = {_f(d)} {_ci(lo, hi)}{' (agree)' if ok else ''}"
-            for D1, D2, d, lo, hi, ok in zip(f["sizes"], f["sizes"][1:], f["d"], f["d_ci"][0],
-                                             f["d_ci"][1], f["agree"]))
-        verdict = {True: "converging", False: "not converging", None: "one pair: no trend"}[
-            f["converging"]]
-        since = (f"; every pair agrees from D = {f['converged_from']}" if f["converged_from"]
-                 else "; the largest sizes do not agree yet")
+        pairs, verdict, since = _convergence(f, f["sizes"], "", "D", "the largest sizes")
         L += ["", f"Consecutive sizes (d = mean over z/D of F/D^2 ratio - 1): {pairs}. "
                   f"**{verdict}**{since}.", ""]
     return L
+
+
+def _convergence(part, keys, prefix, name, last) -> tuple:
+    """The text of consecutive designs' agreement: the pairs, the verdict, since where."""
+    pairs = "; ".join(
+        f"{prefix}{a} -> {b}: d = {_f(d)} {_ci(lo, hi)}{' (agree)' if ok else ''}"
+        for a, b, d, lo, hi, ok in zip(keys, keys[1:], part["d"], part["d_ci"][0],
+                                       part["d_ci"][1], part["agree"]))
+    verdict = {True: "converging", False: "not converging", None: "one pair: no trend"}[
+        part["converging"]]
+    since = (f"; every pair agrees from {name} = {part['converged_from']}"
+             if part["converged_from"] else f"; {last} do not agree yet")
+    return pairs, verdict, since
 
 
 def _history(sec) -> list:
@@ -82,14 +88,7 @@ def _history(sec) -> list:
         if not h:
             L += [f"- D = {D}: fewer than two starts finished.", ""]
             continue
-        pairs = "; ".join(
-            f"H0 {a} -> {b}: d = {_f(d)} {_ci(lo, hi)}{' (agree)' if ok else ''}"
-            for a, b, d, lo, hi, ok in zip(h["starts"], h["starts"][1:], h["d"], h["d_ci"][0],
-                                           h["d_ci"][1], h["agree"]))
-        verdict = {True: "converging", False: "not converging", None: "one pair: no trend"}[
-            h["converging"]]
-        since = (f"; every pair agrees from H0 = {h['converged_from']}" if h["converged_from"]
-                 else "; the deepest starts do not agree yet")
+        pairs, verdict, since = _convergence(h, h["starts"], "H0 ", "H0", "the deepest starts")
         lam = ", ".join(f"{u:g}: {_f(v)} {_ci(lo, hi)}" for u, v, lo, hi in zip(
             h["u"], h["lambda_u"], h["lambda_u_ci"][0], h["lambda_u_ci"][1]))
         L += [f"**D = {D}**, starts H0 = {', '.join(map(str, h['starts']))}. F(z; z0) at the "
