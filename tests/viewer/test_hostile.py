@@ -19,7 +19,7 @@ from test_server import get  # noqa: E402
 
 from tetrisdrag.viewer.server import MAX_MESSAGE_BYTES  # noqa: E402
 
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("machine")]
+pytestmark = pytest.mark.slow
 SESSIONS = 16
 
 
@@ -64,7 +64,8 @@ async def send_hostile(url, messages):
         await asyncio.wait_for(ws.read_message(), 30)  # the server's ACK
         for message in messages:
             await ws.write_message(message, binary=isinstance(message, bytes))
-        return await asyncio.wait_for(_drain(ws), 30)
+        # A server that ignores the message keeps the connection open: 5 s tells.
+        return await asyncio.wait_for(_drain(ws), 5)
     finally:
         ws.close()
 
@@ -94,6 +95,7 @@ def test_malformed_or_oversized_websocket_messages(served, messages, driver, rep
     check_canvas(driver, replay, 3)
 
 
+@pytest.mark.xdist_group("machine")
 def test_sixteen_browsers_seeking_at_once(served, replay):
     _, url = served
     drivers = []
@@ -104,14 +106,15 @@ def test_sixteen_browsers_seeking_at_once(served, replay):
             for _ in range(SESSIONS):
                 drivers.append(b.make_driver())
                 b.open_page(drivers[-1], url)
-            barrier = threading.Barrier(SESSIONS)
+            barrier, replaying = threading.Barrier(SESSIONS), threading.Lock()
 
             def seek(i):
                 d, k = drivers[i], 1 + i % 12
                 barrier.wait(timeout=120)
                 b.move_slider(d, k)
                 b.wait_for_step(d, k)
-                check_canvas(d, replay, k)
+                with replaying:  # the replay is one simulation, stepped to k: one at a time
+                    check_canvas(d, replay, k)
                 return b.console_errors(d)
 
             assert list(pool.map(seek, range(SESSIONS))) == [[]] * SESSIONS
