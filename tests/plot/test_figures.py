@@ -2,6 +2,7 @@
 
 import argparse
 import logging
+import shutil
 import sys
 from pathlib import Path
 
@@ -40,10 +41,12 @@ def test_plots_draw_on_a_given_axes(analysis):
 
 @pytest.fixture(scope="module")
 def made(full_dir, tmp_path_factory):
+    # A copy of the runs beside files that are not runs (the other fixtures read the runs).
+    runs = shutil.copytree(full_dir, tmp_path_factory.mktemp("with-junk") / "full")
     out = tmp_path_factory.mktemp("out")
-    (full_dir / "index.csv").write_text("not results\n")
-    (full_dir / "notes.nc").write_text("not a results file\n")
-    paths = fg.make_figures(full_dir, out, n_boot=10)
+    (runs / "index.csv").write_text("not results\n")
+    (runs / "notes.nc").write_text("not a results file\n")
+    paths = fg.make_figures(runs, out, n_boot=10)
     return out, paths
 
 

@@ -13,6 +13,7 @@ Examples
 
 from __future__ import annotations
 
+import signal
 import socket
 import sys
 import webbrowser
@@ -135,10 +136,15 @@ def _serve(run, args) -> int:
     print(f"tetrisdrag view: serving {run.label} at {url} (Ctrl-C to stop)", flush=True)
     if not args.no_browser:
         server.io_loop.add_callback(webbrowser.open, url)
+    # Ctrl-C stops the loop from the loop itself: a KeyboardInterrupt raised wherever
+    # the signal lands can be swallowed (inside a weakref callback, say), and the
+    # server would then go on serving.
+    loop = server.io_loop.asyncio_loop
+    loop.add_signal_handler(signal.SIGINT, server.io_loop.stop)
     try:
         server.io_loop.start()
-    except KeyboardInterrupt:
         print("tetrisdrag view: stopped", file=sys.stderr)
     finally:
+        loop.remove_signal_handler(signal.SIGINT)
         server.stop()
     return 0
