@@ -58,3 +58,16 @@ def test_normal_quantile_and_value_at():
     m, se = stats.value_at(1.5, [0, 1, 2, np.nan], [0, 10, 20, 5], [0, 4, 4, 1])
     assert m == pytest.approx(15.0) and se == pytest.approx(np.sqrt(0.25 * 4 + 0.25 * 4))
     assert np.isnan(stats.value_at(3.0, [0, 1, 2], [0, 1, 2])[0])
+
+
+@pytest.mark.parametrize("level, method, text", [
+    (0.95, "percentile", "bands: 95 % percentile bootstrap over runs"),
+    (0.9, "BCa", "bands: 90 % BCa bootstrap over runs"),
+    (0.683, "percentile", "bands: 68.3 % percentile bootstrap over runs")])
+def test_interval_phrase_names_the_level_and_the_method(level, method, text):
+    assert stats.interval_phrase(level, method, what="bands") == text
+
+
+def test_interval_phrase_refuses_an_unknown_method():
+    with pytest.raises(AnalysisError, match="percentile, BCa"):
+        stats.interval_phrase(0.95, "basic")

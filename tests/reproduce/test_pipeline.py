@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from tetrisdrag import reproduce as rp
+from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.registry import figures
 from tetrisdrag.cli.errors import UserError
 from tetrisdrag.cli.figures import add_parser as add_figures_parser
@@ -86,10 +87,15 @@ def test_tiny_end_to_end(tiny):
     assert group["shapes"] == ["diamond", "disk"]
     for stem in ("study_step_changes", "study_similar_collapse", "study_speed"):
         assert f"{stem}.png" in links
-    # every figure carries its study's caption
-    captions = {f.stem: f.caption.replace("{level}", "95 %") for _, f in figures()}
+    # every figure carries its study's caption, with what its intervals are under the
+    # config the analysis recorded (the default's: 95 %, percentile)
+    cfg = AnalysisConfig.from_dict(data["config"])
+    assert (cfg.level, cfg.interval) == (0.95, "percentile")
+    captions = {f.stem: f.caption_for(cfg) for _, f in figures()}
     for link in links:
         assert f"*{captions[Path(link).stem]}* (`{link}`)" in text
+    shown = [captions[Path(link).stem] for link in links]
+    assert sum("95 % percentile bootstrap over runs" in c for c in shown) >= 5
     meta = json.loads((out / "reproduce.json").read_text())
     assert meta["sweeps"]["force"]["ran"] == 6 and meta["estimate"]["total_s"] > 0
 

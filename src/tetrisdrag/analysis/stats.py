@@ -117,6 +117,32 @@ def bootstrap(statistic, n_runs: int, *, n_boot: int, seed, level: float = 0.95,
     return (lo, hi, boot) if samples else (lo, hi)
 
 
+def interval_phrase(level: float, method: str = "percentile", over: str = "runs",
+                    what: str = "intervals") -> str:
+    """How intervals were formed, as a caption or a table states it.
+
+    Parameters
+    ----------
+    level : float
+        Their confidence level.
+    method : {"percentile", "BCa"}
+        How :func:`bootstrap` formed them.
+    over : str
+        What was resampled (``"runs"``, ``"seeds"``: seeds shared by every group).
+    what : str
+        What shows them (``"bands"``, ``"error bars"``).
+
+    Examples
+    --------
+    >>> interval_phrase(0.9, "BCa", what="bands")
+    'bands: 90 % BCa bootstrap over runs'
+    """
+    if method not in METHODS:
+        raise AnalysisError(f"interval method must be one of {', '.join(METHODS)}, got "
+                            f"{method!r}")
+    return f"{what}: {100 * level:g} % {method} bootstrap over {over}"
+
+
 def normal_quantile(level: float) -> float:
     """The two-sided standard normal quantile of ``level`` (1.96 at 95 %)."""
     return float(_stats.norm.ppf(0.5 + level / 2))

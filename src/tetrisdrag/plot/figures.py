@@ -210,8 +210,9 @@ def _as_figure(drawn):
 
 def draw_study(study, analysis, out_dir, formats=("png",), dpi: int | None = None) -> list:
     """The figures of ``study`` drawn from its section of ``analysis`` alone (no runs):
-    ``[(path, caption)]`` of the PNGs (or first format) written, in its order; a figure the
-    section does not support is skipped with a logged reason."""
+    ``[(path, caption)]`` of the PNGs (or first format) written, in its order, each caption
+    stating its intervals under the analysis's config; a figure the section does not
+    support is skipped with a logged reason."""
     res = AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -220,5 +221,6 @@ def draw_study(study, analysis, out_dir, formats=("png",), dpi: int | None = Non
     for spec in (f for f in study.figures if f.on == "section"):
         fig = _draw(study, spec, inputs, None)
         if fig is not None:
-            written.append((save_figure(fig, out / spec.stem, formats, dpi)[0], spec.caption))
+            written.append((save_figure(fig, out / spec.stem, formats, dpi)[0],
+                            spec.caption_for(inputs.cfg)))
     return written

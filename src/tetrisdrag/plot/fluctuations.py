@@ -7,6 +7,7 @@ import numpy as np
 from matplotlib import ticker
 
 from ..analysis import by_size, relative_changes
+from ..analysis.config import AnalysisConfig
 from ..analysis.stickslip import WakeSlips
 from ..analysis.windows import default_window
 from ..analysis.runs import FLOOR_D, Z_MIN_D
@@ -65,7 +66,7 @@ def fluctuations_plot(run, ax=None, *, ensemble=None, color=None, z_min_D: float
 @styled
 def residual_acf_plot(res, ax=None, *, min_pairs: int = 100, colors=None):
     """The autocorrelation of the standardised force residuals the analysis measured,
-    with the 95 % white-noise band.
+    with the white-noise band at the analysis's level.
 
     Pooled over all sizes (black), in each size's trusted depth window; each
     size alone in thin coloured lines, at the lags with at least
@@ -80,8 +81,9 @@ def residual_acf_plot(res, ax=None, *, min_pairs: int = 100, colors=None):
                                  "size in a trusted window)")
     lags, acf, bnd = arrays(fl, "lags", "acf", "band")
     ax = new_axes(ax)
+    level = AnalysisConfig.from_dict(res.config).level
     ax.fill_between(lags, -bnd, bnd, color="0.85", lw=0, step="mid",
-                    label="95% white-noise band (pooled)")
+                    label=f"{100 * level:g} % white-noise band (pooled)")
     ax.axhline(0, color="k", lw=0.6)
     sizes = per_size(fl.get("per_size"))
     if len(sizes) > 1:

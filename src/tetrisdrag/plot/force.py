@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analysis.config import AnalysisConfig
 from .style import (STYLE, arrays, band, gfmt, needs, new_axes, per_size, plain_log_ticks,
                     power_label, size_colors, styled)
 
@@ -101,7 +102,8 @@ def collapse_plot(res, ax=None, *, effective: bool = False, colors=None,
     title = f"collapse quality $\\chi^2$/point = {shown['quality']:.2f}"
     if effective:
         lo, hi = shown["d0_ci"]
-        title += f"\n$d_0$ = {d0:.2f} (95% CI {lo:.2f} to {hi:.2f})"
+        level = AnalysisConfig.from_dict(res.config).level
+        title += f"\n$d_0$ = {d0:.2f} ({100 * level:g} % interval {lo:.2f} to {hi:.2f})"
     ax.set_title(title)
     ax.legend(loc="upper left")
     return ax
@@ -121,11 +123,12 @@ def _two_term_line(ax, tt, curves):
 
 @styled
 def lambda_eff_plot(res, ax=None, *, colors=None):
-    """Local exponent ``lambda_eff = dln<F>/dln z`` versus ``z/D``, 68 % bootstrap bands.
+    """Local exponent ``lambda_eff = dln<F>/dln z`` versus ``z/D``, bootstrap bands at the
+    analysis's ``band_level``.
 
     Drawn from the analysis's ``lambda_`` section: the local exponent per
     size (faded outside the size's trusted depth window, which every fit
-    uses), each size's power law fitted in its trusted window (95 % CI, in
+    uses), each size's power law fitted in its trusted window (interval at ``level``, in
     the legend) and the two-term fit ``<F> = c1 D z + c2 z^2``.
 
     Parameters
@@ -158,7 +161,8 @@ def lambda_eff_plot(res, ax=None, *, colors=None):
     ax.set_xlabel("rescaled depth $z/D$")
     ax.set_ylabel(r"local exponent $\lambda_{\rm eff} = d\ln\langle F\rangle/d\ln z$")
     ax.plot([], [], "o", color="0.3", alpha=0.3, label="outside the depth window (not fitted)")
+    cfg = AnalysisConfig.from_dict(res.config)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13),
-              title="bands: 68% bootstrap over runs; $\\lambda$: power law fitted in the "
-                    "depth window (95% CI)")
+              title=f"bands: {100 * cfg.band_level:g} % bootstrap over runs; $\\lambda$: power "
+                    f"law fitted in the depth window ({100 * cfg.level:g} % interval)")
     return ax

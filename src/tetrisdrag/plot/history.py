@@ -24,6 +24,7 @@ def history_figure(inputs):
     fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
     axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
     windows = (res.ensemble or {}).get("window", {})
+    threshold = inputs.cfg.history_threshold
     for j, (D, entry) in enumerate(sorted(hist.items(), key=lambda t: int(t[0]))):
         ax, ax2 = axes[0, j], axes[1, j]
         lowest = np.inf
@@ -45,8 +46,8 @@ def history_figure(inputs):
             if w:
                 for a in (ax, ax2):
                     a.axvspan(*w, color=color, zorder=0)
-        ax2.axhline(2, color="0.4", lw=0.8, ls="--")
-        ax2.axhline(-2, color="0.4", lw=0.8, ls="--")
+        for t in (threshold, -threshold):
+            ax2.axhline(t, color="0.4", lw=0.8, ls="--")
         ax.set_yscale("log")
         ax.set_xscale("log")
         if np.isfinite(lowest):

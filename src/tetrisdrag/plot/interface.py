@@ -27,7 +27,7 @@ def interface_plot(res, ax=None, *, D: int | None = None):
     Points: mean over runs and both sides of the interface depth below the
     initial surface, +-1 SE, in the columns lifted in at least the fits'
     fraction of the steps; filled where fitted. Lines: ``z_I = z0 - A r^alpha``
-    over the fitted range, alpha with its 95 % bootstrap interval. Grey: the
+    over the fitted range, alpha with its bootstrap interval at the analysis's level. Grey: the
     upper edges of the object after the step's move.
 
     Parameters
@@ -42,7 +42,8 @@ def interface_plot(res, ax=None, *, D: int | None = None):
     D = _pick(sizes, D)
     e = sizes[D]
     r, z_I, se, frac = arrays(e, "r", "z_I", "se", "fraction")
-    min_fraction = AnalysisConfig.from_dict(res.config).interface_min_fraction
+    cfg = AnalysisConfig.from_dict(res.config)
+    min_fraction, level = cfg.interface_min_fraction, cfg.level
     ax = new_axes(ax, figsize=(5.4, 3.8))
     cmap = mpl.colormaps["plasma"]
     for j, fit in enumerate(e["fits"]):
@@ -77,6 +78,6 @@ def interface_plot(res, ax=None, *, D: int | None = None):
     runs = e["fits"][0]["n_runs"] if e["fits"] else 0
     h0 = f", H0 = {e['H0']}" if e.get("H0") is not None else ""
     ax.set_title(f"D = {D}{h0}, {runs} runs: poweroid $z_I = z_0 - A r^\\alpha$ "
-                 f"(95% bootstrap CI), $\\lambda = 1 + 1/\\alpha$")
+                 f"({100 * level:g} % bootstrap interval), $\\lambda = 1 + 1/\\alpha$")
     ax.legend(loc="lower right", fontsize=7)
     return ax

@@ -77,7 +77,7 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
               label=r"minus the mean's own change")
     band = _arr(sec["band"])
     ax1.fill_between(lags, -band, band, color="tab:blue", alpha=0.3, lw=0,
-                     label="95 % white-noise band")
+                     label="white-noise band")
     ax1.axhline(0, color="k", lw=0.5)
     ax1.set_xlabel("lag (steps)")
     ax1.set_ylabel(r"autocorrelation of $\Delta F/F$")

@@ -48,9 +48,8 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     """The Markdown of ``report.md``."""
     experiment = ExperimentThresholds()
     r = res.to_dict()
-    # a caption names the interval's level as "{level}": the one this analysis used
-    level = f"{100 * AnalysisConfig.from_dict(r.get('config')).level:g} %"
-    captions = {f.stem: f.caption.replace("{level}", level) for _, f in registered_figures()}
+    cfg = AnalysisConfig.from_dict(r.get("config"))
+    captions = {f.stem: f.caption_for(cfg) for _, f in registered_figures()}
     out_dir = Path(out_dir) if out_dir else None
     L = [f"# Tetris model for granular drag: the paper's claims, reproduced ({preset.name})", ""]
     ran = sum((s.get("ledger") or {}).get("wall_s", 0.0) for s in (sweeps or {}).values())

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..collapse import Collapse, EffectiveSizeCollapse, collapse_quality
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 from ..windows import trim_curve
 
 
@@ -79,5 +79,7 @@ def collapse(ctx) -> dict | None:
 
 COLLAPSE = Study(
     "collapse", "collapse", collapse,
-    figures=(Figure("fig3_collapse_effective", "collapse in the effective size D + d0",
-                    "tetrisdrag.plot.paper:effective_collapse_figure", "inputs"),))
+    figures=(Figure("fig3_collapse_effective", "collapse in the effective size D + d0 "
+                    "(dashed: slope 2)", "tetrisdrag.plot.paper:effective_collapse_figure",
+                    "inputs", intervals=("bands: +-1 standard error of the mean over runs",
+                                         Intervals("d0's interval (title)", method="percentile"))),))

@@ -11,7 +11,7 @@ from ..force import BinnedRuns
 from ..history import _curve_at, by_start
 from ..runs import Run, select
 from ..stats import percentile_interval, resample_runs
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 from ..windows import in_windows
 from .curves import fit_window
 
@@ -203,8 +203,10 @@ def lambda_(ctx) -> dict:
 
 LAMBDA = Study(
     "lambda_", "exponents", lambda_, claims=(claims.LAMBDA,),
-    figures=(Figure("lambda_eff", "local exponent dln<F>/dln z vs z/D, bootstrap bands",
-                    "tetrisdrag.plot.paper:lambda_eff_figure", "inputs"),))
+    figures=(Figure("lambda_eff", "local exponent dln<F>/dln z vs z/D (dotted: lambda = 2)",
+                    "tetrisdrag.plot.paper:lambda_eff_figure", "inputs",
+                    intervals=(Intervals("bands", level="band_level", method="percentile"),
+                               Intervals("lambda's intervals (legend)", method="percentile"))),))
 
 #: The experiment's exponent beside the model's over each size's whole window.
 EXPERIMENT = Study("experiment", "the experiment's exponent",

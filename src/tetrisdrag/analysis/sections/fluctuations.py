@@ -57,9 +57,11 @@ def fluctuations(ctx) -> dict | None:
 FLUCTUATIONS = Study(
     "fluctuations", "fluctuations", fluctuations,
     figures=(Figure("fig4_fluctuations", "Fig. 4 analogue: dF/F between consecutive steps of "
-                    "one run", "tetrisdrag.plot.paper:fluctuations_figure", "inputs"),
-             Figure("residual_acf", "autocorrelation of the force residuals, 95 % white-noise "
-                    "band", "tetrisdrag.plot.paper:residual_acf_figure", "inputs")))
+                    "one run", "tetrisdrag.plot.paper:fluctuations_figure", "inputs",
+                    intervals="one run; grey: +-the rms of its size's runs, no intervals"),
+             Figure("residual_acf", "autocorrelation of the force residuals; grey: the {level} "
+                    "white-noise band", "tetrisdrag.plot.paper:residual_acf_figure", "inputs",
+                    intervals="no bootstrap intervals")))
 
 
 def _residual_series(runs, cfg) -> list:

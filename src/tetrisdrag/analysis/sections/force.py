@@ -125,13 +125,16 @@ def force_design(W, H0, sizes, seeds):
 FORCE = Study(
     "force", "mean force", force, design=force_design,
     figures=(Figure("fig2_snapshots", "Fig. 2 analogue: the lifted cluster, the relaxation, "
-                    "the next lift", "tetrisdrag.plot.paper:snapshot_figure", "inputs"),
-             Figure("fig3_force_collapse", "Fig. 3 analogue: <F>(z) per size and F/D^2 vs z/D",
-                    "tetrisdrag.plot.paper:force_collapse_figure", "inputs")))
+                    "the next lift", "tetrisdrag.plot.paper:snapshot_figure", "inputs",
+                    intervals="one run, no intervals"),
+             Figure("fig3_force_collapse", "Fig. 3 analogue: <F>(z) per size and F/D^2 vs z/D "
+                    "(dashed: slope 2)", "tetrisdrag.plot.paper:force_collapse_figure", "inputs",
+                    intervals="bands: +-1 standard error of the mean over runs, no bootstrap")))
 
 IMMERSION = Study(
     "immersion", "immersion depth", immersion,
     figures=(Figure("depth_heave", "force vs the depth below the current surface, and the "
-                    "surface heave", "tetrisdrag.plot.history:depth_figure", "inputs"),))
+                    "surface heave", "tetrisdrag.plot.history:depth_figure", "inputs",
+                    intervals="lines: means over runs, no intervals"),))
 
 HEAVE = Study("heave", "heave", heave)

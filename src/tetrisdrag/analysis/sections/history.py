@@ -167,4 +167,6 @@ def history_design(W, H0, sizes, seeds, deep_H0=None, deep_sizes=(), deep_seeds=
 HISTORY = Study(
     "history", "history", history, design=history_design,
     figures=(Figure("history", "<F>(z) from two fill heights and their difference in standard "
-                    "errors", "tetrisdrag.plot.history:history_figure", "inputs"),))
+                    "errors (dashed: the history window's threshold |t|)",
+                    "tetrisdrag.plot.history:history_figure", "inputs",
+                    intervals="bands: +-1 standard error of the mean over runs, no bootstrap"),))

@@ -5,13 +5,13 @@ from __future__ import annotations
 from ..designs import scale_sweeps
 from ..scale import scale_study
 from ..scale_text import scale_summary
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 
 
 def _figure(stem, caption, draw):
-    return Figure(stem, caption + " Intervals: percentile bootstrap over runs, each ensemble "
-                  "resampled on its own, at the analysis's level (95 % by default).",
-                  f"tetrisdrag.plot.scale:{draw}")
+    return Figure(stem, caption + " Each ensemble resampled on its own",
+                  f"tetrisdrag.plot.scale:{draw}",
+                  intervals=(Intervals("bands and error bars", method="percentile"),))
 
 
 #: Sizes to D = 128 at H0 = 25 D and 50 D, starts to H0 = 6400, the width check, and the
@@ -21,7 +21,7 @@ SCALE = Study(
     design=lambda W: scale_sweeps(), summary=scale_summary,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
-                "intervals of the mean), with the one-omega fit's limit y(z/D); below, the "
+                "intervals of the mean; dotted: a = 2), with the one-omega fit's limit y(z/D); below, the "
                 "exponent a of F ~ D^a between consecutive sizes (2 where F/D^2 collapses).",
                 "fss_plot"),
         _figure("scale_history", "per size, <F>(z) from each start H0; F/z^lambda against "

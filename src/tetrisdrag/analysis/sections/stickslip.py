@@ -10,7 +10,7 @@ from ..events import coincidence_test, triggered_average
 from ..runs import by_size
 from ..stats import bootstrap, counts
 from ..stickslip import WakeSlips, local_mean
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 
 #: Steps either side of a slip in its triggered averages.
 TRIGGER_SPAN = 10
@@ -193,8 +193,11 @@ def stickslip(ctx) -> dict | None:
 STICKSLIP = Study(
     "stickslip", "stick-slip", stickslip, claims=(claims.STICKSLIP,),
     figures=(Figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around the "
-                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs"),
+                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs",
+                    intervals="one run, no intervals"),
              Figure("stick_slip_triggered", "force over its local mean and the wake void "
                     "under the object averaged over every slip (the drop is from lag 0 to "
-                    "1), {level} percentile bootstrap intervals over runs; dotted: the mean over all steps; right: the mean drop per size",
-                    "tetrisdrag.plot.studies:stick_slip_triggered_plot")))
+                    "1); dotted: the mean over all steps; right: the mean drop per size",
+                    "tetrisdrag.plot.studies:stick_slip_triggered_plot",
+                    intervals=(Intervals("bands", method="percentile"),
+                               Intervals("right, error bars")))))

@@ -29,7 +29,7 @@ from ..similarity import SizeSpread, start_depths_D
 from ..speed import CapResponse, PairedCaps, band_means
 from ..stats import bootstrap, resampled_means
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 
 
 def _acf_dict(a: RelativeChangeACF) -> dict:
@@ -324,8 +324,12 @@ def _on_all(fn):
     return lambda ctx: fn(_all(ctx), ctx.cfg)
 
 
-def _figure(stem, caption, draw):
-    return Figure(stem, caption, f"tetrisdrag.plot.studies:{draw}")
+def _figure(stem, caption, draw, *intervals):
+    return Figure(stem, caption, f"tetrisdrag.plot.studies:{draw}", intervals=intervals)
+
+
+#: The intervals the analysis forms by the percentile method whatever the config's kind.
+_PERCENTILE = Intervals("error bars", method="percentile")
 
 
 STEP_CHANGES = Study(
@@ -334,28 +338,28 @@ STEP_CHANGES = Study(
     claims=(claims.FLUCTUATIONS,),
     empty_note=True,
     figures=(_figure("study_step_changes", "autocorrelation of dF/F (the paper's Fig. 4 "
-                     "quantity) with the white-noise-on-a-trend reference; the residual's slow "
-                     "part and the step noise per size", "step_changes_plot"),))
+                     "quantity) with the white-noise-on-a-trend reference, the {level} white-noise band "
+                     "(blue) and the effect the rule calls negligible (grey); the residual's "
+                     "slow part and the step noise per size", "step_changes_plot", _PERCENTILE),))
 
 SIMILAR = Study(
     "similar", "collapse at H0 = c D", _on_all(similar_collapse), claims=(claims.COLLAPSE,),
     design=lambda W, designs: similar_sweeps(W, designs), empty_note=True,
     figures=(_figure("study_similar_collapse", "F/D^2 at fixed z/D across sizes started at "
                      "H0 = c D, and its relative spread (also in D + d0)",
-                     "similar_collapse_plot"),))
+                     "similar_collapse_plot", _PERCENTILE),))
 
 HISTORY_STUDY = Study(
     "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
     design=start_sweeps, empty_note=True,
     figures=(_figure("study_history", "<F> at fixed depth (one panel per z/D) against the "
-                     "start depth z0/D, per size, {level} percentile bootstrap intervals over "
-                     "runs", "history_study_plot"),
+                     "start depth z0/D, per size", "history_study_plot", _PERCENTILE),
              _figure("study_history_mismatch", "rms relative difference of consecutive "
                      "starts' curves in z, distance travelled and immersion depth, per size "
-                     "and pair of fill heights, {level} percentile bootstrap intervals over "
-                     "runs", "history_mismatch_plot"),
+                     "and pair of fill heights", "history_mismatch_plot", _PERCENTILE),
              _figure("study_history_scaling", "F/D^2 against z/D at each start depth z0/D "
-                     "shared by two sizes or more (markers: sizes)", "history_scaling_plot")))
+                     "shared by two sizes or more (markers: sizes; lines: their mean)",
+                     "history_scaling_plot", "means over runs, no intervals")))
 
 SPEED = Study(
     "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
@@ -363,24 +367,30 @@ SPEED = Study(
     figures=(_figure("study_speed", "the force at each relaxation cap over the uncapped "
                      "force (paired by seed: the same beds at every cap) against the drive "
                      "speed v = 1/cap on a log axis, per size, with the fitted law 1 + A "
-                     "v^beta (lines) and {level} percentile bootstrap intervals over seeds; "
-                     "the exponent, wake void and heave against v", "speed_plot"),))
+                     "v^beta (lines; dashed: 1, uncapped); the exponent (dashed: uncapped), "
+                     "wake void and heave against v", "speed_plot",
+                     Intervals("the ratios' error bars", over="seeds", method="percentile"),
+                     Intervals("the exponent's", method="percentile"),
+                     Intervals("the wake void's and the heave's")),))
 
 ANGLE = Study(
     "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
     design=angle_sweeps, empty_note=True,
     figures=(_figure("study_angle", "work against gravity and force per row of vertical "
                      "progress (log axes) and the exponent before the breakout against the "
-                     "drive's angle, {level} percentile bootstrap intervals over runs; open red "
-                     "markers: drives with sideways pushes (2g, 0), outside the model's "
-                     "applicability", "angle_plot"),
+                     "drive's angle; open red markers: drives with sideways pushes (2g, 0), outside "
+                     "the model's applicability", "angle_plot",
+                     Intervals("error bars of the work and the force"),
+                     Intervals("the exponent's", method="percentile")),
              _figure("study_angle_detail", "force per row risen against depth, and the lifted "
-                     "cluster's shape per drive", "angle_detail_plot")))
+                     "cluster's shape per drive", "angle_detail_plot",
+                     "means over runs, no intervals")))
 
 SHAPE = Study(
     "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
     design=shape_sweeps, empty_note=True,
     figures=(_figure("study_shape", "exponent of each shape at one width (2D + 1) per fill "
                      "height and size, beside the experiment's (dashed), and its force over the "
-                     "diamond's at the comparison depths (runs paired by seed); {level} percentile "
-                     "bootstrap intervals over runs", "shape_plot"),))
+                     "diamond's at the comparison depths (runs paired by seed; dashed: 1)",
+                     "shape_plot", Intervals("error bars", over="paired runs",
+                                             method="percentile")),))

@@ -10,7 +10,7 @@ from ..cluster import ClusterShape
 from ..errors import AnalysisError
 from ..runs import by_size
 from ..stats import bootstrap, counts, percentile_interval, resample_runs, resampled_means
-from ..study import Figure, Study
+from ..study import Figure, Intervals, Study
 from ..tracers import DisplacementField, tracks
 
 #: Depth bands (equal numbers of tracers) in which the zone's width is compared with the
@@ -336,11 +336,15 @@ def tracers(ctx) -> dict | None:
 TRACERS = Study(
     "tracers", "tracers", tracers, claims=(claims.CONVECTIVE,),
     figures=(Figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the object's "
-                    "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs"),
+                    "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs",
+                    intervals="one run, no intervals"),
              Figure("displacement_field", "mean tracer displacement over initial positions",
-                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs"),
+                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs",
+                    intervals="arrows: means over runs, no intervals"),
              Figure("convective", "the convective zone's half-width against the lifted "
                     "cluster's half-width at the same depth (bands of initial depth; dashed: "
                     "the rule's bound), and the fraction of tracer paths turning back inside "
-                    "the reach and beyond twice it; {level} percentile bootstrap intervals "
-                    "over runs", "tetrisdrag.plot.studies:convective_plot")))
+                    "the reach and beyond twice it", "tetrisdrag.plot.studies:convective_plot",
+                    intervals=(Intervals("vertical error bars and the fractions'",
+                                         method="percentile"),
+                               Intervals("horizontal error bars (the reach)")))))
