@@ -57,9 +57,14 @@ def test_step_changes_plot(make_runs):
 
 def test_similar_collapse_plot(similar):
     sec = as_json(studies.similar_collapse(similar, CFG))
-    ax1, ax2 = ps.similar_collapse_plot(sec)
+    ax1, ax_a, ax2 = ps.similar_collapse_plot(sec)
     assert len(ax1.containers) == len(sec["z_D"])
     np.testing.assert_allclose(ax1.containers[0].lines[0].get_xdata(), [2, 4, 8])
+    # the exponent between consecutive sizes, at each z/D, beside the rule's a = 2
+    assert len(ax_a.containers) == len(sec["z_D"])
+    np.testing.assert_allclose(ax_a.containers[0].lines[0].get_xdata(), [8**0.5, 32**0.5])
+    assert [tuple(line.get_ydata()) for line in ax_a.lines if len(line.get_ydata()) == 2
+            and line.get_linestyle() == ":"] == [(2, 2)]
 
 
 def test_history_study_plot(make_runs):

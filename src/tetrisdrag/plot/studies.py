@@ -111,8 +111,10 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
 
 @styled
 def similar_collapse_plot(sec: dict, axes=None):
-    """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; right: the relative spread."""
-    ax1, ax2 = _panels(axes, 2)
+    """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; middle: the exponent ``a`` of
+    ``F ~ D^a`` between consecutive sizes at each ``z/D``, beside the ``a = 2`` the collapse
+    rule tests; right: the relative spread."""
+    ax1, ax_a, ax2 = _panels(axes, 3)
     sizes = np.asarray(sec["sizes"])
     value, ci = _arr(sec["value"]), _arr(sec["value_ci"])
     colors = _depth_colors(len(sec["z_D"]))
@@ -124,6 +126,7 @@ def similar_collapse_plot(sec: dict, axes=None):
     ax1.set_ylabel(r"$\langle F\rangle / D^2$ at fixed $z/D$")
     ax1.set_title(f"H0 = {sec['H0_over_D']} D (same start depth in units of D)")
     ax1.legend()
+    _exponent_panel(ax_a, sec, colors)
     q = np.asarray(sec["z_D"])
     _errorbar(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
     eff = sec.get("effective")
@@ -131,11 +134,30 @@ def similar_collapse_plot(sec: dict, axes=None):
         _errorbar(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
                   label=f"D + d0, d0 = {eff['d0']:.2f}")
     ax2.set_xscale("log")
+    ax2.set_xticks(q, [f"{v:g}" for v in q])
+    ax2.minorticks_off()
     ax2.set_xlabel("z/D")
     ax2.set_ylabel("relative spread across sizes (std / mean)")
     ax2.set_ylim(bottom=0)
     ax2.legend()
-    return [ax1, ax2]
+    return [ax1, ax_a, ax2]
+
+
+def _exponent_panel(ax, sec: dict, colors):
+    """``a`` between consecutive sizes (at their geometric mean) per ``z/D``, and ``a = 2``."""
+    fss = sec.get("fss") or {}
+    if fss.get("a") is not None:
+        sizes = np.asarray(fss["sizes"], float)
+        mid = np.sqrt(sizes[1:] * sizes[:-1])
+        a, ci = _arr(fss["a"]), _arr(fss["a_ci"])
+        for i, q in enumerate(sec["z_D"]):
+            _errorbar(ax, mid * (1 + 0.03 * i), a[i], ci[:, i], fmt="o-", color=colors[i],
+                      label=f"z/D = {q:g}")
+        ax.legend(fontsize=7)
+    ax.axhline(2, color=STYLE["ref_color"], ls=":", lw=1, label="a = 2")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("pair of consecutive sizes (geometric mean D)")
+    ax.set_ylabel("exponent $a$ of $F \\sim D^a$ at fixed $z/D$ (dotted: 2)")
 
 
 @styled

@@ -346,7 +346,8 @@ SIMILAR = Study(
     "similar", "collapse at H0 = c D", _on_all(similar_collapse), claims=(claims.COLLAPSE,),
     design=lambda W, designs: similar_sweeps(W, designs), empty_note=True,
     figures=(_figure("study_similar_collapse", "F/D^2 at fixed z/D across sizes started at "
-                     "H0 = c D, and its relative spread (also in D + d0)",
+                     "H0 = c D, the exponent a of F ~ D^a between consecutive sizes (dotted: the "
+                     "collapse rule's a = 2), and the relative spread (also in D + d0)",
                      "similar_collapse_plot", _PERCENTILE),))
 
 HISTORY_STUDY = Study(
