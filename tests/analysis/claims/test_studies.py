@@ -43,3 +43,9 @@ def test_speed_is_a_comparison():
     assert r.verdict == "comparison: n/a (no capped and uncapped runs)"
     assert "p >= 0.05" in SPEED.rule(AnalysisConfig()) and "cap 4 above cap 2" in SPEED.rule(
         AnalysisConfig())
+
+
+def test_history_without_a_measured_ratio_is_inconclusive(row):
+    nan = float("nan")
+    assert row("history", history_study=starts([[nan, nan], [nan, nan]])).verdict == \
+        "inconclusive"

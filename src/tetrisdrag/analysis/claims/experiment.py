@@ -42,7 +42,8 @@ def decide(t, lam, res, cfg):
             else f"mixed: some sizes consistent with {x:g} or on either side")
     numbers = {"lambda_experiment": x,
                "sizes": {D: {"lambda": w["lambda"], "ci": w["ci"]} for D, w in ordered}}
-    return Decision(Verdict.COMPARISON, "; ".join(parts) or "n/a", "95 % bootstrap",
+    return Decision(Verdict.COMPARISON, "; ".join(parts) or "n/a",
+                    f"{100 * cfg.level:g} % percentile bootstrap over runs",
                     numbers, f": {comp}")
 
 
