@@ -115,6 +115,11 @@ def test_angle_detail_plot_draws_each_drive_and_the_cluster():
     assert lines["-1:1"].get_linestyle() == "--"
     sec.pop("cluster")
     assert len(ps.angle_detail_plot(as_json(sec))) == 1
+    # a drive outside the model's applicability is red and says so
+    (ax1,) = ps.angle_detail_plot(as_json({**sec, "sideways": [False, True, False]}))
+    lines = {line.get_label(): line for line in ax1.get_lines()}
+    assert set(lines) == {"0:1", "1:1 (outside the model)", "-1:1"}
+    assert lines["1:1 (outside the model)"].get_color() == "tab:red"
 
 
 def test_history_study_plot_tests_the_start_depth_scaling(make_runs):

@@ -28,7 +28,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .inputs import SkipFigure
-from .style import STYLE, size_colors, styled
+from .style import STYLE, plain_log_ticks, size_colors, styled
 
 
 def _arr(x):
@@ -358,17 +358,25 @@ def angle_detail_plot(sec: dict, axes=None):
     The second panel (drawn when the runs recorded the interface) shows the
     height of the cluster's lower boundary above the object's top, ``u / D``,
     against the column offset ``r / D`` at the middle depth of ``at_D``, the
-    leading side (the way the drive moves) to the right.
+    leading side (the way the drive moves) to the right. The drives with
+    sideways pushes ``(2g, 0)`` (``sideways``), outside the model's
+    applicability, are red and say so in the legend.
     """
     cl = sec.get("cluster")
     panels = _panels(axes, 2 if cl else 1)
     ax1, D = panels[0], sec["D"]
     style = _drive_colors(sec["drives"])
+    outside = dict(zip(sec["drives"], sec.get("sideways") or [False] * len(sec["drives"])))
+    for d in outside:
+        if outside[d]:
+            style[d] = ("tab:red", style[d][1])
+    label = {d: f"{d} (outside the model)" if outside[d] else d for d in outside}
     for d in sec["drives"]:
         c = sec["curves"][d]
         z, f = _arr(c["z"]), _arr(c["per_row"])
         ok = (z > 0) & (f > 0)
-        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=d)
+        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=label[d])
+    plain_log_ticks(ax1.xaxis)
     ax1.set_xlabel("depth $z/D$")
     ax1.set_ylabel("force per row of vertical progress")
     ax1.set_title(f"D = {D}, H0 = {sec['H0']}")
@@ -381,7 +389,8 @@ def angle_detail_plot(sec: dict, axes=None):
     for i, d in enumerate(cl["drives"]):
         u = _arr(cl["profile"])[i, j]
         inside = _arr(cl["fraction"])[i, j] >= 0.5
-        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0], label=d)
+        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0],
+                 label=label.get(d, d))
     ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
     ax2.set_ylabel("lower boundary of the lifted cluster above the object's top, $u/D$")
     ax2.set_title(f"at $z/D$ = {sec['at_D'][j]:g} (columns lifted in half the steps or more)")

@@ -384,7 +384,8 @@ ANGLE = Study(
                      Intervals("error bars of the work and the force"),
                      Intervals("the exponent's", method="percentile")),
              _figure("study_angle_detail", "force per row risen against depth, and the lifted "
-                     "cluster's shape per drive", "angle_detail_plot",
+                     "cluster's shape per drive (red: drives with sideways pushes, outside the "
+                     "model's applicability)", "angle_detail_plot",
                      "means over runs, no intervals")))
 
 SHAPE = Study(
