@@ -26,6 +26,7 @@ extensions = [
     "sphinx.ext.mathjax",
     "numpydoc",
     "claims_table",
+    "registered_figure",
 ]
 
 # .rst first: autosummary writes its stubs with the first suffix.

@@ -176,7 +176,7 @@ def history_study_plot(sec: dict, axes=None):
                           fmt="o-", color=colors[int(D)], label=f"D={D}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        plain_log_ticks(ax.xaxis)
         ax.set_xlabel("start depth $z_0/D$")
         ax.set_title(f"at $z/D$ = {q:g}")
     panels[0].set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
