@@ -105,6 +105,33 @@ def test_the_column_mechanism_reads_packing_heave_and_their_correlation():
     assert np.all(lo < 0) and np.all(hi > 0)          # uncoupled start: no correlation
 
 
+def _crater(rng, H0, out_at, phi_first):
+    """A run to ``z = -4`` whose column packs at ``phi_first`` at its first step and 0.9
+    after, and whose force vanishes above depth ``out_at`` (``out_at > 0``: a crater, the
+    object out below the initial surface)."""
+    z = np.arange(H0 - 4.0, -6.0, -2.0)
+    covered = np.full(len(z), 180)
+    covered[0] = int(200 * phi_first)
+    extras = {"column_sites": np.full(len(z), 200), "column_covered": covered,
+              "column_surface": H0 + rng.normal(size=len(z)),
+              "column_surface0": np.full(len(z), float(H0))}
+    return Run(z, np.where(z > out_at, 10 * np.abs(z) + 1, 0), 2, H0=H0, extras=extras)
+
+
+def test_the_column_mechanism_measures_compaction_and_the_breakout():
+    rng = np.random.default_rng(5)
+    shallow = [_crater(rng, 100, -3.0, 0.8) for _ in range(20)]      # lifts to the surface
+    deep = [_crater(rng, 200, 40.0 if i % 2 else -3.0, 0.8) for i in range(20)]
+    m = ColumnMechanism(depths=(60.0,), n_boot=60).compute(shallow + deep)
+    np.testing.assert_allclose(m.phi_start, [0.8, 0.8])
+    assert np.all(m.phi > m.phi_start[:, None])                        # denser after
+    np.testing.assert_allclose(m.below_surface, [0.0, 0.5])
+    assert m.breakout[0] < 0 < m.breakout[1]
+    assert m.breakout_ci[0][1] > m.breakout_ci[1][0]                  # they separate
+    lo, hi = m.below_surface_ci[:, 1]
+    assert lo < 0.5 < hi
+
+
 def test_width_ratio_flags_a_changed_force_only():
     rng = np.random.default_rng(5)
     cfg = AnalysisConfig(n_boot=60)

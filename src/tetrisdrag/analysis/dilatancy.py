@@ -1,9 +1,10 @@
 """The column above the object against the force: a test of dilatancy.
 
 The processed column, the material the object has pushed through, may be
-looser than the settled bed and heaped above the original surface, and a
-looser column may lift less: a mechanism for the force's memory of its
-start. The column observer (:class:`~tetrisdrag.observables.ColumnProfile`)
+looser than the settled bed and heaped above the original surface
+(dilatancy), or denser and sunk below it (compaction); either changes what
+the object lifts at a given depth below the initial surface: a mechanism for
+the force's memory of its start. The column observer (:class:`~tetrisdrag.observables.ColumnProfile`)
 records per step the column's sites and those covered (its packing
 fraction ``phi = covered / sites``) and its surface now and after settling
 (the heave). :class:`ColumnMechanism` reads them per start at fixed depths
@@ -12,7 +13,12 @@ and relates them to ``F``:
 - within a start, the correlation over runs of ``F`` with the heave and
   with ``phi`` at one depth (does a run that heaved more lift less?);
 - across starts, the slope of ``<F>`` against ``<heave>`` and ``<phi>`` at
-  one depth (does the start change the force as it changes the column?).
+  one depth (does the start change the force as it changes the column?);
+- per start, ``phi`` at the first step (the undisturbed bed above the
+  object, against which the processed column is looser or denser) and the
+  breakout: the depth of the last step that lifted anything, positive where
+  the surface above the object has sunk and the object comes out below the
+  initial surface.
 
 Intervals resample the runs of each start.
 
@@ -80,6 +86,30 @@ def _slope(x, y, axis):
     return np.where(n >= 2, s, np.nan)
 
 
+def _phi(run) -> np.ndarray:
+    """The column's packing fraction per step (NaN where it has no site)."""
+    sites = np.asarray(run.extras["column_sites"], float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(sites > 0, run.extras["column_covered"] / sites, np.nan)
+
+
+def breakout_depth(run) -> float:
+    """The depth ``z`` (rows) of the run's last step that lifted anything (NaN if none did).
+
+    Straight up through a bed whose surface stays put, the object lifts dimers
+    until its top nears the initial surface, ``z`` about 0 (below 0 where the
+    column has heaped); a larger ``z`` means the surface above the object has
+    sunk and the object came out of the bed below the initial surface.
+
+    >>> import numpy as np
+    >>> from tetrisdrag.analysis import Run
+    >>> breakout_depth(Run(z=np.array([9.5, 7.5, 5.5, 3.5]), F=np.array([4, 2, 0, 0]), D=1))
+    7.5
+    """
+    lifted = np.flatnonzero(np.asarray(run.F) > 0)
+    return float(run.z[lifted[-1]]) if len(lifted) else np.nan
+
+
 class ColumnMechanism:
     """Packing and heave of the column above the object against ``F``, per start, at depths.
 
@@ -102,6 +132,12 @@ class ColumnMechanism:
         Correlation over runs of ``F`` with the heave, with ``phi``.
     slope_heave, slope_phi : ndarray ``(n_depths,)``, with ``*_ci``
         ``d<F>/d<heave>`` and ``d<F>/d<phi>`` across starts.
+    phi_start : ndarray ``(n_starts,)``, with ``phi_start_ci``
+        ``phi`` at each run's first step: the settled bed above the object.
+    breakout : ndarray ``(n_starts,)``, with ``breakout_ci``
+        Mean over runs of :func:`breakout_depth` (rows).
+    below_surface : ndarray ``(n_starts,)``, with ``below_surface_ci``
+        The fraction of runs whose breakout is below the initial surface (``z > 0``).
     """
 
     def __init__(self, depths=(50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0), tol=0.05,
@@ -139,6 +175,7 @@ class ColumnMechanism:
                 setattr(self, k, np.array([np.nanmean(M, 0) for M in v]))
             setattr(self, k + "_ci", percentile_interval(boots[k], self.level))
         self._within(mats)
+        self._per_start(runs)
         for k in ("heave", "phi"):
             setattr(self, "slope_" + k, _slope(getattr(self, k), self.F, 0))
             setattr(self, "slope_" + k + "_ci",
@@ -152,10 +189,18 @@ class ColumnMechanism:
                 return r.F
             if name == "heave":
                 return np.asarray(e["column_surface"], float) - e["column_surface0"]
-            sites = np.asarray(e["column_sites"], float)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                return np.where(sites > 0, e["column_covered"] / sites, np.nan)
+            return _phi(r)
         return at_depths([r.z for r in g], [value(r) for r in g], self.depths, self.tol)
+
+    def _per_start(self, runs):
+        by_h0 = {h: [r for r in runs if int(r.H0) == h] for h in self.starts}
+        per_run = [np.array([[_phi(r)[0], breakout_depth(r), breakout_depth(r) > 0]
+                             for r in g], float) for g in by_h0.values()]
+        boots = np.stack(group_means(per_run, self.n_boot, self.seed + 3), axis=1)
+        ci = percentile_interval(boots, self.level)
+        for k, name in enumerate(("phi_start", "breakout", "below_surface")):
+            setattr(self, name, np.array([np.nanmean(M[:, k]) for M in per_run]))
+            setattr(self, name + "_ci", ci[..., k])
 
     def _within(self, mats):
         rng = np.random.default_rng(self.seed + 2)

@@ -181,7 +181,8 @@ def _column(runs, cfg) -> dict:
                        **{k: getattr(m, k) for k in (
                            "F", "F_ci", "phi", "phi_ci", "heave", "heave_ci", "r_heave",
                            "r_heave_ci", "r_phi", "r_phi_ci", "slope_heave", "slope_heave_ci",
-                           "slope_phi", "slope_phi_ci")}}
+                           "slope_phi", "slope_phi_ci", "phi_start", "phi_start_ci",
+                           "breakout", "breakout_ci", "below_surface", "below_surface_ci")}}
     return out
 
 

@@ -145,8 +145,26 @@ def _column(sec) -> list:
                          f"{_ci(c['r_heave_ci'][0][k][j], c['r_heave_ci'][1][k][j], 2)} | "
                          f"{_f(c['r_phi'][k][j], 2)} "
                          f"{_ci(c['r_phi_ci'][0][k][j], c['r_phi_ci'][1][k][j], 2)} |")
-        L.append("")
+        L += [""] + _column_per_start(c)
     return L
+
+
+def _column_per_start(c) -> list:
+    """Per start: the undisturbed column's packing, and where the object leaves the bed."""
+    if "breakout" not in c:
+        return []
+    L = ["Per start: phi at the first step (the settled bed above the object, against which "
+         "the processed column above is looser or denser), the breakout (the depth z of the "
+         "last step that lifted anything: positive where the surface above the object has "
+         "sunk and the object comes out below the initial surface) and the fraction of runs "
+         "whose breakout is below the initial surface.", "",
+         "| H0 | phi at the first step | breakout z (rows) | runs out below the surface |",
+         "|---|---|---|---|"]
+    for k, H0 in enumerate(c["starts"]):
+        cell = [f"{_f(c[n][k], d)} {_ci(c[n + '_ci'][0][k], c[n + '_ci'][1][k], d)}"
+                for n, d in (("phi_start", 4), ("breakout", 3), ("below_surface", 2))]
+        L.append(f"| {H0} | " + " | ".join(cell) + " |")
+    return L + [""]
 
 
 def scale_summary(sec) -> str:
