@@ -98,3 +98,47 @@ def test_onset_drops_small_sizes(make_runs):
     assert list(qualities) == [1, 2, 4] and qualities[1] > qualities[2] > 2 >= qualities[4]
     good = Collapse().compute(make_runs([1, 2, 4, 8], 12, scaling, seed=0))
     assert good.onset()[0] == 1
+
+
+def _naive_quality(curves, a, b, d0, min_overlap=3):
+    """The quality as NumPy expressions: each pair interpolated onto ``union1d``."""
+    from tetrisdrag.analysis.stats import interpolate
+    sc = {}
+    for D, c in curves.items():
+        ok = np.isfinite(c.se) & (c.se > 0)
+        s = float(D) + d0
+        sc[D] = (c.z[ok] / s**b, c.mean[ok] / s**a, (c.se[ok] / s**a) ** 2)
+    sizes, pairs, total, count = list(sc), {}, 0.0, 0
+    for i, D1 in enumerate(sizes):
+        for D2 in sizes[i + 1:]:
+            (x1, y1, v1), (x2, y2, v2) = sc[D1], sc[D2]
+            if len(x1) < 2 or len(x2) < 2:
+                continue
+            lo, hi = max(x1[0], x2[0]), min(x1[-1], x2[-1])
+            x = np.union1d(x1[(x1 >= lo) & (x1 <= hi)], x2[(x2 >= lo) & (x2 <= hi)])
+            if len(x) < min_overlap:
+                continue
+            (f1, w1), (f2, w2) = interpolate(x, x1, y1, v1), interpolate(x, x2, y2, v2)
+            chi2 = (f1 - f2) ** 2 / (w1 + w2)
+            pairs[(D1, D2)] = float(chi2.mean())
+            total, count = total + chi2.sum(), count + len(x)
+    return (total / count if count else np.nan), pairs
+
+
+def test_quality_is_the_naive_quality_to_the_last_bit():
+    """The compiled quality does the NumPy expressions' arithmetic in their order: a
+    Nelder-Mead fit on it takes the same path."""
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        curves = {}
+        for D in sorted(rng.choice([1, 2, 4, 8, 16], rng.integers(1, 5), replace=False)):
+            m = int(rng.integers(0, 300))
+            z = np.sort(rng.choice(np.arange(0, 700, 2.0) + D, m, replace=False))
+            se = np.abs(rng.standard_normal(m))
+            se[rng.random(m) < 0.05] = np.nan
+            curves[int(D)] = ForceCurve(z, D * z + 3 * rng.standard_normal(m), se,
+                                        np.ones(m, int))
+        a, b, d0 = rng.uniform(0, 3), rng.uniform(0.2, 2), rng.uniform(-0.5, 2)
+        q, pairs = collapse_quality(curves, a, b, d0)
+        q0, pairs0 = _naive_quality(curves, a, b, d0)
+        assert pairs == pairs0 and (q == q0 or (np.isnan(q) and np.isnan(q0)))

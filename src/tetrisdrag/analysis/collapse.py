@@ -34,19 +34,37 @@ from scipy import optimize
 
 from .force import ForceCurve, MeanForce
 from .runs import FLOOR_D, Z_MIN_D, select
-from .stats import interpolate, percentile_interval, resample_runs
+from ._kernels import collapse_chi2
+from .stats import percentile_interval, resample_runs
 
 _NM = {"xatol": 1e-5, "fatol": 1e-7}
 
 
-def _rescale(curves: dict[int, ForceCurve], a, b, d0):
-    """``{D: (x, y, var)}`` of the rescaled curves, points with an error only."""
-    out = {}
-    for D, c in curves.items():
+def _packed(curves: dict[int, ForceCurve]) -> tuple:
+    """The curves' points with an error, end to end: ``(z, mean, se, start, sizes)``, size
+    ``k``'s points at ``start[k]:start[k + 1]`` (what :func:`collapse_chi2` reads)."""
+    parts = []
+    for c in curves.values():
         ok = np.isfinite(c.se) & (c.se > 0)
-        s = float(D) + d0
-        out[D] = (c.z[ok] / s**b, c.mean[ok] / s**a, (c.se[ok] / s**a) ** 2)
-    return out
+        parts.append((c.z[ok], c.mean[ok], c.se[ok]))
+    start = np.cumsum([0] + [len(p[0]) for p in parts])
+    z, y, se = (np.concatenate([p[i] for p in parts]).astype(np.float64) if parts
+                else np.empty(0) for i in range(3))
+    return z, y, se, start.astype(np.int64), np.array(list(curves), dtype=np.float64)
+
+
+def _quality(packed, a, b, d0, min_overlap=3):
+    """:func:`collapse_quality` of curves already :func:`_packed`: ``(quality, per pair)``,
+    the pairs in order of ``curves``, NaN where a pair does not overlap."""
+    chi2, bounds = collapse_chi2(*packed, float(a), float(b), float(d0), int(min_overlap))
+    total, count, pair = 0.0, 0, np.full(len(bounds) - 1, np.nan)
+    for p in range(len(pair)):
+        points = chi2[bounds[p]:bounds[p + 1]]
+        if len(points):
+            s = points.sum()
+            pair[p] = s / len(points)
+            total, count = total + s, count + len(points)
+    return (total / count if count else np.nan), pair
 
 
 def collapse_quality(curves: dict[int, ForceCurve], a=2.0, b=1.0, d0=0.0, min_overlap=3):
@@ -70,23 +88,10 @@ def collapse_quality(curves: dict[int, ForceCurve], a=2.0, b=1.0, d0=0.0, min_ov
     pairs : dict of (int, int) to float
         Chi-square per point of each overlapping pair.
     """
-    sc = _rescale(curves, a, b, d0)
-    sizes = list(sc)
-    pairs, total, count = {}, 0.0, 0
-    for i, D1 in enumerate(sizes):
-        for D2 in sizes[i + 1:]:
-            (x1, y1, v1), (x2, y2, v2) = sc[D1], sc[D2]
-            if len(x1) < 2 or len(x2) < 2:
-                continue
-            lo, hi = max(x1[0], x2[0]), min(x1[-1], x2[-1])
-            x = np.union1d(x1[(x1 >= lo) & (x1 <= hi)], x2[(x2 >= lo) & (x2 <= hi)])
-            if len(x) < min_overlap:
-                continue
-            (f1, w1), (f2, w2) = interpolate(x, x1, y1, v1), interpolate(x, x2, y2, v2)
-            chi2 = (f1 - f2) ** 2 / (w1 + w2)
-            pairs[(D1, D2)] = float(chi2.mean())
-            total, count = total + chi2.sum(), count + len(x)
-    return (total / count if count else np.nan), pairs
+    q, per_pair = _quality(_packed(curves), a, b, d0, min_overlap)
+    sizes = list(curves)
+    keys = [(D1, D2) for i, D1 in enumerate(sizes) for D2 in sizes[i + 1:]]
+    return float(q), {k: float(c) for k, c in zip(keys, per_pair) if not np.isnan(c)}
 
 
 @dataclass(frozen=True)
@@ -197,8 +202,10 @@ class Collapse:
         ExponentFit
         """
         def fit(curves, start):
+            packed = _packed(curves)
+
             def f(p):
-                return collapse_quality(curves, p[0], p[1], self.d0)[0]
+                return _quality(packed, p[0], p[1], self.d0)[0]
 
             best = optimize.minimize(f, start, method="Nelder-Mead", options=_NM)
             # The valley along a = lambda * b is narrow and Nelder-Mead stalls in
@@ -285,9 +292,9 @@ class EffectiveSizeCollapse(Collapse):
         bounds = self.d0_bounds or (-0.9 * min(self.sizes), float(max(self.sizes)))
 
         def fit(curves):
-            return optimize.minimize_scalar(
-                lambda d: collapse_quality(curves, self.a, self.b, d)[0],
-                bounds=bounds, method="bounded").x
+            packed = _packed(curves)
+            return optimize.minimize_scalar(lambda d: _quality(packed, self.a, self.b, d)[0],
+                                            bounds=bounds, method="bounded").x
 
         self.d0 = float(fit(self.curves))
         self.d0_ci = self._interval(np.array([fit(c) for c in self._resamples()]))

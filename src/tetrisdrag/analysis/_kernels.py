@@ -1,0 +1,97 @@
+"""Compiled kernels of the analysis's hot loops, behind the validating wrappers of
+:mod:`.collapse`.
+
+The collapse quality is evaluated thousands of times per fit (Nelder-Mead
+over ``(a, b)`` for every bootstrap resample), each time interpolating every
+pair of sizes' curves onto the union of their abscissae. The kernel does the
+same arithmetic in the same order as the NumPy expression it replaces
+(:func:`~tetrisdrag.analysis.stats.interpolate` on ``numpy.union1d``) and
+leaves the sums to NumPy, so that a fit takes the same path and finds the
+same minimum to the last bit.
+"""
+
+import numpy as np
+
+from ..engines.fast._numba import kernel
+
+@kernel
+def _rescale(z, y, se, start, sizes, a, b, d0, x, f, v):
+    for k in range(len(sizes)):
+        s = sizes[k] + d0
+        sb, sa = s ** b, s ** a
+        for i in range(start[k], start[k + 1]):
+            x[i] = z[i] / sb
+            f[i] = y[i] / sa
+            t = se[i] / sa
+            v[i] = t * t
+
+
+@kernel
+def _union(x, lo1, hi1, lo2, hi2, lo, hi, out):
+    """The sorted distinct values of ``x[lo1:hi1]`` and ``x[lo2:hi2]`` (each sorted) in
+    ``[lo, hi]`` into ``out``; returns how many."""
+    i, j, m = lo1, lo2, 0
+    while i < hi1 or j < hi2:
+        if j >= hi2 or (i < hi1 and x[i] <= x[j]):
+            val = x[i]
+            i += 1
+        else:
+            val = x[j]
+            j += 1
+        if lo <= val <= hi and (m == 0 or val != out[m - 1]):
+            out[m] = val
+            m += 1
+    return m
+
+
+@kernel
+def _at(q, x, f, v, lo, n):
+    """Linear interpolation of ``f`` (variances ``v``) over ``x[lo:lo + n]`` at ``q``, as
+    :func:`~tetrisdrag.analysis.stats.interpolate` computes it."""
+    left, right = lo, lo + n                  # searchsorted(side="right")
+    while left < right:
+        mid = (left + right) // 2
+        if x[mid] <= q:
+            left = mid + 1
+        else:
+            right = mid
+    i = min(max(left - lo - 1, 0), n - 2) + lo
+    t = (q - x[i]) / (x[i + 1] - x[i])
+    u = 1 - t
+    return u * f[i] + t * f[i + 1], u * u * v[i] + t * t * v[i + 1]
+
+
+@kernel
+def collapse_chi2(z, y, se, start, sizes, a, b, d0, min_overlap):
+    """The chi-square of each point of each pair of the curves ``z[start[k]:start[k+1]]``
+    (means ``y``, errors ``se``) of the sizes ``sizes`` rescaled by ``(D + d0)^(a, b)``.
+
+    Returns ``(chi2, bounds)``: pair ``p``'s points are ``chi2[bounds[p]:bounds[p + 1]]``,
+    none where the pair overlaps in fewer than ``min_overlap`` points; pairs in order.
+    """
+    x, f, v = np.empty_like(z), np.empty_like(z), np.empty_like(z)
+    _rescale(z, y, se, start, sizes, a, b, d0, x, f, v)
+    n = len(sizes)
+    grid = np.empty(len(z))
+    chi2 = np.empty(max(n - 1, 0) * len(z))
+    bounds = np.zeros(n * (n - 1) // 2 + 1, np.int64)
+    p, o = 0, 0
+    for k1 in range(n):
+        for k2 in range(k1 + 1, n):
+            lo1, hi1, lo2, hi2 = start[k1], start[k1 + 1], start[k2], start[k2 + 1]
+            p += 1
+            bounds[p] = o
+            if hi1 - lo1 < 2 or hi2 - lo2 < 2:
+                continue
+            lo, hi = max(x[lo1], x[lo2]), min(x[hi1 - 1], x[hi2 - 1])
+            m = _union(x, lo1, hi1, lo2, hi2, lo, hi, grid)
+            if m < min_overlap:
+                continue
+            for i in range(m):
+                f1, w1 = _at(grid[i], x, f, v, lo1, hi1 - lo1)
+                f2, w2 = _at(grid[i], x, f, v, lo2, hi2 - lo2)
+                d = f1 - f2
+                chi2[o + i] = d * d / (w1 + w2)
+            o += m
+            bounds[p] = o
+    return chi2, bounds
