@@ -74,7 +74,7 @@ def test_real_runs_straight_up_and_at_45_degrees(tmp_path):
                            interface=True)
             run_to_file(spec, tmp_path / f"{drive.replace(':', '_')}_{seed}.nc")
     dss = [xr.open_dataset(p).load() for p in sorted(tmp_path.glob("*.nc"))]
-    cs = ClusterShape(at_D=(6,), n_boot=20).compute(runs_by_attr(dss, "drive", "0:1"))
+    cs = ClusterShape(at_D=(6,), n_boot=20).compute(runs_by_attr(dss, "drive"))
     up, slant = cs.drives.index("0:1"), cs.drives.index("1:1")
     # straight up the cluster reaches past the object (2D + 1 columns wide) on both sides,
     # and its lower boundary climbs away from the object on both

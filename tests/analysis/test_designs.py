@@ -3,23 +3,25 @@ import xarray as xr
 
 from tetrisdrag.analysis.designs import (cap_series, drive_series, finished, other_widths,
                                          shape_series,
-                                         similar_design, start_series, value)
+                                         similar_design, start_series)
+from tetrisdrag.analysis.runs import Run
 
 
 def ds(D=4, H0=200, seed=0, W=1024, **attrs):
+    """A results file's run with these attributes (``max_sweeps=-1``: no cap, as written)."""
     a = {"W": W, "D": D, "H0": H0, "seed": seed, "p_right": 0.5, "max_sweeps": -1, **attrs}
-    return xr.Dataset({"z": ("step", [1.0])}, attrs=a)
+    return Run.from_dataset(xr.Dataset({"z": ("step", [1.0]), "F": ("step", [1])}, attrs=a))
 
 
 def test_v1_files_read_as_the_v2_defaults():
     d = ds()
-    assert value(d, "shape") == "diamond" and value(d, "drive") == "0:1"
-    assert value(ds(shape="disk"), "shape") == "disk"
+    assert d.shape == "diamond" and d.drive == "0:1"
+    assert ds(shape="disk").shape == "disk"
 
 
 def test_finished_leaves_out_failed_runs():
     runs = [ds(), ds(seed=1, error="LatticeOverflow"), ds(seed=2, finished=0)]
-    assert [value(d, "seed") for d in finished(runs)] == [0]
+    assert [d.seed for d in finished(runs)] == [0]
 
 
 def test_similar_design_prefers_most_sizes_and_ignores_other_settings():
@@ -36,7 +38,7 @@ def test_similar_design_prefers_most_sizes_and_ignores_other_settings():
 def test_start_series_keeps_sizes_with_two_fill_heights():
     runs = [ds(2, 100), ds(2, 420), ds(4, 420), ds(2, 800, drive="1:1")]
     got = start_series(runs)
-    assert list(got) == [2] and sorted(value(d, "H0") for d in got[2]) == [100, 420]
+    assert list(got) == [2] and sorted(d.H0 for d in got[2]) == [100, 420]
 
 
 def test_series_of_one_varied_parameter():
@@ -44,7 +46,7 @@ def test_series_of_one_varied_parameter():
     drives = [ds(drive=d) for d in ("0:1", "1:1", "-1:1")] + [ds(drive="1:1", max_sweeps=2)]
     shapes = [ds(shape=s) for s in ("diamond", "disk", "plate")] + [ds(shape="disk", drive="1:1")]
     assert len(cap_series(caps + drives)) == 6       # the uncapped 0:1 of `drives` is seed 0's
-    assert sorted(value(d, "drive") for d in drive_series(drives + caps)) == [
+    assert sorted(d.drive for d in drive_series(drives + caps)) == [
         "-1:1", "0:1", "0:1", "1:1"]
     assert len(shape_series(shapes)) == 3
     assert cap_series(shapes) == [] and shape_series(caps) == []
@@ -57,6 +59,6 @@ def test_other_widths_finds_the_series_drives_at_another_width():
     others = [ds(W=256, drive="0:1"), ds(W=512, drive="2:1", H0=100),     # one W, other H0
               ds(W=512, drive="1:1", max_sweeps=4), ds(W=512, drive="3:1")]
     got = other_widths(series + narrow + others, series)
-    assert sorted((value(d, "drive"), value(d, "seed")) for d in got) == [
+    assert sorted((d.drive, d.seed) for d in got) == [
         ("0:1", 0), ("0:1", 1), ("2:1", 0), ("2:1", 1)]
     assert other_widths(series, series) == [] and other_widths(narrow, []) == []

@@ -22,7 +22,7 @@ def _runs(drive, seeds):
 
 def test_mirrored_drives_agree():
     dss = _runs("1:2", range(12)) + _runs("-1:2", range(100, 112))
-    dc = DriveComparison(at_D=(5, 10), n_boot=200).compute(runs_by_attr(dss, "drive", "0:1"))
+    dc = DriveComparison(at_D=(5, 10), n_boot=200).compute(runs_by_attr(dss, "drive"))
     lo, hi = np.array(dc.per_row_ci)
     i, j = dc.drives.index("1:2"), dc.drives.index("-1:2")
     # each drive's mean force per row risen lies inside the other's interval

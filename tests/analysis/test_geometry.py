@@ -37,7 +37,7 @@ def test_drives_force_per_row_path_and_mirror():
     rng = np.random.default_rng(0)
     drives = ["0:1", "1:2", "-1:2", "1:1", "2:1"]
     dss = [v2_dataset(rng, d, seed=s) for d in drives for s in range(8)]
-    dc = DriveComparison(at_D=(10, 20), n_boot=30).compute(runs_by_attr(dss, "drive", "0:1"))
+    dc = DriveComparison(at_D=(10, 20), n_boot=30).compute(runs_by_attr(dss, "drive"))
     assert sorted(dc.drives) == sorted(drives)
     i = {d: dc.drives.index(d) for d in drives}
     # F per step is c z^2 v_y / 2, so per row risen it is c z^2 / 2 whatever the angle.
@@ -59,7 +59,7 @@ def test_shapes_nearest_the_experiment():
     lams = {"diamond": 2.0, "disk": 1.85, "plate": 1.6}
     dss = [v2_dataset(rng, "0:1", shape=s, lam=lam, seed=k)
            for s, lam in lams.items() for k in range(8)]
-    sc = ShapeComparison(n_boot=30).compute(runs_by_attr(dss, "shape", "diamond"))
+    sc = ShapeComparison(n_boot=30).compute(runs_by_attr(dss, "shape"))
     np.testing.assert_allclose(sc.exponent, [lams[s] for s in sc.shapes], atol=0.03)
     np.testing.assert_allclose(sc.prefactor, 0.1, rtol=0.2)
     assert sc.nearest == "plate" and sc.separated
@@ -72,7 +72,7 @@ def test_breakout_is_where_the_object_stops_lifting():
     crater = [v2_dataset(rng, "1:2", seed=s) for s in range(6)]
     for ds in crater:                         # nothing lifted above z = 40 (= 10 D)
         ds["F"] = ds["F"].where(ds["z"] >= 40, 0)
-    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(up + crater, "drive", "0:1"))
+    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(up + crater, "drive"))
     i = {d: dc.drives.index(d) for d in ("0:1", "1:2")}
     assert 0 <= dc.breakout[i["0:1"]] < 1
     assert 10 <= dc.breakout[i["1:2"]] < 10.5
@@ -87,7 +87,7 @@ def test_work_per_row_sideways_flag_and_the_fit_before_the_breakout():
     for ds in dss:
         if ds.attrs["drive"] == "1:1":        # a crater: nothing lifted above z = 40 (10 D)
             ds["F"] = ds["F"].where(ds["z"] >= 40, 0)
-    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(dss, "drive", "0:1"))
+    dc = DriveComparison(at_D=(20,), n_boot=20).compute(runs_by_attr(dss, "drive"))
     i = {d: dc.drives.index(d) for d in drives}
     assert list(dc.sideways) == [False, False, True]
     # straight up the work per row is <F> (every step rises 2 rows): twice the force per row

@@ -55,3 +55,39 @@ def test_from_results_file_surface_before_each_move(tmp_path):
     assert "snapshot_x" not in run.extras and "tracer_x0" in run.extras
     (kept,) = select(run, z_min_D=2.0, floor_D=2.0)  # extras of other shapes do not break it
     assert len(kept.extras["surface_y"]) == len(kept.z)
+
+
+def test_a_results_file_is_one_typed_run():
+    """Its parameters are fields (-1 reads none, a protocol-1 file is the diamond pulled
+    straight up); the file's other variables stay reachable through the run."""
+    import xarray as xr
+    from tetrisdrag.analysis.runs import Run
+    ds = xr.Dataset({"z": ("step", [6.0, 4.0]), "F": ("step", [3, 1]),
+                     "sweeps": ("step", [2, 1]), "surface_y0": ("x", [5, 5, 5, 5])},
+                    attrs={"D": 1, "H0": 8, "W": 4, "seed": 3, "max_sweeps": -1, "steps": -1,
+                           "p_right": 0.5, "finished": 1})
+    run = Run.from_dataset(ds)
+    assert (run.D, run.H0, run.W, run.seed) == (1, 8, 4, 3)
+    assert (run.shape, run.drive, run.max_sweeps, run.steps) == ("diamond", "0:1", None, None)
+    assert run.finished and run.error is None
+    assert list(run.extras) == ["sweeps"] and run.has("surface_y0")
+    assert run.variable("surface_y0").tolist() == [5, 5, 5, 5]
+    capped = Run.from_dataset(ds.assign_attrs(max_sweeps=4, drive="1:2", error="stopped"))
+    assert (capped.max_sweeps, capped.drive, capped.error) == (4, "1:2", "stopped")
+
+
+def test_extras_are_made_when_first_asked_for_and_masked_with_the_run():
+    from tetrisdrag.analysis.runs import Extras, Run
+    made = []
+
+    def load(name):
+        made.append(name)
+        return np.arange(4.0) if name == "a" else np.ones(2)
+
+    run = Run(z=np.arange(4.0)[::-1] * 2, F=np.arange(4), D=1,
+              extras=Extras(("a", "r"), load))
+    part = run.masked(np.array([True, False, True, True]))
+    assert made == [] and set(part.extras) == {"a", "r"}
+    assert part.extras["a"].tolist() == [0.0, 2.0, 3.0] and made == ["a"]
+    assert part.extras["r"].tolist() == [1.0, 1.0]          # static: not cut to the steps
+    assert run.extras["a"].tolist() == [0.0, 1.0, 2.0, 3.0] and made == ["a", "r"]

@@ -20,7 +20,7 @@ def test_family_fill_heights_and_duplicates(make_runs):
     sel = select_runs(primary + taller + other + [copy, stopped])
     assert sel.family["W"] == 64 and sel.primary_H0 == 40             # most sizes wins
     assert sel.sizes(40) == [2, 4] and sel.sizes(56) == [2]
-    assert len(sel.primary) == 4 and any("extra" in ds for ds in sel.primary)
+    assert len(sel.primary) == 4 and any("extra" in r.extras for r in sel.primary)
     assert sel.n_runs == 7 and sel.ignored == 3
     assert sel.notes == ["1 run(s) that stopped early were left out",
                          "1 run(s) of other (W, p_right, max_sweeps, steps, shape, drive) were "

@@ -41,5 +41,5 @@ def test_one_size_only():
 
 def test_grouping_reads_the_default_for_files_without_the_attribute():
     ds = xr.Dataset({"z": ("step", [5.0, 3.0]), "F": ("step", [4, 2])}, attrs={"D": 1})
-    assert list(runs_by_attr([ds, ds.assign_attrs(shape="disk")], "shape", "diamond")) == [
+    assert list(runs_by_attr([ds, ds.assign_attrs(shape="disk")], "shape")) == [
         "diamond", "disk"]

@@ -13,18 +13,18 @@ least two values of it:
   and :func:`shape_groups`: every size, and fill height, of such a series);
 - :func:`other_widths`: the runs of a drive series' drives at another ``W``.
 
-Protocol v1 files have no ``shape`` or ``drive``: they read as the
-defaults, ``diamond`` and ``0:1``. Runs that stopped early are left out.
+Each finder takes :class:`~.runs.Run` objects and reads their parameters
+as fields (a protocol-1 file's run is the diamond pulled straight up).
+Runs that stopped early are left out.
 
 Examples
 --------
->>> import xarray as xr
+>>> from tetrisdrag.analysis import Run
 >>> from tetrisdrag.analysis.designs import similar_design
->>> def ds(D, H0, seed=0):
-...     return xr.Dataset(attrs={"W": 1024, "D": D, "H0": H0, "seed": seed, "p_right": 0.5,
-...                              "max_sweeps": -1})
->>> c, runs = similar_design([ds(2, 100), ds(4, 200), ds(8, 400), ds(8, 420), ds(16, 420)])
->>> c, sorted(int(d.attrs["D"]) for d in runs)
+>>> def run(D, H0, seed=0):
+...     return Run(z=[], F=[], D=D, H0=H0, W=1024, seed=seed)
+>>> c, runs = similar_design([run(2, 100), run(4, 200), run(8, 400), run(8, 420), run(16, 420)])
+>>> c, sorted(r.D for r in runs)
 (50, [2, 4, 8])
 """
 
@@ -32,40 +32,32 @@ from __future__ import annotations
 
 import numpy as np
 
-#: The defaults of the protocol-v2 parameters, for files written before them.
-DEFAULTS = {"shape": "diamond", "drive": "0:1", "max_sweeps": -1, "p_right": 0.5}
+def finished(runs) -> list:
+    """The runs that completed (no ``error``, not stopped early)."""
+    return [r for r in runs if r.error is None and r.finished]
 
 
-def value(ds, name):
-    """A results file's parameter as a Python scalar (the v2 defaults for older files)."""
-    v = ds.attrs.get(name, DEFAULTS.get(name))
-    return v if v is None else np.asarray(v).item()
-
-
-def finished(datasets) -> list:
-    """The runs that completed (no ``error``, ``finished`` not 0)."""
-    return [ds for ds in datasets
-            if "error" not in ds.attrs and bool(value(ds, "finished") if "finished" in ds.attrs
-                                                else True)]
-
-
-def _default_drive(ds) -> bool:
-    a, b = (int(p) for p in str(value(ds, "drive")).split(":"))
+def _straight_up(run) -> bool:
+    a, b = (int(p) for p in run.drive.split(":"))
     return a == 0
 
 
-def _plain(ds) -> bool:
+def _plain(run) -> bool:
     """Uncapped, straight up, the diamond: the paper's setting."""
-    return value(ds, "max_sweeps") == -1 and value(ds, "shape") == "diamond" and _default_drive(ds)
+    return run.max_sweeps is None and run.shape == "diamond" and _straight_up(run)
 
 
-def _dedup(dss, keys=("H0", "D", "seed", "W")) -> list:
+def _params(run, keys) -> tuple:
+    return tuple(getattr(run, k) for k in keys)
+
+
+def _dedup(runs, keys=("H0", "D", "seed", "W")) -> list:
     """One run per ``keys``, the copy with the most variables (extras)."""
     best = {}
-    for ds in dss:
-        key = tuple(value(ds, k) for k in keys)
-        if key not in best or len(ds.data_vars) > len(best[key].data_vars):
-            best[key] = ds
+    for run in runs:
+        key = _params(run, keys)
+        if key not in best or run.n_variables > best[key].n_variables:
+            best[key] = run
     return list(best.values())
 
 
@@ -80,13 +72,13 @@ def similar_design(datasets, min_sizes: int = 3):
     """
     groups: dict = {}
     for ds in _dedup([d for d in finished(datasets) if _plain(d)]):
-        H0, D = int(value(ds, "H0")), int(value(ds, "D"))
+        H0, D = ds.H0, ds.D
         if H0 % D == 0:
-            groups.setdefault((H0 // D, value(ds, "W"), value(ds, "p_right")), []).append(ds)
+            groups.setdefault((H0 // D, ds.W, ds.p_right), []).append(ds)
 
     def rank(item):
         (c, _, _), dss = item
-        return len({value(d, "D") for d in dss}), len(dss), -c
+        return len({d.D for d in dss}), len(dss), -c
 
     ok = [item for item in groups.items() if rank(item)[0] >= min_sizes]
     if not ok:
@@ -102,29 +94,29 @@ def start_series(datasets) -> dict:
         return {}
     fams: dict = {}
     for ds in plain:
-        fams.setdefault((value(ds, "W"), value(ds, "p_right")), []).append(ds)
+        fams.setdefault((ds.W, ds.p_right), []).append(ds)
     family = max(fams.values(), key=len)
     by_D: dict = {}
     for ds in family:
-        by_D.setdefault(int(value(ds, "D")), []).append(ds)
+        by_D.setdefault(ds.D, []).append(ds)
     return {D: dss for D, dss in sorted(by_D.items())
-            if len({value(d, "H0") for d in dss}) >= 2}
+            if len({d.H0 for d in dss}) >= 2}
 
 
 def _series(datasets, varied: str, others: tuple):
     """The largest group of runs equal in ``others`` with two or more values of ``varied``."""
     groups: dict = {}
     for ds in _dedup(finished(datasets), others + (varied, "seed")):
-        groups.setdefault(tuple(value(ds, k) for k in others), []).append(ds)
-    ok = [dss for dss in groups.values() if len({value(d, varied) for d in dss}) >= 2]
+        groups.setdefault(_params(ds, others), []).append(ds)
+    ok = [dss for dss in groups.values() if len({getattr(d, varied) for d in dss}) >= 2]
     if not ok:
         return []
-    return max(ok, key=lambda dss: (len({value(d, varied) for d in dss}), len(dss)))
+    return max(ok, key=lambda dss: (len({getattr(d, varied) for d in dss}), len(dss)))
 
 
 def cap_series(datasets) -> list:
     """Runs of one ``(W, H0, D)``, straight up, diamond, with several ``max_sweeps``."""
-    return _series([d for d in datasets if value(d, "shape") == "diamond" and _default_drive(d)],
+    return _series([d for d in datasets if d.shape == "diamond" and _straight_up(d)],
                    "max_sweeps", ("W", "H0", "D", "p_right"))
 
 
@@ -134,11 +126,11 @@ def cap_sizes(datasets) -> dict:
     first = cap_series(datasets)
     if not first:
         return {}
-    ref = {k: value(first[0], k) for k in ("W", "H0", "p_right")}
-    like = [d for d in datasets if all(value(d, k) == v for k, v in ref.items())]
+    ref = {k: getattr(first[0], k) for k in ("W", "H0", "p_right")}
+    like = [d for d in datasets if all(getattr(d, k) == v for k, v in ref.items())]
     out = {}
-    for D in sorted({int(value(d, "D")) for d in like}):
-        dss = cap_series([d for d in like if int(value(d, "D")) == D])
+    for D in sorted({d.D for d in like}):
+        dss = cap_series([d for d in like if d.D == D])
         if dss:
             out[D] = dss
     return out
@@ -146,13 +138,13 @@ def cap_sizes(datasets) -> dict:
 
 def drive_series(datasets) -> list:
     """Runs of one ``(W, H0, D, shape)``, uncapped, with several drives."""
-    return _series([d for d in datasets if value(d, "max_sweeps") == -1], "drive",
+    return _series([d for d in datasets if d.max_sweeps is None], "drive",
                    ("W", "H0", "D", "p_right", "shape"))
 
 
 def shape_series(datasets) -> list:
     """Runs of one ``(W, H0, D)``, uncapped and straight up, with several shapes."""
-    return _series([d for d in datasets if value(d, "max_sweeps") == -1 and _default_drive(d)],
+    return _series([d for d in datasets if d.max_sweeps is None and _straight_up(d)],
                    "shape", ("W", "H0", "D", "p_right"))
 
 
@@ -162,11 +154,11 @@ def shape_groups(datasets) -> dict:
     first = shape_series(datasets)
     if not first:
         return {}
-    ref = {k: value(first[0], k) for k in ("W", "p_right")}
-    like = [d for d in datasets if all(value(d, k) == v for k, v in ref.items())]
+    ref = {k: getattr(first[0], k) for k in ("W", "p_right")}
+    like = [d for d in datasets if all(getattr(d, k) == v for k, v in ref.items())]
     out = {}
-    for key in sorted({(int(value(d, "H0")), int(value(d, "D"))) for d in like}):
-        dss = shape_series([d for d in like if (int(value(d, "H0")), int(value(d, "D"))) == key])
+    for key in sorted({(d.H0, d.D) for d in like}):
+        dss = shape_series([d for d in like if (d.H0, d.D) == key])
         if dss:
             out[key] = dss
     return out
@@ -180,15 +172,15 @@ def other_widths(datasets, series) -> list:
     """
     if not series:
         return []
-    ref = {k: value(series[0], k) for k in ("H0", "D", "p_right", "shape", "W")}
-    drives = {value(d, "drive") for d in series}
+    ref = {k: getattr(series[0], k) for k in ("H0", "D", "p_right", "shape", "W")}
+    drives = {d.drive for d in series}
     like = [d for d in finished(datasets)
-            if all(value(d, k) == ref[k] for k in ("H0", "D", "p_right", "shape"))
-            and value(d, "max_sweeps") == -1 and value(d, "W") != ref["W"]
-            and value(d, "drive") in drives]
+            if all(getattr(d, k) == ref[k] for k in ("H0", "D", "p_right", "shape"))
+            and d.max_sweeps is None and d.W != ref["W"]
+            and d.drive in drives]
     by_W: dict = {}
     for d in _dedup(like, ("W", "drive", "seed")):
-        by_W.setdefault(value(d, "W"), []).append(d)
+        by_W.setdefault(d.W, []).append(d)
     return max(by_W.values(), key=len) if by_W else []
 
 

@@ -2,36 +2,33 @@
 
 :class:`ForceByGroup` compares the groups' ``<F>`` at depths and exponents.
 
-:class:`~tetrisdrag.analysis.runs.Run` keeps the parameters every
-analysis needs (``D, H0, W, seed, h_s``); the ensembles of the paper's
-proposed extensions differ in another one, read here from each results
-file's attributes. Each run also keeps its per-step ``sweeps`` record as
-an extra (the relaxation's length, which a cap cuts short).
+:class:`~tetrisdrag.analysis.runs.Run` holds each results file's
+parameters as fields; the ensembles of the paper's proposed extensions
+differ in one of them (``max_sweeps``, ``shape``, ``drive``), by which
+:func:`runs_by_attr` groups. Each run also hands out its per-step ``sweeps``
+record as an extra (the relaxation's length, which a cap cuts short).
 
 Examples
 --------
->>> import numpy as np, xarray as xr
+>>> from tetrisdrag.analysis import Run
 >>> from tetrisdrag.analysis.grouping import runs_by_attr
->>> def ds(cap):
-...     return xr.Dataset({"z": ("step", [5.0, 3.0]), "F": ("step", [4, 2]),
-...                        "sweeps": ("step", [3, 1])}, attrs={"D": 1, "max_sweeps": cap})
->>> groups = runs_by_attr([ds(-1), ds(4), ds(1)], "max_sweeps")
+>>> def run(cap):
+...     return Run(z=[5.0, 3.0], F=[4, 2], D=1, max_sweeps=cap, extras={"sweeps": [3, 1]})
+>>> groups = runs_by_attr([run(None), run(4), run(1)], "max_sweeps")
 >>> list(groups)
 [1, 4, None]
 >>> groups[None][0].extras["sweeps"]
-array([3, 1])
+[3, 1]
 """
 
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 
 from .errors import AnalysisError
 from .exponents import windowed_power_law
 from .force import BinnedRuns
-from .runs import FLOOR_D, Z_MIN_D, Run, select
+from .runs import FLOOR_D, Z_MIN_D, as_runs, select
 from .stats import bootstrap
 
 #: Attribute values that mean "none" (no cap), as the results files write it.
@@ -53,18 +50,15 @@ def _order(label):
     return (0, label, "")
 
 
-def runs_by_attr(datasets, attr: str, default=None) -> dict:
-    """``{value: [Run, ...]}`` of the datasets by their attribute ``attr``.
+def runs_by_attr(runs, attr: str) -> dict:
+    """``{value: [Run, ...]}`` of the runs by their parameter ``attr``.
 
     Parameters
     ----------
-    datasets : sequence of xarray.Dataset
+    runs : sequence of Run (or of results Datasets, each read as one)
     attr : str
-        An attribute of the results files, e.g. ``"max_sweeps"``,
-        ``"shape"`` or ``"drive"``; ``-1`` reads as ``None``.
-    default : optional
-        The value of files without the attribute (protocol v1 files have no
-        ``shape`` or ``drive``: pass ``"diamond"`` or ``"0:1"``).
+        A parameter of the runs, e.g. ``"max_sweeps"``, ``"shape"`` or
+        ``"drive"`` (no cap reads ``None``).
 
     Returns
     -------
@@ -72,11 +66,8 @@ def runs_by_attr(datasets, attr: str, default=None) -> dict:
         Ordered: numbers ascending, then strings, then ``None``.
     """
     groups: dict = {}
-    for ds in datasets:
-        run = Run.from_dataset(ds)
-        if "sweeps" in ds.variables:
-            run = replace(run, extras={**run.extras, "sweeps": ds["sweeps"].values})
-        groups.setdefault(_label(ds.attrs.get(attr, default)), []).append(run)
+    for run in as_runs(runs):
+        groups.setdefault(_label(getattr(run, attr)), []).append(run)
     return dict(sorted(groups.items(), key=lambda kv: _order(kv[0])))
 
 

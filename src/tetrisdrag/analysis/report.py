@@ -28,7 +28,7 @@ from .config import AnalysisConfig
 from .registry import STUDIES, claims
 from .results import AnalysisResults, plain
 from .sections.context import Context
-from .selection import attr, select_runs
+from .selection import select_runs
 from .text import format_table
 
 __all__ = ["AnalysisConfig", "AnalysisResults", "analyze", "claims", "format_table", "plain"]
@@ -39,21 +39,21 @@ EXTRAS = (("interface", "interface_y"), ("tracers", "tracer_x"), ("surface", "su
 
 
 def _per_size_and_h0(sel, value):
-    return {f"D={D} H0={h}": value([d for d in sel.by_h0[h] if int(attr(d, "D")) == D])
+    return {f"D={D} H0={h}": value([r for r in sel.by_h0[h] if r.D == D])
             for h in sorted(sel.by_h0) for D in sel.sizes(h)}
 
 
 def _ensemble(ctx) -> dict:
     sel = ctx.selection
     extras_of = {}
-    for ds in sel.primary:
+    for run in sel.primary:
         for name, var in EXTRAS:
-            if var in ds.variables:
-                extras_of.setdefault(name, Counter())[int(attr(ds, "D"))] += 1
+            if run.has(var):
+                extras_of.setdefault(name, Counter())[run.D] += 1
     return {
         "family": sel.family, "primary_H0": sel.primary_H0, "sizes": ctx.sizes,
         "runs": _per_size_and_h0(sel, len),
-        "seeds": _per_size_and_h0(sel, lambda dss: sorted(int(attr(d, "seed")) for d in dss)),
+        "seeds": _per_size_and_h0(sel, lambda runs: sorted(r.seed for r in runs)),
         "h_s_mean": {str(D): float(np.mean([r.h_s for r in g])) for D, g in ctx.groups.items()},
         "extras": {name: {str(D): n for D, n in sorted(c.items())}
                    for name, c in extras_of.items()},

@@ -19,7 +19,9 @@ array([10.5,  8.5,  6.5])
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,6 +37,10 @@ FLOOR_D = 2.0
 _STATIC = ("r", "tracer_x0", "tracer_y0")
 # Per-step variables of a results file that are records, not extras.
 _RECORDS = ("k", "yc", "moves", "sweeps")
+#: Records a run also hands out as extras: the relaxation's length, which a cap cuts short.
+RECORDED = ("sweeps",)
+# The parameters of a results file that are fields of a run; -1 means none (io.NONE).
+_NONE = -1
 
 
 @functools.cache
@@ -51,9 +57,81 @@ def floor_edge(h_s: float, D: int, floor_D: float, shape: str = "diamond") -> fl
     return h_s - object_height(shape, D) - floor_D * D
 
 
+class Extras(Mapping):
+    """A run's extras by name, each array made when it is first asked for.
+
+    ``load(name)`` makes one; with ``keep``, the per-step extras are cut to
+    the steps where ``keep`` is true (the static ones, :data:`_STATIC`, are
+    not). A study that reads no interface never reads one.
+    """
+
+    def __init__(self, names, load, keep=None):
+        self._names, self._load, self._keep, self._cache = tuple(names), load, keep, {}
+
+    def __getitem__(self, name):
+        if name not in self._names:
+            raise KeyError(name)
+        if name not in self._cache:
+            value = self._load(name)
+            if self._keep is not None and name not in _STATIC:
+                value = np.asarray(value)[self._keep]
+            self._cache[name] = value
+        return self._cache[name]
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self):
+        return len(self._names)
+
+    def masked(self, keep) -> "Extras":
+        """These extras restricted to the steps where ``keep`` is true."""
+        return Extras(self._names, self.__getitem__, keep)
+
+    def __repr__(self):
+        return f"Extras({', '.join(self._names)})"
+
+
+def _param(attrs, name, default=None):
+    """A file attribute as a Python scalar; ``-1`` (none) and a missing one read ``default``."""
+    v = attrs.get(name)
+    if v is None:
+        return default
+    v = np.asarray(v).item()
+    return default if v == _NONE and name in ("max_sweeps", "steps") else v
+
+
+def _dataset_extras(ds) -> Extras:
+    """The extras of a results Dataset (see :meth:`Run.from_dataset`), read when asked for."""
+    names = [name for name in ds.data_vars if name not in _CORE + _RECORDS
+             and ds[name].dims[:1] == ("step",)]
+    names += [name for name in _STATIC if name in ds.variables]
+    names += [name for name in RECORDED if name in ds.variables]
+    surface = "surface_above_object" in names and "surface_y0" in ds.variables
+    if surface:
+        names = [n for n in names if n not in ("surface_above_object", "surface_y")]
+        names += ["surface_columns", "surface_y"]
+
+    def load(name):
+        if surface and name == "surface_columns":
+            return ds["surface_y"].values
+        if surface and name == "surface_y":
+            a = ds.attrs
+            D, W = int(a["D"]), int(a["W"])
+            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
+            return np.concatenate([[start], ds["surface_above_object"].values[:-1]])
+        return ds[name].values
+
+    return Extras(names, load)
+
+
 @dataclass(frozen=True)
 class Run:
     """One run: per-step ``z`` and ``F``, parameters, and optional extras.
+
+    Each results file becomes one run (:meth:`from_dataset`), whose
+    parameters are fields: the studies read ``run.D``, ``run.drive``,
+    ``run.max_sweeps``, never the file's attributes.
 
     Parameters
     ----------
@@ -68,15 +146,28 @@ class Run:
         that start at ``yc = D`` as MODEL.md prescribes.
     H0, W, seed : int, optional
         Fill rows, lattice width, seed.
-    shape : str, default "diamond"
-        The object's shape (a protocol-1 file's is the diamond).
-    extras : dict of str to ndarray, optional
+    extras : mapping of str to ndarray, optional
         Other per-run arrays by name: ``surface_y`` (per step, the mean
         surface height over the object's columns *before* the step's move;
         see :meth:`from_dataset`), ``interface_y``, ``r``, ``tracer_x``,
-        ``tracer_y``, ``tracer_x0``, ``tracer_y0``, ``wake_void``. All but
-        ``r``, ``tracer_x0`` and ``tracer_y0`` are per step, with the step as
-        their first axis.
+        ``tracer_y``, ``tracer_x0``, ``tracer_y0``, ``wake_void``, ``sweeps``.
+        All but ``r``, ``tracer_x0`` and ``tracer_y0`` are per step, with the
+        step as their first axis. A run read from a file makes each when it is
+        first asked for (:class:`Extras`).
+    shape : str, default "diamond"
+        The object's shape (a protocol-1 file's is the diamond).
+    drive : str, default "0:1"
+        The drive ``"a:b"`` (a protocol-1 file's is straight up).
+    max_sweeps : int or None
+        The relaxation cap; None: no cap.
+    p_right : float, default 0.5
+    steps : int or None
+        The step limit; None: none.
+    finished : bool, default True
+        Whether the run completed; ``error`` the message of one that failed.
+    source : xarray.Dataset, optional
+        The results file's Dataset the run was read from (attributes and
+        variables no field holds: provenance, ``surface_y0``).
     """
 
     z: np.ndarray
@@ -86,8 +177,15 @@ class Run:
     H0: int | None = None
     W: int | None = None
     seed: int | None = None
-    extras: dict = field(default_factory=dict)
+    extras: Mapping = field(default_factory=dict)
     shape: str = "diamond"
+    drive: str = "0:1"
+    max_sweeps: int | None = None
+    p_right: float = 0.5
+    steps: int | None = None
+    finished: bool = True
+    error: str | None = None
+    source: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         z = np.asarray(self.z, dtype=np.float64)
@@ -103,38 +201,44 @@ class Run:
     def from_dataset(cls, ds) -> "Run":
         """Build a run from an :class:`xarray.Dataset` as written by the simulator.
 
-        Extras are the per-step variables (first dimension ``step``) and the
-        tracers' starting positions.  The file's ``surface_above_object``
-        (after each step) becomes ``surface_y``, the surface above the object
-        *before* each step's move: step 0's is the settled surface over the
-        object's starting columns.
+        Extras are the per-step variables (first dimension ``step``), the
+        tracers' starting positions and the ``sweeps`` record.  The file's
+        ``surface_above_object`` (after each step) becomes ``surface_y``, the
+        surface above the object *before* each step's move: step 0's is the
+        settled surface over the object's starting columns; the file's
+        ``surface_y`` (every column) is ``surface_columns``.
         """
-        extras = {name: ds[name].values for name in ds.data_vars
-                  if name not in _CORE + _RECORDS and ds[name].dims[:1] == ("step",)}
-        for name in _STATIC:
-            if name in ds.variables:
-                extras[name] = ds[name].values
-        if "surface_above_object" in extras and "surface_y0" in ds.variables:
-            a = ds.attrs
-            D, W = int(a["D"]), int(a["W"])
-            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
-            after = extras.pop("surface_above_object")
-            extras["surface_columns"] = extras.pop("surface_y")
-            extras["surface_y"] = np.concatenate([[start], after[:-1]])
         a = ds.attrs
         return cls(
             z=ds["z"].values, F=ds["F"].values, D=int(a["D"]),
             h_s=float(a["h_s"]) if "h_s" in a else None,
-            H0=a.get("H0"), W=a.get("W"), seed=a.get("seed"), extras=extras,
-            shape=str(a.get("shape", "diamond")),
+            H0=_param(a, "H0"), W=_param(a, "W"), seed=_param(a, "seed"),
+            extras=_dataset_extras(ds), shape=str(_param(a, "shape", "diamond")),
+            drive=str(_param(a, "drive", "0:1")), max_sweeps=_param(a, "max_sweeps"),
+            p_right=_param(a, "p_right", 0.5), steps=_param(a, "steps"),
+            finished=bool(_param(a, "finished", True)),
+            error=None if "error" not in a else str(a["error"]), source=ds,
         )
+
+    def has(self, name: str) -> bool:
+        """Whether the run's results file holds the variable ``name``."""
+        return self.source is not None and name in self.source.variables
+
+    def variable(self, name: str) -> np.ndarray:
+        """The results file's variable ``name`` as it is stored (every step)."""
+        return self.source[name].values
+
+    @property
+    def n_variables(self) -> int:
+        """How many variables its file records (a copy with more holds more extras)."""
+        return len(self.source.data_vars) if self.source is not None else 2 + len(self.extras)
 
     def masked(self, keep: np.ndarray) -> "Run":
         """The run restricted to the steps where ``keep`` is true (extras too)."""
-        extras = {k: (v if k in _STATIC else np.asarray(v)[keep])
-                  for k, v in self.extras.items()}
-        return Run(self.z[keep], self.F[keep], self.D, self.h_s, self.H0, self.W,
-                   self.seed, extras, self.shape)
+        extras = (self.extras.masked(keep) if isinstance(self.extras, Extras)
+                  else Extras(self.extras, self.extras.__getitem__, keep))
+        return dataclasses.replace(self, z=self.z[keep], F=self.F[keep], h_s=self.h_s,
+                                   extras=extras)
 
 
 def as_runs(data) -> list[Run]:

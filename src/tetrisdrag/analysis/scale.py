@@ -25,11 +25,11 @@ import warnings
 import numpy as np
 
 from .depths import at_depths
-from .designs import _plain, finished, lattice_width, scale_sweeps, value
+from .designs import _plain, finished, lattice_width, scale_sweeps
 from .dilatancy import ColumnMechanism, has_column
 from .errors import AnalysisError
 from .finite_size import FiniteSizeScaling
-from .runs import Run, select
+from .runs import as_runs, select
 from .start_depth import StartConvergence
 from .stats import group_means, percentile_interval
 
@@ -39,18 +39,18 @@ FAMILIES = (25, 50)
 HISTORY_SIZES = (2, 4, 8)
 
 
-def _key(ds):
-    return tuple(int(value(ds, k)) for k in ("W", "H0", "D", "seed"))
+def _key(run):
+    return tuple(int(getattr(run, k)) for k in ("W", "H0", "D", "seed"))
 
 
-def _runs(datasets) -> dict:
-    """``{(W, H0, D, seed): Dataset}`` of the finished plain runs, the copy with the most
+def _runs(runs) -> dict:
+    """``{(W, H0, D, seed): Run}`` of the finished plain runs, the copy with the most
     variables kept."""
     out = {}
-    for ds in finished(datasets):
-        if _plain(ds) and (_key(ds) not in out
-                           or len(ds.data_vars) > len(out[_key(ds)].data_vars)):
-            out[_key(ds)] = ds
+    for run in finished(runs):
+        if _plain(run) and (_key(run) not in out
+                            or run.n_variables > out[_key(run)].n_variables):
+            out[_key(run)] = run
     return out
 
 
@@ -61,15 +61,14 @@ def inventory(runs: dict) -> list:
         a, b = (int(s) for s in seeds.split(":"))
         W, H0, D = base["W"], base["H0"], grid["D"][0]
         found = sum(1 for s in range(a, b) if (W, H0, D, s) in runs
-                    and (not options.get("column") or "column_sites" in runs[(W, H0, D, s)]))
+                    and (not options.get("column") or runs[(W, H0, D, s)].has("column_sites")))
         out.append({"sweep": name, "W": W, "H0": H0, "D": D, "expected": b - a,
                     "found": found, "complete": found == b - a})
     return out
 
 
 def _select(runs: dict, keep) -> list:
-    return [Run.from_dataset(ds) for (W, H0, D, _), ds in sorted(runs.items())
-            if keep(W, H0, D)]
+    return [run for (W, H0, D, _), run in sorted(runs.items()) if keep(W, H0, D)]
 
 
 def _fss(runs, cfg) -> dict:
@@ -185,10 +184,10 @@ def _column(runs, cfg) -> dict:
     return out
 
 
-def scale_study(datasets, cfg) -> dict | None:
-    """The scale study's section (see the module docstring); None where ``datasets`` hold
+def scale_study(runs, cfg) -> dict | None:
+    """The scale study's section (see the module docstring); None where ``runs`` hold
     no ensemble of any of its designs."""
-    runs = _runs(datasets)
+    runs = _runs(as_runs(runs))
     inv = inventory(runs)
     parts = {"fss": _fss(runs, cfg), "history": _history(runs, cfg),
              "width": _width(runs, cfg), "column": _column(runs, cfg)}

@@ -18,19 +18,12 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
-from .designs import DEFAULTS
 from .errors import AnalysisError
+from .runs import Run
 
 #: The parameters that make a family.
 FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
-
-
-def attr(ds, name, default=None):
-    """The attribute ``name`` of a results Dataset as a Python scalar."""
-    v = ds.attrs.get(name, default)
-    return v if v is None else np.asarray(v).item()
 
 
 # -- input -----------------------------------------------------------------------------
@@ -81,15 +74,22 @@ def _sweep_runs(path):
 
 
 def as_datasets(data) -> list:
-    """Datasets from a Dataset, a path (see :func:`load_results`) or a sequence of them."""
+    """Datasets from a Dataset, a path (see :func:`load_results`) or a sequence of them
+    (runs among them pass as they are)."""
     if isinstance(data, (str, Path)):
         return load_results(data)
-    if hasattr(data, "data_vars"):
+    if hasattr(data, "data_vars") or isinstance(data, Run):
         return [data]
     out = []
     for d in data:
         out += as_datasets(d) if isinstance(d, (str, Path)) else [d]
     return out
+
+
+def load_runs(data) -> list[Run]:
+    """Each results file of ``data`` (Datasets, runs, paths or a directory) as one
+    :class:`~.runs.Run`."""
+    return [d if isinstance(d, Run) else Run.from_dataset(d) for d in as_datasets(data)]
 
 
 # -- the selection ---------------------------------------------------------------------
@@ -103,7 +103,7 @@ class Selection:
     family : dict
         ``W, p_right, max_sweeps, steps`` of the analysed family.
     by_h0 : dict
-        ``{H0: [Dataset]}``: the family's runs, each once.
+        ``{H0: [Run]}``: the family's runs, each once.
     primary_H0 : int
     ignored : int
         Runs left out: stopped early, of another family, or duplicates.
@@ -123,7 +123,7 @@ class Selection:
 
     @property
     def primary(self) -> list:
-        """The primary fill height's Datasets."""
+        """The primary fill height's runs."""
         return self.by_h0[self.primary_H0]
 
     @property
@@ -132,62 +132,67 @@ class Selection:
 
     def sizes(self, H0: int) -> list[int]:
         """The sizes D with runs at fill height ``H0``, ascending."""
-        return sorted({int(attr(d, "D")) for d in self.by_h0[H0]})
+        return sorted({r.D for r in self.by_h0[H0]})
 
 
-def family_key(ds) -> tuple:
-    """The parameters that make ``ds``'s family (the protocol-2 defaults where a file
-    lacks one, -1 for the others)."""
-    return tuple(attr(ds, k, DEFAULTS.get(k, -1)) for k in FAMILY)
+def _as_written(family: dict) -> dict:
+    """The family's parameters as the results files write them (-1: no cap, no limit)."""
+    return {k: -1 if v is None and k in ("max_sweeps", "steps") else v for k, v in family.items()}
 
 
-def _finished(dss, notes):
-    good = [ds for ds in dss if "error" not in ds.attrs and bool(attr(ds, "finished", 1))]
-    if len(good) < len(dss):
-        notes.append(f"{len(dss) - len(good)} run(s) that stopped early were left out")
+def family_key(run: Run) -> tuple:
+    """The parameters that make ``run``'s family."""
+    return tuple(getattr(run, k) for k in FAMILY)
+
+
+def _finished(runs, notes):
+    good = [r for r in runs if r.error is None and r.finished]
+    if len(good) < len(runs):
+        notes.append(f"{len(runs) - len(good)} run(s) that stopped early were left out")
     if not good:
         raise AnalysisError("no finished runs to analyze")
     return good
 
 
-def _dedup(dss, notes):
+def _dedup(runs, notes):
     chosen, seen = [], {}
-    for ds in dss:
-        key = tuple(attr(ds, k) for k in ("H0", "D", "seed"))
+    for run in runs:
+        key = (run.H0, run.D, run.seed)
         if key not in seen:
             seen[key] = len(chosen)
-            chosen.append(ds)
-        elif len(ds.data_vars) > len(chosen[seen[key]].data_vars):
-            chosen[seen[key]] = ds  # keep the copy with more recorded extras
-    if len(chosen) < len(dss):
-        notes.append(f"{len(dss) - len(chosen)} duplicate run(s) (same H0, D, seed) counted "
+            chosen.append(run)
+        elif run.n_variables > chosen[seen[key]].n_variables:
+            chosen[seen[key]] = run  # keep the copy with more recorded extras
+    if len(chosen) < len(runs):
+        notes.append(f"{len(runs) - len(chosen)} duplicate run(s) (same H0, D, seed) counted "
                      f"once")
     return chosen
 
 
 def select_runs(data) -> Selection:
-    """The :class:`Selection` of the results ``data`` (Datasets, paths or a directory).
+    """The :class:`Selection` of the results ``data`` (Datasets, runs, paths or a directory),
+    each results file made one :class:`~.runs.Run` once.
 
     Raises
     ------
     ValueError
         If there are no results, or none that finished.
     """
-    all_ds = as_datasets(data)
-    if not all_ds:
+    runs = load_runs(data)
+    if not runs:
         raise AnalysisError("no results to analyze")
     notes = []
-    good = _finished(all_ds, notes)
-    fams = Counter(family_key(ds) for ds in good)
+    good = _finished(runs, notes)
+    fams = Counter(family_key(r) for r in good)
     family = fams.most_common(1)[0][0]
     other = sum(n for k, n in fams.items() if k != family)
     if other:
         notes.append(f"{other} run(s) of other ({', '.join(FAMILY)}) were left out")
-    chosen = _dedup([ds for ds in good if family_key(ds) == family], notes)
+    chosen = _dedup([r for r in good if family_key(r) == family], notes)
     by_h0 = {}
-    for ds in chosen:
-        by_h0.setdefault(int(attr(ds, "H0")), []).append(ds)
-    primary_H0 = max(by_h0, key=lambda h: (len({int(attr(d, "D")) for d in by_h0[h]}),
+    for run in chosen:
+        by_h0.setdefault(int(run.H0), []).append(run)
+    primary_H0 = max(by_h0, key=lambda h: (len({d.D for d in by_h0[h]}),
                                            len(by_h0[h]), -h))
-    return Selection(dict(zip(FAMILY, family)), by_h0, primary_H0,
-                     len(all_ds) - len(chosen), notes, good)
+    return Selection(_as_written(dict(zip(FAMILY, family))), by_h0, primary_H0,
+                     len(runs) - len(chosen), notes, good)

@@ -20,7 +20,7 @@ class FigureInputs:
     ----------
     res : AnalysisResults
         The analysis the claims' figures draw.
-    datasets : list of Dataset
+    datasets : list of Run or Dataset
         The primary runs (the selection of the analysis).
     out : Path
         The output directory (Fig. 2 writes its caption beside it).

@@ -37,11 +37,9 @@ def snapshot_figure(inputs):
     ``snapshot_step``) and writes the caption to ``fig2_snapshots.txt``."""
     from ..io import atomic_write, params_from_results
     D = inputs.sizes[0]
-    pick = min((ds for ds in inputs.datasets if int(ds.attrs["D"]) == D),
-               key=lambda ds: int(ds.attrs["seed"]))
-    n = int(pick.attrs["n_steps"])
-    step = n // 3 if inputs.snapshot_step is None else inputs.snapshot_step
-    fig = snapshot_panels(params_from_results(pick), step)
+    pick = min((r for r in inputs.runs if r.D == D), key=lambda r: r.seed)
+    step = len(pick.z) // 3 if inputs.snapshot_step is None else inputs.snapshot_step
+    fig = snapshot_panels(params_from_results(pick.source), step)
     with atomic_write(inputs.out / "fig2_snapshots.txt") as tmp:
         tmp.write_text(fig.caption + "\n")
     return fig

@@ -7,7 +7,7 @@ from functools import cached_property
 
 from ..config import AnalysisConfig
 from ..force import MeanForce
-from ..runs import Run, by_size
+from ..runs import by_size
 from ..selection import Selection
 
 
@@ -40,7 +40,7 @@ class Context:
     @classmethod
     def of(cls, selection: Selection, cfg: AnalysisConfig) -> "Context":
         from .history import depth_windows
-        primary = [Run.from_dataset(ds) for ds in selection.primary]
+        primary = list(selection.primary)
         groups = by_size(primary)
         notes = list(selection.notes)
         return cls(cfg, selection, primary, groups,

@@ -9,7 +9,7 @@ from ..designs import start_series
 from ..exponents import LocalExponent, fit_two_term, windowed_power_law
 from ..force import BinnedRuns
 from ..history import _curve_at, by_start
-from ..runs import Run, select
+from ..runs import select
 from ..stats import percentile_interval, resample_runs
 from ..study import Figure, Study
 from ..windows import in_windows
@@ -155,8 +155,8 @@ def fixed_start(runs, cfg) -> dict | None:
 def fixed_starts(ctx) -> dict:
     """``{str(D): fixed_start}`` of every size of the history family (every finished run)."""
     out = {}
-    for D, dss in start_series(ctx.selection.finished).items():
-        fs = fixed_start([Run.from_dataset(ds) for ds in dss], ctx.cfg)
+    for D, runs in start_series(ctx.selection.finished).items():
+        fs = fixed_start(runs, ctx.cfg)
         if fs is not None:
             out[str(D)] = fs
     return out

@@ -14,7 +14,7 @@ import numpy as np
 from ..autocorrelation import integrated_time, portmanteau
 from ..errors import AnalysisError
 from ..fluctuations import ResidualAutocorrelation
-from ..runs import Run, by_size
+from ..runs import by_size
 from ..stats import bootstrap, counts, normal_quantile, percentile_interval
 from ..stepnoise import change_series
 from ..study import Figure, Study
@@ -138,10 +138,10 @@ def taller_runs(ctx) -> dict:
     """``{D: runs}`` of each primary size's tallest fill height above the primary's
     (the selection's other fill heights: longer runs of the same size)."""
     h0, out = ctx.selection.primary_H0, {}
-    for h, dss in sorted(ctx.selection.by_h0.items()):
+    for h, runs in sorted(ctx.selection.by_h0.items()):
         if h <= h0:
             continue
-        for D, g in by_size([Run.from_dataset(ds) for ds in dss]).items():
+        for D, g in by_size(runs).items():
             if D in ctx.groups:
                 out[D] = g
     return out

@@ -6,7 +6,7 @@ import numpy as np
 
 from ..exponents import windowed_power_law
 from ..force import BinnedRuns, MeanForce
-from ..selection import attr
+from ..runs import by_size
 from ..stats import value_at
 from ..study import Figure, Study
 from .curves import curve_dict
@@ -74,17 +74,17 @@ HEAVE_DEFINITION = ("max_heave: max over columns of surface_y - h_s after each s
                     "heave_above_object: surface_above_object - h_s")
 
 
-def _heave_of(dss, D, bin_width, depths_D):
+def _heave_of(runs, D, bin_width, depths_D):
     zs, hs, ha, hr, base = [], [], [], [], []
-    for ds in dss:
-        h_s = float(attr(ds, "h_s"))
-        s = np.asarray(ds["surface_y"].values, float)
-        s0 = np.asarray(ds["surface_y0"].values, float)
+    for run in runs:
+        h_s = run.h_s
+        s = np.asarray(run.variable("surface_y"), float)
+        s0 = np.asarray(run.variable("surface_y0"), float)
         # After step k the object's top is at depth z_k - 2.
-        zs.append(np.asarray(ds["z"].values, float) - 2.0)
+        zs.append(run.z - 2.0)
         hs.append(s.max(axis=1) - h_s)
         hr.append((s - s0).max(axis=1))
-        ha.append(np.asarray(ds["surface_above_object"].values, float) - h_s)
+        ha.append(np.asarray(run.variable("surface_above_object"), float) - h_s)
         base.append(s0.max() - h_s)
     b_max = BinnedRuns(zs, hs, bin_width).curve()
     b_rel = BinnedRuns(zs, hr, bin_width).curve()
@@ -93,7 +93,7 @@ def _heave_of(dss, D, bin_width, depths_D):
     return {"z": b_max.z[keep], "max_heave": b_max.mean[keep], "max_heave_se": b_max.se[keep],
             "max_rise": b_rel.mean[keep], "max_rise_se": b_rel.se[keep],
             "heave_above_object": b_above.mean[keep],
-            "heave_above_object_se": b_above.se[keep], "n_runs": len(dss),
+            "heave_above_object_se": b_above.se[keep], "n_runs": len(runs),
             "baseline": float(np.mean(base)),
             "peak": float(np.nanmax(b_max.mean)),
             "z_at_peak": float(b_max.z[int(np.nanargmax(b_max.mean))]),
@@ -103,16 +103,12 @@ def _heave_of(dss, D, bin_width, depths_D):
 
 def heave(ctx) -> dict | None:
     """The surface heave per size, from the primary runs that record ``surface_y``."""
-    runs = [ds for ds in ctx.selection.primary
-            if "surface_y" in ds.variables and ds["surface_y"].ndim == 2]
+    runs = [r for r in ctx.primary if r.has("surface_y") and r.source["surface_y"].ndim == 2]
     if not runs:
         return None
-    groups = {}
-    for ds in runs:
-        groups.setdefault(int(attr(ds, "D")), []).append(ds)
     bw = max(ctx.cfg.heave_bin_width, ctx.cfg.bin_width)
-    out = {str(D): _heave_of(dss, D, bw, ctx.cfg.table_depths_D)
-           for D, dss in sorted(groups.items())}
+    out = {str(D): _heave_of(g, D, bw, ctx.cfg.table_depths_D)
+           for D, g in by_size(runs).items()}
     out["definition"] = HEAVE_DEFINITION
     return out
 

@@ -12,8 +12,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from ..force import MeanForce
-from ..runs import Run
-from ..selection import attr
 from ..stats import value_at
 from ..study import Figure, Study
 from ..windows import agreement_window, deep_windows, default_window
@@ -63,13 +61,13 @@ class DepthWindows:
 
 
 def _other_fill_heights(selection) -> dict:
-    """``{D: {H0: [Dataset]}}`` of the fill heights other than the primary."""
+    """``{D: {H0: [Run]}}`` of the fill heights other than the primary."""
     out = {}
-    for h, dss in selection.by_h0.items():
+    for h, runs in selection.by_h0.items():
         if h == selection.primary_H0:
             continue
-        for ds in dss:
-            out.setdefault(int(attr(ds, "D")), {}).setdefault(h, []).append(ds)
+        for run in runs:
+            out.setdefault(run.D, {}).setdefault(h, []).append(run)
     return out
 
 
@@ -100,7 +98,7 @@ def _size_entry(cfg, h0, D, runs_D, z_hi, per_h, runs_of):
     neighbour = min((h for h in per_h if h > h0), default=None)
     windows = []
     for h in sorted(per_h):
-        runs_h = [Run.from_dataset(ds) for ds in per_h[h]]
+        runs_h = per_h[h]
         ch = MeanForce(bw).compute(runs_h).curves[D]
         runs_of.setdefault(D, {})[h] = (runs_h, ch)
         entry["curves"][str(h)] = curve_dict(ch)

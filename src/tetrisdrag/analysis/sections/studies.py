@@ -1,8 +1,8 @@
 """The studies' sections: one function per claim row beyond the paper's figures.
 
-Each function takes the results files (every finished run of the input,
-of any family: it finds its own ensemble with :mod:`..designs`) or, for
-the fluctuations, the primary sweep's runs, and returns a dict of plain
+Each function takes the runs (every finished run of the input, of any
+family: it finds its own ensemble with :mod:`..designs`) or, for the
+fluctuations, the primary sweep's runs, and returns a dict of plain
 values, or ``None`` when the data hold no such ensemble. Each is declared
 as a :class:`~tetrisdrag.analysis.study.Study` with its claim, figures and
 the sweeps of its design. The settings are those of the analysis's
@@ -22,7 +22,7 @@ from ..designs import (angle_sweeps, cap_sizes, drive_series, other_widths,
 from ..geometry import DriveComparison, ShapeComparison
 from ..grouping import runs_by_attr
 from ..history import VARIABLES, StartDependence, by_start_depth_D
-from ..runs import Run, as_runs, by_size, floor_edge
+from ..runs import RECORDED, as_runs, by_size, floor_edge
 from .fluctuations import memory, step_correlation, taller_runs
 from ..scaling import size_scaling
 from ..similarity import SizeSpread, start_depths_D
@@ -49,7 +49,7 @@ def step_changes(primary, cfg: AnalysisConfig, longer=None) -> dict | None:
     # The claim is decided on the force sweep: where the primary ensemble also holds the
     # extras sweep's runs (same parameters, other seeds, interface etc. recorded), pool
     # the runs that recorded nothing else.
-    plain = [r for r in runs if not set(r.extras) - {"xc"}]     # xc is a record
+    plain = [r for r in runs if not set(r.extras) - {"xc", *RECORDED}]
     pool = "every run"
     if plain and len(plain) < len(runs):
         runs, pool = plain, "runs without extras"
@@ -104,12 +104,11 @@ def _size_spread(runs, cfg, z_D):
     return out
 
 
-def similar_collapse(datasets, cfg: AnalysisConfig) -> dict | None:
+def similar_collapse(runs, cfg: AnalysisConfig) -> dict | None:
     """The collapse of the design ``H0 = c D``: spreads, deviations, ``D + d0``."""
-    c, dss = similar_design(datasets)
+    c, runs = similar_design(as_runs(runs))
     if c is None:
         return None
-    runs = [Run.from_dataset(ds) for ds in dss]
     out = _size_spread(runs, cfg, cfg.similar_z_D)
     if out is None:
         return None
@@ -126,12 +125,12 @@ def _start_dict(sd: StartDependence) -> dict:
             for D in sd.starts}
 
 
-def history_study(datasets, cfg: AnalysisConfig) -> dict | None:
+def history_study(runs, cfg: AnalysisConfig) -> dict | None:
     """``<F>`` from several start depths in each depth variable, and ``f(z/D, z0/D)``."""
-    series = start_series(datasets)
+    series = start_series(as_runs(runs))
     if not series:
         return None
-    runs = [Run.from_dataset(ds) for dss in series.values() for ds in dss]
+    runs = [r for group in series.values() for r in group]
     out = {"at_D": cfg.study_at_D, "variables": {}}
     for var in VARIABLES:
         use = [r for r in runs if var != "immersion" or "surface_y" in r.extras]
@@ -159,16 +158,16 @@ def _grouped(cfg: AnalysisConfig) -> dict:
                 interval=cfg.interval)
 
 
-def _cap_size(dss, cfg: AnalysisConfig) -> dict:
+def _cap_size(runs, cfg: AnalysisConfig) -> dict:
     """One size's response to the cap: per cap (:class:`CapResponse`) and paired by seed
     against the uncapped runs (:class:`PairedCaps`)."""
-    groups = runs_by_attr(dss, "max_sweeps")
+    groups = runs_by_attr(runs, "max_sweeps")
     cr = CapResponse(**_grouped(cfg)).compute(groups)
     out = _fields(cr, ("force", "force_ci", "exponent", "exponent_ci", "wake_void",
                        "wake_void_ci", "heave", "heave_ci", "capped_fraction", "sweeps_median",
                        "sweeps_p90"))
     out["caps"] = [-1 if c is None else c for c in cr.caps]
-    out["n_runs"] = len(dss)
+    out["n_runs"] = len(runs)
     try:
         pc = PairedCaps(**_grouped(cfg)).compute(groups)
     except ValueError:
@@ -181,49 +180,50 @@ def _cap_size(dss, cfg: AnalysisConfig) -> dict:
     return out
 
 
-def speed_study(datasets, cfg: AnalysisConfig) -> dict | None:
+def speed_study(runs, cfg: AnalysisConfig) -> dict | None:
     """The response to the relaxation cap ``max_sweeps`` at every size of the cap series
     (see :class:`~tetrisdrag.analysis.speed.CapResponse` and
     :class:`~tetrisdrag.analysis.speed.PairedCaps`)."""
-    series = cap_sizes(datasets)
+    series = cap_sizes(as_runs(runs))
     if not series:
         return None
-    sizes = {str(D): _cap_size(dss, cfg) for D, dss in series.items()}
+    sizes = {str(D): _cap_size(group, cfg) for D, group in series.items()}
     first = next(iter(series.values()))[0]
     caps = sorted({c for e in sizes.values() for c in e["caps"]},
                   key=lambda c: np.inf if c == -1 else c)
     return {"caps": caps, "speed": [0.0 if c == -1 else 1.0 / c for c in caps],
-            "at_D": cfg.study_at_D, "H0": int(first.attrs["H0"]), "W": int(first.attrs["W"]),
+            "at_D": cfg.study_at_D, "H0": first.H0, "W": first.W,
             "n_runs": sum(e["n_runs"] for e in sizes.values()), "sizes": sizes}
 
 
-def angle_study(datasets, cfg: AnalysisConfig) -> dict | None:
+def angle_study(runs, cfg: AnalysisConfig) -> dict | None:
     """Drives at several angles (see :class:`~tetrisdrag.analysis.geometry.DriveComparison`)."""
-    dss = drive_series(datasets)
-    if not dss:
+    runs = as_runs(runs)
+    series = drive_series(runs)
+    if not series:
         return None
-    groups = runs_by_attr(dss, "drive", "0:1")
+    groups = runs_by_attr(series, "drive")
     dc = DriveComparison(**_grouped(cfg)).compute(groups)
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
                        "breakout", "breakout_ci", "work", "work_ci", "sideways", "fit_from"))
-    out.update(at_D=cfg.study_at_D, H0=int(dss[0].attrs["H0"]), n_runs=len(dss),
+    out.update(at_D=cfg.study_at_D, H0=series[0].H0, n_runs=len(series),
                curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
-               cluster=_cluster(groups, cfg), width=_width_check(datasets, dss, dc, cfg))
+               cluster=_cluster(groups, cfg), width=_width_check(runs, series, dc, cfg))
     return out
 
 
-def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
+def _width_check(runs, series, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
     """Force per row risen at the series' width over that at another width, per drive.
 
     The ratio's interval is the widest the two drives' own intervals allow
     (lower over upper, upper over lower): conservative, and no joint resampling
     of two independent ensembles is needed.
     """
-    other = other_widths(datasets, dss)
+    other = other_widths(runs, series)
     if not other:
         return None
-    groups = runs_by_attr(other, "drive", "0:1")
+    groups = runs_by_attr(other, "drive")
     oc = DriveComparison(**_grouped(cfg)).compute(groups)
     i = {d: k for k, d in enumerate(dc.drives)}
     common = [d for d in oc.drives if d in i]
@@ -231,7 +231,7 @@ def _width_check(datasets, dss, dc: DriveComparison, cfg: AnalysisConfig) -> dic
     lo, hi = (np.array([dc.per_row_ci[s, i[d]] for d in common]) for s in (0, 1))
     ref = oc.per_row[[oc.drives.index(d) for d in common]]
     rlo, rhi = (oc.per_row_ci[s, [oc.drives.index(d) for d in common]] for s in (0, 1))
-    return {"W": int(dss[0].attrs["W"]), "other_W": int(other[0].attrs["W"]), "drives": common,
+    return {"W": series[0].W, "other_W": other[0].W, "drives": common,
             "ratio": main / ref, "ratio_ci": [lo / rhi, hi / rlo],
             "n_runs": {str(d): len(groups[d]) for d in common}}
 
@@ -281,8 +281,8 @@ def _prefactor_ratios(groups, sc: ShapeComparison, cfg: AnalysisConfig, referenc
     return value, np.stack([lo, hi]), n
 
 
-def _shape_group(dss, cfg: AnalysisConfig) -> dict:
-    groups = runs_by_attr(dss, "shape", "diamond")
+def _shape_group(runs, cfg: AnalysisConfig) -> dict:
+    groups = runs_by_attr(runs, "shape")
     sc = ShapeComparison(cfg.experiment_lambda, **_grouped(cfg)).compute(groups)
     reference = "diamond" if "diamond" in sc.shapes else sc.shapes[0]
     ratio, ratio_ci, n = _prefactor_ratios(groups, sc, cfg, reference)
@@ -294,23 +294,23 @@ def _shape_group(dss, cfg: AnalysisConfig) -> dict:
     separated = bool(others) and all(dist_ci[k][1] < d[0] for d in others)
     out.update(reference=reference, ratio=ratio, ratio_ci=ratio_ci, n_paired=n,
                distance_ci=dist_ci, nearest=sc.shapes[k], separated=separated,
-               n_runs=len(dss))
+               n_runs=len(runs))
     return out
 
 
-def shape_study(datasets, cfg: AnalysisConfig) -> dict | None:
+def shape_study(runs, cfg: AnalysisConfig) -> dict | None:
     """Shapes at one width, at every fill height and size run with several shapes: the
     exponent, its distance to the experiment's, and the prefactor ratios to the diamond
     (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
-    series = shape_groups(datasets)
+    series = shape_groups(as_runs(runs))
     if not series:
         return None
-    groups = {f"H0={H0}, D={D}": _shape_group(dss, cfg) for (H0, D), dss in series.items()}
+    groups = {f"H0={H0}, D={D}": _shape_group(g, cfg) for (H0, D), g in series.items()}
     named = {g["nearest"] for g in groups.values()}
     nearest = named.pop() if len(named) == 1 and all(g["separated"]
                                                      for g in groups.values()) else None
     first = next(iter(series.values()))[0]
-    return {"target": cfg.experiment_lambda, "at_D": cfg.study_at_D, "W": int(first.attrs["W"]),
+    return {"target": cfg.experiment_lambda, "at_D": cfg.study_at_D, "W": first.W,
             "groups": groups, "nearest": nearest,
             "n_runs": sum(g["n_runs"] for g in groups.values())}
 
