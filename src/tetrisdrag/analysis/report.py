@@ -25,6 +25,7 @@ from collections import Counter
 import numpy as np
 
 from .config import AnalysisConfig
+from .parallel import can_share, compute_shared
 from .registry import STUDIES, claims
 from .results import AnalysisResults, plain
 from .sections.context import Context
@@ -71,12 +72,18 @@ def _checks(ctx, sections) -> dict:
     return out
 
 
-def _compute(ctx, studies, say) -> dict:
+def _compute(ctx, studies, say, workers=1) -> dict:
     """``{key: section}`` of every study, in order; a missing ensemble is noted."""
+    studies = [s for s in studies if s.compute is not None]
+    shared = compute_shared(ctx, studies, workers, say) if can_share(studies, workers) else {}
     out = {}
-    for s in (s for s in studies if s.compute is not None):
-        say(s.label)
-        out[s.key] = s.compute(ctx)
+    for s in studies:
+        if s.key in shared:
+            out[s.key], notes = shared[s.key]
+            ctx.notes.extend(notes)
+        else:
+            say(s.label)
+            out[s.key] = s.compute(ctx)
         if out[s.key] is None and s.empty_note:
             ctx.notes.append(f"{s.label}: no such ensemble among the runs; the {s.key} "
                              f"section is empty")
@@ -84,7 +91,7 @@ def _compute(ctx, studies, say) -> dict:
 
 
 def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
-            studies=STUDIES, **settings) -> AnalysisResults:
+            studies=STUDIES, workers: int = 1, **settings) -> AnalysisResults:
     """Every analysis the ensemble supports.
 
     Parameters
@@ -97,6 +104,9 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
         Called with a short string as each study starts.
     studies : sequence of Study
         What to compute (default: the registry).
+    workers : int, default 1
+        Processes computing the studies side by side (the sections are the
+        same for any number: :mod:`.parallel`).
     **settings
         Fields of :class:`~.config.AnalysisConfig` that replace the
         config's (``n_boot=50``, ...).
@@ -115,6 +125,6 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
     say("depth windows")
     ctx = Context.of(select_runs(datasets), cfg)
     ensemble = {**_ensemble(ctx), **ctx.windows.summary()}
-    sections = _compute(ctx, studies, say)
+    sections = _compute(ctx, studies, say, workers)
     return AnalysisResults(ensemble=ensemble, checks=_checks(ctx, sections), notes=ctx.notes,
                            config=dataclasses.asdict(cfg), sections=sections)

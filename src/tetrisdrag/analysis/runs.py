@@ -101,8 +101,26 @@ def _param(attrs, name, default=None):
     return default if v == _NONE and name in ("max_sweeps", "steps") else v
 
 
+class _FromDataset:
+    """Makes a results Dataset's extras (a class, not a closure: runs go to other processes)."""
+
+    def __init__(self, ds, surface: bool):
+        self.ds, self.surface = ds, surface
+
+    def __call__(self, name):
+        ds = self.ds
+        if self.surface and name == "surface_columns":
+            return ds["surface_y"].values
+        if self.surface and name == "surface_y":
+            a = ds.attrs
+            D, W = int(a["D"]), int(a["W"])
+            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
+            return np.concatenate([[start], ds["surface_above_object"].values[:-1]])
+        return ds[name].values
+
+
 def _dataset_extras(ds) -> Extras:
-    """The extras of a results Dataset (see :meth:`Run.from_dataset`), read when asked for."""
+    """The extras of a results Dataset (see :meth:`Run.from_dataset`), made when asked for."""
     names = [name for name in ds.data_vars if name not in _CORE + _RECORDS
              and ds[name].dims[:1] == ("step",)]
     names += [name for name in _STATIC if name in ds.variables]
@@ -111,18 +129,7 @@ def _dataset_extras(ds) -> Extras:
     if surface:
         names = [n for n in names if n not in ("surface_above_object", "surface_y")]
         names += ["surface_columns", "surface_y"]
-
-    def load(name):
-        if surface and name == "surface_columns":
-            return ds["surface_y"].values
-        if surface and name == "surface_y":
-            a = ds.attrs
-            D, W = int(a["D"]), int(a["W"])
-            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
-            return np.concatenate([[start], ds["surface_above_object"].values[:-1]])
-        return ds[name].values
-
-    return Extras(names, load)
+    return Extras(names, _FromDataset(ds, surface))
 
 
 @dataclass(frozen=True)

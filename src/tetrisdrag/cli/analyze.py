@@ -13,6 +13,7 @@ Examples
 from __future__ import annotations
 
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -36,9 +37,18 @@ def add_parser(subparsers):
                    metavar="N", help="resamples for the collapse exponents (a, b), the slow "
                                      "part (default 50)")
     p.add_argument("--seed", type=int, default=0, help="seed of the bootstraps (default 0)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="processes computing the studies side by side (default: the cores "
+                        "this process may use; the numbers are the same for any N)")
     p.add_argument("-q", "--quiet", action="store_true", help="no table, no progress")
     p.set_defaults(func=cmd_analyze)
     return p
+
+
+def _cores() -> int:
+    """The cores this process may run on."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity else os.cpu_count() or 1
 
 
 def cmd_analyze(args) -> int:
@@ -49,6 +59,8 @@ def cmd_analyze(args) -> int:
     if not src.exists():
         raise UserError(f"{src}: no such directory; give a sweep's output directory (e.g. the "
                         f"-o of tetrisdrag sweep)")
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers {args.workers}: give 1 or more")
     if args.n_boot < 2 or args.n_boot_exponents < 2:
         raise UserError("--n-boot and --n-boot-exponents must be >= 2")
     out = Path(args.output)
@@ -65,7 +77,8 @@ def cmd_analyze(args) -> int:
     progress = logging.getLogger("tetrisdrag.analysis").info
     try:
         res = analyze(datasets, n_boot=args.n_boot, n_boot_exponents=args.n_boot_exponents,
-                      seed=args.seed, progress=progress)
+                      seed=args.seed, progress=progress,
+                      workers=args.workers or _cores())
     except ValueError as e:
         raise UserError(f"{src}: {e}") from None
     res.to_json(out)

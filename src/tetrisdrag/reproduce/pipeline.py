@@ -135,7 +135,7 @@ def report_runs(out_dir, preset="quick", runs_dir=None, *, sweeps=None, workers=
         log.info("loading the runs")
         datasets = load_results(runs_dir)
     with _timed(timings, "analysis_s"):
-        res, rows = _analyze(datasets, preset, out)
+        res, rows = _analyze(datasets, preset, out, timings["workers"])
     with _timed(timings, "figures_s"):
         figures = _figures(datasets, res, preset, out, timings["notes"])
     timings["total_s"] = time.perf_counter() - t_all
@@ -211,12 +211,13 @@ def _write(path, text):
         tmp.write_text(text)
 
 
-def _analyze(datasets, preset, out):
+def _analyze(datasets, preset, out, workers=1):
     """The analysis and the claims table, written to ``analysis.json`` and ``claims.json``."""
     from ..analysis.report import analyze, claims
     log.info("analyzing %d runs", len(datasets))
     res = analyze(datasets, n_boot=preset.n_boot, n_boot_exponents=preset.n_boot_exponents,
-                  seed=0, progress=lambda s: log.info("  %s", s), studies=_studies(preset))
+                  seed=0, progress=lambda s: log.info("  %s", s), studies=_studies(preset),
+                  workers=workers)
     rows = claims(res, studies=_studies(preset))
     res.to_json(out / "analysis.json")
     _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows], indent=1)

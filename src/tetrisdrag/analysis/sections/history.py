@@ -45,6 +45,12 @@ class DepthWindows:
     compared: MappingProxyType
     history: dict | None
 
+    def __reduce__(self):
+        # A read-only view does not pickle: the windows go to the workers of
+        # :mod:`..parallel` as dicts, and are read-only again there.
+        return (_read_only, (dict(self.default), dict(self.trusted), dict(self.checked),
+                             dict(self.compared), self.history))
+
     @property
     def deep(self) -> dict:
         """The deep windows that exist."""
@@ -58,6 +64,10 @@ class DepthWindows:
                                     "history_checked": self.checked[D],
                                     "default_z": list(self.default[D])}
                            for D, t in self.trusted.items()}}
+
+
+def _read_only(default, trusted, checked, compared, history) -> DepthWindows:
+    return DepthWindows(*map(MappingProxyType, (default, trusted, checked, compared)), history)
 
 
 def _other_fill_heights(selection) -> dict:
