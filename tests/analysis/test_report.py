@@ -53,6 +53,17 @@ def test_analyze_gives_finite_numbers_and_json(result, tmp_path):
     assert not list(tmp_path.glob(".*tmp*"))
 
 
+def test_studies_in_worker_processes_give_the_same_numbers(ensemble, result):
+    """Each study seeds its own resampling: computed two at a time in other processes, the
+    sections and the notes are those of one process, to the last bit."""
+    from tetrisdrag.analysis.parallel import can_share
+    from tetrisdrag.analysis.registry import STUDIES
+    d, _ = ensemble
+    assert can_share(STUDIES, 2) and not can_share(STUDIES, 1)
+    shared = analyze(load_results(d), n_boot=30, n_boot_exponents=3, workers=2)
+    assert shared.to_dict() == result[0].to_dict()
+
+
 def test_conversion_of_the_extras(ensemble):
     d, _ = ensemble
     ds = read_results(d / "H040_D4_s1.nc")
