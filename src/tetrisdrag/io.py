@@ -384,6 +384,31 @@ def read_results(path) -> xr.Dataset:
     return _as_v2(ds)
 
 
+def _read_or_error(path):
+    try:
+        return read_results(path)
+    except ResultsFileError as e:
+        return e
+
+
+def read_many(paths, workers: int = 1) -> list:
+    """:func:`read_results` of each of ``paths``, in order: a Dataset, or the
+    :class:`ResultsFileError` saying why the file does not read.
+
+    With ``workers > 1`` (and many files), forked processes read them side by
+    side, where the platform forks (a read opens, checks and closes its file,
+    and numba is not involved); elsewhere one after another.
+    """
+    import multiprocessing
+    paths = list(paths)
+    if workers <= 1 or len(paths) < 4 * workers or multiprocessing.current_process().daemon \
+            or "fork" not in multiprocessing.get_all_start_methods():
+        return [_read_or_error(p) for p in paths]
+    import concurrent.futures as cf
+    with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        return list(pool.map(_read_or_error, paths, chunksize=max(1, len(paths) // (8 * workers))))
+
+
 def _check_stored_checksum(path):
     try:
         with h5py.File(path, "r") as f:

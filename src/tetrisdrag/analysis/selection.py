@@ -28,45 +28,53 @@ FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
 
 # -- input -----------------------------------------------------------------------------
 
-def load_results(path) -> list:
-    """The finished runs under ``path``, as in-memory Datasets.
+def load_results(path, workers: int = 1) -> list:
+    """The finished runs under ``path``, as in-memory Datasets (read by ``workers``
+    processes, :func:`~tetrisdrag.io.read_many`).
 
     ``path`` is a results file, a sweep directory (with ``index.csv``: its
     finished runs, :func:`~tetrisdrag.sweep.load_sweep`), or a directory
     holding sweep directories and/or results files at any depth (hidden
     temporaries and a sweep's checkpoints of runs in flight are skipped).
     """
-    from ..io import ResultsFileError, read_results
+    from ..io import ResultsFileError, read_many, read_results
     path = Path(path)
     if path.is_file():
         return [read_results(path)]
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
-    out = _sweep_runs(path)
+    out = _sweep_runs(path, workers)
     listed = out is not None
-    out = out or []
     from ..sweep.worker import CHECKPOINTS
+    parts = []                        # in name order: a directory's runs, or a file
     for child in sorted(path.iterdir()):
         if child.name.startswith(".") or (listed and child.name == CHECKPOINTS):
             continue                  # a sweep's checkpoints are runs in flight, not results
         if child.is_dir():
-            out += load_results(child)
+            parts.append(load_results(child, workers))
         elif not listed and child.suffix in (".nc", ".h5"):
-            try:
-                out.append(read_results(child))
-            except ResultsFileError as e:
-                warnings.warn(f"ignored {child}: {e}")
+            parts.append(child)
+    files = [p for p in parts if isinstance(p, Path)]
+    read = dict(zip(files, read_many(files, workers)))
+    out = out or []
+    for part in parts:
+        if not isinstance(part, Path):
+            out += part
+        elif isinstance(read[part], ResultsFileError):
+            warnings.warn(f"ignored {part}: {read[part]}")
+        else:
+            out.append(read[part])
     return out
 
 
-def _sweep_runs(path):
+def _sweep_runs(path, workers=1):
     """The finished runs listed in ``path/index.csv``; None if there is no sweep index."""
     from ..sweep import load_sweep
     if not (path / "index.csv").is_file():
         return None
     try:
-        return load_sweep(path)
+        return load_sweep(path, workers=workers)
     except (AttributeError, KeyError, ValueError) as e:  # no file/status columns, or unparsable
         warnings.warn(f"ignored {path / 'index.csv'}: not a sweep index ({e}); reading the "
                       f"results files instead")

@@ -38,8 +38,9 @@ def add_parser(subparsers):
                                      "part (default 50)")
     p.add_argument("--seed", type=int, default=0, help="seed of the bootstraps (default 0)")
     p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="processes computing the studies side by side (default: the cores "
-                        "this process may use; the numbers are the same for any N)")
+                   help="processes reading the files and computing the studies side by side "
+                        "(default: the cores this process may use; the numbers are the same "
+                        "for any N)")
     p.add_argument("-q", "--quiet", action="store_true", help="no table, no progress")
     p.set_defaults(func=cmd_analyze)
     return p
@@ -63,13 +64,14 @@ def cmd_analyze(args) -> int:
         raise UserError(f"--workers {args.workers}: give 1 or more")
     if args.n_boot < 2 or args.n_boot_exponents < 2:
         raise UserError("--n-boot and --n-boot-exponents must be >= 2")
+    workers = args.workers or _cores()
     out = Path(args.output)
     if out.suffix.lower() != ".json":
         raise UserError(f"-o {out}: the output must end in .json")
     if not out.parent.is_dir():
         raise UserError(f"-o {out}: the directory {out.parent} does not exist; create it first")
     try:
-        datasets = load_results(src)
+        datasets = load_results(src, workers)
     except ResultsFileError as e:
         raise UserError(str(e)) from None
     if not datasets:
@@ -78,7 +80,7 @@ def cmd_analyze(args) -> int:
     try:
         res = analyze(datasets, n_boot=args.n_boot, n_boot_exponents=args.n_boot_exponents,
                       seed=args.seed, progress=progress,
-                      workers=args.workers or _cores())
+                      workers=workers)
     except ValueError as e:
         raise UserError(f"{src}: {e}") from None
     res.to_json(out)

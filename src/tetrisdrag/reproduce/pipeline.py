@@ -133,7 +133,7 @@ def report_runs(out_dir, preset="quick", runs_dir=None, *, sweeps=None, workers=
     timings = {"workers": workers or os.cpu_count() or 1, "notes": []}
     with _timed(timings, "load_s"):
         log.info("loading the runs")
-        datasets = load_results(runs_dir)
+        datasets = load_results(runs_dir, timings["workers"])
     with _timed(timings, "analysis_s"):
         res, rows = _analyze(datasets, preset, out, timings["workers"])
     with _timed(timings, "figures_s"):

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..io import ResultsFileError, params_from_results, read_results
+from ..io import ResultsFileError, params_from_results, read_many
 from .directory import INDEX
 from .naming import run_file_name
 
 
-def load_sweep(out_dir, combine: bool = False):
+def load_sweep(out_dir, combine: bool = False, workers: int = 1):
     """The finished runs of a sweep, as in-memory xarray Datasets in the index's order.
 
     Each dataset's ``attrs`` hold its parameters; ``index.csv`` (pandas) has
@@ -20,7 +20,8 @@ def load_sweep(out_dir, combine: bool = False):
     checksum, or holds another run than its name says is left out with a
     warning naming it (``tetrisdrag sweep --resume`` redoes it).  With
     ``combine``, one Dataset over ``(run, step)`` instead, the parameters as
-    coordinates (:func:`tetrisdrag.ensemble.combine_runs`).
+    coordinates (:func:`tetrisdrag.ensemble.combine_runs`). ``workers``
+    processes read the files (:func:`~tetrisdrag.io.read_many`).
 
     >>> runs = load_sweep("results")                          # doctest: +SKIP
     >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
@@ -29,11 +30,10 @@ def load_sweep(out_dir, combine: bool = False):
     out = Path(out_dir)
     index = pd.read_csv(out / INDEX)
     runs = []
-    for name in index.file[index.status == "done"]:
-        try:
-            ds = read_results(out / name)
-        except ResultsFileError as e:
-            warnings.warn(f"ignored {e}")  # the message starts with the path
+    names = list(index.file[index.status == "done"])
+    for name, ds in zip(names, read_many([out / name for name in names], workers)):
+        if isinstance(ds, ResultsFileError):
+            warnings.warn(f"ignored {ds}")  # the message starts with the path
             continue
         if run_file_name(params_from_results(ds)) != name:
             warnings.warn(f"ignored {out / name}: it holds the run "
