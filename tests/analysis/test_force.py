@@ -58,3 +58,20 @@ def test_immersion_depth():
         MeanForce(depth="immersion").compute(Run(z=[1.0], F=[0], D=1))
     with pytest.raises(ValueError):
         MeanForce(depth="surface")
+
+
+def test_curve_is_the_numpy_column_statistics_to_the_last_bit():
+    """The compiled curve sums each bin over the resampled runs in NumPy's order."""
+    from tetrisdrag.analysis.force import BinnedRuns, _column_stats
+    rng = np.random.default_rng(1)
+    for t in range(300):
+        runs, nb = int(rng.integers(1, 40)), int(rng.integers(1, 6))
+        zs = [np.sort(rng.uniform(0, nb * 20, int(rng.integers(1, 100))))[::-1]
+              for _ in range(runs)]
+        b = BinnedRuns(zs, [rng.poisson(z + 1).astype(float) for z in zs],
+                       float(rng.choice([1.0, 2.0, 20.0])))
+        rows = None if t % 2 else rng.integers(0, runs, runs)
+        c = b.curve(rows)
+        n, mean, se = _column_stats(b.F if rows is None else b.F[rows])
+        for got, want in ((c.n, n), (c.mean, mean), (c.se, se)):
+            assert np.array_equal(got, want[n > 0], equal_nan=True)

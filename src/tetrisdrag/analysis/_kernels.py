@@ -95,3 +95,35 @@ def collapse_chi2(z, y, se, start, sizes, a, b, d0, min_overlap):
             o += m
             bounds[p] = o
     return chi2, bounds
+
+
+@kernel
+def binned_curve(F, rows):
+    """Per column of ``F[rows]`` (NaN: no value): the count, the mean and the standard error
+    ``std(ddof=1) / sqrt(n)`` (NaN where ``n < 2``), as
+    :meth:`~tetrisdrag.analysis.force.BinnedRuns.curve` computes them with NumPy (sums
+    over the rows in their order)."""
+    nb = F.shape[1]
+    n = np.zeros(nb, np.int64)
+    total = np.zeros(nb)
+    for i in rows:
+        for j in range(nb):
+            if not np.isnan(F[i, j]):
+                n[j] += 1
+                total[j] += F[i, j]
+    mean = np.full(nb, np.nan)
+    for j in range(nb):
+        if n[j]:
+            mean[j] = total[j] / n[j]
+    squares = np.zeros(nb)
+    for i in rows:
+        for j in range(nb):
+            if not np.isnan(F[i, j]):
+                d = F[i, j] - mean[j]
+                squares[j] += d * d
+    se = np.full(nb, np.nan)
+    for j in range(nb):
+        if n[j] > 1:
+            var = squares[j] / n[j] * n[j] / (n[j] - 1)
+            se[j] = np.sqrt(var / n[j])
+    return n, mean, se

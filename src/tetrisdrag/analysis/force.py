@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._kernels import binned_curve
 from .errors import AnalysisError
 from .runs import Run, as_runs, by_size
 
@@ -30,6 +31,16 @@ def _nanmean(a: np.ndarray, axis: int) -> np.ndarray:
     n = np.sum(~np.isnan(a), axis=axis)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.nansum(a, axis=axis) / n
+
+
+def _column_stats(F: np.ndarray):
+    """Per column of ``F`` (NaN: no value): count, mean, ``std(ddof=1) / sqrt(n)``."""
+    n = np.sum(~np.isnan(F), axis=0)
+    mean = _nanmean(F, 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        var = _nanmean((F - mean) ** 2, 0) * n / (n - 1)
+        se = np.where(n > 1, np.sqrt(var / n), np.nan)
+    return n, mean, se
 
 
 @dataclass(frozen=True)
@@ -108,12 +119,11 @@ class BinnedRuns:
 
     def curve(self, rows=None, drop_empty: bool = True) -> ForceCurve:
         """Mean over the runs ``rows`` (all by default; repeats allowed)."""
-        F = self.F if rows is None else self.F[rows]
-        n = np.sum(~np.isnan(F), axis=0)
-        mean = _nanmean(F, 0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            var = _nanmean((F - mean) ** 2, 0) * n / (n - 1)
-            se = np.where(n > 1, np.sqrt(var / n), np.nan)
+        if self.F.shape[1] > 1:
+            rows = np.arange(len(self.F)) if rows is None else np.asarray(rows, np.int64)
+            n, mean, se = binned_curve(self.F, rows)
+        else:                         # one bin: NumPy sums the column pairwise
+            n, mean, se = _column_stats(self.F if rows is None else self.F[rows])
         keep = n > 0 if drop_empty else slice(None)
         return ForceCurve(self.z[keep], mean[keep], se[keep], n[keep])
 
