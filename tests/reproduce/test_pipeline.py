@@ -135,7 +135,7 @@ def test_make_figures_stub_gets_the_primary_runs(tiny, tmp_path, monkeypatch):
     seen = {}
 
     def stub(results, out_dir, formats=("png", "pdf"), **kw):
-        seen["H0"] = {int(ds.attrs["H0"]) for ds in results}
+        seen["H0"] = {r.H0 for r in results}           # the selection's typed runs
         p = Path(out_dir) / "fig3_force_collapse.png"
         shutil.copy(out / "history.png", p)
         return [p]
