@@ -57,9 +57,14 @@ def test_step_changes_plot(make_runs):
 
 def test_similar_collapse_plot(similar):
     sec = as_json(studies.similar_collapse(similar, CFG))
-    ax1, ax2 = ps.similar_collapse_plot(sec)
+    ax1, ax_a, ax2 = ps.similar_collapse_plot(sec)
     assert len(ax1.containers) == len(sec["z_D"])
     np.testing.assert_allclose(ax1.containers[0].lines[0].get_xdata(), [2, 4, 8])
+    # the exponent between consecutive sizes, at each z/D, beside the rule's a = 2
+    assert len(ax_a.containers) == len(sec["z_D"])
+    np.testing.assert_allclose(ax_a.containers[0].lines[0].get_xdata(), [8**0.5, 32**0.5])
+    assert [tuple(line.get_ydata()) for line in ax_a.lines if len(line.get_ydata()) == 2
+            and line.get_linestyle() == ":"] == [(2, 2)]
 
 
 def test_history_study_plot(make_runs):
@@ -110,6 +115,11 @@ def test_angle_detail_plot_draws_each_drive_and_the_cluster():
     assert lines["-1:1"].get_linestyle() == "--"
     sec.pop("cluster")
     assert len(ps.angle_detail_plot(as_json(sec))) == 1
+    # a drive outside the model's applicability is red and says so
+    (ax1,) = ps.angle_detail_plot(as_json({**sec, "sideways": [False, True, False]}))
+    lines = {line.get_label(): line for line in ax1.get_lines()}
+    assert set(lines) == {"0:1", "1:1 (outside the model)", "-1:1"}
+    assert lines["1:1 (outside the model)"].get_color() == "tab:red"
 
 
 def test_history_study_plot_tests_the_start_depth_scaling(make_runs):

@@ -28,7 +28,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .inputs import SkipFigure
-from .style import STYLE, size_colors, styled
+from .style import STYLE, plain_log_ticks, size_colors, styled
 
 
 def _arr(x):
@@ -77,7 +77,7 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
               label=r"minus the mean's own change")
     band = _arr(sec["band"])
     ax1.fill_between(lags, -band, band, color="tab:blue", alpha=0.3, lw=0,
-                     label="95 % white-noise band")
+                     label="white-noise band")
     ax1.axhline(0, color="k", lw=0.5)
     ax1.set_xlabel("lag (steps)")
     ax1.set_ylabel(r"autocorrelation of $\Delta F/F$")
@@ -111,8 +111,10 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
 
 @styled
 def similar_collapse_plot(sec: dict, axes=None):
-    """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; right: the relative spread."""
-    ax1, ax2 = _panels(axes, 2)
+    """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; middle: the exponent ``a`` of
+    ``F ~ D^a`` between consecutive sizes at each ``z/D``, beside the ``a = 2`` the collapse
+    rule tests; right: the relative spread."""
+    ax1, ax_a, ax2 = _panels(axes, 3)
     sizes = np.asarray(sec["sizes"])
     value, ci = _arr(sec["value"]), _arr(sec["value_ci"])
     colors = _depth_colors(len(sec["z_D"]))
@@ -124,6 +126,7 @@ def similar_collapse_plot(sec: dict, axes=None):
     ax1.set_ylabel(r"$\langle F\rangle / D^2$ at fixed $z/D$")
     ax1.set_title(f"H0 = {sec['H0_over_D']} D (same start depth in units of D)")
     ax1.legend()
+    _exponent_panel(ax_a, sec, colors)
     q = np.asarray(sec["z_D"])
     _errorbar(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
     eff = sec.get("effective")
@@ -131,11 +134,30 @@ def similar_collapse_plot(sec: dict, axes=None):
         _errorbar(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
                   label=f"D + d0, d0 = {eff['d0']:.2f}")
     ax2.set_xscale("log")
+    ax2.set_xticks(q, [f"{v:g}" for v in q])
+    ax2.minorticks_off()
     ax2.set_xlabel("z/D")
     ax2.set_ylabel("relative spread across sizes (std / mean)")
     ax2.set_ylim(bottom=0)
     ax2.legend()
-    return [ax1, ax2]
+    return [ax1, ax_a, ax2]
+
+
+def _exponent_panel(ax, sec: dict, colors):
+    """``a`` between consecutive sizes (at their geometric mean) per ``z/D``, and ``a = 2``."""
+    fss = sec.get("fss") or {}
+    if fss.get("a") is not None:
+        sizes = np.asarray(fss["sizes"], float)
+        mid = np.sqrt(sizes[1:] * sizes[:-1])
+        a, ci = _arr(fss["a"]), _arr(fss["a_ci"])
+        for i, q in enumerate(sec["z_D"]):
+            _errorbar(ax, mid * (1 + 0.03 * i), a[i], ci[:, i], fmt="o-", color=colors[i],
+                      label=f"z/D = {q:g}")
+        ax.legend(fontsize=7)
+    ax.axhline(2, color=STYLE["ref_color"], ls=":", lw=1, label="a = 2")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("pair of consecutive sizes (geometric mean D)")
+    ax.set_ylabel("exponent $a$ of $F \\sim D^a$ at fixed $z/D$ (dotted: 2)")
 
 
 @styled
@@ -154,7 +176,7 @@ def history_study_plot(sec: dict, axes=None):
                           fmt="o-", color=colors[int(D)], label=f"D={D}")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+        plain_log_ticks(ax.xaxis)
         ax.set_xlabel("start depth $z_0/D$")
         ax.set_title(f"at $z/D$ = {q:g}")
     panels[0].set_ylabel(r"$\langle F\rangle$ at fixed depth $z$")
@@ -336,17 +358,25 @@ def angle_detail_plot(sec: dict, axes=None):
     The second panel (drawn when the runs recorded the interface) shows the
     height of the cluster's lower boundary above the object's top, ``u / D``,
     against the column offset ``r / D`` at the middle depth of ``at_D``, the
-    leading side (the way the drive moves) to the right.
+    leading side (the way the drive moves) to the right. The drives with
+    sideways pushes ``(2g, 0)`` (``sideways``), outside the model's
+    applicability, are red and say so in the legend.
     """
     cl = sec.get("cluster")
     panels = _panels(axes, 2 if cl else 1)
     ax1, D = panels[0], sec["D"]
     style = _drive_colors(sec["drives"])
+    outside = dict(zip(sec["drives"], sec.get("sideways") or [False] * len(sec["drives"])))
+    for d in outside:
+        if outside[d]:
+            style[d] = ("tab:red", style[d][1])
+    label = {d: f"{d} (outside the model)" if outside[d] else d for d in outside}
     for d in sec["drives"]:
         c = sec["curves"][d]
         z, f = _arr(c["z"]), _arr(c["per_row"])
         ok = (z > 0) & (f > 0)
-        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=d)
+        ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=label[d])
+    plain_log_ticks(ax1.xaxis)
     ax1.set_xlabel("depth $z/D$")
     ax1.set_ylabel("force per row of vertical progress")
     ax1.set_title(f"D = {D}, H0 = {sec['H0']}")
@@ -359,7 +389,8 @@ def angle_detail_plot(sec: dict, axes=None):
     for i, d in enumerate(cl["drives"]):
         u = _arr(cl["profile"])[i, j]
         inside = _arr(cl["fraction"])[i, j] >= 0.5
-        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0], label=d)
+        ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0],
+                 label=label.get(d, d))
     ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
     ax2.set_ylabel("lower boundary of the lifted cluster above the object's top, $u/D$")
     ax2.set_title(f"at $z/D$ = {sec['at_D'][j]:g} (columns lifted in half the steps or more)")
