@@ -25,10 +25,11 @@ from collections import Counter
 import numpy as np
 
 from .config import AnalysisConfig
+from .parallel import can_share, compute_shared
 from .registry import STUDIES, claims
 from .results import AnalysisResults, plain
 from .sections.context import Context
-from .selection import attr, select_runs
+from .selection import select_runs
 from .text import format_table
 
 __all__ = ["AnalysisConfig", "AnalysisResults", "analyze", "claims", "format_table", "plain"]
@@ -39,21 +40,21 @@ EXTRAS = (("interface", "interface_y"), ("tracers", "tracer_x"), ("surface", "su
 
 
 def _per_size_and_h0(sel, value):
-    return {f"D={D} H0={h}": value([d for d in sel.by_h0[h] if int(attr(d, "D")) == D])
+    return {f"D={D} H0={h}": value([r for r in sel.by_h0[h] if r.D == D])
             for h in sorted(sel.by_h0) for D in sel.sizes(h)}
 
 
 def _ensemble(ctx) -> dict:
     sel = ctx.selection
     extras_of = {}
-    for ds in sel.primary:
+    for run in sel.primary:
         for name, var in EXTRAS:
-            if var in ds.variables:
-                extras_of.setdefault(name, Counter())[int(attr(ds, "D"))] += 1
+            if run.has(var):
+                extras_of.setdefault(name, Counter())[run.D] += 1
     return {
         "family": sel.family, "primary_H0": sel.primary_H0, "sizes": ctx.sizes,
         "runs": _per_size_and_h0(sel, len),
-        "seeds": _per_size_and_h0(sel, lambda dss: sorted(int(attr(d, "seed")) for d in dss)),
+        "seeds": _per_size_and_h0(sel, lambda runs: sorted(r.seed for r in runs)),
         "h_s_mean": {str(D): float(np.mean([r.h_s for r in g])) for D, g in ctx.groups.items()},
         "extras": {name: {str(D): n for D, n in sorted(c.items())}
                    for name, c in extras_of.items()},
@@ -71,12 +72,18 @@ def _checks(ctx, sections) -> dict:
     return out
 
 
-def _compute(ctx, studies, say) -> dict:
+def _compute(ctx, studies, say, workers=1) -> dict:
     """``{key: section}`` of every study, in order; a missing ensemble is noted."""
+    studies = [s for s in studies if s.compute is not None]
+    shared = compute_shared(ctx, studies, workers, say) if can_share(studies, workers) else {}
     out = {}
-    for s in (s for s in studies if s.compute is not None):
-        say(s.label)
-        out[s.key] = s.compute(ctx)
+    for s in studies:
+        if s.key in shared:
+            out[s.key], notes = shared[s.key]
+            ctx.notes.extend(notes)
+        else:
+            say(s.label)
+            out[s.key] = s.compute(ctx)
         if out[s.key] is None and s.empty_note:
             ctx.notes.append(f"{s.label}: no such ensemble among the runs; the {s.key} "
                              f"section is empty")
@@ -84,7 +91,7 @@ def _compute(ctx, studies, say) -> dict:
 
 
 def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
-            studies=STUDIES, **settings) -> AnalysisResults:
+            studies=STUDIES, workers: int = 1, **settings) -> AnalysisResults:
     """Every analysis the ensemble supports.
 
     Parameters
@@ -97,6 +104,9 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
         Called with a short string as each study starts.
     studies : sequence of Study
         What to compute (default: the registry).
+    workers : int, default 1
+        Processes computing the studies side by side (the sections are the
+        same for any number: :mod:`.parallel`).
     **settings
         Fields of :class:`~.config.AnalysisConfig` that replace the
         config's (``n_boot=50``, ...).
@@ -115,6 +125,6 @@ def analyze(datasets, config: AnalysisConfig | None = None, *, progress=None,
     say("depth windows")
     ctx = Context.of(select_runs(datasets), cfg)
     ensemble = {**_ensemble(ctx), **ctx.windows.summary()}
-    sections = _compute(ctx, studies, say)
+    sections = _compute(ctx, studies, say, workers)
     return AnalysisResults(ensemble=ensemble, checks=_checks(ctx, sections), notes=ctx.notes,
                            config=dataclasses.asdict(cfg), sections=sections)

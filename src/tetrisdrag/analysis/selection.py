@@ -18,62 +18,63 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
-from .designs import DEFAULTS
 from .errors import AnalysisError
+from .runs import Run
 
 #: The parameters that make a family.
 FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
 
 
-def attr(ds, name, default=None):
-    """The attribute ``name`` of a results Dataset as a Python scalar."""
-    v = ds.attrs.get(name, default)
-    return v if v is None else np.asarray(v).item()
-
-
 # -- input -----------------------------------------------------------------------------
 
-def load_results(path) -> list:
-    """The finished runs under ``path``, as in-memory Datasets.
+def load_results(path, workers: int = 1) -> list:
+    """The finished runs under ``path``, as in-memory Datasets (read by ``workers``
+    processes, :func:`~tetrisdrag.io.read_many`).
 
     ``path`` is a results file, a sweep directory (with ``index.csv``: its
     finished runs, :func:`~tetrisdrag.sweep.load_sweep`), or a directory
     holding sweep directories and/or results files at any depth (hidden
     temporaries and a sweep's checkpoints of runs in flight are skipped).
     """
-    from ..io import ResultsFileError, read_results
+    from ..io import ResultsFileError, read_many, read_results
     path = Path(path)
     if path.is_file():
         return [read_results(path)]
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
-    out = _sweep_runs(path)
+    out = _sweep_runs(path, workers)
     listed = out is not None
-    out = out or []
     from ..sweep.worker import CHECKPOINTS
+    parts = []                        # in name order: a directory's runs, or a file
     for child in sorted(path.iterdir()):
         if child.name.startswith(".") or (listed and child.name == CHECKPOINTS):
             continue                  # a sweep's checkpoints are runs in flight, not results
         if child.is_dir():
-            out += load_results(child)
+            parts.append(load_results(child, workers))
         elif not listed and child.suffix in (".nc", ".h5"):
-            try:
-                out.append(read_results(child))
-            except ResultsFileError as e:
-                warnings.warn(f"ignored {child}: {e}")
+            parts.append(child)
+    files = [p for p in parts if isinstance(p, Path)]
+    read = dict(zip(files, read_many(files, workers)))
+    out = out or []
+    for part in parts:
+        if not isinstance(part, Path):
+            out += part
+        elif isinstance(read[part], ResultsFileError):
+            warnings.warn(f"ignored {part}: {read[part]}")
+        else:
+            out.append(read[part])
     return out
 
 
-def _sweep_runs(path):
+def _sweep_runs(path, workers=1):
     """The finished runs listed in ``path/index.csv``; None if there is no sweep index."""
     from ..sweep import load_sweep
     if not (path / "index.csv").is_file():
         return None
     try:
-        return load_sweep(path)
+        return load_sweep(path, workers=workers)
     except (AttributeError, KeyError, ValueError) as e:  # no file/status columns, or unparsable
         warnings.warn(f"ignored {path / 'index.csv'}: not a sweep index ({e}); reading the "
                       f"results files instead")
@@ -81,15 +82,22 @@ def _sweep_runs(path):
 
 
 def as_datasets(data) -> list:
-    """Datasets from a Dataset, a path (see :func:`load_results`) or a sequence of them."""
+    """Datasets from a Dataset, a path (see :func:`load_results`) or a sequence of them
+    (runs among them pass as they are)."""
     if isinstance(data, (str, Path)):
         return load_results(data)
-    if hasattr(data, "data_vars"):
+    if hasattr(data, "data_vars") or isinstance(data, Run):
         return [data]
     out = []
     for d in data:
         out += as_datasets(d) if isinstance(d, (str, Path)) else [d]
     return out
+
+
+def load_runs(data) -> list[Run]:
+    """Each results file of ``data`` (Datasets, runs, paths or a directory) as one
+    :class:`~.runs.Run`."""
+    return [d if isinstance(d, Run) else Run.from_dataset(d) for d in as_datasets(data)]
 
 
 # -- the selection ---------------------------------------------------------------------
@@ -103,7 +111,7 @@ class Selection:
     family : dict
         ``W, p_right, max_sweeps, steps`` of the analysed family.
     by_h0 : dict
-        ``{H0: [Dataset]}``: the family's runs, each once.
+        ``{H0: [Run]}``: the family's runs, each once.
     primary_H0 : int
     ignored : int
         Runs left out: stopped early, of another family, or duplicates.
@@ -123,7 +131,7 @@ class Selection:
 
     @property
     def primary(self) -> list:
-        """The primary fill height's Datasets."""
+        """The primary fill height's runs."""
         return self.by_h0[self.primary_H0]
 
     @property
@@ -132,62 +140,67 @@ class Selection:
 
     def sizes(self, H0: int) -> list[int]:
         """The sizes D with runs at fill height ``H0``, ascending."""
-        return sorted({int(attr(d, "D")) for d in self.by_h0[H0]})
+        return sorted({r.D for r in self.by_h0[H0]})
 
 
-def family_key(ds) -> tuple:
-    """The parameters that make ``ds``'s family (the protocol-2 defaults where a file
-    lacks one, -1 for the others)."""
-    return tuple(attr(ds, k, DEFAULTS.get(k, -1)) for k in FAMILY)
+def _as_written(family: dict) -> dict:
+    """The family's parameters as the results files write them (-1: no cap, no limit)."""
+    return {k: -1 if v is None and k in ("max_sweeps", "steps") else v for k, v in family.items()}
 
 
-def _finished(dss, notes):
-    good = [ds for ds in dss if "error" not in ds.attrs and bool(attr(ds, "finished", 1))]
-    if len(good) < len(dss):
-        notes.append(f"{len(dss) - len(good)} run(s) that stopped early were left out")
+def family_key(run: Run) -> tuple:
+    """The parameters that make ``run``'s family."""
+    return tuple(getattr(run, k) for k in FAMILY)
+
+
+def _finished(runs, notes):
+    good = [r for r in runs if r.error is None and r.finished]
+    if len(good) < len(runs):
+        notes.append(f"{len(runs) - len(good)} run(s) that stopped early were left out")
     if not good:
         raise AnalysisError("no finished runs to analyze")
     return good
 
 
-def _dedup(dss, notes):
+def _dedup(runs, notes):
     chosen, seen = [], {}
-    for ds in dss:
-        key = tuple(attr(ds, k) for k in ("H0", "D", "seed"))
+    for run in runs:
+        key = (run.H0, run.D, run.seed)
         if key not in seen:
             seen[key] = len(chosen)
-            chosen.append(ds)
-        elif len(ds.data_vars) > len(chosen[seen[key]].data_vars):
-            chosen[seen[key]] = ds  # keep the copy with more recorded extras
-    if len(chosen) < len(dss):
-        notes.append(f"{len(dss) - len(chosen)} duplicate run(s) (same H0, D, seed) counted "
+            chosen.append(run)
+        elif run.n_variables > chosen[seen[key]].n_variables:
+            chosen[seen[key]] = run  # keep the copy with more recorded extras
+    if len(chosen) < len(runs):
+        notes.append(f"{len(runs) - len(chosen)} duplicate run(s) (same H0, D, seed) counted "
                      f"once")
     return chosen
 
 
 def select_runs(data) -> Selection:
-    """The :class:`Selection` of the results ``data`` (Datasets, paths or a directory).
+    """The :class:`Selection` of the results ``data`` (Datasets, runs, paths or a directory),
+    each results file made one :class:`~.runs.Run` once.
 
     Raises
     ------
     ValueError
         If there are no results, or none that finished.
     """
-    all_ds = as_datasets(data)
-    if not all_ds:
+    runs = load_runs(data)
+    if not runs:
         raise AnalysisError("no results to analyze")
     notes = []
-    good = _finished(all_ds, notes)
-    fams = Counter(family_key(ds) for ds in good)
+    good = _finished(runs, notes)
+    fams = Counter(family_key(r) for r in good)
     family = fams.most_common(1)[0][0]
     other = sum(n for k, n in fams.items() if k != family)
     if other:
         notes.append(f"{other} run(s) of other ({', '.join(FAMILY)}) were left out")
-    chosen = _dedup([ds for ds in good if family_key(ds) == family], notes)
+    chosen = _dedup([r for r in good if family_key(r) == family], notes)
     by_h0 = {}
-    for ds in chosen:
-        by_h0.setdefault(int(attr(ds, "H0")), []).append(ds)
-    primary_H0 = max(by_h0, key=lambda h: (len({int(attr(d, "D")) for d in by_h0[h]}),
+    for run in chosen:
+        by_h0.setdefault(int(run.H0), []).append(run)
+    primary_H0 = max(by_h0, key=lambda h: (len({d.D for d in by_h0[h]}),
                                            len(by_h0[h]), -h))
-    return Selection(dict(zip(FAMILY, family)), by_h0, primary_H0,
-                     len(all_ds) - len(chosen), notes, good)
+    return Selection(_as_written(dict(zip(FAMILY, family))), by_h0, primary_H0,
+                     len(runs) - len(chosen), notes, good)
