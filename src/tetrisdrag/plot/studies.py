@@ -28,26 +28,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .inputs import SkipFigure
-from .style import STYLE, plain_log_ticks, size_colors, styled
-
-
-def _arr(x):
-    return np.array([np.nan if v is None else v for v in np.ravel(x)], float).reshape(
-        np.shape(x)) if x is not None else None
-
-
-def _panels(axes, n, width=None):
-    if axes is not None:
-        return list(axes)
-    w, h = STYLE["figsize"]
-    fig = Figure(figsize=(width or w * n * 0.85, h), layout="constrained")
-    return list(np.atleast_1d(fig.subplots(1, n)))
-
-
-def _errorbar(ax, x, y, ci, **kw):
-    y, ci = _arr(y), _arr(ci)
-    err = np.abs(np.stack([y - ci[0], ci[1] - y]))
-    return ax.errorbar(x, y, yerr=err, capsize=2, ms=STYLE["ms"] + 1, **kw)
+from .style import (STYLE, axes_row, errorbar_ci, nan_array, plain_log_ticks, size_colors,
+                    styled)
 
 
 def _depth_colors(n):
@@ -65,17 +47,17 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
         from ..analysis.registry import owner
         claim = next(c for c in owner("fluctuations").claims if c.key == "fluctuations")
         tolerance = claim.thresholds.negligible
-    ax1, ax2 = _panels(axes, 2)
+    ax1, ax2 = axes_row(axes, 2)
     lags = np.asarray(sec["lags"])
     ref = np.asarray(sec["reference"])
     ax1.axhspan(-tolerance, tolerance, color="0.9", lw=0, label=f"$\\pm${tolerance:g}")
     ax1.plot(lags, ref, "k--", lw=0.8, label="white step noise on a smooth trend")
-    _errorbar(ax1, lags, sec["acf"], sec["ci"], fmt="o-", color="k",
+    errorbar_ci(ax1, lags, sec["acf"], sec["ci"], fmt="o-", color="k",
               label=f"$\\Delta F/F$, pooled ({sec['n_runs']} runs)")
     det = sec["detrended"]
-    _errorbar(ax1, lags + 0.15, det["acf"], det["ci"], fmt="s:", color="0.45",
+    errorbar_ci(ax1, lags + 0.15, det["acf"], det["ci"], fmt="s:", color="0.45",
               label=r"minus the mean's own change")
-    band = _arr(sec["band"])
+    band = nan_array(sec["band"])
     ax1.fill_between(lags, -band, band, color="tab:blue", alpha=0.3, lw=0,
                      label="white-noise band")
     ax1.axhline(0, color="k", lw=0.5)
@@ -85,7 +67,7 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
     dec = sec["decomposition"]
     colors = size_colors([int(D) for D in dec])
     for D, d in dec.items():
-        r = _arr(d["residual_acf"])
+        r = nan_array(d["residual_acf"])
         c = colors[int(D)]
         xi = d["xi_steps"]
         xi = None if xi is None or not np.isfinite(xi) else xi
@@ -96,11 +78,11 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
             ll = np.arange(1, len(r) + 1)
             ax2.plot(ll, d["slow_fraction"] * np.exp(-ll / xi), color=c, lw=0.6,
                      ls="--")
-        n = _arr(d["noise_acf"])
+        n = nan_array(d["noise_acf"])
         ax2.plot(np.arange(1, len(n) + 1), n, color=c, marker=".", lw=0.6)
     first = next(iter(dec.values()), None)
     if first is not None:
-        w = _arr(first["noise_white"])
+        w = nan_array(first["noise_white"])
         ax2.plot(np.arange(1, len(w) + 1), w, "k:", lw=1, label="white noise after the filter")
     ax2.axhline(0, color="k", lw=0.5)
     ax2.set_xlabel("lag (steps)")
@@ -114,12 +96,12 @@ def similar_collapse_plot(sec: dict, axes=None):
     """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; middle: the exponent ``a`` of
     ``F ~ D^a`` between consecutive sizes at each ``z/D``, beside the ``a = 2`` the collapse
     rule tests; right: the relative spread."""
-    ax1, ax_a, ax2 = _panels(axes, 3)
+    ax1, ax_a, ax2 = axes_row(axes, 3)
     sizes = np.asarray(sec["sizes"])
-    value, ci = _arr(sec["value"]), _arr(sec["value_ci"])
+    value, ci = nan_array(sec["value"]), nan_array(sec["value_ci"])
     colors = _depth_colors(len(sec["z_D"]))
     for i, q in enumerate(sec["z_D"]):
-        _errorbar(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i], label=f"z/D = {q:g}")
+        errorbar_ci(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i], label=f"z/D = {q:g}")
     ax1.set_xscale("log", base=2)
     ax1.set_yscale("log")
     ax1.set_xlabel("object size D")
@@ -128,10 +110,10 @@ def similar_collapse_plot(sec: dict, axes=None):
     ax1.legend()
     _exponent_panel(ax_a, sec, colors)
     q = np.asarray(sec["z_D"])
-    _errorbar(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
+    errorbar_ci(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
     eff = sec.get("effective")
     if eff:
-        _errorbar(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
+        errorbar_ci(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
                   label=f"D + d0, d0 = {eff['d0']:.2f}")
     ax2.set_xscale("log")
     ax2.set_xticks(q, [f"{v:g}" for v in q])
@@ -149,9 +131,9 @@ def _exponent_panel(ax, sec: dict, colors):
     if fss.get("a") is not None:
         sizes = np.asarray(fss["sizes"], float)
         mid = np.sqrt(sizes[1:] * sizes[:-1])
-        a, ci = _arr(fss["a"]), _arr(fss["a_ci"])
+        a, ci = nan_array(fss["a"]), nan_array(fss["a_ci"])
         for i, q in enumerate(sec["z_D"]):
-            _errorbar(ax, mid * (1 + 0.03 * i), a[i], ci[:, i], fmt="o-", color=colors[i],
+            errorbar_ci(ax, mid * (1 + 0.03 * i), a[i], ci[:, i], fmt="o-", color=colors[i],
                       label=f"z/D = {q:g}")
         ax.legend(fontsize=7)
     ax.axhline(2, color=STYLE["ref_color"], ls=":", lw=1, label="a = 2")
@@ -165,14 +147,14 @@ def history_study_plot(sec: dict, axes=None):
     """``<F>(z = qD)`` against the start depth ``z0/D``: one panel per depth ``q`` of
     ``at_D``, one colour per size (the few sizes stay distinguishable)."""
     z = sec["variables"]["z"] or {}
-    panels = _panels(axes, len(sec["at_D"]))
+    panels = axes_row(axes, len(sec["at_D"]))
     colors = size_colors([int(D) for D in z])
     for i, (ax, q) in enumerate(zip(panels, sec["at_D"])):
         for D, e in z.items():
-            value, ci = _arr(e["value"]), _arr(e["value_ci"])
+            value, ci = nan_array(e["value"]), nan_array(e["value_ci"])
             ok = np.isfinite(value[i])
             if ok.sum() >= 1:
-                _errorbar(ax, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
+                errorbar_ci(ax, np.asarray(e["z0_D"])[ok], value[i][ok], ci[:, i][:, ok],
                           fmt="o-", color=colors[int(D)], label=f"D={D}")
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -205,7 +187,7 @@ def history_mismatch_plot(sec: dict, ax=None):
                 xs.append(m)
                 cis.append(np.asarray(e["mismatch_ci"])[:, k])
         if pos:
-            x, ci = _arr(xs), _arr(np.array(cis, dtype=object).T.tolist())
+            x, ci = nan_array(xs), nan_array(np.array(cis, dtype=object).T.tolist())
             ax.errorbar(x, np.asarray(pos) + (j - (len(names) - 1) / 2) * height,
                         xerr=np.abs(np.stack([x - ci[0], ci[1] - x])), fmt=marker,
                         capsize=2, ms=STYLE["ms"] + 1, label=var)
@@ -224,7 +206,7 @@ def history_scaling_plot(sec: dict, ax=None):
     scaling = sec.get("scaling") or {}
     if not scaling:
         raise SkipFigure("no start depth z0/D is shared by two sizes")
-    ax = _panels(None if ax is None else [ax], 1)[0]
+    ax = axes_row(None if ax is None else [ax], 1)[0]
     _scaling_panel(ax, scaling)
     return ax
 
@@ -235,7 +217,7 @@ def _scaling_panel(ax, scaling: dict):
     marker = dict(zip(sizes, "osd^v<>ph"))
     shown = set()
     for (c, sc), color in zip(sorted(scaling.items(), key=lambda kv: float(kv[0])), colors):
-        value, q = _arr(sc["value"]), np.asarray(sc["z_D"], float)
+        value, q = nan_array(sc["value"]), np.asarray(sc["z_D"], float)
         for i, D in enumerate(sc["sizes"]):
             ax.plot(q, value[:, i], marker[int(D)], color=color, ms=STYLE["ms"] + 1,
                     mfc="none", label=None if D in shown else f"D={D}")
@@ -284,12 +266,12 @@ def speed_plot(sec: dict, axes=None):
         if not p:
             continue
         v = np.asarray(p["speed"][:-1], float)
-        ratio, ci = _arr(p["ratio"]), _arr(p["ratio_ci"])
+        ratio, ci = nan_array(p["ratio"]), nan_array(p["ratio_ci"])
         fine = np.geomspace(v.min(), v.max(), 100)
         for j, q in enumerate(sec["at_D"]):
-            _errorbar(ax, v * (1 + 0.04 * (j - 1)), ratio[:-1, j], ci[:, :-1, j], fmt="o",
+            errorbar_ci(ax, v * (1 + 0.04 * (j - 1)), ratio[:-1, j], ci[:, :-1, j], fmt="o",
                       color=colors[j], label=f"z/D = {q:g}")
-            A, beta = _arr(p["law"])[j]
+            A, beta = nan_array(p["law"])[j]
             if np.isfinite(A) and np.isfinite(beta):
                 ax.plot(fine, 1 + A * fine**beta, "-", color=colors[j], lw=0.8)
         ax.legend(fontsize=6)
@@ -298,12 +280,12 @@ def speed_plot(sec: dict, axes=None):
         e = sec["sizes"][D]
         v = np.array([1.0 / c for c in e["caps"] if c != -1])
         k = len(v)
-        lam, lci = _arr(e["exponent"]), _arr(e["exponent_ci"])
-        _errorbar(ax_l, v, lam[:k], lci[:, :k], fmt="o-", color=sc[int(D)], label=f"D = {D}")
+        lam, lci = nan_array(e["exponent"]), nan_array(e["exponent_ci"])
+        errorbar_ci(ax_l, v, lam[:k], lci[:, :k], fmt="o-", color=sc[int(D)], label=f"D = {D}")
         ax_l.axhline(lam[-1], color=sc[int(D)], ls="--", lw=0.8)
-        void = _arr(e["wake_void"])
+        void = nan_array(e["wake_void"])
         ax_b.plot(v, void[:k], "o-", color=sc[int(D)], label=f"wake void, D = {D}")
-        ax_b.plot(v, _arr(e["heave"])[:k], "s:", color=sc[int(D)], label=f"heave, D = {D}")
+        ax_b.plot(v, nan_array(e["heave"])[:k], "s:", color=sc[int(D)], label=f"heave, D = {D}")
     for ax in (ax_l, ax_b):
         _speed_axis(ax)
         ax.legend(fontsize=6)
@@ -318,7 +300,7 @@ def angle_plot(sec: dict, axes=None):
     exponent before the breakout, against the drive's angle; the drives with sideways
     pushes ``(2g, 0)``, outside the model's applicability, in open red markers."""
     has_work = sec.get("work") is not None
-    panels = _panels(axes, 3 if has_work else 2)
+    panels = axes_row(axes, 3 if has_work else 2)
     ang = np.asarray(sec["angle"], float)
     out = np.asarray(sec.get("sideways") or [False] * len(ang), bool)
     series = ([("work", "work_ci", "work against gravity per row of vertical progress")]
@@ -326,12 +308,12 @@ def angle_plot(sec: dict, axes=None):
     series += [("per_row", "per_row_ci", "force per row of vertical progress"),
                ("exponent", "exponent_ci", r"exponent $\lambda$ before the breakout")]
     for ax, (key, ci_key, label) in zip(panels, series):
-        y, ci = _arr(sec[key]), _arr(sec[ci_key])
+        y, ci = nan_array(sec[key]), nan_array(sec[ci_key])
         for mask, style in ((~out, dict(fmt="o", color="k", label="within the model")),
                             (out, dict(fmt="o", color="tab:red", mfc="none",
                                        label="pushes (2g, 0): outside the model"))):
             if mask.any():
-                _errorbar(ax, ang[mask], y[mask], ci[:, mask], **style)
+                errorbar_ci(ax, ang[mask], y[mask], ci[:, mask], **style)
         for a, d, v in zip(ang, sec["drives"], y):
             ax.annotate(d, (a, v), textcoords="offset points", xytext=(3, 3), fontsize=6)
         if key != "exponent":
@@ -363,7 +345,7 @@ def angle_detail_plot(sec: dict, axes=None):
     applicability, are red and say so in the legend.
     """
     cl = sec.get("cluster")
-    panels = _panels(axes, 2 if cl else 1)
+    panels = axes_row(axes, 2 if cl else 1)
     ax1, D = panels[0], sec["D"]
     style = _drive_colors(sec["drives"])
     outside = dict(zip(sec["drives"], sec.get("sideways") or [False] * len(sec["drives"])))
@@ -373,7 +355,7 @@ def angle_detail_plot(sec: dict, axes=None):
     label = {d: f"{d} (outside the model)" if outside[d] else d for d in outside}
     for d in sec["drives"]:
         c = sec["curves"][d]
-        z, f = _arr(c["z"]), _arr(c["per_row"])
+        z, f = nan_array(c["z"]), nan_array(c["per_row"])
         ok = (z > 0) & (f > 0)
         ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=label[d])
     plain_log_ticks(ax1.xaxis)
@@ -385,10 +367,10 @@ def angle_detail_plot(sec: dict, axes=None):
         return panels
     ax2 = panels[1]
     j = len(sec["at_D"]) // 2
-    r = _arr(cl["r_D"])
+    r = nan_array(cl["r_D"])
     for i, d in enumerate(cl["drives"]):
-        u = _arr(cl["profile"])[i, j]
-        inside = _arr(cl["fraction"])[i, j] >= 0.5
+        u = nan_array(cl["profile"])[i, j]
+        inside = nan_array(cl["fraction"])[i, j] >= 0.5
         ax2.plot(r, np.where(inside, u, np.nan), ls=style[d][1], color=style[d][0],
                  label=label.get(d, d))
     ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
@@ -404,7 +386,7 @@ SHAPE_MARKERS = {"diamond": "D", "disk": "o", "plate": "s"}
 def shape_plot(sec: dict, axes=None):
     """Per fill height and size: each shape's exponent beside the experiment's, and its
     force over the diamond's at the middle comparison depth."""
-    ax1, ax2 = _panels(axes, 2, width=2 * STYLE["figsize"][0])
+    ax1, ax2 = axes_row(axes, 2, width=2 * STYLE["figsize"][0])
     names = list(sec["groups"])
     shapes = sorted({s for g in sec["groups"].values() for s in g["shapes"]})
     colors = dict(zip(shapes, _depth_colors(len(shapes))))
@@ -415,10 +397,10 @@ def shape_plot(sec: dict, axes=None):
             x = gi + 0.2 * (si - (len(g["shapes"]) - 1) / 2)
             kw = dict(fmt=SHAPE_MARKERS.get(s, "o"), color=colors[s],
                       label=s if gi == 0 else None)
-            _errorbar(ax1, [x], [g["exponent"][si]], [[g["exponent_ci"][0][si]],
+            errorbar_ci(ax1, [x], [g["exponent"][si]], [[g["exponent_ci"][0][si]],
                                                      [g["exponent_ci"][1][si]]], **kw)
             if s != g["reference"]:
-                _errorbar(ax2, [x], [g["ratio"][si][j]], [[g["ratio_ci"][0][si][j]],
+                errorbar_ci(ax2, [x], [g["ratio"][si][j]], [[g["ratio_ci"][0][si][j]],
                                                          [g["ratio_ci"][1][si][j]]], **kw)
     ax1.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
                 label=f"experiment, {sec['target']:g}")
@@ -435,7 +417,7 @@ def shape_plot(sec: dict, axes=None):
 
 
 def _band(ax, x, mean, ci, color, label, **kw):
-    mean, ci = _arr(mean), _arr(ci)
+    mean, ci = nan_array(mean), nan_array(ci)
     ax.fill_between(x, ci[0], ci[1], color=color, alpha=STYLE["band_alpha"], lw=0)
     return ax.plot(x, mean, "o-", color=color, ms=STYLE["ms"], label=label, **kw)
 
@@ -446,7 +428,7 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
     step before the drop), and the mean drop per size."""
     tr = sec["triggered"]
     per = sec.get("per_size") or {}
-    ax1, ax2, ax3 = _panels(axes, 3)
+    ax1, ax2, ax3 = axes_row(axes, 3)
     lags = np.asarray(tr["lags"])
     for ax, key, color, ylabel in (
             (ax1, "force", "tab:blue", r"$F_{k+j}$ / local mean"),
@@ -462,7 +444,7 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
     sizes = sorted(per, key=int)
     if sizes:
         D = np.array([int(s) for s in sizes], float)
-        _errorbar(ax3, D, [per[s]["mean_size"] for s in sizes],
+        errorbar_ci(ax3, D, [per[s]["mean_size"] for s in sizes],
                   np.array([per[s]["mean_size_ci"] for s in sizes], float).T, fmt="o",
                   color="k", label="mean drop")
         ax3.set_xscale("log", base=2)
@@ -473,48 +455,3 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
     ax3.set_xlabel("object size $D$")
     ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
     return [ax1, ax2, ax3]
-
-
-@styled
-def convective_plot(sec: dict, axes=None):
-    """Left: the zone's half-width against the lifted cluster's half-width at the same
-    depth, one point per band of initial depth and size, beside the line the rule tests
-    (not wider than the reach); right: per size, the folded enclosed area inside the reach
-    and the fraction of paths turning back inside it and beyond twice it."""
-    ax1, ax2 = _panels(axes, 2)
-    sizes = sorted((D for D in sec if D != "definition"), key=int)
-    colors = size_colors([int(D) for D in sizes])
-    top = 1.0
-    for D in sizes:
-        bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
-        if not bands:
-            continue
-        x, y = _arr([b["reach_D"] for b in bands]), _arr([b["half_width_D"] for b in bands])
-        xci = _arr(np.array([b["reach_ci"] for b in bands], float).T)
-        yci = _arr(np.array([b["half_width_ci"] for b in bands], float).T)
-        ax1.errorbar(x, y, xerr=np.abs(np.stack([x - xci[0], xci[1] - x])),
-                     yerr=np.abs(np.stack([y - yci[0], yci[1] - y])), fmt="o", capsize=2,
-                     color=colors[int(D)], label=f"D = {D}")
-        for b, xi, yi in zip(bands, x, y):
-            ax1.annotate(f"z/D {b['z_D']:.0f}", (xi, yi), textcoords="offset points",
-                         xytext=(3, 3), fontsize=6)
-        top = max(top, np.nanmax(np.concatenate([xci[1], yci[1]])))
-    ax1.plot([0, 1.1 * top], [0, 1.1 * top], color=STYLE["ref_color"], ls="--",
-             label="zone = reach")
-    ax1.set_xlabel("lifted cluster's half-width at the tracers' depth ($D$)")
-    ax1.set_ylabel("zone half-width ($D$)")
-    ax1.legend(fontsize=6)
-    pos = np.arange(len(sizes))
-    for k, (key, label, marker) in enumerate((
-            ("turned_inside", "turning back inside the reach", "o"),
-            ("turned_far", "turning back beyond twice the reach", "s"))):
-        v = [sec[D]["circulation"][key] for D in sizes]
-        ci = np.array([sec[D]["circulation"][key + "_ci"] for D in sizes], float).T
-        _errorbar(ax2, pos + 0.1 * (k - 0.5), v, ci, fmt=marker, color=f"C{k}", label=label)
-    ax2.set_xticks(pos, [f"D = {D}" for D in sizes])
-    ax2.set_ylabel("fraction of tracer paths")
-    ax2.set_ylim(-0.02, 1.02)
-    ax2.set_title("folded enclosed area inside the reach: " + ", ".join(
-        f"{sec[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
-    ax2.legend(fontsize=6)
-    return [ax1, ax2]

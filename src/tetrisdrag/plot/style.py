@@ -161,3 +161,25 @@ def save_figure(fig, stem, formats=("png", "pdf"), dpi=None) -> list[Path]:
                             metadata={"Creator": "tetrisdrag"} if fmt in ("png", "pdf") else None)
             paths.append(path)
     return paths
+
+
+def nan_array(x):
+    """``x`` as a float array, ``None`` entries as NaN (``None`` stays ``None``)."""
+    return np.array([np.nan if v is None else v for v in np.ravel(x)], float).reshape(
+        np.shape(x)) if x is not None else None
+
+
+def axes_row(axes, n, width=None):
+    """``axes`` as a list, or ``n`` side-by-side axes of a new figure."""
+    if axes is not None:
+        return list(axes)
+    w, h = STYLE["figsize"]
+    fig = Figure(figsize=(width or w * n * 0.85, h), layout="constrained")
+    return list(np.atleast_1d(fig.subplots(1, n)))
+
+
+def errorbar_ci(ax, x, y, ci, **kw):
+    """Error bars from an interval ``ci`` of shape ``(2, n)`` around ``y``."""
+    y, ci = nan_array(y), nan_array(ci)
+    err = np.abs(np.stack([y - ci[0], ci[1] - y]))
+    return ax.errorbar(x, y, yerr=err, capsize=2, ms=STYLE["ms"] + 1, **kw)

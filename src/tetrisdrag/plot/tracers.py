@@ -1,4 +1,5 @@
-"""The tracer figures: tracks around the path (the paper's Fig. 6), the displacement field."""
+"""The tracer figures: tracks around the path (the paper's Fig. 6), the displacement field,
+the convective zone against the lifted cluster's reach."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
 from ..analysis import tracks
-from .style import STYLE, arrays, as_runs, needs, new_axes, per_size, run_label, styled
+from .style import (STYLE, arrays, as_runs, axes_row, errorbar_ci, nan_array, needs, new_axes,
+                    per_size, run_label, size_colors, styled)
 
 
 def _thin(x, y, n_max):
@@ -150,3 +152,48 @@ def displacement_field_plot(res, ax=None, *, D: int | None = None):
                  f"{sizes[D]['n_runs']} runs\nsides folded: $\\Delta x > 0$ is outward; "
                  f"cells {cell[0]:.1f} x {cell[1]:.1f}")
     return ax
+
+
+@styled
+def convective_plot(sec: dict, axes=None):
+    """Left: the zone's half-width against the lifted cluster's half-width at the same
+    depth, one point per band of initial depth and size, beside the line the rule tests
+    (not wider than the reach); right: per size, the folded enclosed area inside the reach
+    and the fraction of paths turning back inside it and beyond twice it."""
+    ax1, ax2 = axes_row(axes, 2)
+    sizes = sorted((D for D in sec if D != "definition"), key=int)
+    colors = size_colors([int(D) for D in sizes])
+    top = 1.0
+    for D in sizes:
+        bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
+        if not bands:
+            continue
+        x, y = nan_array([b["reach_D"] for b in bands]), nan_array([b["half_width_D"] for b in bands])
+        xci = nan_array(np.array([b["reach_ci"] for b in bands], float).T)
+        yci = nan_array(np.array([b["half_width_ci"] for b in bands], float).T)
+        ax1.errorbar(x, y, xerr=np.abs(np.stack([x - xci[0], xci[1] - x])),
+                     yerr=np.abs(np.stack([y - yci[0], yci[1] - y])), fmt="o", capsize=2,
+                     color=colors[int(D)], label=f"D = {D}")
+        for b, xi, yi in zip(bands, x, y):
+            ax1.annotate(f"z/D {b['z_D']:.0f}", (xi, yi), textcoords="offset points",
+                         xytext=(3, 3), fontsize=6)
+        top = max(top, np.nanmax(np.concatenate([xci[1], yci[1]])))
+    ax1.plot([0, 1.1 * top], [0, 1.1 * top], color=STYLE["ref_color"], ls="--",
+             label="zone = reach")
+    ax1.set_xlabel("lifted cluster's half-width at the tracers' depth ($D$)")
+    ax1.set_ylabel("zone half-width ($D$)")
+    ax1.legend(fontsize=6)
+    pos = np.arange(len(sizes))
+    for k, (key, label, marker) in enumerate((
+            ("turned_inside", "turning back inside the reach", "o"),
+            ("turned_far", "turning back beyond twice the reach", "s"))):
+        v = [sec[D]["circulation"][key] for D in sizes]
+        ci = np.array([sec[D]["circulation"][key + "_ci"] for D in sizes], float).T
+        errorbar_ci(ax2, pos + 0.1 * (k - 0.5), v, ci, fmt=marker, color=f"C{k}", label=label)
+    ax2.set_xticks(pos, [f"D = {D}" for D in sizes])
+    ax2.set_ylabel("fraction of tracer paths")
+    ax2.set_ylim(-0.02, 1.02)
+    ax2.set_title("folded enclosed area inside the reach: " + ", ".join(
+        f"{sec[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
+    ax2.legend(fontsize=6)
+    return [ax1, ax2]

@@ -85,7 +85,7 @@ def test_the_convective_rule_on_paths_of_known_answer(roll, interface, verdict):
     assert (c["area_inside"] > 0) is roll
     if interface:
         assert all(b["reach_D"] <= 12 for b in sec["1"]["by_depth"])
-        from tetrisdrag.plot.studies import convective_plot
+        from tetrisdrag.plot.tracers import convective_plot
         ax1, ax2 = convective_plot(plain(sec))
         assert ax1.get_lines()[-1].get_label() == "zone = reach"
         assert len(ax1.containers) == 1 and len(ax2.containers) == 2

@@ -344,7 +344,7 @@ TRACERS = Study(
              Figure("convective", "the convective zone's half-width against the lifted "
                     "cluster's half-width at the same depth (bands of initial depth; dashed: "
                     "the rule's bound), and the fraction of tracer paths turning back inside "
-                    "the reach and beyond twice it", "tetrisdrag.plot.studies:convective_plot",
+                    "the reach and beyond twice it", "tetrisdrag.plot.tracers:convective_plot",
                     intervals=(Intervals("vertical error bars and the fractions'",
                                          method="percentile"),
                                Intervals("horizontal error bars (the reach)")))))
