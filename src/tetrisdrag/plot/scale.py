@@ -121,7 +121,8 @@ def history_plot(section, axes=None):
 
 @styled
 def column_plot(section, axes=None):
-    """Per size (rows): ``phi`` and heave against depth per start; ``<F>`` against heave."""
+    """Per size (rows): ``phi`` and heave against depth per start, beside the settled bed's
+    ``phi`` above the object at the first step (dotted); ``<F>`` against heave."""
     cols = {D: c for D, c in (section.get("column") or {}).items() if c}
     if not cols:
         raise SkipFigure("no start with the column above the object recorded has finished")
@@ -139,6 +140,9 @@ def column_plot(section, axes=None):
                                 color=col, label=f"H0 = {H0}",
                                 xerr=np.abs(_a(c["heave_ci"])[:, k] - _a(c["heave"][k])),
                                 yerr=np.abs(_a(c["F_ci"])[:, k] - _a(c["F"][k])))
+        if c.get("phi_start") is not None:
+            ax[row, 0].axhline(np.nanmean(_a(c["phi_start"])), color=STYLE["ref_color"],
+                               lw=0.8, ls=":", label="the settled bed (first step)")
         ax[row, 0].set(xscale="log", xlabel="z", ylabel="packing fraction above the object",
                        title=f"D = {D}")
         ax[row, 1].axhline(0.0, color=STYLE["ref_color"], lw=0.8, ls=":")
