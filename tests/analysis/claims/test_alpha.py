@@ -76,6 +76,12 @@ def test_self_similarity_is_measured(make_runs):
     assert "self-similarity" in _decide({str(D): {"fits": [], "self_similarity": lin}}).measured
 
 
+def test_a_pair_of_depths_without_an_interval_is_named_without_a_verdict():
+    pair = {"z_D": [10.0, 20.0], "offset": None, "offset_ci": [None, None]}
+    measured = _decide({str(D): {"fits": [], "self_similarity": [pair]}}).measured
+    assert "z/D 10 vs 20: n/a" in measured and "collapse" not in measured
+
+
 def test_the_rule_names_its_band_and_cuts():
     wide = ALPHA.with_thresholds(AlphaThresholds(band=(0.5, 2.0)))
     text = wide.rule(AnalysisConfig(interface_r_mins=(1.0, 6.0)))

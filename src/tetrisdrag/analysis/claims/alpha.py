@@ -52,7 +52,8 @@ def _similarity_text(itf):
     for D, e in sorted(itf.items(), key=lambda kv: int(kv[0])):
         for p in e.get("self_similarity") or []:
             ci = p["offset_ci"]
-            same = ci[0] <= 0 <= ci[1] if ci[0] == ci[0] else None
+            lo, hi = num(ci[0]), num(ci[1])      # no interval (None) reads as NaN
+            same = lo <= 0 <= hi if lo == lo and hi == hi else None
             parts.append(f"D={D} z/D {fmt(p['z_D'][0], 0)} vs {fmt(p['z_D'][1], 0)}: "
                          f"{fmt(num(p['offset']), 3)} {fmt_ci(ci, 3)}"
                          + ("" if same is None else " (collapse)" if same else " (no collapse)"))
