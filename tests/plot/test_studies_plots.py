@@ -94,8 +94,11 @@ def test_speed_angle_shape_plots(make_runs):
     mirrored = [ds.assign_attrs(drive="0:2") for ds in make_runs((4,), 3, law, H0=160, seed=2)]
     for ds in mirrored:
         ds["xc"] = ("step", np.full(ds.sizes["step"], 100))
-    ax1, *_ = ps.angle_plot(as_json(studies.angle_study(base + mirrored, CFG)))
+    angle = studies.angle_study(base + mirrored, CFG)
+    ax1, *_ = ps.angle_plot(as_json(angle))
     assert len(ax1.texts) == 2
+    # the section as computed (arrays, as reproduce hands it over) draws the same
+    assert len(ps.angle_plot(angle)[0].texts) == 2
 
 
 def test_angle_detail_plot_draws_each_drive_and_the_cluster():
@@ -120,6 +123,8 @@ def test_angle_detail_plot_draws_each_drive_and_the_cluster():
     lines = {line.get_label(): line for line in ax1.get_lines()}
     assert set(lines) == {"0:1", "1:1 (outside the model)", "-1:1"}
     assert lines["1:1 (outside the model)"].get_color() == "tab:red"
+    (ax1,) = ps.angle_detail_plot({**as_json(sec), "sideways": np.array([False, True, False])})
+    assert "1:1 (outside the model)" in [line.get_label() for line in ax1.get_lines()]
 
 
 def test_history_study_plot_tests_the_start_depth_scaling(make_runs):

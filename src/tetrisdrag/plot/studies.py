@@ -302,7 +302,7 @@ def angle_plot(sec: dict, axes=None):
     has_work = sec.get("work") is not None
     panels = axes_row(axes, 3 if has_work else 2)
     ang = np.asarray(sec["angle"], float)
-    out = np.asarray(sec.get("sideways") or [False] * len(ang), bool)
+    out = _sideways(sec, len(ang))
     series = ([("work", "work_ci", "work against gravity per row of vertical progress")]
               if has_work else [])
     series += [("per_row", "per_row_ci", "force per row of vertical progress"),
@@ -323,6 +323,12 @@ def angle_plot(sec: dict, axes=None):
     panels[0].set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
     panels[0].legend(fontsize=6)
     return panels
+
+
+def _sideways(sec, n):
+    """The drives flagged for sideways pushes (a list read back or an array as computed)."""
+    flags = sec.get("sideways")
+    return np.zeros(n, bool) if flags is None else np.asarray(flags, bool)
 
 
 def _drive_colors(drives):
@@ -348,7 +354,7 @@ def angle_detail_plot(sec: dict, axes=None):
     panels = axes_row(axes, 2 if cl else 1)
     ax1, D = panels[0], sec["D"]
     style = _drive_colors(sec["drives"])
-    outside = dict(zip(sec["drives"], sec.get("sideways") or [False] * len(sec["drives"])))
+    outside = dict(zip(sec["drives"], _sideways(sec, len(sec["drives"]))))
     for d in outside:
         if outside[d]:
             style[d] = ("tab:red", style[d][1])
