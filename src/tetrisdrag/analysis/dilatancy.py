@@ -1,13 +1,14 @@
-"""The column above the object against the force: a test of dilatancy.
+"""The column above the object against the force: dilatancy or compaction.
 
 The processed column, the material the object has pushed through, may be
 looser than the settled bed and heaped above the original surface
 (dilatancy), or denser and sunk below it (compaction); either changes what
 the object lifts at a given depth below the initial surface: a mechanism for
-the force's memory of its start. The column observer (:class:`~tetrisdrag.observables.ColumnProfile`)
-records per step the column's sites and those covered (its packing
-fraction ``phi = covered / sites``) and its surface now and after settling
-(the heave). :class:`ColumnMechanism` reads them per start at fixed depths
+the force's memory of its start. The column observer
+(:class:`~tetrisdrag.observables.ColumnProfile`) records per step the
+column's sites and those covered (its packing fraction
+``phi = covered / sites``) and its surface now and after settling (the
+heave). :class:`ColumnMechanism` reads them per start at fixed depths
 and relates them to ``F``:
 
 - within a start, the correlation over runs of ``F`` with the heave and
@@ -194,8 +195,10 @@ class ColumnMechanism:
 
     def _per_start(self, runs):
         by_h0 = {h: [r for r in runs if int(r.H0) == h] for h in self.starts}
-        per_run = [np.array([[_phi(r)[0], breakout_depth(r), breakout_depth(r) > 0]
-                             for r in g], float) for g in by_h0.values()]
+        per_run = []
+        for g in by_h0.values():
+            out = np.array([breakout_depth(r) for r in g])
+            per_run.append(np.column_stack([[_phi(r)[0] for r in g], out, out > 0]))
         boots = np.stack(group_means(per_run, self.n_boot, self.seed + 3), axis=1)
         ci = percentile_interval(boots, self.level)
         for k, name in enumerate(("phi_start", "breakout", "below_surface")):

@@ -1,9 +1,10 @@
 """The column of the bed above the object: its packing and the heave of its surface.
 
-A mechanism for the force's dependence on the start depth is dilatancy of
-the processed column: the material the object has pushed through is looser
-than the settled bed, and heaped above the original surface.  This observer
-records, per step and compactly (four numbers a step), what tests it.
+A mechanism for the force's dependence on the start depth is a change of
+the processed column: the material the object has pushed through may be
+looser than the settled bed and heaped above the original surface
+(dilatancy), or denser and sunk below it (compaction).  This observer
+records, per step and compactly (four numbers a step), what tells them apart.
 """
 
 from __future__ import annotations

@@ -46,7 +46,7 @@ from matplotlib.figure import Figure
 from ..analysis.registry import STUDIES
 from ..analysis.registry import figures as registered_figures
 from ..analysis.report import analyze
-from ..analysis.results import AnalysisResults
+from ..analysis.results import AnalysisResults, plain
 from ..analysis.selection import select_runs
 from ..model import TetrisError
 from .bed import snapshot_panels
@@ -192,7 +192,8 @@ def _draw(study, spec, inputs, skip):
     draw = getattr(importlib.import_module(module), name)
     try:
         with mpl.rc_context(STYLE["rc"]):
-            return _as_figure(draw(section if spec.on == "section" else inputs))
+            # a section in its analysis.json form, as draw_study hands it over: one form
+            return _as_figure(draw(plain(section) if spec.on == "section" else inputs))
     except SkipFigure as e:
         log.warning("skipped %s: %s", spec.stem, e)
     except (ValueError, KeyError, IndexError, RuntimeError, np.linalg.LinAlgError) as e:

@@ -101,7 +101,8 @@ def similar_collapse_plot(sec: dict, axes=None):
     value, ci = nan_array(sec["value"]), nan_array(sec["value_ci"])
     colors = _depth_colors(len(sec["z_D"]))
     for i, q in enumerate(sec["z_D"]):
-        errorbar_ci(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i], label=f"z/D = {q:g}")
+        errorbar_ci(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i],
+                    label=f"z/D = {q:g}")
     ax1.set_xscale("log", base=2)
     ax1.set_yscale("log")
     ax1.set_xlabel("object size D")

@@ -168,7 +168,8 @@ def convective_plot(sec: dict, axes=None):
         bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
         if not bands:
             continue
-        x, y = nan_array([b["reach_D"] for b in bands]), nan_array([b["half_width_D"] for b in bands])
+        x = nan_array([b["reach_D"] for b in bands])
+        y = nan_array([b["half_width_D"] for b in bands])
         xci = nan_array(np.array([b["reach_ci"] for b in bands], float).T)
         yci = nan_array(np.array([b["half_width_ci"] for b in bands], float).T)
         ax1.errorbar(x, y, xerr=np.abs(np.stack([x - xci[0], xci[1] - x])),
