@@ -1,10 +1,11 @@
 """Instruction counts of the fast engine's phases, under callgrind, in one run.
 
-    python benchmarks/phases_callgrind.py [--W 1024 --H0 400 --D 16 --seed 1] [--cache]
+    python benchmarks/phases_callgrind.py [--W 1024 --H0 400 --D 16 --seed 1] [--cache] [--branch]
 
 Seconds on a shared machine are noise; callgrind's instruction counts (and,
-with ``--cache``, its simulated cache misses) are the same whatever else
-runs.  The run is made under ``valgrind --tool=callgrind --collect-atstart=no``:
+with ``--cache``, its simulated cache misses, with ``--branch``, its simulated
+branch mispredictions) are the same whatever else runs.  The run is made
+under ``valgrind --tool=callgrind --collect-atstart=no``:
 a small C helper, compiled here into a temporary directory from valgrind's
 ``callgrind.h``, switches collection on once the kernels are loaded, and
 writes the counts of the bed's building (deposition, settling) and of the
@@ -121,6 +122,8 @@ def main(argv=None) -> int:
         ap.add_argument(f"--{k}", type=int, default=v)
     ap.add_argument("--H", type=int, help="rows (default H0 + 4D + 16)")
     ap.add_argument("--cache", action="store_true", help="simulate the caches too (slower)")
+    ap.add_argument("--branch", action="store_true",
+                    help="simulate the branch predictors too (Bc/Bcm, Bi/Bim: mispredictions)")
     ap.add_argument("--keep", type=Path, help="keep callgrind's files in this directory")
     args = ap.parse_args(argv)
     params = dict(W=args.W, H0=args.H0, D=args.D, seed=args.seed,
@@ -141,7 +144,8 @@ def main(argv=None) -> int:
             dict(W=64, H0=40, D=4, seed=0, H=72))], check=True, capture_output=True, env=env)
         out = tmp / "cg.out"
         cmd = ["valgrind", "--tool=callgrind", "--collect-atstart=no",
-               f"--callgrind-out-file={out}", *(["--cache-sim=yes"] if args.cache else [])]
+               f"--callgrind-out-file={out}", *(["--cache-sim=yes"] if args.cache else []),
+               *(["--branch-sim=yes"] if args.branch else [])]
         proc = subprocess.run([*cmd, sys.executable, "-c", CHILD, str(so), json.dumps(params)],
                               capture_output=True, text=True, env=env)
         if proc.returncode != 0:
