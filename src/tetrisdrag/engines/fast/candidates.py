@@ -90,14 +90,15 @@ def _movable_word(y, c, cw, bits, W, W2):
         if y >= 2:
             below = ~_chunk(occ, at - 2 * W2)
     mov = right & ((hi & (below | side_r)) | lo) | left & ((lo & (below | side_l)) | hi)
-    for xi in (0, W2 - 1):  # across the boundary: one by one
-        b = xi - 64 * c
-        if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
-            s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
-            if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
-                mov |= U1 << np.uint64(b)
-            else:
-                mov &= ~(U1 << np.uint64(b))
+    if c == 0 or c == (W2 - 1) >> 6:  # the words of the first and last sites
+        for xi in (0, W2 - 1):  # across the boundary: one by one
+            b = xi - 64 * c
+            if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
+                s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
+                if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+                    mov |= U1 << np.uint64(b)
+                else:
+                    mov &= ~(U1 << np.uint64(b))
     return mov, right
 
 
