@@ -101,10 +101,13 @@ def inclusive(dump: Path, addresses: dict) -> dict:
     events = re.search(r"^Events shown:\s+(.*)$", out, re.M).group(1).split()
     found = {}
     for line in out.splitlines():
-        m = re.match(r"^\s*([\d,]+(?:\s+\([^)]*\))?(?:\s+[\d,]+(?:\s+\([^)]*\))?)*)\s+\?\?\?:(0x[0-9a-f]+)", line)
+        # A count is digits, or "." for none (the simulators' events often are).
+        m = re.match(r"^\s*((?:[\d,]+|\.)(?:\s+\([^)]*\))?(?:\s+(?:[\d,]+|\.)(?:\s+\([^)]*\))?)*)"
+                     r"\s+\?\?\?:(0x[0-9a-f]+)", line)
         if not m:
             continue
-        nums = [int(n.replace(",", "")) for n in re.findall(r"([\d,]+)(?:\s+\([^)]*\))?", m.group(1))]
+        nums = [0 if n == "." else int(n.replace(",", ""))
+                for n in re.findall(r"([\d,]+|\.)(?:\s+\([^)]*\))?", m.group(1))]
         found[int(m.group(2), 16)] = dict(zip(events, nums))
     return {name: found.get(a) for name, a in addresses.items()}
 
