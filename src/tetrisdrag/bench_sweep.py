@@ -5,12 +5,17 @@ loading the compiled kernels) is paid once per sweep, not per run, and is
 not what this measures.  Then the median of ``repeats`` timed sweeps (fresh
 directories, every run written) gives runs/s; the pool sizes take turns.
 
+Two workers finish a sweep when the busier of them does: its runs differ in
+length, and the last one leaves the other worker idle.  So a sweep has many
+runs a worker (16 runs by default), which makes that wait, and each sweep's
+own fixed cost, a small part of what the ratio measures.
+
 .. code-block:: console
 
     $ python -m tetrisdrag.bench_sweep        # on 2 idle cores
-    1 worker: 2.23 runs/s (median of 3 sweeps of 8 runs, W=1024 H0=400 D=16)
-    2 workers: 4.26 runs/s (median of 3 sweeps of 8 runs, W=1024 H0=400 D=16)
-    2 vs 1 workers: 1.91x
+    1 worker: <rate> runs/s (median of 3 sweeps of 16 runs, W=1024 H0=400 D=16)
+    2 workers: <rate> runs/s (median of 3 sweeps of 16 runs, W=1024 H0=400 D=16)
+    2 vs 1 workers: <ratio>x
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ import time
 from .sweep import Sweep, local_pool
 
 
-def run_sweep_benchmark(W: int = 1024, H0: int = 400, D: int = 16, runs: int = 8,
+def run_sweep_benchmark(W: int = 1024, H0: int = 400, D: int = 16, runs: int = 16,
                         repeats: int = 3, workers=(1, 2)) -> dict:
     """Print and return the runs/s of a sweep of ``runs`` seeds for each pool size.
 
@@ -35,7 +40,7 @@ def run_sweep_benchmark(W: int = 1024, H0: int = 400, D: int = 16, runs: int = 8
         wait for the slowest worker are small.  At W=512 H0=200 D=8 a run
         simulates in 0.05 s, and 2 workers give only about 1.7x.
     runs : int
-        Seeds per sweep.
+        Seeds per sweep: 8 a worker or more keep the last runs' wait small.
     repeats : int
         Timed sweeps per pool size (the median is reported).
     workers : sequence of int
