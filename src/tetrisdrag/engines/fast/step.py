@@ -24,19 +24,14 @@ def _lower_of(e):
 def _tag_site(x, y, bits, W, W2, cluster, n):
     """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
 
-    A tagged dimer's two sites are uncovered in ``occ`` (its leaning bit stays),
-    so that a site of a tagged dimer reads as free, in one bit, as a free site
-    does: that is its mark.  A covered site is so an untagged dimer's (found by
-    the leaning bits) or the object's.
+    A tagged dimer's leaning bit is cleared (its sites stay covered), so that
+    its sites no longer name it: that is its mark.
     """
-    if not has(bits[0], site(x, y, W, W2)):
-        return n
     x0, y0, s = dimer_at(bits, x, y, W, W2)
     if s == 0:
         return n
     if n < cluster.shape[0]:  # else the caller grows ``cluster`` and tags again
-        drop(bits[0], site(x0, y0, W, W2))
-        drop(bits[0], site(x0 + s, y0 + 1, W, W2))
+        drop(bits[1] if s > 0 else bits[2], site(x0, y0, W, W2))
         cluster[n] = _entry(x0, y0, s)
     return n + 1
 
@@ -47,8 +42,8 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
 
     Starts from the object's newly occupied sites ``(xc, yc) + new_off`` and
     follows ``site + push`` from every tagged dimer.  The top is the highest
-    row a lifted dimer would reach.  The tagged dimers' sites are uncovered
-    in ``occ``: :func:`lift` moves them, :func:`untag` covers them again.  A size
+    row a lifted dimer would reach.  The tagged dimers' leaning bits are
+    cleared: :func:`lift` moves them, :func:`untag` puts them back.  A size
     beyond ``len(cluster)`` says that ``cluster`` was too short: untag, grow
     it, tag again.
     """
@@ -78,8 +73,7 @@ def untag(bits, W, cluster, n):
     W2 = W // 2
     for i in range(min(n, cluster.shape[0])):
         x, y, s = _lower_of(cluster[i])
-        put(bits[0], site(x, y, W, W2))
-        put(bits[0], site(x + s, y + 1, W, W2))
+        put(bits[1] if s > 0 else bits[2], site(x, y, W, W2))
 
 
 @nogc
@@ -98,7 +92,8 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
         x, y, s = _lower_of(cluster[i])
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
-        drop(bits[1] if s > 0 else bits[2], site(x, y, W, W2))  # tag uncovered its sites
+        drop(bits[0], site(x, y, W, W2))
+        drop(bits[0], site(x + s, y + 1, W, W2))
         if track:
             lifted[i] = owner[site(x, y, W, W2)] >> 2
             set_ids(x, y, s, FREE, owner, W, W2)
