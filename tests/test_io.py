@@ -390,9 +390,9 @@ def test_the_analysis_reads_old_and_new_files_alike(cf_file):
 @pytest.mark.parametrize("file", ["new", "legacy"])
 def test_read_results_reads_what_xarrays_h5netcdf_engine_reads(run, tmp_path, file):
     """read_results reads through netCDF-C; the other standard reader gives the same run."""
-    from tetrisdrag.io import _as_v2
+    from tetrisdrag.io import as_current
     sim, extras = run
     path = (write_results(tmp_path / "run.nc", sim, wall_time_s=1.5, extras=extras)
             if file == "new" else Path(__file__).parent / "data" / "results-f032d31.nc")
-    theirs = _as_v2(xr.load_dataset(path, engine="h5netcdf", phony_dims="access"))
+    theirs = as_current(xr.load_dataset(path, engine="h5netcdf", phony_dims="access"))
     xr.testing.assert_identical(read_results(path), theirs)

@@ -361,13 +361,7 @@ def read_results(path) -> xr.Dataset:
     ResultsFileError
         If the file is missing, not HDF5/netCDF4, or not a tetrisdrag results file.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ResultsFileError(f"{path}: no such results file; check the path "
-                               f"(write_results and the CLI's --output make one)")
-    if not h5py.is_hdf5(path):
-        raise ResultsFileError(f"{path}: not an HDF5/netCDF4 file; pass a .nc or .h5 file "
-                               f"written by tetrisdrag")
+    path = checked_path(path)
     _check_stored_checksum(path)
     try:
         # Read through netCDF-C (netCDF4-python): the same Dataset as h5netcdf's,
@@ -376,37 +370,65 @@ def read_results(path) -> xr.Dataset:
     except Exception as e:
         raise ResultsFileError(f"{path}: HDF5 but not readable as netCDF4 ({e}); pass a "
                                f"file written by tetrisdrag") from e
-    missing = [a for a in REQUIRED_ATTRS if a not in ds.attrs] + \
-              [v for v in V1_RECORDS if v not in ds.variables]
+    problem = missing_problem([a for a in REQUIRED_ATTRS if a not in ds.attrs], ds.variables)
+    if problem:
+        raise ResultsFileError(f"{path}: {problem}")
+    return as_current(ds)
+
+
+def open_results(path) -> xr.Dataset:
+    """A results file as :func:`read_results` reads it, its arrays read from the file
+    when first used, without the checks (a :func:`~tetrisdrag.header.read_header`
+    of the file made them)."""
+    return as_current(xr.open_dataset(path, engine="netcdf4"))
+
+
+def checked_path(path) -> Path:
+    """``path``, an existing HDF5 file; else the :class:`ResultsFileError` saying so."""
+    path = Path(path)
+    if not path.is_file():
+        raise ResultsFileError(f"{path}: no such results file; check the path "
+                               f"(write_results and the CLI's --output make one)")
+    if not h5py.is_hdf5(path):
+        raise ResultsFileError(f"{path}: not an HDF5/netCDF4 file; pass a .nc or .h5 file "
+                               f"written by tetrisdrag")
+    return path
+
+
+def missing_problem(missing_attrs, variables):
+    """Why a file with ``variables`` and without ``missing_attrs`` is not a results
+    file, or None."""
+    missing = list(missing_attrs) + [v for v in V1_RECORDS if v not in variables]
     if missing:
-        raise ResultsFileError(f"{path}: not a tetrisdrag results file (missing "
-                               f"{', '.join(missing)}); pass a file written by tetrisdrag")
-    return _as_v2(ds)
+        return (f"not a tetrisdrag results file (missing {', '.join(missing)}); pass a file "
+                f"written by tetrisdrag")
+    return None
 
 
-def _read_or_error(path):
+def _read_or_error(path, read):
     try:
-        return read_results(path)
+        return read(path)
     except ResultsFileError as e:
         return e
 
 
-def read_many(paths, workers: int = 1) -> list:
-    """:func:`read_results` of each of ``paths``, in order: a Dataset, or the
-    :class:`ResultsFileError` saying why the file does not read.
+def read_many(paths, workers: int = 1, read=read_results) -> list:
+    """``read`` (default :func:`read_results`) of each of ``paths``, in order: what it
+    returns, or the :class:`ResultsFileError` saying why the file does not read.
 
     With ``workers > 1`` (and many files), forked processes read them side by
     side, where the platform forks (a read opens, checks and closes its file,
     and numba is not involved); elsewhere one after another.
     """
+    import functools
     import multiprocessing
-    paths = list(paths)
+    paths, one = list(paths), functools.partial(_read_or_error, read=read)
     if workers <= 1 or len(paths) < 4 * workers or multiprocessing.current_process().daemon \
             or "fork" not in multiprocessing.get_all_start_methods():
-        return [_read_or_error(p) for p in paths]
+        return [one(p) for p in paths]
     import concurrent.futures as cf
     with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        return list(pool.map(_read_or_error, paths, chunksize=max(1, len(paths) // (8 * workers))))
+        return list(pool.map(one, paths, chunksize=max(1, len(paths) // (8 * workers))))
 
 
 def _check_stored_checksum(path):
@@ -419,7 +441,7 @@ def _check_stored_checksum(path):
         raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
 
 
-def _as_v2(ds) -> xr.Dataset:
+def as_current(ds) -> xr.Dataset:
     """An older file read as a current one.
 
     A protocol-1 file gets the default shape and drive, and the object's

@@ -96,38 +96,60 @@ class InterfaceProfile:
         if len(groups) != 1:
             raise AnalysisError(f"InterfaceProfile takes runs of one size, got D = {list(groups)}")
         (self.D, group), = groups.items()
+        self._parts = self._run_parts(group)
+        return self._combine(np.arange(len(group)))
+
+    def resampled(self, rows) -> "InterfaceProfile":
+        """The profile of the runs ``rows`` (indices, with repeats, into those this one
+        was computed of), from each run's part as computed: the profile
+        :meth:`compute` makes of those runs, in that order."""
+        out = InterfaceProfile(self.depths, self.tolerance)
+        out.D, out.r, out._parts = self.D, self.r, self._parts
+        return out._combine(np.asarray(rows))
+
+    def _run_parts(self, group) -> dict:
+        """Each run's contribution at each depth: its mean interface per ``|r|``, its
+        lifted and all (step, side) columns, the sum and count of its steps' depths."""
         Y = [np.asarray(r.extras["interface_y"], float) for r in group]
         r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(Y[0].shape[1]))))
         self.r, col = np.unique(r_abs, return_inverse=True)
-        nd, nr = len(self.depths), len(self.r)
-        per_run = np.full((len(group), nd, nr), np.nan)
-        lifted, total = np.zeros((nd, nr)), np.zeros((nd, nr))
-        zsum, zcnt = np.zeros(nd), np.zeros(nd)
+        shape = (len(group), len(self.depths), len(self.r))
+        parts = {"z_I": np.full(shape, np.nan), "lifted": np.zeros(shape),
+                 "total": np.zeros(shape), "zsum": np.zeros(shape[:2]),
+                 "zcnt": np.zeros(shape[:2])}
         for i, (run, y) in enumerate(zip(group, Y)):
             zi = np.where(y >= 0, run.h_s - y, np.nan)
             for j, d in enumerate(self.depths):
                 steps = np.abs(run.z - d) <= self.tolerance
                 if not steps.any():
                     continue
-                zsum[j] += run.z[steps].sum()
-                zcnt[j] += steps.sum()
+                parts["zsum"][i, j] = run.z[steps].sum()
+                parts["zcnt"][i, j] = steps.sum()
                 block = zi[steps]
-                have = ~np.isnan(block)
-                cnt = np.bincount(col, have.sum(0), nr)
-                lifted[j] += cnt
-                total[j] += np.bincount(col, np.full(len(col), steps.sum()), nr)
+                cnt = np.bincount(col, (~np.isnan(block)).sum(0), shape[2])
+                parts["lifted"][i, j] = cnt
+                parts["total"][i, j] = np.bincount(col, np.full(len(col), steps.sum()),
+                                                   shape[2])
                 with np.errstate(invalid="ignore", divide="ignore"):
-                    per_run[i, j] = np.bincount(col, np.nansum(block, 0), nr) / cnt
+                    parts["z_I"][i, j] = np.bincount(col, np.nansum(block, 0), shape[2]) / cnt
+        return parts
+
+    def _combine(self, rows) -> "InterfaceProfile":
+        """The profile of the runs ``rows``, from their parts (sums over runs in order)."""
+        parts = self._parts
+        per_run = parts["z_I"][rows]
+        lifted, total = parts["lifted"][rows].sum(0), parts["total"][rows].sum(0)
         self.n = np.sum(~np.isnan(per_run), axis=0)
         with np.errstate(invalid="ignore", divide="ignore"):
-            self.z = zsum / zcnt
+            self.z = parts["zsum"][rows].sum(0) / parts["zcnt"][rows].sum(0)
             self.z_I = np.nansum(per_run, 0) / self.n
             var = np.nansum((per_run - self.z_I) ** 2, 0) / (self.n - 1)
             self.se = np.where(self.n > 1, np.sqrt(var / self.n), np.nan)
             self.fraction = lifted / total
         return self
 
-    def fit(self, r_min=None, r_max=None, min_fraction=0.9, ci=0.95) -> list[PoweroidFit]:
+    def fit(self, r_min=None, r_max=None, min_fraction=0.9, ci=0.95,
+            start=None) -> list[PoweroidFit]:
         """Fit the poweroid at each depth (scipy ``curve_fit``).
 
         Parameters
@@ -143,6 +165,11 @@ class InterfaceProfile:
             which flattens the profile (with half the steps lifted, alpha
             comes out ~0.05 low in a test with interface noise of 2 rows).
         ci : float, default 0.95
+        start : list of PoweroidFit, optional
+            Fits to start from, one per depth (a resample's from the whole
+            sample's, whose optimum is near); where one failed, or without
+            ``start``, the fit starts from the line through the end columns
+            and ``alpha = 1``.
 
         Returns
         -------
@@ -164,10 +191,13 @@ class InterfaceProfile:
                 fits.append(failed)
                 continue
             slope = max((zi[0] - zi[-1]) / (r[-1] - r[0]), 1e-3)
+            p0 = (zi[0] + slope * r[0], slope, 1.0)
+            if start is not None and np.isfinite(start[j].alpha):
+                p0 = (start[j].z0, start[j].A, start[j].alpha)
             try:
                 p, cov = optimize.curve_fit(
-                    lambda r, z0, A, alpha: z0 - A * r**alpha, r, zi,
-                    p0=(zi[0] + slope * r[0], slope, 1.0), sigma=se, absolute_sigma=True,
+                    _poweroid, r, zi, p0=p0, sigma=se,
+                    absolute_sigma=True, jac=_poweroid_jacobian,
                     bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]))
             except RuntimeError:  # no convergence at this depth: report it as NaN
                 fits.append(failed)
@@ -176,6 +206,16 @@ class InterfaceProfile:
             fits.append(PoweroidFit(d, *map(float, p), s, (p[2] - zq * s, p[2] + zq * s), cov,
                                     (float(r[0]), float(r[-1]))))
         return fits
+
+
+def _poweroid(r, z0, A, alpha):
+    return z0 - A * r**alpha
+
+
+def _poweroid_jacobian(r, z0, A, alpha):
+    """The poweroid's derivatives in ``(z0, A, alpha)`` at each ``r > 0``."""
+    ra = r**alpha
+    return np.stack([np.ones_like(r), -ra, -A * ra * np.log(r)], axis=1)
 
 
 @dataclass(frozen=True)

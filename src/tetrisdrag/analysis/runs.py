@@ -102,7 +102,8 @@ def _param(attrs, name, default=None):
 
 
 class _FromDataset:
-    """Makes a results Dataset's extras (a class, not a closure: runs go to other processes)."""
+    """Makes a run's extras from its results (a class, not a closure: runs go to other
+    processes): a Dataset, or a :class:`_FileSource`."""
 
     def __init__(self, ds, surface: bool):
         self.ds, self.surface = ds, surface
@@ -119,17 +120,31 @@ class _FromDataset:
         return ds[name].values
 
 
-def _dataset_extras(ds) -> Extras:
-    """The extras of a results Dataset (see :meth:`Run.from_dataset`), made when asked for."""
-    names = [name for name in ds.data_vars if name not in _CORE + _RECORDS
-             and ds[name].dims[:1] == ("step",)]
-    names += [name for name in _STATIC if name in ds.variables]
-    names += [name for name in RECORDED if name in ds.variables]
-    surface = "surface_above_object" in names and "surface_y0" in ds.variables
+def _extras(source, data_vars, per_step) -> Extras:
+    """The extras of a run's results (see :meth:`Run.from_dataset`), made when asked for:
+    the per-step ``data_vars`` but the core and the records, the static extras, the
+    records a run hands out."""
+    names = [name for name in data_vars if name not in _CORE + _RECORDS and name in per_step]
+    names += [name for name in _STATIC + RECORDED if name in source.variables]
+    surface = "surface_above_object" in names and "surface_y0" in source.variables
     if surface:
         names = [n for n in names if n not in ("surface_above_object", "surface_y")]
         names += ["surface_columns", "surface_y"]
-    return Extras(names, _FromDataset(ds, surface))
+    return Extras(names, _FromDataset(source, surface))
+
+
+class _FileSource:
+    """The part of a results Dataset a run reads, from a results file's header
+    (:class:`~tetrisdrag.header.ResultsHeader`): its parameters and variables at
+    once, each variable read from the file when asked for."""
+
+    def __init__(self, header):
+        self.header = header
+        self.attrs, self.variables = header.attrs, header.variables
+        self.data_vars = header.data_vars
+
+    def __getitem__(self, name):
+        return self.header.read(name)
 
 
 @dataclass(frozen=True)
@@ -173,8 +188,10 @@ class Run:
     finished : bool, default True
         Whether the run completed; ``error`` the message of one that failed.
     source : xarray.Dataset, optional
-        The results file's Dataset the run was read from (attributes and
-        variables no field holds: provenance, ``surface_y0``).
+        The results the run was read from (attributes and variables no field
+        holds: provenance, ``surface_y0``): the file's Dataset, or, for a run
+        read from a header (:meth:`from_header`), the file's parameters and
+        variables, each read from it when asked for.
     """
 
     z: np.ndarray
@@ -215,17 +232,35 @@ class Run:
         settled surface over the object's starting columns; the file's
         ``surface_y`` (every column) is ``surface_columns``.
         """
-        a = ds.attrs
+        per_step = {name for name in ds.variables if ds[name].dims[:1] == ("step",)}
+        run = cls._fields({"z": ds["z"].values, "F": ds["F"].values}, ds.attrs,
+                          _extras(ds, list(ds.data_vars), per_step))
+        return dataclasses.replace(run, source=ds)
+
+    @classmethod
+    def _fields(cls, arrays, a, extras) -> "Run":
+        """A run of the arrays ``z`` and ``F``, the file attributes ``a`` and ``extras``."""
         return cls(
-            z=ds["z"].values, F=ds["F"].values, D=int(a["D"]),
+            z=arrays["z"], F=arrays["F"], D=int(a["D"]),
             h_s=float(a["h_s"]) if "h_s" in a else None,
             H0=_param(a, "H0"), W=_param(a, "W"), seed=_param(a, "seed"),
-            extras=_dataset_extras(ds), shape=str(_param(a, "shape", "diamond")),
+            extras=extras, shape=str(_param(a, "shape", "diamond")),
             drive=str(_param(a, "drive", "0:1")), max_sweeps=_param(a, "max_sweeps"),
             p_right=_param(a, "p_right", 0.5), steps=_param(a, "steps"),
             finished=bool(_param(a, "finished", True)),
-            error=None if "error" not in a else str(a["error"]), source=ds,
-        )
+            error=None if "error" not in a else str(a["error"]))
+
+    @classmethod
+    def from_header(cls, header) -> "Run":
+        """Build a run from a results file's :class:`~tetrisdrag.header.ResultsHeader`:
+        the run :meth:`from_dataset` builds from the file's Dataset, its extras
+        read from the file when first asked for."""
+        source = _FileSource(header)
+        per_step = {name for name, dims in header.variables.items() if dims[:1] == ("step",)}
+        return dataclasses.replace(
+            cls._fields(header.arrays, header.attrs, _extras(source, header.data_vars,
+                                                              per_step)),
+            source=source)
 
     def has(self, name: str) -> bool:
         """Whether the run's results file holds the variable ``name``."""

@@ -28,19 +28,21 @@ FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
 
 # -- input -----------------------------------------------------------------------------
 
-def load_results(path, workers: int = 1) -> list:
-    """The finished runs under ``path``, as in-memory Datasets (read by ``workers``
-    processes, :func:`~tetrisdrag.io.read_many`).
+def load_results(path, workers: int = 1) -> list[Run]:
+    """The finished runs under ``path``, each a :class:`~.runs.Run` of its file's header
+    (:func:`~tetrisdrag.header.read_header`, by ``workers`` processes): the file checked,
+    its depths and forces read, its extras read when a study asks for them.
 
     ``path`` is a results file, a sweep directory (with ``index.csv``: its
     finished runs, :func:`~tetrisdrag.sweep.load_sweep`), or a directory
     holding sweep directories and/or results files at any depth (hidden
     temporaries and a sweep's checkpoints of runs in flight are skipped).
     """
-    from ..io import ResultsFileError, read_many, read_results
+    from ..header import read_header, read_headers
+    from ..io import ResultsFileError
     path = Path(path)
     if path.is_file():
-        return [read_results(path)]
+        return [Run.from_header(read_header(path))]
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
@@ -56,7 +58,7 @@ def load_results(path, workers: int = 1) -> list:
         elif not listed and child.suffix in (".nc", ".h5"):
             parts.append(child)
     files = [p for p in parts if isinstance(p, Path)]
-    read = dict(zip(files, read_many(files, workers)))
+    read = dict(zip(files, read_headers(files, workers)))
     out = out or []
     for part in parts:
         if not isinstance(part, Path):
@@ -64,26 +66,28 @@ def load_results(path, workers: int = 1) -> list:
         elif isinstance(read[part], ResultsFileError):
             warnings.warn(f"ignored {part}: {read[part]}")
         else:
-            out.append(read[part])
+            out.append(Run.from_header(read[part]))
     return out
 
 
 def _sweep_runs(path, workers=1):
     """The finished runs listed in ``path/index.csv``; None if there is no sweep index."""
+    from ..header import read_header
     from ..sweep import load_sweep
     if not (path / "index.csv").is_file():
         return None
     try:
-        return load_sweep(path, workers=workers)
+        headers = load_sweep(path, workers=workers, read=read_header)
     except (AttributeError, KeyError, ValueError) as e:  # no file/status columns, or unparsable
         warnings.warn(f"ignored {path / 'index.csv'}: not a sweep index ({e}); reading the "
                       f"results files instead")
         return None
+    return [Run.from_header(h) for h in headers]
 
 
 def as_datasets(data) -> list:
-    """Datasets from a Dataset, a path (see :func:`load_results`) or a sequence of them
-    (runs among them pass as they are)."""
+    """Datasets and runs from a Dataset, a run, a path (its runs, :func:`load_results`)
+    or a sequence of them."""
     if isinstance(data, (str, Path)):
         return load_results(data)
     if hasattr(data, "data_vars") or isinstance(data, Run):

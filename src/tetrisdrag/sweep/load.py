@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..io import ResultsFileError, params_from_results, read_many
+from ..io import ResultsFileError, params_from_results, read_many, read_results
 from .directory import INDEX
 from .naming import run_file_name
 
 
-def load_sweep(out_dir, combine: bool = False, workers: int = 1):
+def load_sweep(out_dir, combine: bool = False, workers: int = 1, read=read_results):
     """The finished runs of a sweep, as in-memory xarray Datasets in the index's order.
 
     Each dataset's ``attrs`` hold its parameters; ``index.csv`` (pandas) has
@@ -21,7 +21,10 @@ def load_sweep(out_dir, combine: bool = False, workers: int = 1):
     warning naming it (``tetrisdrag sweep --resume`` redoes it).  With
     ``combine``, one Dataset over ``(run, step)`` instead, the parameters as
     coordinates (:func:`tetrisdrag.ensemble.combine_runs`). ``workers``
-    processes read the files (:func:`~tetrisdrag.io.read_many`).
+    processes read the files (:func:`~tetrisdrag.io.read_many`), each by
+    ``read``: :func:`~tetrisdrag.io.read_results`, or anything that returns the
+    file's parameters in ``attrs`` (:func:`~tetrisdrag.header.read_header`:
+    then the headers, not combined).
 
     >>> runs = load_sweep("results")                          # doctest: +SKIP
     >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
@@ -31,7 +34,7 @@ def load_sweep(out_dir, combine: bool = False, workers: int = 1):
     index = pd.read_csv(out / INDEX)
     runs = []
     names = list(index.file[index.status == "done"])
-    for name, ds in zip(names, read_many([out / name for name in names], workers)):
+    for name, ds in zip(names, read_many([out / name for name in names], workers, read)):
         if isinstance(ds, ResultsFileError):
             warnings.warn(f"ignored {ds}")  # the message starts with the path
             continue

@@ -62,19 +62,19 @@ def _offsets(prof, grids, cfg):
     return out
 
 
-def _measures(runs, depths, cfg, grids):
-    """Free and tied alphas at each depth, and the self-similarity offsets, of ``runs``;
-    NaN where a fit fails."""
-    nan = [np.nan] * len(depths)
+def _measures(prof, cfg, grids, start):
+    """Free and tied alphas at each depth, and the self-similarity offsets, of the
+    profile ``prof`` (its free fits started from ``start``); NaN where a fit fails."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            prof = InterfaceProfile(depths, cfg.interface_tolerance).compute(runs)
-            free = [f.alpha for f in prof.fit(min_fraction=cfg.interface_min_fraction)]
+            free = [f.alpha for f in prof.fit(min_fraction=cfg.interface_min_fraction,
+                                              start=start)]
         except (RuntimeError, ValueError):
-            return nan, nan, [np.nan] * len(grids)
+            return [np.nan] * len(prof.depths), [np.nan] * len(prof.depths), \
+                [np.nan] * len(grids)
         tied = [_tied_alpha(prof, j, cfg, prof.D + cfg.interface_r_mins[0])
-                for j in range(len(depths))]
+                for j in range(len(prof.depths))]
         return (free, [np.nan if t is None else t.alpha for t in tied],
                 _offsets(prof, grids, cfg))
 
@@ -163,7 +163,7 @@ def _size(runs, g, D, trusted, cfg, rng):
     alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min,
                         min_fraction=cfg.interface_min_fraction)
     grids = _grids(prof, cfg)
-    boot = [_measures([runs[i] for i in rows], depths, cfg, grids)
+    boot = [_measures(prof.resampled(rows), cfg, grids, fits)
             for rows in resample_runs(len(runs), cfg.n_boot, rng)]
     free, tied, offsets = (np.array([b[k] for b in boot], float).reshape(len(boot), -1)
                            for k in range(3))

@@ -1,0 +1,175 @@
+"""A results file's header: what a run is, read in one pass, its checksum verified.
+
+Reading a whole results file through xarray costs far more than its bytes
+(every variable's metadata decoded and wrapped), and an analysis of thousands
+of files needs of each only its parameters, its depths and forces, and the
+names of its other variables, which it reads later, one by one, where a
+study asks for them. :func:`read_header` opens the file once with h5py,
+checks it as :func:`~tetrisdrag.io.read_results` does (the stored checksum
+over every dataset, the required attributes and records) and keeps that
+much; :func:`~tetrisdrag.io.read_results` of the same file is its oracle (the
+header's attributes, arrays and variables are the Dataset's).
+
+Examples
+--------
+>>> h = read_header("run.nc")                          # doctest: +SKIP
+>>> h.attrs["D"], h.arrays["F"][:3], h.variables["F"]  # doctest: +SKIP
+>>> h.read("interface_y").values                       # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+import xarray as xr
+
+from .io import (LEGACY_FILL, PARAM_ATTRS, REQUIRED_ATTRS, STEP_COORDS, V2_ATTRS,
+                 ResultsFileError, checked_path, checksum_problem, missing_problem,
+                 open_results, read_many)
+
+#: The attributes a header holds: the parameters and what a run's fields read.
+HEADER_ATTRS = PARAM_ATTRS + tuple(V2_ATTRS) + ("h_s", "finished", "error", "xc0", "protocol")
+
+#: The arrays a header holds by default: the per-step depth and force.
+HEADER_ARRAYS = ("z", "F")
+
+# Attributes under which a dataset's stored values are not what xarray reads.
+_DECODED_BY = ("_FillValue", "missing_value", "scale_factor", "add_offset", "_Unsigned")
+
+# How netCDF-4 marks a dimension that has no coordinate variable.
+_DIMENSION_ONLY = b"This is a netCDF dimension but not a netCDF variable"
+
+
+@dataclass(frozen=True)
+class ResultsHeader:
+    """What :func:`read_header` keeps of a results file.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    attrs : dict
+        The file's :data:`HEADER_ATTRS` that it has, as Python scalars and
+        strings (as ``np.asarray(v).item()`` of the Dataset's).
+    arrays : dict of str to ndarray
+        :data:`HEADER_ARRAYS`, as xarray reads them.
+    variables : dict of str to tuple
+        Every variable of the Dataset :func:`~tetrisdrag.io.read_results`
+        returns (coordinates too) and its dimensions' names.
+    data_vars : tuple of str
+        The variables that are not coordinates, in the file's order.
+    """
+
+    path: Path
+    attrs: dict
+    arrays: dict
+    variables: dict
+    data_vars: tuple
+
+    def read(self, name: str) -> xr.Variable:
+        """The variable ``name`` as :func:`~tetrisdrag.io.read_results` reads it
+        (:func:`read_variable`)."""
+        return read_variable(self.path, name, self.variables[name])
+
+
+def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
+    """The header of the results file ``path``, after the checks of
+    :func:`~tetrisdrag.io.read_results`.
+
+    Raises
+    ------
+    ResultsFileError
+        If the file is missing, not HDF5/netCDF4, damaged, altered since it
+        was written, or not a tetrisdrag results file.
+    """
+    path = checked_path(path)
+    try:
+        with h5py.File(path, "r") as f:
+            problem = checksum_problem(f)
+            if problem is None:
+                return _header(path, f, arrays)
+    except OSError as e:
+        problem = f"HDF5 but damaged ({e})"
+    raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
+
+
+def read_headers(paths, workers: int = 1) -> list:
+    """:func:`read_header` of each of ``paths``, in order: a header, or the
+    :class:`~tetrisdrag.io.ResultsFileError` saying why the file does not read
+    (``workers`` processes, as :func:`~tetrisdrag.io.read_many`)."""
+    return read_many(paths, workers, read=read_header)
+
+
+def read_variable(path, name: str, dims) -> xr.Variable:
+    """The variable ``name`` (of dimensions ``dims``) of a checked results file, as
+    :func:`~tetrisdrag.io.read_results` reads it: its stored values decoded by
+    xarray's CF decoder, an older file's as :func:`~tetrisdrag.io.as_current` reads it."""
+    with h5py.File(path, "r") as f:
+        if name not in f or _dimension_only(f[name]):   # made as in a current file
+            with open_results(path) as ds:
+                return ds[name].variable.load()
+        d = f[name]
+        attrs = d.attrs
+        kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
+        values = d[()]
+    if name in LEGACY_FILL and "_FillValue" not in kept:
+        kept["_FillValue"] = values.dtype.type(LEGACY_FILL[name])
+    var = xr.Variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
+                                     for k, v in kept.items()})
+    return xr.conventions.decode_cf_variable(name, var, decode_times=False,
+                                             decode_timedelta=False)
+
+
+def _header(path, f, arrays) -> ResultsHeader:
+    datasets = {name: obj for name, obj in f.items() if isinstance(obj, h5py.Dataset)}
+    scales = {name: d for name, d in datasets.items() if h5py.h5ds.is_scale(d.id)}
+    variables = {name: _dims(d, name, scales) for name, d in datasets.items()
+                 if name not in scales or not _dimension_only(d)}
+    attrs = f.attrs                   # made anew at each access
+    problem = missing_problem([a for a in REQUIRED_ATTRS if a not in attrs], variables)
+    if problem:
+        raise ResultsFileError(f"{path}: {problem}")
+    coords = (set(scales) & set(variables)) | set(STEP_COORDS)
+    data_vars = [name for name in variables if name not in coords]
+    for name in ("step", "xc"):       # what an older file gets, read as a current one
+        if name not in variables:
+            variables[name] = ("step",)
+            data_vars += [name] if name == "xc" else []
+    return ResultsHeader(
+        path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
+        {name: read_variable(path, name, variables[name]).values if _decoded(datasets[name])
+         else datasets[name][()] for name in arrays}, variables, tuple(data_vars))
+
+
+def _dims(d, name, scales) -> tuple:
+    """A dataset's dimensions' names: the scale attached to each axis (a scale is its
+    own dimension); ``phony_dim_<i>`` where none is, as netCDF-4 readers name it."""
+    if name in scales:
+        return (name,)
+    out = []
+    for axis, n in enumerate(d.shape):
+        out.append(next((s for s, scale in scales.items() if scale.shape == (n,)
+                         and h5py.h5ds.is_attached(d.id, scale.id, axis)),
+                        f"phony_dim_{axis}"))
+    return tuple(out)
+
+
+def _dimension_only(d) -> bool:
+    name = d.attrs.get("NAME", b"")
+    return (name.encode() if isinstance(name, str) else bytes(name)).startswith(_DIMENSION_ONLY)
+
+
+def _decoded(d) -> bool:
+    """Whether xarray reads other values than a dataset stores."""
+    attrs = d.attrs
+    return any(name in attrs for name in _DECODED_BY)
+
+
+def _attr(value):
+    """An attribute as the Dataset holds it, made a Python scalar or str."""
+    if isinstance(value, bytes):
+        return value.decode()
+    value = np.asarray(value)
+    return value.item() if value.size == 1 else value.tolist()
