@@ -71,16 +71,16 @@ def turned_back(y, min_rows: float = 2.0) -> np.ndarray:
     if not min_rows > 0:
         raise ValueError(f"min_rows must be > 0, got {min_rows}")
     y = np.asarray(y, dtype=float)
-    return np.array([_goes_and_returns(col, min_rows) or _goes_and_returns(-col, min_rows)
-                     for col in y.T], dtype=bool)
+    return _goes_and_returns(y, min_rows) | _goes_and_returns(-y, min_rows)
 
 
-def _goes_and_returns(z, min_rows) -> bool:
-    """Whether ``z`` rose ``min_rows`` above its lowest point so far, then fell ``min_rows``
-    below its highest point after that."""
-    rise = z - np.minimum.accumulate(z)
-    hit = np.flatnonzero(rise >= min_rows)
-    if not len(hit):
-        return False
-    after = z[hit[0]:]
-    return bool((np.maximum.accumulate(after) - after >= min_rows).any())
+def _goes_and_returns(z, min_rows) -> np.ndarray:
+    """Per column of ``z``: whether it rose ``min_rows`` above its lowest point so far,
+    then fell ``min_rows`` below its highest point after that."""
+    if not len(z):
+        return np.zeros(z.shape[1:], dtype=bool)
+    hit = z - np.minimum.accumulate(z, axis=0) >= min_rows
+    first = np.where(hit.any(axis=0), np.argmax(hit, axis=0), len(z))
+    # The highest point since the first rise, and the fall below it (none before it).
+    after = np.where(np.arange(len(z))[:, None] >= first, z, -np.inf)
+    return (np.maximum.accumulate(after, axis=0) - z >= min_rows).any(axis=0)

@@ -57,12 +57,19 @@ def floor_edge(h_s: float, D: int, floor_D: float, shape: str = "diamond") -> fl
     return h_s - object_height(shape, D) - floor_D * D
 
 
+#: Extras up to this many bytes are kept once made; a larger one (a field over columns
+#: or tracers at every step) is made again when asked for again, so that a study
+#: going through many runs read from their files holds one run's at a time.
+KEPT_BYTES = 1 << 20
+
+
 class Extras(Mapping):
     """A run's extras by name, each array made when it is first asked for.
 
     ``load(name)`` makes one; with ``keep``, the per-step extras are cut to
     the steps where ``keep`` is true (the static ones, :data:`_STATIC`, are
-    not). A study that reads no interface never reads one.
+    not). A study that reads no interface never reads one. Arrays of at most
+    :data:`KEPT_BYTES` are kept.
     """
 
     def __init__(self, names, load, keep=None):
@@ -71,12 +78,14 @@ class Extras(Mapping):
     def __getitem__(self, name):
         if name not in self._names:
             raise KeyError(name)
-        if name not in self._cache:
-            value = self._load(name)
-            if self._keep is not None and name not in _STATIC:
-                value = np.asarray(value)[self._keep]
+        if name in self._cache:
+            return self._cache[name]
+        value = self._load(name)
+        if self._keep is not None and name not in _STATIC:
+            value = np.asarray(value)[self._keep]
+        if np.asarray(value).nbytes <= KEPT_BYTES:
             self._cache[name] = value
-        return self._cache[name]
+        return value
 
     def __iter__(self):
         return iter(self._names)

@@ -111,8 +111,9 @@ class DisplacementField:
         self.cell, self.fold, self.step = cell, fold, step
 
     def compute(self, runs) -> "DisplacementField":
-        """Bin all tracers of all runs; returns self."""
-        parts = [tracks(r) for r in as_runs(runs)]
+        """Bin all tracers of all runs (runs, or their :class:`Tracks`); returns self."""
+        items = list(runs) if isinstance(runs, (list, tuple)) else [runs]
+        parts = [t if isinstance(t, Tracks) else tracks(t) for t in items]
         x0 = np.concatenate([t.x0 for t in parts]).astype(float)
         y0 = np.concatenate([t.y0 for t in parts]).astype(float)
         dx = np.concatenate([t.dx[self.step] for t in parts]).astype(float)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from tetrisdrag.analysis import Run
-from tetrisdrag.analysis.sections.tracers import field, grid_spacing, tracer_zones
+from tetrisdrag.analysis.sections.tracers import _ends, field, grid_spacing, tracer_zones
+from tetrisdrag.analysis.tracers import tracks
 
 
 def test_tracer_zones_scale_with_the_wedge():
@@ -29,7 +30,7 @@ def test_field_folds_the_sides_and_starts_arrows_at_the_mean_position():
               extras={"tracer_x0": x0, "tracer_y0": y0,
                       "tracer_x": (x0 + np.array([-2, 2, 0, 0]))[None, :],
                       "tracer_y": (y0 + np.array([1, 1, 3, 5]))[None, :]})
-    f = field([run])
+    f = field([_ends(tracks(run))])
     assert f["cell"] == [8.0, 8.0] and f["folded"]
     ok = f["count"] > 0
     assert sorted(f["count"][ok]) == [2, 2]

@@ -11,7 +11,7 @@ from ..errors import AnalysisError
 from ..runs import by_size
 from ..stats import bootstrap, counts, percentile_interval, resample_runs, resampled_means
 from ..study import Figure, Intervals, Study
-from ..tracers import DisplacementField, tracks
+from ..tracers import DisplacementField, Tracks, tracks
 
 #: Depth bands (equal numbers of tracers) in which the zone's width is compared with the
 #: lifted cluster's reach.
@@ -49,11 +49,10 @@ def tracer_zones(wedge_D):
             "far": (max(flank, 2 * wedge_D), np.inf)}
 
 
-def _per_run(g, D, y0_min_D):
-    """Per run: ``|x0| / D, dx, dy`` of the tracers the object passed under."""
+def _per_run(tr, D, y0_min_D):
+    """Per run's tracks: ``|x0| / D, dx, dy`` of the tracers the object passed under."""
     out = []
-    for r in g:
-        t = tracks(r)
+    for t in tr:
         # Only tracers the object passed under: below the surface, above its start.
         keep = t.y0 >= y0_min_D * D
         out.append((np.abs(t.x0[keep]) / D, t.dx[-1][keep], t.dy[-1][keep]))
@@ -117,18 +116,18 @@ def grid_spacing(v, jitter: float = 2.0) -> float:
     return float(np.median(np.diff(means))) if len(means) > 1 else 4.0
 
 
-def field(g) -> dict:
-    """The mean displacement by the end of the runs ``g`` on the tracer grid, sides folded.
+def field(finals) -> dict:
+    """The mean displacement by the end of the runs on the tracer grid, sides folded, from
+    their tracks' ends (:func:`_ends`).
 
     One cell per grid point of the tracers' initial positions (every run picks
     them on the same grid); ``x_mean, y_mean`` are the mean initial position
     of each cell's tracers, where its arrow starts.
     """
-    parts = [tracks(r) for r in g]
-    x0 = np.abs(np.concatenate([t.x0 for t in parts]).astype(float))
-    y0 = np.concatenate([t.y0 for t in parts]).astype(float)
+    x0 = np.abs(np.concatenate([t.x0 for t in finals]).astype(float))
+    y0 = np.concatenate([t.y0 for t in finals]).astype(float)
     cell = (grid_spacing(x0), grid_spacing(y0))
-    f = DisplacementField(cell=cell).compute(g)
+    f = DisplacementField(cell=cell).compute(finals)
     bins = (f.x_edges, f.y_edges)
     with np.errstate(invalid="ignore", divide="ignore"):
         x_mean = np.histogram2d(x0, y0, bins, weights=x0)[0] / f.count
@@ -154,12 +153,12 @@ def _reach(g, D, depths, cfg):
     return half, np.stack([lo, hi])
 
 
-def _paths(g, D, y0_min_D):
-    """Per run: ``|x0| / D``, initial depth ``z0``, the folded enclosed area (D^2), whether
-    the path turned back, and the final ``|d|`` of the tracers the object passed under."""
+def _paths(g, tr, D, y0_min_D):
+    """Per run (and its tracks): ``|x0| / D``, initial depth ``z0``, the folded enclosed
+    area (D^2), whether the path turned back, and the final ``|d|`` of the tracers the
+    object passed under."""
     out = []
-    for r in g:
-        t = tracks(r)
+    for r, t in zip(g, tr):
         keep = t.y0 >= y0_min_D * D
         x = np.vstack([np.zeros(len(t.x0)), t.dx]).astype(float)
         y = np.vstack([np.zeros(len(t.y0)), t.dy]).astype(float)
@@ -168,6 +167,11 @@ def _paths(g, D, y0_min_D):
                     "area": area[keep], "back": turned_back(y, 2.0)[keep],
                     "d": np.hypot(t.dx[-1], t.dy[-1])[keep].astype(float)})
     return out
+
+
+def _ends(t) -> Tracks:
+    """Tracks ``t`` cut to their last step (all a run's final displacement needs)."""
+    return Tracks(t.x0, t.y0, t.dx[-1:], t.dy[-1:])
 
 
 def _boot(stat, n, cfg):
@@ -287,18 +291,24 @@ def zone_by_depth(paths, g, D, cfg) -> list:
 
 
 def _size(g, D, cfg, rng):
-    per_run = _per_run(g, D, cfg.tracer_y0_min_D)
+    # Each run's tracks once, one run at a time: the whole tracks of all runs would
+    # not fit in memory where there are many tracers and steps.
+    per_run, paths, finals = [], [], []
+    for r in g:
+        t = tracks(r)
+        per_run += _per_run([t], D, cfg.tracer_y0_min_D)
+        paths += _paths([r], [t], D, cfg.tracer_y0_min_D)
+        finals.append(_ends(t))
     x = np.concatenate([p[0] for p in per_run])
     dx = np.concatenate([p[1] for p in per_run]).astype(float)
     dy = np.concatenate([p[2] for p in per_run]).astype(float)
     edges = np.array(cfg.tracer_bins_D)
     prof = _profile(x, np.hypot(dx, dy), dy, edges)
-    depth0 = np.concatenate([r.h_s - tracks(r).y0 for r in g])
+    depth0 = np.concatenate([r.h_s - t.y0 for r, t in zip(g, finals)])
     mean_depth = float(np.mean(depth0[depth0 >= 0]))
     reach = _reach(g, D, [mean_depth], cfg)
     wedge = (D + mean_depth / 3) / D if reach is None else float(reach[0][0])
     zones_D = tracer_zones(wedge)
-    paths = _paths(g, D, cfg.tracer_y0_min_D)
     res, ratio = _zones(per_run, zones_D)
     boot_ratio, boot_dy = [], []
     for rows in resample_runs(len(per_run), cfg.n_boot, rng):
@@ -318,7 +328,7 @@ def _size(g, D, cfg, rng):
         "circulation": circulation(paths, wedge, cfg),
         "by_depth": zone_by_depth(paths, g, D, cfg),
         "mean_dy_ci": {k: _ci(boot_dy[:, j], cfg.level) for j, k in enumerate(ZONES)},
-        "field": field(g),
+        "field": field(finals),
     }
 
 
