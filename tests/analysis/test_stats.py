@@ -71,3 +71,13 @@ def test_interval_phrase_names_the_level_and_the_method(level, method, text):
 def test_interval_phrase_refuses_an_unknown_method():
     with pytest.raises(AnalysisError, match="percentile, BCa"):
         stats.interval_phrase(0.95, "basic")
+
+
+def test_slope_is_polyfits_to_rounding():
+    from tetrisdrag.analysis.stats import slope
+    rng = np.random.default_rng(3)
+    for n in (2, 3, 10, 200):
+        x = rng.normal(size=n) * 10 + 5
+        y = 1.7 * x + rng.normal(size=n)
+        assert slope(x, y) == pytest.approx(np.polyfit(x, y, 1)[0], rel=1e-12)
+    assert slope([1, 2, 3], [3, 1, -1]) == -2.0

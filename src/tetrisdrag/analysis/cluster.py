@@ -36,7 +36,7 @@ from .errors import AnalysisError
 from .geometry import parse_drive
 from .grouping import GroupSettings
 from .runs import select
-from .stats import percentile_interval, resample_runs
+from .stats import percentile_interval, resample_runs, slope
 
 #: A column belongs to the cluster at a depth if it holds a lifted dimer in at least this
 #: fraction of the steps there.
@@ -138,7 +138,7 @@ class ClusterShape(GroupSettings):
                 flank = cols[:reach][np.abs(self.r[cols[:reach]]) > self.D]
                 ok = flank[np.isfinite(u[j, flank])]
                 if len(ok) >= 2:
-                    out[2 + side, j] = np.polyfit(np.abs(self.r[ok]), u[j, ok], 1)[0]
+                    out[2 + side, j] = slope(np.abs(self.r[ok]), u[j, ok])
         return out
 
     def _boot(self, u, frac, i):

@@ -33,6 +33,7 @@ from .drives import pushes_sideways
 from .errors import AnalysisError
 from .grouping import ForceByGroup, GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, select
+from .stats import slope
 
 
 def parse_drive(text: str) -> tuple[int, int]:
@@ -183,7 +184,7 @@ class DriveComparison(GroupSettings):
             z, f = _per_row_curve(sums, rows)
             at = np.interp(v, z, f, left=np.nan, right=np.nan) if len(z) > 1 else v * np.nan
             fit = (z >= lo) & (f > 0)
-            lam = np.polyfit(np.log(z[fit]), np.log(f[fit]), 1)[0] if fit.sum() >= 2 else np.nan
+            lam = slope(np.log(z[fit]), np.log(f[fit])) if fit.sum() >= 2 else np.nan
             F, dy, _, _, work = (x.sum() for x in (sums if rows is None else sums[:, rows]))
             return at, lam, F / dy, work / dy
 

@@ -37,7 +37,7 @@ from .errors import AnalysisError
 from .force import BinnedRuns
 from .grouping import GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
-from .stats import percentile_interval, resample_runs
+from .stats import percentile_interval, resample_runs, slope
 
 VARIABLES = ("z", "travelled", "immersion")
 
@@ -174,7 +174,7 @@ def _slopes(log_z0, val):
     for i, row in enumerate(val):
         ok = np.isfinite(row) & (row > 0)
         if ok.sum() >= 2:
-            out[i] = np.polyfit(log_z0[ok], np.log(row[ok]), 1)[0]
+            out[i] = slope(log_z0[ok], np.log(row[ok]))
     return out
 
 

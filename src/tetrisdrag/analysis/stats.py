@@ -117,6 +117,14 @@ def bootstrap(statistic, n_runs: int, *, n_boot: int, seed, level: float = 0.95,
     return (lo, hi, boot) if samples else (lo, hi)
 
 
+def slope(x, y) -> float:
+    """The least-squares slope of ``y`` on ``x`` (``np.polyfit(x, y, 1)[0]``, equal to
+    rounding, without a matrix solve: a bootstrap takes it thousands of times)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    dx = x - x.mean()
+    return float(dx @ (y - y.mean()) / (dx @ dx))
+
+
 def interval_phrase(level: float, method: str = "percentile", over: str = "runs",
                     what: str = "intervals") -> str:
     """How intervals were formed, as a caption or a table states it.
