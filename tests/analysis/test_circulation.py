@@ -1,6 +1,8 @@
 """Enclosed areas and turning back on paths of known shape."""
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
 
 from tetrisdrag.analysis.circulation import enclosed_area, turned_back, unwrap
@@ -50,3 +52,25 @@ def test_turned_back(path, back):
 def test_min_rows_must_be_positive():
     with pytest.raises(ValueError, match="min_rows"):
         turned_back(np.zeros((3, 1)), min_rows=0)
+
+
+def _naive_turned_back(y, min_rows):
+    """The definition, one path at a time: rose min_rows above its lowest point so far,
+    then fell min_rows below its highest point after that (or the mirror of it)."""
+    def goes_and_returns(z):
+        rise = z - np.minimum.accumulate(z)
+        hit = np.flatnonzero(rise >= min_rows)
+        if not len(hit):
+            return False
+        after = z[hit[0]:]
+        return bool((np.maximum.accumulate(after) - after >= min_rows).any())
+    return np.array([goes_and_returns(c) or goes_and_returns(-c)
+                     for c in np.asarray(y, float).T], dtype=bool)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 25), st.integers(1, 12), st.sampled_from([0.5, 1, 2, 3]),
+       st.integers(0, 2**32 - 1))
+def test_turned_back_is_the_definition_path_by_path(n, m, min_rows, seed):
+    y = np.cumsum(np.random.default_rng(seed).integers(-2, 3, size=(n, m)), axis=0)
+    assert turned_back(y, min_rows).tolist() == _naive_turned_back(y, min_rows).tolist()

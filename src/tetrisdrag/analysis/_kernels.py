@@ -127,3 +127,40 @@ def binned_curve(F, rows):
             var = squares[j] / n[j] * n[j] / (n[j] - 1)
             se[j] = np.sqrt(var / n[j])
     return n, mean, se
+
+
+@kernel
+def turned_back(y, min_rows, out):
+    """Per column of ``y`` (points, paths), into ``out``: whether the path rose
+    ``min_rows`` above its lowest point so far and then fell ``min_rows`` below its
+    highest point after that, or the same with falls and rises swapped.
+
+    One pass over the rows, each path's running extremes held per column (the rows
+    are contiguous); :func:`~tetrisdrag.analysis.circulation.turned_back` is the wrapper.
+    """
+    n, m = y.shape
+    out[:] = False
+    if n == 0:
+        return
+    lo_up, hi_dn = y[0].copy(), y[0].copy()      # the extremes before each turn
+    hi_up, lo_dn = np.empty(m), np.empty(m)      # and after it
+    up, dn = np.zeros(m, np.bool_), np.zeros(m, np.bool_)
+    for i in range(n):
+        for j in range(m):
+            if out[j]:
+                continue
+            z = y[i, j]
+            if not up[j]:
+                lo_up[j] = min(lo_up[j], z)
+                if z - lo_up[j] >= min_rows:
+                    up[j], hi_up[j] = True, z
+            else:
+                hi_up[j] = max(hi_up[j], z)
+                out[j] = hi_up[j] - z >= min_rows
+            if not dn[j]:
+                hi_dn[j] = max(hi_dn[j], z)
+                if hi_dn[j] - z >= min_rows:
+                    dn[j], lo_dn[j] = True, z
+            elif not out[j]:
+                lo_dn[j] = min(lo_dn[j], z)
+                out[j] = z - lo_dn[j] >= min_rows

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _kernels
+
 
 def unwrap(x, W: int | None) -> np.ndarray:
     """Columns along each path (axis 0) without the jumps of the periodic boundary."""
@@ -70,17 +72,9 @@ def turned_back(y, min_rows: float = 2.0) -> np.ndarray:
     """
     if not min_rows > 0:
         raise ValueError(f"min_rows must be > 0, got {min_rows}")
-    y = np.asarray(y, dtype=float)
-    return _goes_and_returns(y, min_rows) | _goes_and_returns(-y, min_rows)
-
-
-def _goes_and_returns(z, min_rows) -> np.ndarray:
-    """Per column of ``z``: whether it rose ``min_rows`` above its lowest point so far,
-    then fell ``min_rows`` below its highest point after that."""
-    if not len(z):
-        return np.zeros(z.shape[1:], dtype=bool)
-    hit = z - np.minimum.accumulate(z, axis=0) >= min_rows
-    first = np.where(hit.any(axis=0), np.argmax(hit, axis=0), len(z))
-    # The highest point since the first rise, and the fall below it (none before it).
-    after = np.where(np.arange(len(z))[:, None] >= first, z, -np.inf)
-    return (np.maximum.accumulate(after, axis=0) - z >= min_rows).any(axis=0)
+    y = np.ascontiguousarray(y, dtype=float)
+    if y.ndim != 2:
+        raise ValueError(f"y must be (points, tracers), got shape {y.shape}")
+    out = np.empty(y.shape[1], dtype=bool)
+    _kernels.turned_back(y, float(min_rows), out)
+    return out

@@ -85,6 +85,26 @@ def _zones(parts, zones_D):
     return res, (res["near"][0] / far if n_far else np.nan)
 
 
+def _boot_zones(per_run, zones_D, idx):
+    """:func:`_zones`' near/far ratio and mean dy per zone (in :data:`ZONES`' order) of
+    each resample of runs ``idx``, from each run's sums per zone."""
+    sums = np.zeros((len(per_run), len(zones_D), 3))     # sum |d|, sum dy, count
+    for i, (x, dx, dy) in enumerate(per_run):
+        d, dy = np.hypot(dx, dy), dy.astype(float)
+        for k, (lo, hi) in enumerate(zones_D.values()):
+            m = (x >= lo) & (x < hi)
+            sums[i, k] = d[m].sum(), dy[m].sum(), m.sum()
+    total = np.einsum("bi,izc->bzc", counts(idx, len(per_run)), sums)
+    names = list(zones_D)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = total[..., :2] / total[..., 2:]
+        n_far = total[:, names.index("far"), 2]
+        far = np.where(n_far > 0, np.maximum(mean[:, names.index("far"), 0], 1.0 / n_far),
+                       np.nan)
+        ratio = mean[:, names.index("near"), 0] / far
+    return ratio, mean[:, [names.index(k) for k in ZONES], 1]
+
+
 def _ci(a, level):
     a = a[np.isfinite(a)]
     return list(percentile_interval(a, level)) if len(a) >= 10 else [np.nan, np.nan]
@@ -310,12 +330,8 @@ def _size(g, D, cfg, rng):
     wedge = (D + mean_depth / 3) / D if reach is None else float(reach[0][0])
     zones_D = tracer_zones(wedge)
     res, ratio = _zones(per_run, zones_D)
-    boot_ratio, boot_dy = [], []
-    for rows in resample_runs(len(per_run), cfg.n_boot, rng):
-        rb, qb = _zones([per_run[i] for i in rows], zones_D)
-        boot_ratio.append(qb)
-        boot_dy.append([rb[k][1] for k in ZONES])
-    boot_ratio, boot_dy = np.array(boot_ratio, float), np.array(boot_dy, float)
+    boot_ratio, boot_dy = _boot_zones(per_run, zones_D,
+                                      resample_runs(len(per_run), cfg.n_boot, rng))
     zone = _half_width(edges, np.array(prof["mean_abs"], float), res["near"][0])
     return {
         "n_runs": len(g), "n_tracers": int(len(x)), "profile": prof,
