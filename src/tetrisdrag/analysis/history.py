@@ -67,16 +67,19 @@ def by_start(runs: list[Run]) -> dict[int, list[Run]]:
 
 
 def _curve_at(b: BinnedRuns, rows, v):
-    c = b.curve(rows)
+    """The mean force of the runs ``rows`` of ``b`` at the depths ``v`` (NaN outside)."""
+    return _value_at(b.curve(rows), v)
+
+
+def _value_at(c, v):
     ok = np.isfinite(c.mean)
     if ok.sum() < 2:
         return np.full(np.shape(v), np.nan)
     return np.interp(v, c.z[ok], c.mean[ok], left=np.nan, right=np.nan)
 
 
-def _mismatch(b1: BinnedRuns, b2: BinnedRuns, rows1, rows2):
-    """RMS of ``2 (F1 - F2) / (F1 + F2)`` over the two curves' common range of depth."""
-    c1, c2 = b1.curve(rows1), b2.curve(rows2)
+def _mismatch(c1, c2):
+    """RMS of ``2 (F1 - F2) / (F1 + F2)`` over two curves' common range of depth."""
     lo, hi = max(c1.z.min(), c2.z.min()), min(c1.z.max(), c2.z.max())
     v = np.union1d(c1.z, c2.z)
     v = v[(v >= lo) & (v <= hi)]
@@ -153,9 +156,9 @@ class StartDependence(GroupSettings):
         log_z0 = np.log(np.array(list(z0.values())))
 
         def measure(rows):
-            val = np.stack([_curve_at(b, r, v) for b, r in zip(binned, rows)], axis=-1)
-            mis = np.array([_mismatch(binned[i], binned[i + 1], rows[i], rows[i + 1])
-                            for i in range(len(binned) - 1)])
+            curves = [b.curve(r) for b, r in zip(binned, rows)]
+            val = np.stack([_value_at(c, v) for c in curves], axis=-1)
+            mis = np.array([_mismatch(c1, c2) for c1, c2 in zip(curves, curves[1:])])
             return val, val[:, 1:] / val[:, :-1], _slopes(log_z0, val), mis
 
         full = measure([None] * len(binned))
