@@ -87,9 +87,11 @@ def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
     path = checked_path(path)
     try:
         with h5py.File(path, "r") as f:
-            problem = checksum_problem(f)
+            members = dict(f.items())
+            flat = all(isinstance(obj, h5py.Dataset) for obj in members.values())
+            problem = checksum_problem(f, datasets=members if flat else None)
             if problem is None:
-                return _header(path, f, arrays)
+                return _header(path, f, members, arrays)
     except OSError as e:
         problem = f"HDF5 but damaged ({e})"
     raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
@@ -122,8 +124,8 @@ def read_variable(path, name: str, dims) -> xr.Variable:
                                              decode_timedelta=False)
 
 
-def _header(path, f, arrays) -> ResultsHeader:
-    datasets = {name: obj for name, obj in f.items() if isinstance(obj, h5py.Dataset)}
+def _header(path, f, members, arrays) -> ResultsHeader:
+    datasets = {name: obj for name, obj in members.items() if isinstance(obj, h5py.Dataset)}
     scales = {name: d for name, d in datasets.items() if h5py.h5ds.is_scale(d.id)}
     variables = {name: _dims(d, name, scales) for name, d in datasets.items()
                  if name not in scales or not _dimension_only(d)}

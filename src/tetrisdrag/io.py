@@ -297,19 +297,22 @@ def _local_locks():
 CHECKSUM_ATTR = "data_sha256"
 
 
-def data_sha256(f: h5py.File, attrs: bool = False) -> str:
+def data_sha256(f: h5py.File, attrs: bool = False, datasets=None) -> str:
     """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
 
     The datasets are taken in the order of their names, as stored (not as
     xarray decodes them), so that any HDF5 reader can recompute it.  With
     ``attrs``, every group's and dataset's attributes too, but
-    :data:`CHECKSUM_ATTR`.
+    :data:`CHECKSUM_ATTR`.  ``datasets``: the file's datasets by name, already
+    opened, where they are all at its root (a results file's).
     """
-    names = []
-    f.visit(names.append)
+    if datasets is None:
+        names = []
+        f.visit(names.append)
+        datasets = {name: f[name] for name in names}
     digest = hashlib.sha256()
-    for name in [""] * attrs + sorted(names):
-        obj = f[name] if name else f
+    for name in [""] * attrs + sorted(datasets):
+        obj = datasets[name] if name else f
         if isinstance(obj, h5py.Dataset):
             data = np.asarray(obj[()])
             digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
@@ -329,9 +332,9 @@ def with_checksum(data) -> bytes:
     return buffer.getvalue()
 
 
-def checksum_problem(f: h5py.File, attrs: bool = False):
+def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None):
     """Why an open file's contents do not match its stored checksum (see
-    :func:`data_sha256`), or None.
+    :func:`data_sha256`, which ``datasets`` is handed to), or None.
 
     A file without the attribute (an older file) has nothing to check.
     """
@@ -339,7 +342,7 @@ def checksum_problem(f: h5py.File, attrs: bool = False):
     if stored is None:
         return None
     stored = stored.decode() if isinstance(stored, bytes) else str(stored)
-    if data_sha256(f, attrs) != stored:
+    if data_sha256(f, attrs, datasets) != stored:
         return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
     return None
 
