@@ -195,10 +195,7 @@ class InterfaceProfile:
             if start is not None and np.isfinite(start[j].alpha):
                 p0 = (start[j].z0, start[j].A, start[j].alpha)
             try:
-                p, cov = optimize.curve_fit(
-                    _poweroid, r, zi, p0=p0, sigma=se,
-                    absolute_sigma=True, jac=_poweroid_jacobian,
-                    bounds=([-np.inf, 0, 0.05], [np.inf, np.inf, 20]))
+                p, cov = _fit_poweroid(r, zi, se, p0, start is not None)
             except RuntimeError:  # no convergence at this depth: report it as NaN
                 fits.append(failed)
                 continue
@@ -206,6 +203,26 @@ class InterfaceProfile:
             fits.append(PoweroidFit(d, *map(float, p), s, (p[2] - zq * s, p[2] + zq * s), cov,
                                     (float(r[0]), float(r[-1]))))
         return fits
+
+
+#: The free poweroid's bounds on ``(z0, A, alpha)``.
+_BOUNDS = ([-np.inf, 0, 0.05], [np.inf, np.inf, 20])
+
+
+def _fit_poweroid(r, zi, se, p0, near):
+    """``curve_fit`` of the poweroid from ``p0`` within :data:`_BOUNDS`. ``near``: ``p0``
+    is a nearby optimum (a resample's start at the whole sample's), so the fit first
+    tries Levenberg-Marquardt without bounds, far faster than the bounded trust region
+    at an optimum inside them, and keeps it where it stays inside."""
+    kw = dict(p0=p0, sigma=se, absolute_sigma=True, jac=_poweroid_jacobian)
+    if near:
+        try:
+            p, cov = optimize.curve_fit(_poweroid, r, zi, method="lm", **kw)
+            if np.all(p >= _BOUNDS[0]) and np.all(p <= _BOUNDS[1]):
+                return p, cov
+        except RuntimeError:
+            pass
+    return optimize.curve_fit(_poweroid, r, zi, bounds=_BOUNDS, **kw)
 
 
 def _poweroid(r, z0, A, alpha):
