@@ -23,27 +23,28 @@ def test_analyze_gives_finite_numbers_and_json(result, tmp_path):
     assert res.ensemble["primary_H0"] == 40 and res.ensemble["sizes"] == [2, 4]
     assert res.ensemble["runs"] == {"D=2 H0=40": 3, "D=4 H0=40": 3, "D=2 H0=56": 3}
     for D in ("2", "4"):
-        c = res.force["curves"][D]
+        c = res.force.curves[D]
         assert len(c["z"]) > 5 and np.all(np.isfinite(c["mean"]))
         assert np.all(np.diff(c["z"]) > 0)
-    assert np.isfinite(res.collapse["quality"]) and np.isfinite(res.collapse["effective"]["d0"])
-    assert np.isfinite(res.collapse["fit"]["a"]) and np.isfinite(res.collapse["fit"]["b"])
-    assert np.isfinite(res.lambda_["two_term"]["c1"]) and np.isfinite(res.lambda_["two_term"]["c2"])
-    assert any(np.isfinite(w["lambda"]) for w in res.lambda_["windowed"])
-    for w in res.lambda_["windowed"]:
+    assert np.isfinite(res.collapse.quality) and np.isfinite(res.collapse.effective["d0"])
+    assert np.isfinite(res.collapse.fit["a"]) and np.isfinite(res.collapse.fit["b"])
+    assert np.isfinite(res.lambda_.two_term["c1"]) and np.isfinite(res.lambda_.two_term["c2"])
+    assert any(np.isfinite(w["lambda"]) for w in res.lambda_.windowed)
+    for w in res.lambda_.windowed:
         lo, hi = w["window_z"]
         assert lo >= 2 * w["D"] - 1e-9 and lo < hi and w["ci"][0] <= w["lambda"] <= w["ci"][1]
-    assert np.all(np.isfinite(res.fluctuations["acf"]))
-    assert 0 <= res.fluctuations["p_value"] <= 1
-    assert res.history["2"]["comparisons"]["56"]["window"] is not None
+    assert np.all(np.isfinite(res.fluctuations.acf))
+    assert 0 <= res.fluctuations.p_value <= 1
+    assert res.history.sizes["2"]["comparisons"]["56"]["window"] is not None
     assert res.ensemble["window"]["2"]["history_checked"]
     assert not res.ensemble["window"]["4"]["history_checked"]
-    assert res.stickslip["n_events"] >= 0 and 0 <= res.stickslip["base_rate_void_collapse"] <= 1
+    assert res.stickslip.n_events >= 0 and 0 <= res.stickslip.base_rate_void_collapse <= 1
     for D in ("2", "4"):
-        h = res.heave[D]
+        h = res.heave.sizes[D]
         assert np.all(np.isfinite(h["max_heave"])) and h["peak"] >= h["baseline"] - 1
-        assert res.tracers[D]["n_tracers"] > 0 and np.isfinite(res.tracers[D]["ratio_near_far"])
-        assert np.isfinite(res.immersion["curves"][D]["mean"]).all()
+        assert res.tracers.sizes[D]["n_tracers"] > 0
+        assert np.isfinite(res.tracers.sizes[D]["ratio_near_far"])
+        assert np.isfinite(res.immersion.curves[D]["mean"]).all()
     d = res.to_dict()
     text = json.dumps(d, allow_nan=False)      # plain JSON: no NaN, no NumPy types
     assert json.loads(text)["ensemble"]["primary_H0"] == 40
@@ -95,20 +96,20 @@ def test_deep_window_from_the_two_tallest_fill_heights(tmp_path):
             run_to_file(spec, tmp_path / f"H0{H0}_s{seed}.nc")
     res = analyze(load_results(tmp_path), n_boot=20, n_boot_exponents=3)
     assert res.ensemble["primary_H0"] == 40
-    comps = res.history["2"]["comparisons"]
+    comps = res.history.sizes["2"]["comparisons"]
     assert set(comps) == {"56", "72"}
     # The primary's window is its comparison with H0 = 56 (clipped to the default window).
     w56, trusted = comps["56"]["window"], res.ensemble["window"]["2"]["z"]
     assert trusted[0] >= w56[0] - 1e-9 and trusted[1] <= w56[1] + 1e-9
     deep = res.ensemble["deep_window"]
-    assert deep["2"]["H0"] == [56, 72] and res.history["2"]["deep"]["H0"] == [56, 72]
+    assert deep["2"]["H0"] == [56, 72] and res.history.sizes["2"]["deep"]["H0"] == [56, 72]
     lo, hi = deep["2"]["z"]
     assert 4 - 1e-9 <= lo < hi <= 56
     # Here the deep window reaches deepest in z/D, so lambda's is fitted there.
-    asy = res.lambda_["asymptotic"]
+    asy = res.lambda_.asymptotic
     assert hi > trusted[1] and asy["H0"] == 72
     assert lo - 1e-9 <= asy["window_z"][0] < asy["window_z"][1] <= hi + 1e-9
-    itf = res.interface["2"]   # only the H0 = 72 runs recorded the interface
+    itf = res.interface.sizes["2"]   # only the H0 = 72 runs recorded the interface
     assert itf["H0"] == 72 and itf["fits"] and all(f["H0"] == 72 for f in itf["fits"])
     json.dumps(res.to_dict(), allow_nan=False)
 
@@ -121,7 +122,8 @@ def test_a_shorter_fill_height_is_compared_but_does_not_set_the_window(tmp_path)
             run_to_file(RunSpec(Params(W=64, H0=H0, D=2, seed=seed)),
                         tmp_path / f"H0{H0}_s{seed}.nc")
     res = analyze(load_results(tmp_path), n_boot=10, n_boot_exponents=2)
-    assert res.ensemble["primary_H0"] == 40 and set(res.history["2"]["comparisons"]) == {"30"}
+    assert res.ensemble["primary_H0"] == 40
+    assert set(res.history.sizes["2"]["comparisons"]) == {"30"}
     w = res.ensemble["window"]["2"]
     assert not w["history_checked"] and w["z"] == w["default_z"]
 

@@ -165,15 +165,15 @@ def tiny_scale(tmp_path_factory):
 @pytest.mark.slow
 def test_the_section_of_a_tiny_scale_directory(tiny_scale):
     sec = scale_study(load_results(tiny_scale), AnalysisConfig(n_boot=20))
-    f = sec["fss"]["25"]
-    assert f["sizes"] == [1, 2, 3] and f["fit"] is not None and sec["fss"]["50"] is None
-    h = sec["history"]["2"]
+    f = sec.fss["25"]
+    assert f["sizes"] == [1, 2, 3] and f["fit"] is not None and sec.fss["50"] is None
+    h = sec.history["2"]
     assert h["starts"] == [64, 128] and len(h["d"]) == 1
-    assert sec["column"]["2"]["starts"] == [64, 128]
-    w = sec["width"]["H0-128-D2"]
+    assert sec.column["2"]["starts"] == [64, 128]
+    w = sec.width["H0-128-D2"]
     assert w["W"] == 256 and w["n_runs"] == [4, 4]
     # none of the real design's sweeps is complete at these sizes: every one is listed
-    assert len(sec["missing"]) == len(sec["inventory"])
+    assert len(sec.missing) == len(sec.inventory)
     text = scale_summary(sec)
     assert "**Partial**" in text and "H0 = 25 D" in text and "95 %" in text
 
@@ -190,9 +190,9 @@ def test_a_partial_directory_reports_what_it_has(tiny_scale, tmp_path):
         warnings.simplefilter("error")
         datasets = load_results(part)
     sec = scale_study(datasets, AnalysisConfig(n_boot=20))
-    assert sec["fss"] == {"25": None, "50": None}
-    assert sec["history"]["2"] is None and sec["width"] == {}
-    assert sec["column"]["2"]["starts"] == [64]
+    assert sec.fss == {"25": None, "50": None}
+    assert sec.history["2"] is None and sec.width == {}
+    assert sec.column["2"]["starts"] == [64]
     text = scale_summary(sec)
     assert "fewer than two sizes finished" in text and "No design has finished" in text
 

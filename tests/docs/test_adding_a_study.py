@@ -49,7 +49,7 @@ def test_the_worked_example_runs_as_written(reach, tmp_path):
     exec(compile(_blocks()[1], str(PAGE), "exec"), env)
     res, row, paths = env["res"], env["row"], env["paths"]
     # every size's window ends 2 + floor_D = 4 D above the floor: z/D just below 160/D - 4
-    reach_D = res.reach["z_D"]
+    reach_D = res.reach.z_D
     assert set(reach_D) == {"2", "4"} and 75 < reach_D["2"] < 76 and 35 < reach_D["4"] < 36
     assert row.verdict == "supported" and row.rule.endswith("reaches z/D = 20")
     assert "reach" in res.to_dict()

@@ -56,10 +56,10 @@ def test_stick_slip_plot_shows_the_claims_events(datasets):
     res = analyze(datasets, n_boot=5, n_boot_exponents=2)
     ax = stick_slip_plot(datasets, windows=windows_of(res))
     st = res.stickslip
-    assert len(ax.slips.events.k) == st["n_events"]
-    assert ax.slips.events.threshold == pytest.approx(st["threshold_relative"])
-    assert ax.coincidence["hits"] == st["coincide_void_collapse"]
-    assert ax.coincidence["base_rate"] == pytest.approx(st["base_rate_void_collapse"])
+    assert len(ax.slips.events.k) == st.n_events
+    assert ax.slips.events.threshold == pytest.approx(st.threshold_relative)
+    assert ax.coincidence["hits"] == st.coincide_void_collapse
+    assert ax.coincidence["base_rate"] == pytest.approx(st.base_rate_void_collapse)
 
 
 def test_stick_slip_plot_needs_the_wake(datasets):
@@ -73,8 +73,8 @@ def test_residual_acf_plot_draws_the_analysis_acf(analysis):
     _check_axes(ax)
     fl = analysis.fluctuations
     pooled = next(li for li in ax.lines if li.get_label().startswith("pooled"))
-    np.testing.assert_allclose(pooled.get_ydata(), np.asarray(fl["acf"], float))
+    np.testing.assert_allclose(pooled.get_ydata(), np.asarray(fl.acf, float))
     assert "band" in ax.get_legend().get_texts()[0].get_text()
-    assert ("uncorrelated" if fl["uncorrelated"] else "correlated") in ax.get_title()
+    assert ("uncorrelated" if fl.uncorrelated else "correlated") in ax.get_title()
     sizes = {li.get_label() for li in ax.lines if li.get_label().startswith("D = ")}
-    assert sizes == {f"D = {D}" for D in fl["per_size"]}
+    assert sizes == {f"D = {D}" for D in fl.per_size}

@@ -21,7 +21,7 @@ def test_force_vs_depth_draws_the_analysis_curves(analysis):
     _check_axes(ax)
     lines = {line.get_label(): line for line in ax.lines}
     for D in SIZES:
-        c = analysis.force["curves"][str(D)]
+        c = analysis.force.curves[str(D)]
         z, mean = np.asarray(c["z"], float), np.asarray(c["mean"], float)
         line = lines[f"D = {D} ({len(SEEDS)} runs)"]
         np.testing.assert_allclose(line.get_xdata(), z[z >= 0])
@@ -34,9 +34,9 @@ def test_collapse_plot_draws_the_claims_collapse(analysis):
     ax = collapse_plot(analysis)
     _check_axes(ax)
     assert ax.get_xscale() == ax.get_yscale() == "log"
-    assert f"{analysis.collapse['quality']:.2f}" in ax.get_title()
+    assert f"{analysis.collapse.quality:.2f}" in ax.get_title()
     for D in SIZES:
-        c = analysis.collapse["curves"][str(D)]
+        c = analysis.collapse.curves[str(D)]
         line = next(li for li in ax.lines if li.get_label() == f"D = {D}")
         x, y = np.asarray(c["x"], float), np.asarray(c["y"], float)
         ok = (x > 0) & (y > 0)
@@ -46,7 +46,7 @@ def test_collapse_plot_draws_the_claims_collapse(analysis):
 
 def test_collapse_plot_effective_size(analysis):
     ax = collapse_plot(analysis, effective=True)
-    eff = analysis.collapse["effective"]
+    eff = analysis.collapse.effective
     assert "d_0" in ax.get_title() and f"{eff['d0']:.2f}" in ax.get_title()
     assert f"{eff['quality']:.2f}" in ax.get_title()
     _check_axes(ax)
@@ -58,12 +58,12 @@ def test_lambda_eff_plot_draws_the_local_exponent(analysis):
     assert any(np.allclose(li.get_ydata(), 2) for li in ax.lines)
     assert ax.get_xscale() == "log"
     for D in SIZES:
-        c = analysis.lambda_["local"][str(D)]
+        c = analysis.lambda_.local[str(D)]
         line = next(li for li in ax.lines if li.get_label().startswith(f"D = {D}"))
         np.testing.assert_allclose(line.get_xdata(), np.asarray(c["z_D"], float))
         inside = np.where(c["trusted"], np.asarray(c["lambda_eff"], float), np.nan)
         np.testing.assert_allclose(line.get_ydata(), inside)
-    if analysis.lambda_["two_term"]:
+    if analysis.lambda_.two_term:
         assert any("two-term" in li.get_label() for li in ax.lines)
 
 

@@ -20,12 +20,12 @@ def test_interface_plot_draws_the_analysis_profile_and_fits(analysis):
     ax = interface_plot(analysis)
     _check_axes(ax)
     assert ax.yaxis_inverted()
-    D = max(int(k) for k in analysis.interface)
+    D = max(int(k) for k in analysis.interface.sizes)
     assert f"D = {D}" in ax.get_title()
-    fits = analysis.interface[str(D)]["fits"]
+    fits = analysis.interface.sizes[str(D)]["fits"]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert sum(lab.startswith("z = ") for lab in labels) == len(fits)
-    fitted = [f["alpha"] for f in fits if np.isfinite(f["alpha"])]
+    fitted = [f["alpha"] for f in fits if f["alpha"] is not None]
     assert fitted, "some depth has a poweroid fit"
     for alpha in fitted:
         assert any(f"{alpha:.2f}" in lab for lab in labels)

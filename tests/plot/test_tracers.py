@@ -32,7 +32,7 @@ def test_tracer_tracks_start_at_initial_positions(datasets):
 def test_displacement_field_plot_quiver_is_the_analysis_field(analysis):
     ax = displacement_field_plot(analysis)
     _check_axes(ax)
-    f = analysis.tracers[str(max(SIZES))]["field"]
+    f = analysis.tracers.sizes[str(max(SIZES))]["field"]
     count = np.asarray(f["count"])
     ok = count > 0
     from matplotlib.quiver import Quiver

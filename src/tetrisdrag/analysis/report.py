@@ -64,11 +64,11 @@ def _ensemble(ctx) -> dict:
 
 def _checks(ctx, sections) -> dict:
     force_, history_ = sections.get("force"), sections.get("history")
-    out = {"F_over_D2_at_z_D_10": {str(D): force_["F_over_D2"][str(D)]["10.0"]
+    out = {"F_over_D2_at_z_D_10": {str(D): force_.F_over_D2[str(D)]["10.0"]
                                    for D in ctx.sizes}} if force_ else {}
     if history_:
         out["history_points"] = {D: {h: c["points"] for h, c in e["comparisons"].items()}
-                                 for D, e in history_.items()}
+                                 for D, e in history_.sizes.items()}
     return out
 
 

@@ -1,35 +1,15 @@
-"""The numbers of an analysis, as plain JSON values."""
+"""The numbers of an analysis: the typed sections of its studies, and their JSON form."""
 
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
+from .registry import STUDIES
+from .section import Section, plain
 
-
-def plain(obj):
-    """``obj`` with NumPy types, tuples and NaN turned into JSON values (NaN -> None)."""
-    if isinstance(obj, dict):
-        return {str(k): plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return plain(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if obj is None or isinstance(obj, str):
-        return obj
-    if isinstance(obj, Path):
-        return str(obj)
-    raise TypeError(f"cannot make {type(obj).__name__} plain")
+__all__ = ["AnalysisResults", "plain"]
 
 
 #: The fields of the results that are not a study's section.
@@ -40,9 +20,11 @@ RECORDS = ("ensemble", "checks", "notes", "config")
 class AnalysisResults:
     """The numbers of :func:`~tetrisdrag.analysis.report.analyze`, study by study.
 
-    Every section is a dict of plain JSON values, keyed by its study's
-    ``key`` (:data:`~tetrisdrag.analysis.registry.STUDIES`) and read as an
-    attribute (``res.force``, ``res.speed``); ``None`` when the data do not
+    Every section is its study's typed result (a
+    :class:`~.section.Section`), keyed by the study's ``key``
+    (:data:`~tetrisdrag.analysis.registry.STUDIES`) and read as an attribute
+    (``res.force``, ``res.speed``, in the form :meth:`read` gives); ``None``
+    when the data do not
     support it (``notes`` says why), as do the sections of studies the results
     were computed without. Per-size entries are keyed by
     ``str(D)``. The sections hold every curve the studies' figures draw
@@ -62,17 +44,24 @@ class AnalysisResults:
         ``{study key: section or None}``.
     """
 
-    ensemble: dict
-    checks: dict
+    ensemble: dict = field(default_factory=dict)
+    checks: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     config: dict = field(default_factory=dict)
     sections: dict = field(default_factory=dict)
 
     def __getattr__(self, name):
-        """A section by its study's key; a section the results lack reads None."""
+        """A section by its study's key, as :meth:`read` gives it."""
         if name.startswith("_") or name == "sections":
             raise AttributeError(name)
-        return self.sections.get(name)
+        return self.read(name)
+
+    def read(self, key: str):
+        """The section of the study ``key`` in the one form the claims and figures read
+        (:meth:`~.section.Section.read`: its type, its values as ``analysis.json`` holds
+        them); None where the results lack it."""
+        s = self.sections.get(key)
+        return s.read() if isinstance(s, Section) else plain(s)
 
     def to_dict(self) -> dict:
         """The results as JSON values (``json.dumps`` takes it as is): the records and one
@@ -81,12 +70,16 @@ class AnalysisResults:
                       "notes": self.notes, "config": self.config})
 
     @classmethod
-    def from_dict(cls, d: dict) -> "AnalysisResults":
-        """Inverse of :meth:`to_dict` (arrays stay lists). Results written before the
-        experiment's comparison was a section of its own read it from ``lambda_``."""
+    def from_dict(cls, d: dict, studies=STUDIES) -> "AnalysisResults":
+        """Inverse of :meth:`to_dict`: each section of a study in ``studies`` rebuilt as its
+        typed result (arrays stay lists). Results written before the experiment's
+        comparison was a section of its own read it from ``lambda_``."""
         sections = {k: v for k, v in d.items() if k not in RECORDS and k != "provenance"}
         if "experiment" not in sections and (sections.get("lambda_") or {}).get("whole_window"):
             sections["experiment"] = {"whole_window": sections["lambda_"]["whole_window"]}
+        types = {s.key: s.result for s in studies if s.result is not None}
+        sections = {k: types[k].from_plain(v) if v is not None and k in types else v
+                    for k, v in sections.items()}
         return cls(**{k: d[k] for k in RECORDS if k in d}, sections=sections)
 
     def to_json(self, path) -> Path:

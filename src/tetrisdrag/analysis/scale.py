@@ -21,6 +21,7 @@ directory.
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,6 +31,7 @@ from .dilatancy import ColumnMechanism, has_column
 from .errors import AnalysisError
 from .finite_size import FiniteSizeScaling
 from .runs import as_runs, select
+from .section import Section
 from .start_depth import StartConvergence
 from .stats import group_means, percentile_interval
 
@@ -185,7 +187,38 @@ def _column(runs, cfg) -> dict:
     return out
 
 
-def scale_study(runs, cfg) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class ScaleSection(Section):
+    """The scale study's section (see the module docstring).
+
+    Attributes
+    ----------
+    level, n_boot : float, int
+        The intervals' level and resamples; ``interval`` their kind.
+    interval : str
+    agree_rel : float
+        The relative difference within which two ensembles agree.
+    inventory : list of dict
+        Per design: its sweep, the runs found and whether it is complete.
+    missing : list of str
+        The sweeps not complete.
+    fss, history, width, column : dict
+        The four parts.
+    """
+
+    level: float
+    n_boot: int
+    interval: str
+    agree_rel: float
+    inventory: list
+    missing: list
+    fss: dict
+    history: dict
+    width: dict
+    column: dict
+
+
+def scale_study(runs, cfg) -> ScaleSection | None:
     """The scale study's section (see the module docstring); None where ``runs`` hold
     no ensemble of any of its designs."""
     runs = _runs(as_runs(runs))
@@ -194,6 +227,6 @@ def scale_study(runs, cfg) -> dict | None:
              "width": _width(runs, cfg), "column": _column(runs, cfg)}
     if not any(v for part in parts.values() for v in part.values()):
         return None
-    return {"level": cfg.level, "n_boot": cfg.n_boot, "interval": "percentile",
-            "agree_rel": cfg.scale_agree_rel, "inventory": inv,
-            "missing": [row["sweep"] for row in inv if not row["complete"]], **parts}
+    return ScaleSection(level=cfg.level, n_boot=cfg.n_boot, interval="percentile",
+                        agree_rel=cfg.scale_agree_rel, inventory=inv,
+                        missing=[row["sweep"] for row in inv if not row["complete"]], **parts)

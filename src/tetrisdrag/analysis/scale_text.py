@@ -25,24 +25,24 @@ def _ci(lo, hi, nd=3) -> str:
 def _status(sec) -> list:
     L = ["| sweep | W | H0 | D | runs found | of | complete |", "|---|---|---|---|---|---|---|"]
     L += [f"| {r['sweep']} | {r['W']} | {r['H0']} | {r['D']} | {r['found']} | {r['expected']} | "
-          f"{'yes' if r['complete'] else '**no**'} |" for r in sec["inventory"]]
+          f"{'yes' if r['complete'] else '**no**'} |" for r in sec.inventory]
     return L
 
 
 def _rules(sec) -> str:
-    pct = f"{100 * sec['level']:g} %"
-    return (f"Intervals: {sec['interval']} bootstrap over runs ({sec['n_boot']} resamples, "
+    pct = f"{100 * sec.level:g} %"
+    return (f"Intervals: {sec.interval} bootstrap over runs ({sec.n_boot} resamples, "
             f"each ensemble resampled on its own), {pct}. Two consecutive sizes or starts "
             f"*agree* where the {pct} interval of their mean relative difference d holds 0 "
-            f"or |d| <= {sec['agree_rel']:g}; they *converge* where |d| of the last pair is "
+            f"or |d| <= {sec.agree_rel:g}; they *converge* where |d| of the last pair is "
             f"below that of the first; a width check is *flagged* at a depth where the "
             f"interval of F(2W)/F(W) - 1 excludes 0 and |F(2W)/F(W) - 1| > "
-            f"{sec['agree_rel']:g}.")
+            f"{sec.agree_rel:g}.")
 
 
 def _fss(sec) -> list:
     L = ["## Finite-size scaling", ""]
-    for c, f in sec["fss"].items():
+    for c, f in sec.fss.items():
         if not f:
             L += [f"- H0 = {c} D: fewer than two sizes finished; nothing to fit.", ""]
             continue
@@ -84,7 +84,7 @@ def _convergence(part, keys, prefix, name, last) -> tuple:
 
 def _history(sec) -> list:
     L = ["## Start depth", ""]
-    for D, h in sec["history"].items():
+    for D, h in sec.history.items():
         if not h:
             L += [f"- D = {D}: fewer than two starts finished.", ""]
             continue
@@ -110,9 +110,9 @@ def _history(sec) -> list:
 
 def _width(sec) -> list:
     L = ["## Width check", ""]
-    if not sec["width"]:
+    if not sec.width:
         L.append("- No design has finished runs at twice its width yet.")
-    for name, w in sec["width"].items():
+    for name, w in sec.width.items():
         if not w:
             L.append(f"- {name}: too few runs at one of the two widths.")
             continue
@@ -127,7 +127,7 @@ def _width(sec) -> list:
 
 def _column(sec) -> list:
     L = ["## The column above the object", ""]
-    for D, c in sec["column"].items():
+    for D, c in sec.column.items():
         if not c:
             L.append(f"- D = {D}: no start with the column recorded.")
             continue
@@ -172,9 +172,9 @@ def scale_summary(sec) -> str:
     if not sec:
         return "No run of the scale study's designs was found."
     L = []
-    if sec["missing"]:
-        L += [f"**Partial**: {len(sec['missing'])} of {len(sec['inventory'])} sweeps are not "
-              f"complete ({', '.join(sec['missing'])}); what follows uses the finished runs "
+    if sec.missing:
+        L += [f"**Partial**: {len(sec.missing)} of {len(sec.inventory)} sweeps are not "
+              f"complete ({', '.join(sec.missing)}); what follows uses the finished runs "
               f"only.", ""]
     L += [_rules(sec), ""]
     L += _fss(sec) + _history(sec) + _width(sec) + _column(sec)

@@ -143,7 +143,7 @@ class Study:
         Its progress line, and how the notes name it.
     compute : callable or None
         ``compute(ctx)`` of a :class:`~.sections.context.Context`: the section
-        as a dict of plain values, or ``None`` where the runs hold no
+        (a ``result``), or ``None`` where the runs hold no
         ensemble for it. None for a study that only designs runs other
         studies read (it has no section).
     claims : tuple of Claim
@@ -159,6 +159,9 @@ class Study:
     summary : callable, optional
         ``summary(section)``: the Markdown of the study's results for the
         report (for a study whose results are more than claim rows).
+    result : type, optional
+        The :class:`~.section.Section` subclass ``compute`` returns, by which
+        a section read back from ``analysis.json`` is rebuilt.
     """
 
     key: str
@@ -169,6 +172,7 @@ class Study:
     design: Callable | None = None
     empty_note: bool = False
     summary: Callable | None = None
+    result: type | None = None
 
     def sweeps(self, W: int, sizing: dict | None) -> tuple:
         """The sweeps of this study at width ``W`` (unless ``sizing`` sets its own) for a

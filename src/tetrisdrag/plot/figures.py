@@ -46,7 +46,7 @@ from matplotlib.figure import Figure
 from ..analysis.registry import STUDIES
 from ..analysis.registry import figures as registered_figures
 from ..analysis.report import analyze
-from ..analysis.results import AnalysisResults, plain
+from ..analysis.results import AnalysisResults
 from ..analysis.selection import select_runs
 from ..model import TetrisError
 from .bed import snapshot_panels
@@ -182,7 +182,7 @@ def make_figures(results, out_dir, formats=("png", "pdf"), *, dpi: int | None = 
 
 def _draw(study, spec, inputs, skip):
     """The figure ``spec`` of ``study``, or None with a logged reason."""
-    section = inputs.res.sections.get(study.key)
+    section = inputs.res.read(study.key)
     if skip is None and spec.on == "section" and not section:
         skip = f"no {study.key} section in the analysis (no such ensemble among the runs)"
     if skip:
@@ -192,8 +192,8 @@ def _draw(study, spec, inputs, skip):
     draw = getattr(importlib.import_module(module), name)
     try:
         with mpl.rc_context(STYLE["rc"]):
-            # a section in its analysis.json form, as draw_study hands it over: one form
-            return _as_figure(draw(plain(section) if spec.on == "section" else inputs))
+            # the section in the one form the claims read too (AnalysisResults.read)
+            return _as_figure(draw(section if spec.on == "section" else inputs))
     except SkipFigure as e:
         log.warning("skipped %s: %s", spec.stem, e)
     except (ValueError, KeyError, IndexError, RuntimeError, np.linalg.LinAlgError) as e:

@@ -79,13 +79,13 @@ def residual_acf_plot(res, ax=None, *, min_pairs: int = 100, colors=None):
     """
     fl = needs(res.fluctuations, "residual autocorrelation (it needs two or more runs of a "
                                  "size in a trusted window)")
-    lags, acf, bnd = arrays(fl, "lags", "acf", "band")
+    lags, acf, bnd = (np.asarray(v, dtype=float) for v in (fl.lags, fl.acf, fl.band))
     ax = new_axes(ax)
     level = AnalysisConfig.from_dict(res.config).level
     ax.fill_between(lags, -bnd, bnd, color="0.85", lw=0, step="mid",
                     label=f"{100 * level:g} % white-noise band (pooled)")
     ax.axhline(0, color="k", lw=0.6)
-    sizes = per_size(fl.get("per_size"))
+    sizes = per_size(fl.per_size)
     if len(sizes) > 1:
         colors = colors or size_colors(sizes)
         for D, e in sizes.items():
@@ -100,8 +100,8 @@ def residual_acf_plot(res, ax=None, *, min_pairs: int = 100, colors=None):
     ax.set_xlim(0.5, lags[-1] + 0.5)
     ax.xaxis.set_major_locator(ticker.MaxNLocator(integer=True))
     ax.set_title(f"residuals $(F - \\langle F\\rangle(z))/s(z)$: "
-                 f"{'uncorrelated' if fl['uncorrelated'] else 'correlated'} "
-                 f"(binomial p = {fl['p_value']:.2g})")
+                 f"{'uncorrelated' if fl.uncorrelated else 'correlated'} "
+                 f"(binomial p = {fl.p_value:.2g})")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
     return ax
 

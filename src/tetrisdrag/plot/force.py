@@ -27,7 +27,7 @@ def force_vs_depth(res, ax=None, *, colors=None):
     colors : dict of int to colour, optional
         Default :func:`size_colors`.
     """
-    curves = per_size(needs(res.force, "mean force")["curves"])
+    curves = per_size(needs(res.force, "mean force").curves)
     ax = new_axes(ax)
     colors = colors or size_colors(curves)
     for D, c in curves.items():
@@ -78,8 +78,8 @@ def collapse_plot(res, ax=None, *, effective: bool = False, colors=None,
         Slope of a dashed guide line (``None``: none).
     """
     col = needs(res.collapse, "collapse (it needs two sizes with two or more runs each)")
-    a, b = col["a"], col["b"]
-    shown = col["effective"] if effective else col
+    a, b = col.a, col.b
+    shown = col.effective if effective else {"curves": col.curves, "quality": col.quality}
     curves = per_size(shown["curves"])
     d0 = shown["d0"] if effective else 0.0
     ax = new_axes(ax)
@@ -138,8 +138,8 @@ def lambda_eff_plot(res, ax=None, *, colors=None):
     colors : dict of int to colour, optional
     """
     lam = needs(res.lambda_, "exponent section")
-    curves = per_size(needs(lam["local"], "local exponent (it needs two or more runs of a size)"))
-    whole = lam.get("whole_window") or {}
+    curves = per_size(needs(lam.local, "local exponent (it needs two or more runs of a size)"))
+    whole = lam.whole_window or {}
     ax = new_axes(ax, figsize=(5.0, 5.0))
     colors = colors or size_colors(curves)
     for D, c in curves.items():
@@ -154,8 +154,8 @@ def lambda_eff_plot(res, ax=None, *, colors=None):
         ax.plot(x[~trusted], le[~trusted], "o", ms=STYLE["ms"], color=colors[D], alpha=0.3,
                 zorder=2)
     ax.axhline(2, color="k", ls=":", lw=1, label="$\\lambda$ = 2 (triangular wedge)")
-    if lam.get("two_term"):
-        _two_term_line(ax, lam["two_term"], curves)
+    if lam.two_term:
+        _two_term_line(ax, lam.two_term, curves)
     ax.set_xscale("log")
     plain_log_ticks(ax.xaxis)
     ax.set_xlabel("rescaled depth $z/D$")

@@ -20,12 +20,12 @@ def history_figure(inputs):
     hist = res.history
     if not hist:
         raise SkipFigure("needs runs of a size from two fill heights")
-    n = len(hist)
+    n = len(hist.sizes)
     fig = Figure(figsize=(4.6 * n, 5.4), layout="constrained")
     axes = fig.subplots(2, n, squeeze=False, sharex="col", height_ratios=[3, 1.3])
     windows = (res.ensemble or {}).get("window", {})
     threshold = inputs.cfg.history_threshold
-    for j, (D, entry) in enumerate(sorted(hist.items(), key=lambda t: int(t[0]))):
+    for j, (D, entry) in enumerate(sorted(hist.sizes.items(), key=lambda t: int(t[0]))):
         ax, ax2 = axes[0, j], axes[1, j]
         lowest = np.inf
         for h, c in entry.get("curves", {}).items():
@@ -69,13 +69,13 @@ def depth_figure(inputs):
         raise SkipFigure("no primary run records the surface (--surface)")
     fig = Figure(figsize=(9.6, 3.8), layout="constrained")
     ax, ax2 = fig.subplots(1, 2)
-    for D, c in sorted(im["curves"].items(), key=lambda t: int(t[0])):
-        cz = im["curves_z"][D]
+    for D, c in sorted(im.curves.items(), key=lambda t: int(t[0])):
+        cz = im.curves_z[D]
         line, = ax.plot(np.array(cz["z"], float), np.array(cz["mean"], float), lw=1.2,
                         label=f"D={D}, vs z")
         ax.plot(np.array(c["z"], float), np.array(c["mean"], float), lw=1.2, ls="--",
                 color=line.get_color(), label=f"D={D}, vs immersion depth")
-        h = hv[D]
+        h = hv.sizes[D]
         ax2.plot(np.array(h["z"], float), np.array(h["max_heave"], float), lw=1.2,
                  color=line.get_color(), label=f"D={D}: max(surface_y) - h_s")
         ax2.plot(np.array(h["z"], float), np.array(h["heave_above_object"], float), lw=1.0,

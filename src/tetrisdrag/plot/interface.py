@@ -38,7 +38,7 @@ def interface_plot(res, ax=None, *, D: int | None = None):
     D : int, optional
         Object size (default: the largest of the primary runs with a profile).
     """
-    sizes = per_size(needs(res.interface, "interface (record it with --interface)"))
+    sizes = per_size(needs(res.interface, "interface (record it with --interface)").sizes)
     D = _pick(sizes, D)
     e = sizes[D]
     r, z_I, se, frac = arrays(e, "r", "z_I", "se", "fraction")

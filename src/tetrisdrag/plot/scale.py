@@ -7,8 +7,9 @@
 :func:`width_plot`     ``F(2W)/F(W) - 1`` at fixed depths per width check
 =====================  ==============================================================
 
-Each takes the section (as computed or read back from ``analysis.json``,
-where NaN is null) and optional axes, and raises
+Each takes the section (a :class:`~tetrisdrag.analysis.scale.ScaleSection` in
+the form :meth:`~tetrisdrag.analysis.AnalysisResults.read` gives, where NaN
+is None) and optional axes, and raises
 :class:`~.inputs.SkipFigure` where the finished runs hold none of it.
 """
 
@@ -46,7 +47,7 @@ def _band(ax, x, y, ci, color, label=None, marker=None):
 @styled
 def fss_plot(section, axes=None):
     """Per family: ``F/D^2`` against ``z/D`` with the fit's limit; ``a`` between sizes."""
-    fams = {c: f for c, f in (section.get("fss") or {}).items() if f}
+    fams = {c: f for c, f in (section.fss or {}).items() if f}
     if not fams:
         raise SkipFigure("no finite-size-scaling family has two finished sizes")
     ax = _grid(axes, 2, len(fams))
@@ -90,7 +91,7 @@ def _start_colors(starts):
 @styled
 def history_plot(section, axes=None):
     """Per size (rows): ``<F>(z)`` per start, ``F / z^lambda`` vs ``z/z0``, ``lambda_eff``."""
-    hist = {D: h for D, h in (section.get("history") or {}).items() if h}
+    hist = {D: h for D, h in (section.history or {}).items() if h}
     if not hist:
         raise SkipFigure("no size of the start-depth design has two finished starts")
     ax = _grid(axes, len(hist), 3)
@@ -123,7 +124,7 @@ def history_plot(section, axes=None):
 def column_plot(section, axes=None):
     """Per size (rows): ``phi`` and heave against depth per start, beside the settled bed's
     ``phi`` above the object at the first step (dotted); ``<F>`` against heave."""
-    cols = {D: c for D, c in (section.get("column") or {}).items() if c}
+    cols = {D: c for D, c in (section.column or {}).items() if c}
     if not cols:
         raise SkipFigure("no start with the column above the object recorded has finished")
     ax = _grid(axes, len(cols), 3)
@@ -157,7 +158,7 @@ def column_plot(section, axes=None):
 @styled
 def width_plot(section, axes=None):
     """``F(2W)/F(W) - 1`` against depth, one line per width-check design."""
-    checks = {n: w for n, w in (section.get("width") or {}).items() if w}
+    checks = {n: w for n, w in (section.width or {}).items() if w}
     if not checks:
         raise SkipFigure("no width-check design and its partner have finished")
     ax = _grid(axes, 1, 1)[0, 0]

@@ -1,7 +1,7 @@
 """Figures of the studies beyond the paper's, drawn from their analysis sections.
 
-Each function takes the section dict of :mod:`tetrisdrag.analysis.studies`
-(as computed, or read back from ``analysis.json``) and an optional ``ax``
+Each function takes its study's section (:mod:`tetrisdrag.analysis.sections.study_results`,
+in the form :meth:`~tetrisdrag.analysis.AnalysisResults.read` gives) and an optional ``ax``
 (a sequence of axes for the multi-panel ones), and returns what it drew on.
 
 ==========================  ==========================================================
@@ -27,6 +27,9 @@ import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..analysis.sections.stickslip import StickSlipSection
+from ..analysis.sections.study_results import (AngleSection, HistoryStudySection, ShapeSection,
+                                               SimilarSection, SpeedSection, StepChangesSection)
 from .inputs import SkipFigure
 from .style import (STYLE, axes_row, errorbar_ci, nan_array, plain_log_ticks, size_colors,
                     styled)
@@ -39,7 +42,7 @@ def _depth_colors(n):
 
 
 @styled
-def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
+def step_changes_plot(sec: StepChangesSection, axes=None, *, tolerance: float | None = None):
     """Left: ACF of ``dF/F`` with intervals, the white-noise-on-a-trend reference and the
     effect the claim calls negligible (default: the registered fluctuations claim's);
     right: each size's residual ACF (slow part) and noise ACF."""
@@ -48,23 +51,23 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
         claim = next(c for c in owner("fluctuations").claims if c.key == "fluctuations")
         tolerance = claim.thresholds.negligible
     ax1, ax2 = axes_row(axes, 2)
-    lags = np.asarray(sec["lags"])
-    ref = np.asarray(sec["reference"])
+    lags = np.asarray(sec.lags)
+    ref = np.asarray(sec.reference)
     ax1.axhspan(-tolerance, tolerance, color="0.9", lw=0, label=f"$\\pm${tolerance:g}")
     ax1.plot(lags, ref, "k--", lw=0.8, label="white step noise on a smooth trend")
-    errorbar_ci(ax1, lags, sec["acf"], sec["ci"], fmt="o-", color="k",
-              label=f"$\\Delta F/F$, pooled ({sec['n_runs']} runs)")
-    det = sec["detrended"]
+    errorbar_ci(ax1, lags, sec.acf, sec.ci, fmt="o-", color="k",
+              label=f"$\\Delta F/F$, pooled ({sec.n_runs} runs)")
+    det = sec.detrended
     errorbar_ci(ax1, lags + 0.15, det["acf"], det["ci"], fmt="s:", color="0.45",
               label=r"minus the mean's own change")
-    band = nan_array(sec["band"])
+    band = nan_array(sec.band)
     ax1.fill_between(lags, -band, band, color="tab:blue", alpha=0.3, lw=0,
                      label="white-noise band")
     ax1.axhline(0, color="k", lw=0.5)
     ax1.set_xlabel("lag (steps)")
     ax1.set_ylabel(r"autocorrelation of $\Delta F/F$")
     ax1.legend(loc="lower right")
-    dec = sec["decomposition"]
+    dec = sec.decomposition
     colors = size_colors([int(D) for D in dec])
     for D, d in dec.items():
         r = nan_array(d["residual_acf"])
@@ -92,27 +95,27 @@ def step_changes_plot(sec: dict, axes=None, *, tolerance: float | None = None):
 
 
 @styled
-def similar_collapse_plot(sec: dict, axes=None):
+def similar_collapse_plot(sec: SimilarSection, axes=None):
     """Left: ``F/D^2`` at each compared ``z/D`` against ``D``; middle: the exponent ``a`` of
     ``F ~ D^a`` between consecutive sizes at each ``z/D``, beside the ``a = 2`` the collapse
     rule tests; right: the relative spread."""
     ax1, ax_a, ax2 = axes_row(axes, 3)
-    sizes = np.asarray(sec["sizes"])
-    value, ci = nan_array(sec["value"]), nan_array(sec["value_ci"])
-    colors = _depth_colors(len(sec["z_D"]))
-    for i, q in enumerate(sec["z_D"]):
+    sizes = np.asarray(sec.sizes)
+    value, ci = nan_array(sec.value), nan_array(sec.value_ci)
+    colors = _depth_colors(len(sec.z_D))
+    for i, q in enumerate(sec.z_D):
         errorbar_ci(ax1, sizes, value[i], ci[:, i], fmt="o-", color=colors[i],
                     label=f"z/D = {q:g}")
     ax1.set_xscale("log", base=2)
     ax1.set_yscale("log")
     ax1.set_xlabel("object size D")
     ax1.set_ylabel(r"$\langle F\rangle / D^2$ at fixed $z/D$")
-    ax1.set_title(f"H0 = {sec['H0_over_D']} D (same start depth in units of D)")
+    ax1.set_title(f"H0 = {sec.H0_over_D} D (same start depth in units of D)")
     ax1.legend()
     _exponent_panel(ax_a, sec, colors)
-    q = np.asarray(sec["z_D"])
-    errorbar_ci(ax2, q, sec["spread"], sec["spread_ci"], fmt="o-", color="k", label="D")
-    eff = sec.get("effective")
+    q = np.asarray(sec.z_D)
+    errorbar_ci(ax2, q, sec.spread, sec.spread_ci, fmt="o-", color="k", label="D")
+    eff = sec.effective
     if eff:
         errorbar_ci(ax2, q * 1.03, eff["spread"], eff["spread_ci"], fmt="s--", color="0.5",
                   label=f"D + d0, d0 = {eff['d0']:.2f}")
@@ -126,14 +129,14 @@ def similar_collapse_plot(sec: dict, axes=None):
     return [ax1, ax_a, ax2]
 
 
-def _exponent_panel(ax, sec: dict, colors):
+def _exponent_panel(ax, sec: SimilarSection, colors):
     """``a`` between consecutive sizes (at their geometric mean) per ``z/D``, and ``a = 2``."""
-    fss = sec.get("fss") or {}
+    fss = sec.fss or {}
     if fss.get("a") is not None:
         sizes = np.asarray(fss["sizes"], float)
         mid = np.sqrt(sizes[1:] * sizes[:-1])
         a, ci = nan_array(fss["a"]), nan_array(fss["a_ci"])
-        for i, q in enumerate(sec["z_D"]):
+        for i, q in enumerate(sec.z_D):
             errorbar_ci(ax, mid * (1 + 0.03 * i), a[i], ci[:, i], fmt="o-", color=colors[i],
                       label=f"z/D = {q:g}")
         ax.legend(fontsize=7)
@@ -144,13 +147,13 @@ def _exponent_panel(ax, sec: dict, colors):
 
 
 @styled
-def history_study_plot(sec: dict, axes=None):
+def history_study_plot(sec: HistoryStudySection, axes=None):
     """``<F>(z = qD)`` against the start depth ``z0/D``: one panel per depth ``q`` of
     ``at_D``, one colour per size (the few sizes stay distinguishable)."""
-    z = sec["variables"]["z"] or {}
-    panels = axes_row(axes, len(sec["at_D"]))
+    z = sec.variables["z"] or {}
+    panels = axes_row(axes, len(sec.at_D))
     colors = size_colors([int(D) for D in z])
-    for i, (ax, q) in enumerate(zip(panels, sec["at_D"])):
+    for i, (ax, q) in enumerate(zip(panels, sec.at_D)):
         for D, e in z.items():
             value, ci = nan_array(e["value"]), nan_array(e["value_ci"])
             ok = np.isfinite(value[i])
@@ -168,12 +171,12 @@ def history_study_plot(sec: dict, axes=None):
 
 
 @styled
-def history_mismatch_plot(sec: dict, ax=None):
+def history_mismatch_plot(sec: HistoryStudySection, ax=None):
     """The mismatch between consecutive starts' curves, one row per size and pair of fill
     heights (labels read horizontally), one marker per depth variable."""
-    names = [v for v in sec["variables"] if sec["variables"][v]]
+    names = [v for v in sec.variables if sec.variables[v]]
     pairs = sorted({(int(D), e["H0"][k], e["H0"][k + 1]) for v in names
-                    for D, e in sec["variables"][v].items() for k in range(len(e["mismatch"]))})
+                    for D, e in sec.variables[v].items() for k in range(len(e["mismatch"]))})
     if ax is None:
         w, h = STYLE["figsize"]
         ax = Figure(figsize=(w, max(h * 0.6, 0.9 + 0.28 * len(pairs))),
@@ -182,7 +185,7 @@ def history_mismatch_plot(sec: dict, ax=None):
     height = 0.8 / max(len(names), 1)
     for j, (var, marker) in enumerate(zip(names, "osd^")):
         pos, xs, cis = [], [], []
-        for D, e in sec["variables"][var].items():
+        for D, e in sec.variables[var].items():
             for k, m in enumerate(e["mismatch"]):
                 pos.append(slot[(int(D), e["H0"][k], e["H0"][k + 1])])
                 xs.append(m)
@@ -201,10 +204,10 @@ def history_mismatch_plot(sec: dict, ax=None):
 
 
 @styled
-def history_scaling_plot(sec: dict, ax=None):
+def history_scaling_plot(sec: HistoryStudySection, ax=None):
     """``F/D^2`` against ``z/D`` at each start depth ``z0/D`` shared by two sizes or more,
     one marker per size: the test of ``F/D^2 = f(z/D, z0/D)``."""
-    scaling = sec.get("scaling") or {}
+    scaling = sec.scaling or {}
     if not scaling:
         raise SkipFigure("no start depth z0/D is shared by two sizes")
     ax = axes_row(None if ax is None else [ax], 1)[0]
@@ -238,14 +241,14 @@ def _speed_axis(ax):
 
 
 @styled
-def speed_plot(sec: dict, axes=None):
+def speed_plot(sec: SpeedSection, axes=None):
     """Per size, the force's paired ratio to the uncapped force against ``v = 1/cap`` (log
     axis) with the fitted law ``1 + A v^beta``; the exponent and the bed's response.
 
     The uncapped drive (``v = 0``) has no place on a log axis: it is the reference
     line at 1.
     """
-    sizes = sorted(sec["sizes"], key=int)
+    sizes = sorted(sec.sizes, key=int)
     n = len(sizes) + 2
     if axes is None:
         w, h = STYLE["figsize"]
@@ -255,12 +258,12 @@ def speed_plot(sec: dict, axes=None):
             extra.remove()
         axes = grid[:n]
     axes = list(axes)
-    colors = _depth_colors(len(sec["at_D"]))
+    colors = _depth_colors(len(sec.at_D))
     sc = size_colors([int(D) for D in sizes])
     for ax, D in zip(axes, sizes):
-        e, p = sec["sizes"][D], sec["sizes"][D].get("paired")
+        e, p = sec.sizes[D], sec.sizes[D].get("paired")
         ax.axhline(1, color=STYLE["ref_color"], lw=0.8, ls="--", label="uncapped ($v$ = 0)")
-        ax.set_title(f"D = {D}, H0 = {sec['H0']}"
+        ax.set_title(f"D = {D}, H0 = {sec.H0}"
                      + (f", {p['n_seeds']} seeds at every cap" if p else ""))
         _speed_axis(ax)
         ax.set_ylabel(r"$\langle F\rangle_v / \langle F\rangle_0$ (same seeds)")
@@ -269,7 +272,7 @@ def speed_plot(sec: dict, axes=None):
         v = np.asarray(p["speed"][:-1], float)
         ratio, ci = nan_array(p["ratio"]), nan_array(p["ratio_ci"])
         fine = np.geomspace(v.min(), v.max(), 100)
-        for j, q in enumerate(sec["at_D"]):
+        for j, q in enumerate(sec.at_D):
             errorbar_ci(ax, v * (1 + 0.04 * (j - 1)), ratio[:-1, j], ci[:, :-1, j], fmt="o",
                       color=colors[j], label=f"z/D = {q:g}")
             A, beta = nan_array(p["law"])[j]
@@ -278,7 +281,7 @@ def speed_plot(sec: dict, axes=None):
         ax.legend(fontsize=6)
     ax_l, ax_b = axes[len(sizes)], axes[len(sizes) + 1]
     for D in sizes:
-        e = sec["sizes"][D]
+        e = sec.sizes[D]
         v = np.array([1.0 / c for c in e["caps"] if c != -1])
         k = len(v)
         lam, lci = nan_array(e["exponent"]), nan_array(e["exponent_ci"])
@@ -296,39 +299,40 @@ def speed_plot(sec: dict, axes=None):
 
 
 @styled
-def angle_plot(sec: dict, axes=None):
+def angle_plot(sec: AngleSection, axes=None):
     """Work against gravity and force per row of vertical progress (log axes) and the
     exponent before the breakout, against the drive's angle; the drives with sideways
     pushes ``(2g, 0)``, outside the model's applicability, in open red markers."""
-    has_work = sec.get("work") is not None
+    has_work = sec.work is not None
     panels = axes_row(axes, 3 if has_work else 2)
-    ang = np.asarray(sec["angle"], float)
+    ang = np.asarray(sec.angle, float)
     out = _sideways(sec, len(ang))
     series = ([("work", "work_ci", "work against gravity per row of vertical progress")]
               if has_work else [])
     series += [("per_row", "per_row_ci", "force per row of vertical progress"),
                ("exponent", "exponent_ci", r"exponent $\lambda$ before the breakout")]
     for ax, (key, ci_key, label) in zip(panels, series):
-        y, ci = nan_array(sec[key]), nan_array(sec[ci_key])
+        y, ci = nan_array(getattr(sec, key)), nan_array(getattr(sec, ci_key))
         for mask, style in ((~out, dict(fmt="o", color="k", label="within the model")),
                             (out, dict(fmt="o", color="tab:red", mfc="none",
                                        label="pushes (2g, 0): outside the model"))):
             if mask.any():
                 errorbar_ci(ax, ang[mask], y[mask], ci[:, mask], **style)
-        for a, d, v in zip(ang, sec["drives"], y):
+        for a, d, v in zip(ang, sec.drives, y):
             ax.annotate(d, (a, v), textcoords="offset points", xytext=(3, 3), fontsize=6)
         if key != "exponent":
             ax.set_yscale("log")
         ax.set_xlabel("drive angle above the horizontal (degrees)")
         ax.set_ylabel(label)
-    panels[0].set_title(f"D = {sec['D']}, H0 = {sec['H0']}")
+    panels[0].set_title(f"D = {sec.D}, H0 = {sec.H0}")
     panels[0].legend(fontsize=6)
     return panels
 
 
 def _sideways(sec, n):
-    """The drives flagged for sideways pushes (a list read back or an array as computed)."""
-    flags = sec.get("sideways")
+    """The drives flagged for sideways pushes (none flagged where the section predates
+    the flags)."""
+    flags = sec.sideways
     return np.zeros(n, bool) if flags is None else np.asarray(flags, bool)
 
 
@@ -341,7 +345,7 @@ def _drive_colors(drives):
 
 
 @styled
-def angle_detail_plot(sec: dict, axes=None):
+def angle_detail_plot(sec: AngleSection, axes=None):
     """Force per row risen against ``z / D`` per drive, and the cluster's lower boundary.
 
     The second panel (drawn when the runs recorded the interface) shows the
@@ -351,29 +355,29 @@ def angle_detail_plot(sec: dict, axes=None):
     sideways pushes ``(2g, 0)`` (``sideways``), outside the model's
     applicability, are red and say so in the legend.
     """
-    cl = sec.get("cluster")
+    cl = sec.cluster
     panels = axes_row(axes, 2 if cl else 1)
-    ax1, D = panels[0], sec["D"]
-    style = _drive_colors(sec["drives"])
-    outside = dict(zip(sec["drives"], _sideways(sec, len(sec["drives"]))))
+    ax1, D = panels[0], sec.D
+    style = _drive_colors(sec.drives)
+    outside = dict(zip(sec.drives, _sideways(sec, len(sec.drives))))
     for d in outside:
         if outside[d]:
             style[d] = ("tab:red", style[d][1])
     label = {d: f"{d} (outside the model)" if outside[d] else d for d in outside}
-    for d in sec["drives"]:
-        c = sec["curves"][d]
+    for d in sec.drives:
+        c = sec.curves[d]
         z, f = nan_array(c["z"]), nan_array(c["per_row"])
         ok = (z > 0) & (f > 0)
         ax1.loglog(z[ok] / D, f[ok], ls=style[d][1], color=style[d][0], label=label[d])
     plain_log_ticks(ax1.xaxis)
     ax1.set_xlabel("depth $z/D$")
     ax1.set_ylabel("force per row of vertical progress")
-    ax1.set_title(f"D = {D}, H0 = {sec['H0']}")
+    ax1.set_title(f"D = {D}, H0 = {sec.H0}")
     ax1.legend(ncol=2, fontsize=6)
     if not cl:
         return panels
     ax2 = panels[1]
-    j = len(sec["at_D"]) // 2
+    j = len(sec.at_D) // 2
     r = nan_array(cl["r_D"])
     for i, d in enumerate(cl["drives"]):
         u = nan_array(cl["profile"])[i, j]
@@ -382,7 +386,7 @@ def angle_detail_plot(sec: dict, axes=None):
                  label=label.get(d, d))
     ax2.set_xlabel("column offset $r/D$ (leading side $> 0$)")
     ax2.set_ylabel("lower boundary of the lifted cluster above the object's top, $u/D$")
-    ax2.set_title(f"at $z/D$ = {sec['at_D'][j]:g} (columns lifted in half the steps or more)")
+    ax2.set_title(f"at $z/D$ = {sec.at_D[j]:g} (columns lifted in half the steps or more)")
     return panels
 
 
@@ -390,16 +394,16 @@ SHAPE_MARKERS = {"diamond": "D", "disk": "o", "plate": "s"}
 
 
 @styled
-def shape_plot(sec: dict, axes=None):
+def shape_plot(sec: ShapeSection, axes=None):
     """Per fill height and size: each shape's exponent beside the experiment's, and its
     force over the diamond's at the middle comparison depth."""
     ax1, ax2 = axes_row(axes, 2, width=2 * STYLE["figsize"][0])
-    names = list(sec["groups"])
-    shapes = sorted({s for g in sec["groups"].values() for s in g["shapes"]})
+    names = list(sec.groups)
+    shapes = sorted({s for g in sec.groups.values() for s in g["shapes"]})
     colors = dict(zip(shapes, _depth_colors(len(shapes))))
-    j = len(sec["at_D"]) // 2
+    j = len(sec.at_D) // 2
     for gi, name in enumerate(names):
-        g = sec["groups"][name]
+        g = sec.groups[name]
         for si, s in enumerate(g["shapes"]):
             x = gi + 0.2 * (si - (len(g["shapes"]) - 1) / 2)
             kw = dict(fmt=SHAPE_MARKERS.get(s, "o"), color=colors[s],
@@ -409,17 +413,17 @@ def shape_plot(sec: dict, axes=None):
             if s != g["reference"]:
                 errorbar_ci(ax2, [x], [g["ratio"][si][j]], [[g["ratio_ci"][0][si][j]],
                                                          [g["ratio_ci"][1][si][j]]], **kw)
-    ax1.axhline(sec["target"], color=STYLE["ref_color"], ls="--",
-                label=f"experiment, {sec['target']:g}")
+    ax1.axhline(sec.target, color=STYLE["ref_color"], ls="--",
+                label=f"experiment, {sec.target:g}")
     ax2.axhline(1, color=STYLE["ref_color"], ls="--", label="the diamond's")
     for ax in (ax1, ax2):
         ax.set_xticks(range(len(names)), [n.replace(", ", "\n") for n in names])
         ax.set_xlim(-0.5, len(names) - 0.5)
         ax.legend(fontsize=6)
     ax1.set_ylabel(r"exponent $\lambda$ of $\langle F\rangle = c z^\lambda$")
-    ax1.set_title(f"width 2D+1, W = {sec['W']}")
+    ax1.set_title(f"width 2D+1, W = {sec.W}")
     ax2.set_ylabel(rf"$\langle F\rangle / \langle F\rangle_{{diamond}}$ at z/D = "
-                   f"{sec['at_D'][j]:g}")
+                   f"{sec.at_D[j]:g}")
     return [ax1, ax2]
 
 
@@ -430,11 +434,11 @@ def _band(ax, x, mean, ci, color, label, **kw):
 
 
 @styled
-def stick_slip_triggered_plot(sec: dict, axes=None):
+def stick_slip_triggered_plot(sec: StickSlipSection, axes=None):
     """Force over its local mean and the wake void averaged around the slips (lag 0 is the
     step before the drop), and the mean drop per size."""
-    tr = sec["triggered"]
-    per = sec.get("per_size") or {}
+    tr = sec.triggered
+    per = sec.per_size or {}
     ax1, ax2, ax3 = axes_row(axes, 3)
     lags = np.asarray(tr["lags"])
     for ax, key, color, ylabel in (
@@ -447,7 +451,7 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
         ax.set_xlabel("steps $j$ from the slip (drop from $j$ = 0 to 1)")
         ax.set_ylabel(ylabel)
         ax.legend()
-    ax1.set_title(f"{sec['n_events']} slips in {sec['n_runs']} runs")
+    ax1.set_title(f"{sec.n_events} slips in {sec.n_runs} runs")
     sizes = sorted(per, key=int)
     if sizes:
         D = np.array([int(s) for s in sizes], float)
@@ -457,8 +461,8 @@ def stick_slip_triggered_plot(sec: dict, axes=None):
         ax3.set_xscale("log", base=2)
         ax3.set_yscale("log")
         ax3.set_xticks(D, [f"{d:g}" for d in D])
-        if sec.get("size_exponent") is not None:
-            ax3.set_title(f"mean drop $\\sim D^{{{sec['size_exponent']:.2f}}}$")
+        if sec.size_exponent is not None:
+            ax3.set_title(f"mean drop $\\sim D^{{{sec.size_exponent:.2f}}}$")
     ax3.set_xlabel("object size $D$")
     ax3.set_ylabel("mean slip drop $F_k - F_{k+1}$ (dimers)")
     return [ax1, ax2, ax3]

@@ -9,6 +9,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
 from ..analysis import tracks
+from ..analysis.sections.tracers import TracersSection
 from .style import (STYLE, arrays, as_runs, axes_row, errorbar_ci, nan_array, needs, new_axes,
                     per_size, run_label, size_colors, styled)
 
@@ -114,7 +115,8 @@ def displacement_field_plot(res, ax=None, *, D: int | None = None):
     D : int, optional
         Default: the largest size with tracers.
     """
-    sizes = per_size(needs(res.tracers, "tracer section (record tracers with --tracers NXxNY)"))
+    sizes = per_size(needs(res.tracers,
+                           "tracer section (record tracers with --tracers NXxNY)").sizes)
     D = max(sizes) if D is None else D
     if D not in sizes:
         raise ValueError(f"the analysis has no tracer field for D = {D}")
@@ -155,17 +157,18 @@ def displacement_field_plot(res, ax=None, *, D: int | None = None):
 
 
 @styled
-def convective_plot(sec: dict, axes=None):
+def convective_plot(sec: TracersSection, axes=None):
     """Left: the zone's half-width against the lifted cluster's half-width at the same
     depth, one point per band of initial depth and size, beside the line the rule tests
     (not wider than the reach); right: per size, the folded enclosed area inside the reach
     and the fraction of paths turning back inside it and beyond twice it."""
     ax1, ax2 = axes_row(axes, 2)
-    sizes = sorted((D for D in sec if D != "definition"), key=int)
+    per = sec.sizes
+    sizes = sorted(per, key=int)
     colors = size_colors([int(D) for D in sizes])
     top = 1.0
     for D in sizes:
-        bands = [b for b in sec[D].get("by_depth") or [] if b.get("reach_D") is not None]
+        bands = [b for b in per[D].get("by_depth") or [] if b.get("reach_D") is not None]
         if not bands:
             continue
         x = nan_array([b["reach_D"] for b in bands])
@@ -188,13 +191,13 @@ def convective_plot(sec: dict, axes=None):
     for k, (key, label, marker) in enumerate((
             ("turned_inside", "turning back inside the reach", "o"),
             ("turned_far", "turning back beyond twice the reach", "s"))):
-        v = [sec[D]["circulation"][key] for D in sizes]
-        ci = np.array([sec[D]["circulation"][key + "_ci"] for D in sizes], float).T
+        v = [per[D]["circulation"][key] for D in sizes]
+        ci = np.array([per[D]["circulation"][key + "_ci"] for D in sizes], float).T
         errorbar_ci(ax2, pos + 0.1 * (k - 0.5), v, ci, fmt=marker, color=f"C{k}", label=label)
     ax2.set_xticks(pos, [f"D = {D}" for D in sizes])
     ax2.set_ylabel("fraction of tracer paths")
     ax2.set_ylim(-0.02, 1.02)
     ax2.set_title("folded enclosed area inside the reach: " + ", ".join(
-        f"{sec[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
+        f"{per[D]['circulation']['area_inside']:.2g} $D^2$" for D in sizes))
     ax2.legend(fontsize=6)
     return [ax1, ax2]

@@ -162,8 +162,8 @@ def publish_study(analysis, out_dir, key: str = "scale") -> Path:
         analysis = json.loads(Path(analysis).read_text())
     res = AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
     s, out = study(key), _output_dir(out_dir)
-    section = res.sections.get(key)
-    partial = " (partial)" if section and section.get("missing") else ""
+    section = res.read(key)
+    partial = " (partial)" if section and section.missing else ""
     L = [f"# {s.label[0].upper()}{s.label[1:]}: results{partial}", "", s.summary(section), "",
          "## Figures", ""]
     for path, caption in draw_study(s, res, out):

@@ -92,7 +92,7 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     for study in preset.studies or ():
         if study.summary is not None:
             L += [f"## {study.label[0].upper()}{study.label[1:]}", "",
-                  study.summary(r.get(study.key)), ""]
+                  study.summary(res.read(study.key)), ""]
     # figures
     L.append("## Figures")
     L.append("")

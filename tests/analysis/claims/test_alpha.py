@@ -6,7 +6,7 @@ import pytest
 from tetrisdrag.analysis.claims.alpha import ALPHA, AlphaThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.runs import Run
-from tetrisdrag.analysis.sections.interface import _size
+from tetrisdrag.analysis.sections.interface import InterfaceSection, _size
 
 CFG = AnalysisConfig(n_boot=30, interface_depths_D=(10.0, 20.0, 30.0))
 D, R = 4, 130
@@ -37,7 +37,7 @@ def _section(make_runs, drop):
 
 
 def _decide(sec, claim=ALPHA):
-    return claim.decide(claim.thresholds, sec, {}, CFG)
+    return claim.decide(claim.thresholds, InterfaceSection(sizes=sec).read(), None, CFG)
 
 
 def linear(r):

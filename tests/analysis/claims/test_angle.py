@@ -2,6 +2,7 @@
 
 from tetrisdrag.analysis.claims.angle import ANGLE, AngleThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.results import AnalysisResults
 
 
 def _angle():
@@ -17,7 +18,7 @@ def _angle():
 
 
 def _row(a, claim=ANGLE):
-    return claim.row({"config": {}, "angle": a}, "angle")
+    return claim.row(AnalysisResults.from_dict({"config": {}, "angle": a}), "angle")
 
 
 def test_sideways_drives_are_flagged_and_kept_out_of_the_conclusions():

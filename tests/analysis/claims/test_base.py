@@ -81,7 +81,7 @@ class _Within:
 
 def _small_force(t, force, res, cfg):
     """A rule made up for the test: F/D^2 at z/D = 10 below a limit, where measured."""
-    vals = {D: v["10.0"][0] for D, v in force["F_over_D2"].items()}
+    vals = {D: v["10.0"][0] for D, v in force.F_over_D2.items()}
     ok = all(v < t.limit for v in vals.values() if v is not None)
     return Decision(Verdict.SUPPORTED if ok else Verdict.NOT_SUPPORTED, "see numbers",
                     numbers=vals)

@@ -6,7 +6,9 @@ import pytest
 from tetrisdrag.analysis.claims.collapse import COLLAPSE, CollapseThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.runs import Run
+from tetrisdrag.analysis.results import AnalysisResults, plain
 from tetrisdrag.analysis.sections.studies import _size_spread
+from tetrisdrag.analysis.sections.study_results import SimilarSection
 
 CFG = AnalysisConfig(n_boot=100)
 
@@ -18,7 +20,8 @@ def _section(make_runs, sizes, mean_F, n_runs=20, seed=0):
 
 
 def _verdict(sec, claim=COLLAPSE):
-    return claim.decide(claim.thresholds, sec, {}, CFG)
+    return claim.decide(claim.thresholds, SimilarSection.from_plain(plain(sec)),
+                        AnalysisResults(), CFG)
 
 
 def exact(z, D):

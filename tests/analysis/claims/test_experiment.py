@@ -5,13 +5,14 @@ import pytest
 
 from tetrisdrag.analysis.claims.experiment import EXPERIMENT
 from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.results import AnalysisResults
 
 
 def _row(cis, level=0.95):
     whole = {str(D): {"lambda": sum(ci) / 2, "ci": list(ci), "window_z_D": [2.0, 50.0],
                       "history_checked": True} for D, ci in zip((2, 4, 8), cis)}
-    return EXPERIMENT.row({"config": {"level": level}, "lambda_": {"whole_window": whole}},
-                          "lambda_")
+    return EXPERIMENT.row(AnalysisResults.from_dict(
+        {"config": {"level": level}, "lambda_": {"whole_window": whole}}), "experiment")
 
 
 @pytest.mark.parametrize("cis, said", [

@@ -6,13 +6,14 @@ import pytest
 from tetrisdrag.analysis.claims.lambda_ import LAMBDA, LambdaThresholds
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.runs import Run
-from tetrisdrag.analysis.sections.exponents import fixed_start
+from tetrisdrag.analysis.results import plain
+from tetrisdrag.analysis.sections.exponents import LambdaSection, fixed_start
 
 CFG = AnalysisConfig(n_boot=100)
 
 
 def _decide(lam, claim=LAMBDA):
-    return claim.decide(claim.thresholds, lam, {}, CFG)
+    return claim.decide(claim.thresholds, LambdaSection.from_plain(plain(lam)), None, CFG)
 
 
 def _asymptotic(ci, checked=True, prev_ci=None, window_z_D=(50, 100)):

@@ -6,6 +6,7 @@ from tetrisdrag.analysis.claims.history import HISTORY, HistoryThresholds
 from tetrisdrag.analysis.claims.speed import SPEED
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.registry import row as claim_row
+from tetrisdrag.analysis.results import AnalysisResults
 
 
 def starts(ratios, half=0.02):
@@ -38,8 +39,9 @@ def test_history_tolerance_reads_in_rule_and_verdict(with_sections):
 
 
 def test_speed_is_a_comparison():
-    r = SPEED.row({"config": {}, "speed": {"caps": [1, -1], "speed": [1.0, 0.0], "at_D": [10.0],
-                                           "H0": 200, "sizes": {}}}, "speed")
+    r = SPEED.row(AnalysisResults.from_dict(
+        {"speed": {"caps": [1, -1], "speed": [1.0, 0.0], "at_D": [10.0], "H0": 200,
+                   "sizes": {}}}), "speed")
     assert r.verdict == "comparison: n/a (no capped and uncapped runs)"
     assert "p >= 0.05" in SPEED.rule(AnalysisConfig()) and "cap 4 above cap 2" in SPEED.rule(
         AnalysisConfig())

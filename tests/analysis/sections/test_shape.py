@@ -5,6 +5,7 @@ import pytest
 import xarray as xr
 
 from tetrisdrag.analysis.claims.shape import SHAPE
+from tetrisdrag.analysis.results import AnalysisResults
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.results import plain
 from tetrisdrag.analysis.sections.studies import shape_study
@@ -26,7 +27,8 @@ def _row(laws, seeds=6):
     dss = [_ds(rng, s, H0, D, k, lam, c) for s, (lam, c) in laws.items()
            for H0 in (200, 400) for D in (2, 4) for k in range(seeds)]
     sec = shape_study(dss, CFG)
-    return sec, SHAPE.row({"config": plain(CFG.__dict__), "shape": plain(sec)}, "shape")
+    res = AnalysisResults(config=plain(CFG.__dict__), sections={"shape": sec})
+    return sec, SHAPE.row(res, "shape")
 
 
 @pytest.mark.parametrize("laws, nearest", [
@@ -36,12 +38,12 @@ def _row(laws, seeds=6):
 ])
 def test_a_shape_is_named_only_when_the_intervals_separate_it(laws, nearest):
     sec, row = _row(laws)
-    assert sec["nearest"] == nearest and len(sec["groups"]) == 4
+    assert sec.nearest == nearest and len(sec.groups) == 4
     if nearest:
         assert row.verdict == "comparison: plate nearest 1.6 at every fill height and size"
     else:
         assert row.verdict == "comparison: no shape nearest 1.6 within the intervals"
-    g = sec["groups"]["H0=400, D=4"]
+    g = sec.groups["H0=400, D=4"]
     assert g["reference"] == "diamond"
     i = g["shapes"].index("plate")
     # F_plate / F_diamond = 2 z^-0.4 at z = 40 D
@@ -52,6 +54,6 @@ def test_a_shape_is_named_only_when_the_intervals_separate_it(laws, nearest):
 
 def test_the_figure_draws_every_group():
     sec, _ = _row({"diamond": (2.0, 0.1), "plate": (1.6, 0.2)}, seeds=3)
-    ax1, ax2 = shape_plot(plain(sec))
+    ax1, ax2 = shape_plot(sec.read())
     assert [t.get_text() for t in ax1.get_xticklabels()] == [
         "H0=200\nD=2", "H0=200\nD=4", "H0=400\nD=2", "H0=400\nD=4"]

@@ -5,6 +5,7 @@ import pytest
 import xarray as xr
 
 from tetrisdrag.analysis.claims.speed import SPEED
+from tetrisdrag.analysis.results import AnalysisResults
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.results import plain
 from tetrisdrag.analysis.sections.studies import speed_study
@@ -29,7 +30,8 @@ def _row(response, seeds=10):
     rng = np.random.default_rng(0)
     dss = [_ds(rng, D, c, s, response) for D in (2, 4) for c in CAPS for s in range(seeds)]
     sec = speed_study(dss, CFG)
-    return sec, SPEED.row({"config": plain(CFG.__dict__), "speed": plain(sec)}, "speed")
+    res = AnalysisResults(config=plain(CFG.__dict__), sections={"speed": sec})
+    return sec, SPEED.row(res, "speed")
 
 
 def law(cap, D):
@@ -50,7 +52,7 @@ def test_a_law_that_holds_fits_and_the_ratios_are_paired():
     sec, row = _row(law)
     assert row.verdict.startswith("comparison: 1 + A v^beta fits at every depth at D=2, D=4")
     for D in ("2", "4"):
-        p = sec["sizes"][D]["paired"]
+        p = sec.sizes[D]["paired"]
         A, beta = np.array(p["law"]).T
         np.testing.assert_allclose(A, 1, atol=0.15)
         np.testing.assert_allclose(beta, 1, atol=0.2)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from tetrisdrag.analysis import Run
+from tetrisdrag.analysis.results import AnalysisResults
 from tetrisdrag.analysis.claims.stickslip import STICKSLIP
 from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.results import plain
@@ -33,8 +34,8 @@ def _row(runs):
     ctx = SimpleNamespace(cfg=CFG, primary=runs, notes=[],
                           trusted={D: (0.0, 1e9) for D in {r.D for r in runs}})
     sec = stickslip(ctx)
-    return sec, STICKSLIP.row({"config": plain(CFG.__dict__), "stickslip": plain(sec)},
-                              "stickslip")
+    res = AnalysisResults(config=plain(CFG.__dict__), sections={"stickslip": sec})
+    return sec, STICKSLIP.row(res, "stickslip")
 
 
 @pytest.mark.parametrize("coupled, n_runs, verdict", [
@@ -55,7 +56,7 @@ def test_the_rule_on_runs_of_known_answer(coupled, n_runs, verdict):
 def test_triggered_averages_and_sizes():
     rng = np.random.default_rng(2)
     sec, row = _row([_run(rng, D, True) for D in (2, 4) for _ in range(5)])
-    tr = sec["triggered"]
+    tr = sec.triggered
     lag0 = list(tr["lags"]).index(0)
     # the force drops after the slip's step; the void present at lift k+1 has shrunk
     assert tr["force"]["mean"][lag0 + 1] < 0.7 < tr["force"]["mean"][lag0]
@@ -63,8 +64,8 @@ def test_triggered_averages_and_sizes():
     lo, hi = np.asarray(tr["force"]["ci"])[:, lag0 + 1]
     assert lo <= tr["force"]["mean"][lag0 + 1] <= hi
     # drops scale with the force, ~ D: the mean drop doubles from D = 2 to 4
-    per = sec["per_size"]
+    per = sec.per_size
     assert per["4"]["mean_size"] > 1.5 * per["2"]["mean_size"]
-    lo, hi = sec["size_exponent_ci"]
-    assert lo < sec["size_exponent"] < hi and abs(sec["size_exponent"] - 1) < 0.3
+    lo, hi = sec.size_exponent_ci
+    assert lo < sec.size_exponent < hi and abs(sec.size_exponent - 1) < 0.3
     assert "mean drop ~ D^" in row.measured

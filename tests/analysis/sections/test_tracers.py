@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from tetrisdrag.analysis import Run
+from tetrisdrag.analysis.results import AnalysisResults
 from tetrisdrag.analysis.sections.tracers import field, grid_spacing, tracer_zones
 
 
@@ -79,13 +80,14 @@ def test_the_convective_rule_on_paths_of_known_answer(roll, interface, verdict):
     rng = np.random.default_rng(0)
     sec = tracers(SimpleNamespace(cfg=cfg, primary=[_tracer_run(rng, roll, interface)
                                                     for _ in range(10)]))
-    row = CONVECTIVE.row({"config": plain(cfg.__dict__), "tracers": plain(sec)}, "tracers")
+    res = AnalysisResults(config=plain(cfg.__dict__), sections={"tracers": sec})
+    row = CONVECTIVE.row(res, "tracers")
     assert row.verdict == verdict, row.measured
-    c = sec["1"]["circulation"]
+    c = sec.sizes["1"]["circulation"]
     assert (c["area_inside"] > 0) is roll
     if interface:
-        assert all(b["reach_D"] <= 12 for b in sec["1"]["by_depth"])
+        assert all(b["reach_D"] <= 12 for b in sec.sizes["1"]["by_depth"])
         from tetrisdrag.plot.tracers import convective_plot
-        ax1, ax2 = convective_plot(plain(sec))
+        ax1, ax2 = convective_plot(sec.read())
         assert ax1.get_lines()[-1].get_label() == "zone = reach"
         assert len(ax1.containers) == 1 and len(ax2.containers) == 2

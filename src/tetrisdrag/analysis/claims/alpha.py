@@ -49,7 +49,7 @@ def _fit_text(t, f):
 
 def _similarity_text(itf):
     parts = []
-    for D, e in sorted(itf.items(), key=lambda kv: int(kv[0])):
+    for D, e in sorted(itf.sizes.items(), key=lambda kv: int(kv[0])):
         for p in e.get("self_similarity") or []:
             ci = p["offset_ci"]
             lo, hi = num(ci[0]), num(ci[1])      # no interval (None) reads as NaN
@@ -78,7 +78,7 @@ lambda = 1 + 1/alpha
 
 
 def decide(t, itf, res, cfg):
-    fits = [f for e in itf.values() for f in e["fits"] if f.get("tied", {}).get("usable")]
+    fits = [f for e in itf.sizes.values() for f in e["fits"] if f.get("tied", {}).get("usable")]
     sim = _similarity_text(itf)
     if not fits:
         return Decision(Verdict.INCONCLUSIVE, ("self-similarity: " + sim) if sim else "n/a")
@@ -105,7 +105,7 @@ def decide(t, itf, res, cfg):
                          "moves_with_r_min": f["tied"]["moves_with_r_min"],
                          "resolves": _resolves(t, f), "alpha_free": f["alpha"],
                          "alpha_free_ci": f["alpha_ci"]} for f in fits],
-               "self_similarity": {D: e.get("self_similarity") for D, e in itf.items()}}
+               "self_similarity": {D: e.get("self_similarity") for D, e in itf.sizes.items()}}
     return Decision(verdict, meas, interval, numbers)
 
 

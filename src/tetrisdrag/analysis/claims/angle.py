@@ -44,41 +44,42 @@ def values(cfg):
 
 
 def _cols(a, key):
-    return np.array(a[key], dtype=object).T if a.get(key) is not None else [None] * len(a["drives"])
+    v = getattr(a, key)
+    return np.array(v, dtype=object).T if v is not None else [None] * len(a.drives)
 
 
 def _parts(a, flagged, up):
     out = []
-    for i, d in enumerate(a["drives"]):
-        work, wci = num((a.get("work") or [None] * (i + 1))[i]), _cols(a, "work_ci")[i]
+    for i, d in enumerate(a.drives):
+        work, wci = num((a.work or [None] * (i + 1))[i]), _cols(a, "work_ci")[i]
         rel = work / up if up and np.isfinite(work) else np.nan
-        b = (a.get("breakout") or [None] * (i + 1))[i]
-        text = (f"{d} ({fmt(num(a['angle'][i]), 0)} deg"
+        b = (a.breakout or [None] * (i + 1))[i]
+        text = (f"{d} ({fmt(num(a.angle[i]), 0)} deg"
                 + (", outside the model: pushes (2g, 0)" if flagged[i] else "") + "): "
                 f"work per row {fmt(work, 1)} {fmt_ci(wci, 1)} = {fmt(rel, 2)} x straight up, "
-                f"F per row {fmt(num(a['relative_per_row'][i]), 2)} x straight up, lambda "
-                f"{fmt(num(a['exponent'][i]), 2)} {fmt_ci(_cols(a, 'exponent_ci')[i], 2)}"
-                + (f" (fitted from z/D = {fmt(num(a['fit_from'][i]) / a['D'], 1)})"
-                   if a.get("fit_from") else "")
+                f"F per row {fmt(num(a.relative_per_row[i]), 2)} x straight up, lambda "
+                f"{fmt(num(a.exponent[i]), 2)} {fmt_ci(_cols(a, 'exponent_ci')[i], 2)}"
+                + (f" (fitted from z/D = {fmt(num(a.fit_from[i]) / a.D, 1)})"
+                   if a.fit_from else "")
                 + (f", out in the open from z/D = {fmt(num(b), 1)}" if b is not None else ""))
         out.append(text)
     return out
 
 
 def _cluster(a, parts):
-    cl = a.get("cluster")
+    cl = a.cluster
     if not cl:
         return parts
-    j = len(a["at_D"]) // 2
+    j = len(a.at_D) // 2
     reach = {d: (cl["lead_extent"][i][j], cl["trail_extent"][i][j])
              for i, d in enumerate(cl["drives"])}
     return [p + (f", cluster reaches {fmt(num(reach[d][0]), 1)} D ahead and "
                  f"{fmt(num(reach[d][1]), 1)} D behind" if d in reach else "")
-            for p, d in zip(parts, a["drives"])]
+            for p, d in zip(parts, a.drives)]
 
 
 def _width(t, a, parts):
-    wide = a.get("width")
+    wide = a.width
     if not wide:
         return []
     lo = np.array([np.nan if v is None else v for v in wide["ratio_ci"][0]], float)
@@ -90,13 +91,13 @@ def _width(t, a, parts):
 
 
 def decide(t, a, res, cfg):
-    flagged = a.get("sideways") or [pushes_sideways(*parse_drive(d)) for d in a["drives"]]
-    ups = [i for i, d in enumerate(a["drives"]) if parse_drive(d)[0] == 0]
-    up = num(a["work"][ups[0]]) if ups and a.get("work") else None
+    flagged = a.sideways or [pushes_sideways(*parse_drive(d)) for d in a.drives]
+    ups = [i for i, d in enumerate(a.drives) if parse_drive(d)[0] == 0]
+    up = num(a.work[ups[0]]) if ups and a.work else None
     parts = _cluster(a, _parts(a, flagged, up))
     spans = _width(t, a, parts)
-    inside = [d for d, f in zip(a["drives"], flagged) if not f]
-    outside = [d for d, f in zip(a["drives"], flagged) if f]
+    inside = [d for d, f in zip(a.drives, flagged) if not f]
+    outside = [d for d, f in zip(a.drives, flagged) if f]
     detail = ""
     if outside:
         detail = f": {', '.join(outside)} outside the model's applicability (sideways pushes)"
@@ -104,22 +105,22 @@ def decide(t, a, res, cfg):
     if wide:
         detail += f"; {', '.join(wide)} scale with the width"
     if inside and up:
-        work = {d: num(a["work"][a["drives"].index(d)]) / up for d in inside}
+        work = {d: num(a.work[a.drives.index(d)]) / up for d in inside}
         detail += (("; " if detail else ": ") + "work per row within the model "
                    + ", ".join(f"{d} {fmt(w, 2)}x" for d, w in work.items()))
-    numbers = {k: a.get(k) for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
+    numbers = {k: getattr(a, k) for k in ("drives", "angle", "exponent", "exponent_ci", "per_row",
                                      "per_row_ci", "relative_per_row", "work", "work_ci",
                                      "path_slope", "breakout", "breakout_ci", "fit_from", "D",
                                      "H0")}
-    numbers.update(outside_model=outside, within_model=inside, width=a.get("width"),
+    numbers.update(outside_model=outside, within_model=inside, width=a.width,
                    width_scaling=spans)
-    cl = a.get("cluster")
+    cl = a.cluster
     if cl:
         numbers["cluster"] = {k: cl[k] for k in ("drives", "lead_extent", "lead_extent_ci",
                                                  "trail_extent", "trail_extent_ci",
                                                  "lead_slope", "trail_slope")}
-        numbers["cluster"]["at_z_D"] = a["at_D"]
-    return Decision(Verdict.COMPARISON, f"D={a['D']}, H0={a['H0']}: " + "; ".join(parts),
+        numbers["cluster"]["at_z_D"] = a.at_D
+    return Decision(Verdict.COMPARISON, f"D={a.D}, H0={a.H0}: " + "; ".join(parts),
                     f"{100 * cfg.level:g} % {cfg.interval} bootstrap over runs", numbers,
                     detail)
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Callable
 
 from ..config import AnalysisConfig
-from ..results import AnalysisResults, plain
+from ..section import plain
 
 
 class Verdict(str, enum.Enum):
@@ -97,7 +97,9 @@ class Claim:
         what ``values(cfg)`` returns.
     decide : callable
         ``decide(t, section, results, cfg)``: the :class:`Decision` on the
-        study's section (plain dicts) with the thresholds ``t``.
+        study's section (its typed result as
+        :meth:`~tetrisdrag.analysis.AnalysisResults.read` gives it) with the
+        thresholds ``t``; ``results`` reads the other sections the same way.
     thresholds : frozen dataclass
     values : callable, optional
         ``values(cfg)``: numbers the rule's text needs besides ``t`` and ``cfg``.
@@ -129,11 +131,10 @@ class Claim:
 
     def row(self, res, section: str) -> ClaimRow:
         """The table row of this claim on the section ``section`` of ``res``
-        (AnalysisResults or its dict): the key of the study that owns the claim
-        (:func:`~tetrisdrag.analysis.registry.row` finds it)."""
-        r = res.to_dict() if isinstance(res, AnalysisResults) else res
-        cfg = AnalysisConfig.from_dict(r.get("config"))
-        sec = r.get(section)
-        d = self.decide(self.thresholds, sec, r, cfg) if sec else self.missing
+        (:class:`~tetrisdrag.analysis.AnalysisResults`): the key of the study that owns the
+        claim (:func:`~tetrisdrag.analysis.registry.row` finds it)."""
+        cfg = AnalysisConfig.from_dict(res.config)
+        sec = res.read(section)
+        d = self.decide(self.thresholds, sec, res, cfg) if sec else self.missing
         return ClaimRow(self.key, self.statement, self.paper_text, d.measured, d.interval,
                         d.text, self.rule(cfg), plain(d.numbers))

@@ -85,28 +85,28 @@ def _fss_text(f, z_D):
 
 
 def decide(t, s, res, cfg):
-    fixed = res.get("collapse") or {}
-    f = s.get("fss")
+    fixed = res.collapse
+    f = s.fss
     if f is None:
         verdict, detail = Verdict.INCONCLUSIVE, " (no finite-size scaling measured)"
     else:
         verdict, detail = _fss_verdict(t, f, cfg)
-    spreads = ", ".join(f"{fmt(100 * num(v), 1)} %" for v in s["spread"])
-    meas = (f"H0 = {s['H0_over_D']} D, D = {', '.join(map(str, s['sizes']))}"
-            + (f"; {_fss_text(f, s['z_D'])}" if f else "")
-            + f"; spread of F/D^2 at z/D = {', '.join(f'{q:g}' for q in s['z_D'])}: {spreads}")
-    eff = s.get("effective")
+    spreads = ", ".join(f"{fmt(100 * num(v), 1)} %" for v in s.spread)
+    meas = (f"H0 = {s.H0_over_D} D, D = {', '.join(map(str, s.sizes))}"
+            + (f"; {_fss_text(f, s.z_D)}" if f else "")
+            + f"; spread of F/D^2 at z/D = {', '.join(f'{q:g}' for q in s.z_D)}: {spreads}")
+    eff = s.effective
     if eff:
         meas += (f"; with D + d0 (d0 = {fmt(num(eff['d0']), 2)}): "
                  + ", ".join(f"{fmt(100 * num(v), 1)} %" for v in eff["spread"]))
     if fixed:
-        meas += (f"; fixed H0 (experiment-like): chi^2/pt {fmt(num(fixed.get('quality')), 1)}, "
-                 f"rms spread {fmt(100 * num(fixed.get('spread')), 1)} %")
-    numbers = {"fixed_H0": {k: fixed.get(k) for k in ("quality", "spread", "onset_D")},
-               "H0_over_D": s["H0_over_D"], "sizes": s["sizes"], "z_D": s["z_D"],
-               "value": s.get("value"), "value_ci": s.get("value_ci"),
-               "spread": s["spread"], "spread_ci": s["spread_ci"],
-               "deviation_from_largest": s["deviation"],
+        meas += (f"; fixed H0 (experiment-like): chi^2/pt {fmt(num(fixed.quality), 1)}, "
+                 f"rms spread {fmt(100 * num(fixed.spread), 1)} %")
+    numbers = {"fixed_H0": {k: getattr(fixed, k, None) for k in ("quality", "spread", "onset_D")},
+               "H0_over_D": s.H0_over_D, "sizes": s.sizes, "z_D": s.z_D,
+               "value": s.value, "value_ci": s.value_ci,
+               "spread": s.spread, "spread_ci": s.spread_ci,
+               "deviation_from_largest": s.deviation,
                "d0": eff["d0"] if eff else None,
                "spread_effective": eff["spread"] if eff else None}
     if f:
@@ -114,7 +114,7 @@ def decide(t, s, res, cfg):
                                               "omega", "omega_ci", "chi2", "dof", "p_value",
                                               "at_bound", "y_inf", "b")})
     interval = "a per pair above; spread " + ", ".join(
-        fmt_ci([lo, hi], 3) for lo, hi in zip(s["spread_ci"][0], s["spread_ci"][1])) \
+        fmt_ci([lo, hi], 3) for lo, hi in zip(s.spread_ci[0], s.spread_ci[1])) \
         + f" ({100 * cfg.level:g} %)"
     return Decision(verdict, meas, interval, numbers, detail)
 

@@ -79,7 +79,7 @@ def _size_text(D, e, verdict):
 
 
 def decide(t, tr, res, cfg):
-    per = {D: e for D, e in tr.items() if D != "definition"}
+    per = tr.sizes
     if not per:
         return Decision(Verdict.INCONCLUSIVE)
     verdicts, meas, numbers = [], [], {}

@@ -29,7 +29,7 @@ def paper(t):
 
 def decide(t, lam, res, cfg):
     x = t.lambda_
-    whole = lam.get("whole_window") or {}
+    whole = lam.whole_window or {}
     ordered = sorted(whole.items(), key=lambda kv: int(kv[0]))
     parts = [f"D={D}: {fmt(num(w['lambda']))} {fmt_ci(w['ci'])} (z/D "
              f"{fmt(w['window_z_D'][0], 1)}-{fmt(w['window_z_D'][1], 1)}"

@@ -104,11 +104,11 @@ def _memory_text(mem):
 
 
 def decide(t, s, res, cfg):
-    acf, lo, hi = _vec(s["acf"]), _vec(s["ci"][0]), _vec(s["ci"][1])
-    c, mem = s.get("correlation"), s.get("memory")
+    acf, lo, hi = _vec(s.acf), _vec(s.ci[0]), _vec(s.ci[1])
+    c, mem = s.correlation, s.memory
     a, b = _changes(t, c, cfg), _memory(mem)
     verdict = _combined(a, b)
-    dec = s.get("decomposition") or {}
+    dec = s.decomposition or {}
     slow = "; ".join(f"D={D}: slow {fmt(100 * num(d['slow_fraction']), 0)} % of the residual "
                      f"variance, xi {fmt(num(d['xi_steps']), 0)} steps "
                      f"({fmt(num(d['xi_z_D']), 1)} D)" for D, d in dec.items())
@@ -119,20 +119,20 @@ def decide(t, s, res, cfg):
                  f"{fmt(num(c['effect']), 3)}, resolution {fmt(num(c['detectable']), 3)}; ")
     meas += (f"ACF of dF/F: lag 1 {fmt(acf[0], 3)}, lags 2-{len(acf)} in "
              f"[{fmt(np.nanmin(acf[1:]), 3)}, {fmt(np.nanmax(acf[1:]), 3)}] "
-             f"({s['n_runs']} runs); (b) {b}: integrated time of the residual: "
+             f"({s.n_runs} runs); (b) {b}: integrated time of the residual: "
              f"{_memory_text(mem)}; decomposition: {slow}")
     numbers = {"changes": a, "memory_verdict": b, "portmanteau": c, "memory": mem,
-               "dFF_acf": s["acf"], "dFF_acf_ci": s["ci"], "dFF_band": s["band"],
-               "lags": s["lags"], "n_runs": s["n_runs"],
-               "dFF_acf_detrended": s["detrended"]["acf"],
-               "dFF_acf_detrended_ci": s["detrended"].get("ci"),
-               "white_reference": s["reference"],
+               "dFF_acf": s.acf, "dFF_acf_ci": s.ci, "dFF_band": s.band,
+               "lags": s.lags, "n_runs": s.n_runs,
+               "dFF_acf_detrended": s.detrended["acf"],
+               "dFF_acf_detrended_ci": s.detrended.get("ci"),
+               "white_reference": s.reference,
                "decomposition": {D: {k: d[k] for k in ("slow_fraction", "xi_steps", "xi_z_D",
                                                       "noise_excess_max")}
                                  for D, d in dec.items()}}
     return Decision(verdict, meas,
                     f"lag 1 {fmt_ci([lo[0], hi[0]], 3)}; white-noise band "
-                    f"+-{fmt(num(s['band'][0]), 4)}; tau as above ({100 * cfg.level:g} %)",
+                    f"+-{fmt(num(s.band[0]), 4)}; tau as above ({100 * cfg.level:g} %)",
                     numbers, "" if verdict is Verdict.INCONCLUSIVE and a == b
                     else f" ((a) {a}, (b) {b})")
 

@@ -44,7 +44,7 @@ def values(cfg):
 
 
 def decide(t, sec, res, cfg):
-    st = sec.get("variables") or {}
+    st = sec.variables or {}
     z = st.get("z") or {}
     tol = t.tolerance
     deepest, earlier, parts, numbers = [], [], [], {}
@@ -77,12 +77,12 @@ def decide(t, sec, res, cfg):
     mismatch = {v: _mean_mismatch(e) for v, e in st.items() if e}
     parts.append("rms mismatch of consecutive starts in " + ", ".join(
         f"{v} {fmt(m, 2)}" for v, m in sorted(mismatch.items(), key=lambda t: t[1])))
-    for c, sc in (sec.get("scaling") or {}).items():
+    for c, sc in (sec.scaling or {}).items():
         parts.append(f"F/D^2 across D = {', '.join(map(str, sc['sizes']))} at z0/D ~ {c}: "
                      f"spread {', '.join(fmt(100 * num(v), 0) + ' %' for v in sc['spread'])} "
                      f"at z/D = {', '.join(f'{q:g}' for q in sc['z_D'])}")
     numbers = {"sizes": numbers, "at_z_D": cfg.study_at_D, "mismatch_mean": mismatch,
-               "scaling": sec.get("scaling")}
+               "scaling": sec.scaling}
     return Decision(verdict, f"at z/D = {', '.join(f'{q:g}' for q in cfg.study_at_D)}: "
                     + "; ".join(parts), "95 % bootstrap over runs", numbers)
 

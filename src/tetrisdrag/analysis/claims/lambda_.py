@@ -44,7 +44,7 @@ def _judge(t, ci, rise):
 
 def _crossover(lam):
     """The two-term fit's crossover depth over D, ``c1 / c2`` (None if c2 <= 0 or no fit)."""
-    tt = lam.get("two_term")
+    tt = lam.two_term
     if not tt or not num(tt["c2"]) > 0:
         return None
     return num(tt["c1"]) / num(tt["c2"])
@@ -150,22 +150,22 @@ def _dependent_text(dep):
 def decide(t, lam, res, cfg):
     zc_D = _crossover(lam)
     verdicts, texts, numbers = [], [], {"crossover_z_D": zc_D}
-    asy = lam.get("asymptotic")
+    asy = lam.asymptotic
     if asy:
         v, text, numbers["window"] = _window_estimate(t, asy, zc_D, cfg.level)
         verdicts.append(v)
         texts.append(text)
-    starts = _start_estimates(t, lam.get("fixed_start"), zc_D, cfg.level)
+    starts = _start_estimates(t, lam.fixed_start, zc_D, cfg.level)
     verdicts += [v for v, _ in starts]
     numbers["fixed_start"] = [e for _, e in starts]
     if starts:
         texts.append("fixed z/z0: " + "; ".join(_start_text(e) for _, e in starts))
-    tt = lam.get("two_term")
+    tt = lam.two_term
     if tt:
         texts.append(f"two-term c1 D z + c2 z^2: c1 = {fmt(num(tt['c1']))}, "
                      f"c2 = {fmt(num(tt['c2']), 4)} (chi^2/dof {fmt(num(tt['chi2_red']), 1)})"
                      + ("" if zc_D is None else f", crossover z/D = {fmt(zc_D, 1)}"))
-    dep = lam.get("history_dependent") or {}
+    dep = lam.history_dependent or {}
     if dep:
         texts.append(_dependent_text(dep))
         numbers["history_dependent_sizes"] = sorted(int(D) for D in dep)

@@ -40,15 +40,15 @@ def _group_text(name, g, at_D):
 
 
 def decide(t, s, res, cfg):
-    groups = s.get("groups") or {}
+    groups = s.groups or {}
     if not groups:
         return Decision(Verdict.COMPARISON, detail=": n/a (no runs of several shapes)")
-    at_D = list(s["at_D"])
+    at_D = list(s.at_D)
     meas = " || ".join(_group_text(name, g, at_D) for name, g in groups.items())
-    nearest = s.get("nearest")
-    detail = (f": {nearest} nearest {fmt(s['target'], 1)} at every fill height and size"
-              if nearest else f": no shape nearest {fmt(s['target'], 1)} within the intervals")
-    numbers = {"target": s["target"], "at_z_D": at_D, "nearest": nearest,
+    nearest = s.nearest
+    detail = (f": {nearest} nearest {fmt(s.target, 1)} at every fill height and size"
+              if nearest else f": no shape nearest {fmt(s.target, 1)} within the intervals")
+    numbers = {"target": s.target, "at_z_D": at_D, "nearest": nearest,
                "groups": {name: {k: g[k] for k in ("shapes", "exponent", "exponent_ci",
                                                     "prefactor", "distance", "distance_ci",
                                                     "reference", "ratio", "ratio_ci",

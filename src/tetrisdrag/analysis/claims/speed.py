@@ -73,12 +73,12 @@ def _size(t, D, e, at_D):
 
 
 def decide(t, s, res, cfg):
-    sizes = s.get("sizes") or {}
+    sizes = s.sizes or {}
     if not sizes:
         return Decision(Verdict.COMPARISON, detail=": n/a (no capped and uncapped runs)")
-    at_D = list(s["at_D"])
-    parts, fits, slow_fast, numbers = [], {}, {}, {"at_z_D": at_D, "H0": s["H0"],
-                                                     "caps": s["caps"], "sizes": {}}
+    at_D = list(s.at_D)
+    parts, fits, slow_fast, numbers = [], {}, {}, {"at_z_D": at_D, "H0": s.H0,
+                                                     "caps": s.caps, "sizes": {}}
     for D, e in sorted(sizes.items(), key=lambda kv: int(kv[0])):
         text, fits[D], slow_fast[D] = _size(t, D, e, at_D)
         parts.append(text + f"; lambda {', '.join(fmt(num(x), 2) for x in e['exponent'])}, "
@@ -99,7 +99,7 @@ def decide(t, s, res, cfg):
                    "sizes x depths (not robust)" if any(flags) else
                    f"; cap {t.slow} never above cap {t.fast}")
     numbers["robust_slow_over_fast"] = bool(flags) and all(flags)
-    return Decision(Verdict.COMPARISON, f"H0={s['H0']}: " + " || ".join(parts),
+    return Decision(Verdict.COMPARISON, f"H0={s.H0}: " + " || ".join(parts),
                     f"{100 * cfg.level:g} % percentile bootstrap over seeds, paired across "
                     "caps", numbers, detail)
 

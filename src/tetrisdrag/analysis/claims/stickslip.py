@@ -62,41 +62,41 @@ def _verdict(t, n, runs, p, lo):
 
 
 def _sizes_text(st):
-    per = st.get("per_size") or {}
+    per = st.per_size or {}
     parts = [f"D={D}: mean drop {fmt(num(e['mean_size']), 1)} {fmt_ci(e['mean_size_ci'], 1)} "
              f"dimers, {fmt(num(e['mean_relative']), 2)} {fmt_ci(e['mean_relative_ci'], 2)} of "
              f"the local mean, {fmt(num(100 * e['rate']), 1)} slips per 100 steps"
              for D, e in sorted(per.items(), key=lambda kv: int(kv[0])) if e["n_events"]]
-    if "size_exponent" in st:
-        parts.append(f"mean drop ~ D^{fmt(num(st['size_exponent']), 2)} "
-                     f"{fmt_ci(st['size_exponent_ci'], 2)}")
+    if st.size_exponent is not None:
+        parts.append(f"mean drop ~ D^{fmt(num(st.size_exponent), 2)} "
+                     f"{fmt_ci(st.size_exponent_ci, 2)}")
     return "; ".join(parts)
 
 
 def decide(t, st, res, cfg):
-    n = st["n_events_tested"]
-    rl = st.get("run_level") or {}
+    n = st.n_events_tested
+    rl = st.run_level or {}
     p, (lo, hi) = num(rl.get("p_value")), [num(v) for v in rl.get("excess_ci", [None, None])]
     runs = rl.get("n_runs_with_slips", 0)
     verdict = _verdict(t, n, runs, p, lo)
-    frac, base = num(st["fraction_coincide"]), num(st["base_rate_void_collapse"])
-    meas = (f"{st['n_events']} slips in {st['n_runs']} runs ({n} away from the ends, in "
-            f"{runs} runs); {st['coincide_void_collapse']} ({fmt(100 * frac, 1)} %) with a "
+    frac, base = num(st.fraction_coincide), num(st.base_rate_void_collapse)
+    meas = (f"{st.n_events} slips in {st.n_runs} runs ({n} away from the ends, in "
+            f"{runs} runs); {st.coincide_void_collapse} ({fmt(100 * frac, 1)} %) with a "
             f"wake-void collapse vs base rate {fmt(100 * base, 1)} %: excess "
             f"{fmt(100 * num(rl.get('excess')), 1)} points, run-level p = {fmt(p, 3)} "
             f"({rl.get('n_surrogates', 'n/a')} circular shifts; the pooled binomial p = "
-            f"{fmt(num(st['p_value']), 2)} treats slips as independent)")
+            f"{fmt(num(st.p_value), 2)} treats slips as independent)")
     sizes = _sizes_text(st)
     if sizes:
         meas += "; " + sizes
-    flo, fhi = wilson(st["coincide_void_collapse"], n, cfg.level)
-    numbers = {"n_events": st["n_events"], "n_events_tested": n, "n_runs": st["n_runs"],
-               "n_runs_with_slips": runs, "coincide": st["coincide_void_collapse"],
+    flo, fhi = wilson(st.coincide_void_collapse, n, cfg.level)
+    numbers = {"n_events": st.n_events, "n_events_tested": n, "n_runs": st.n_runs,
+               "n_runs_with_slips": runs, "coincide": st.coincide_void_collapse,
                "fraction": frac, "fraction_ci": [flo, fhi], "base_rate": base,
                "excess": rl.get("excess"), "excess_ci": [lo, hi], "p_value_runs": p,
-               "p_value_pooled": num(st["p_value"]), "quantile": st["quantile"],
-               "per_size": st.get("per_size"), "size_exponent": st.get("size_exponent"),
-               "size_exponent_ci": st.get("size_exponent_ci")}
+               "p_value_pooled": num(st.p_value), "quantile": st.quantile,
+               "per_size": st.per_size, "size_exponent": st.size_exponent,
+               "size_exponent_ci": st.size_exponent_ci}
     pct = f"{100 * cfg.level:g} %"
     return Decision(verdict, meas, f"excess {fmt_ci([100 * lo, 100 * hi], 1)} points ({pct} "
                     f"{cfg.interval} bootstrap over runs); fraction {fmt_ci([flo, fhi])} "

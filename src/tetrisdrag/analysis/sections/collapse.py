@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..collapse import Collapse, EffectiveSizeCollapse, collapse_quality
+from ..section import Section, optional
 from ..study import Figure, Intervals, Study
 from ..windows import trim_curve
 
@@ -45,7 +48,52 @@ def _history_free(ctx):
     return {"sizes": free, "quality": q, "pair_quality": _pairs(pairs)}
 
 
-def collapse(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class CollapseSection(Section):
+    """``F/D^a`` against ``z/D^b`` across the primary sizes.
+
+    Attributes
+    ----------
+    window : str
+        The depths compared, in words.
+    a, b : float
+        The exponents of the collapse tested (2 and 1).
+    quality : float
+        Its chi^2 per point; ``pair_quality`` the same per pair ``"D1-D2"``.
+    pair_quality : dict
+    spread : float
+        RMS relative difference of the rescaled curves over common points.
+    curves : dict
+        ``{str(D): {x, y, se}}``: the rescaled curves.
+    onset_D : int or None
+        The least size from which the collapse holds; ``onset_quality`` the
+        quality from each size.
+    onset_quality : dict
+    fit : dict
+        The fitted exponents: ``a, b, a_ci, b_ci, quality, lambda_ratio, n_boot``.
+    effective : dict
+        The collapse in ``D + d0``: ``d0, d0_ci, quality, onset_D, curves,
+        onset_quality``.
+    history_free : dict, optional
+        The same inside the history-free windows (``sizes, quality,
+        pair_quality``), where two or more sizes have one.
+    """
+
+    window: str
+    a: float
+    b: float
+    quality: float
+    pair_quality: dict
+    spread: float
+    curves: dict
+    onset_D: int | None
+    onset_quality: dict
+    fit: dict
+    effective: dict
+    history_free: dict | None = optional()
+
+
+def collapse(ctx) -> CollapseSection | None:
     """Quality of the collapse and its rescaled curves, the fitted exponents, the
     effective size ``D + d0``."""
     cfg = ctx.cfg
@@ -59,26 +107,22 @@ def collapse(ctx) -> dict | None:
     fit = col.fit_exponents()
     eff = EffectiveSizeCollapse(**kw).compute(ctx.primary)
     eff_onset, eff_q = eff.onset(cfg.collapse_chi2)
-    out = {
-        "window": f"z >= {cfg.z_min_D:g} D and z <= h_s - {2 + cfg.floor_D:g} D",
-        "a": 2.0, "b": 1.0, "quality": col.quality, "pair_quality": _pairs(col.pair_quality),
-        "spread": _spread(col), "curves": rescaled_curves(col),
-        "onset_D": onset, "onset_quality": {str(k): v for k, v in qualities.items()},
-        "fit": {"a": fit.a, "b": fit.b, "a_ci": list(fit.a_ci), "b_ci": list(fit.b_ci),
-                "quality": fit.quality, "lambda_ratio": fit.a / fit.b,
-                "n_boot": cfg.n_boot_exponents},
-        "effective": {"d0": eff.d0, "d0_ci": list(eff.d0_ci), "quality": eff.quality,
-                      "onset_D": eff_onset, "curves": rescaled_curves(eff),
-                      "onset_quality": {str(k): v for k, v in eff_q.items()}},
-    }
-    hf = _history_free(ctx)
-    if hf is not None:
-        out["history_free"] = hf
-    return out
+    return CollapseSection(
+        window=f"z >= {cfg.z_min_D:g} D and z <= h_s - {2 + cfg.floor_D:g} D",
+        a=2.0, b=1.0, quality=col.quality, pair_quality=_pairs(col.pair_quality),
+        spread=_spread(col), curves=rescaled_curves(col),
+        onset_D=onset, onset_quality={str(k): v for k, v in qualities.items()},
+        fit={"a": fit.a, "b": fit.b, "a_ci": list(fit.a_ci), "b_ci": list(fit.b_ci),
+             "quality": fit.quality, "lambda_ratio": fit.a / fit.b,
+             "n_boot": cfg.n_boot_exponents},
+        effective={"d0": eff.d0, "d0_ci": list(eff.d0_ci), "quality": eff.quality,
+                   "onset_D": eff_onset, "curves": rescaled_curves(eff),
+                   "onset_quality": {str(k): v for k, v in eff_q.items()}},
+        history_free=_history_free(ctx))
 
 
 COLLAPSE = Study(
-    "collapse", "collapse", collapse,
+    "collapse", "collapse", collapse, result=CollapseSection,
     figures=(Figure("fig3_collapse_effective", "collapse in the effective size D + d0 "
                     "(dashed: slope 2)", "tetrisdrag.plot.paper:effective_collapse_figure",
                     "inputs", intervals=("bands: +-1 standard error of the mean over runs",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import claims
@@ -10,6 +12,7 @@ from ..exponents import LocalExponent, fit_two_term, windowed_power_law
 from ..force import BinnedRuns
 from ..history import _curve_at, by_start
 from ..runs import select
+from ..section import Section
 from ..stats import percentile_interval, resample_runs
 from ..study import Figure, Intervals, Study
 from ..windows import in_windows
@@ -176,33 +179,82 @@ def whole_window(ctx) -> dict:
     return out
 
 
-def lambda_(ctx) -> dict:
+@dataclass(frozen=True, kw_only=True)
+class LambdaSection(Section):
+    """Every estimate of the withdrawal exponent lambda.
+
+    Attributes
+    ----------
+    local : dict
+        ``lambda_eff(z/D)`` per size, and its value at the table's depths.
+    windowed : list of dict
+        The power law fitted in consecutive windows of each trusted depth window.
+    whole_window : dict
+        ``{str(D): fit}`` over each size's whole trusted window.
+    asymptotic : dict or None
+        lambda of the deepest ensemble, toward large ``z / D``.
+    history_dependent : dict
+        ``{str(D): {H0, fraction_agree, windowed}}`` of the sizes whose two
+        tallest fill heights agree at no depth.
+    two_term : dict or None
+        The two-term fit ``c1 z + c2 z^2``.
+    fixed_start : dict
+        ``{str(D): ...}``: lambda between starts at fixed fractions of ``z0``.
+    exclusions : str
+        The depths left out, in words.
+    """
+
+    local: dict
+    windowed: list
+    whole_window: dict
+    asymptotic: dict | None
+    history_dependent: dict
+    two_term: dict | None
+    fixed_start: dict
+    exclusions: str
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExperimentSection(Section):
+    """The model's exponent over each size's whole window, beside the experiment's.
+
+    Attributes
+    ----------
+    whole_window : dict
+        ``{str(D): fit}`` (as :attr:`LambdaSection.whole_window`).
+    """
+
+    whole_window: dict
+
+
+def lambda_(ctx) -> LambdaSection:
     """Every estimate of the withdrawal exponent lambda."""
     cfg, trusted, checked = ctx.cfg, ctx.trusted, ctx.checked
-    lam = {"local": _local(ctx), "windowed": [], "whole_window": whole_window(ctx)}
+    local, whole, windowed = _local(ctx), whole_window(ctx), []
     for D, g in ctx.groups.items():
         if len(g) >= 2 and trusted[D] is not None:
-            lam["windowed"] += [dict(w, history_checked=checked[D])
-                                for w in windowed_fits(g, trusted[D], D, cfg)]
-    lam["asymptotic"] = _asymptotic(ctx)
+            windowed += [dict(w, history_checked=checked[D])
+                         for w in windowed_fits(g, trusted[D], D, cfg)]
+    asymptotic = _asymptotic(ctx)
     # Sizes whose two tallest fill heights agree at no depth: <F>(z) depends on the
     # start everywhere; the tallest runs' exponents show how much (reported: a force
     # z^lambda Phi(z / z0) depends on its start and still has an exponent).
-    lam["history_dependent"] = {
+    dependent = {
         str(D): {"H0": e["H0"], "fraction_agree": e["comparison"]["fraction_agree"],
                  "windowed": windowed_fits(e["runs"], e["default_window"], D, cfg)}
         for D, e in ctx.compared.items() if e["window"] is None}
-    lam["two_term"] = _two_term(ctx)
-    lam["fixed_start"] = fixed_starts(ctx)
-    lam["exclusions"] = (f"surface layer z < {cfg.z_min_D:g} D left out; where a second H0 "
-                         f"exists, only the history window (where the two <F>(z) agree) is "
-                         f"kept, which cuts the start at the floor; elsewhere z > h_s - "
-                         f"{2 + cfg.floor_D:g} D is cut")
-    return lam
+    return LambdaSection(
+        local=local, windowed=windowed, whole_window=whole,
+        asymptotic=asymptotic, history_dependent=dependent, two_term=_two_term(ctx),
+        fixed_start=fixed_starts(ctx),
+        exclusions=(f"surface layer z < {cfg.z_min_D:g} D left out; where a second H0 "
+                    f"exists, only the history window (where the two <F>(z) agree) is "
+                    f"kept, which cuts the start at the floor; elsewhere z > h_s - "
+                    f"{2 + cfg.floor_D:g} D is cut"))
 
 
 LAMBDA = Study(
-    "lambda_", "exponents", lambda_, claims=(claims.LAMBDA,),
+    "lambda_", "exponents", lambda_, claims=(claims.LAMBDA,), result=LambdaSection,
     figures=(Figure("lambda_eff", "local exponent dln<F>/dln z vs z/D (dotted: lambda = 2)",
                     "tetrisdrag.plot.paper:lambda_eff_figure", "inputs",
                     intervals=(Intervals("bands", level="band_level", method="percentile"),
@@ -210,5 +262,5 @@ LAMBDA = Study(
 
 #: The experiment's exponent beside the model's over each size's whole window.
 EXPERIMENT = Study("experiment", "the experiment's exponent",
-                   lambda ctx: {"whole_window": whole_window(ctx)},
-                   claims=(claims.EXPERIMENT,))
+                   lambda ctx: ExperimentSection(whole_window=whole_window(ctx)),
+                   claims=(claims.EXPERIMENT,), result=ExperimentSection)

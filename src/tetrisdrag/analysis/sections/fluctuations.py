@@ -9,12 +9,15 @@ of two lengths).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..autocorrelation import integrated_time, portmanteau
 from ..errors import AnalysisError
 from ..fluctuations import ResidualAutocorrelation
 from ..runs import by_size
+from ..section import Section
 from ..stats import bootstrap, counts, normal_quantile, percentile_interval
 from ..stepnoise import change_series
 from ..study import Figure, Study
@@ -26,7 +29,40 @@ def _acf(runs, lags, cfg):
                                    floor_D=None, level=cfg.level).compute(runs)
 
 
-def fluctuations(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class FluctuationsSection(Section):
+    """The autocorrelation of the residuals ``F - <F>(z)`` in the trusted windows.
+
+    Attributes
+    ----------
+    lags : list of int
+    acf, band : list of float
+        The pooled autocorrelation at each lag, and the white-noise band.
+    n_pairs : list of int
+        The pairs behind each lag.
+    uncorrelated : bool
+        Whether the pooled test finds the residuals white; ``p_value`` its p.
+    p_value : float
+    lags_outside : int
+        Lags whose autocorrelation is outside the band.
+    per_size : dict
+        ``{str(D): {acf, band, n_pairs}}``; ``per_size_lag1`` each size's
+        ``[acf, band]`` at lag 1.
+    per_size_lag1 : dict
+    """
+
+    lags: list
+    acf: list
+    band: list
+    n_pairs: list
+    uncorrelated: bool
+    p_value: float
+    lags_outside: int
+    per_size: dict
+    per_size_lag1: dict
+
+
+def fluctuations(ctx) -> FluctuationsSection | None:
     """The residual autocorrelation in the trusted windows, pooled and per size (the
     curves with their white-noise bands and pair counts, and each size's lag 1)."""
     cfg = ctx.cfg
@@ -51,11 +87,11 @@ def fluctuations(ctx) -> dict | None:
             rd = _acf(sub, lags, cfg)
             out["per_size"][str(D)] = {"acf": rd.acf, "band": rd.band, "n_pairs": rd.n_pairs}
             out["per_size_lag1"][str(D)] = [rd.acf[0], rd.band[0]]
-    return out
+    return FluctuationsSection(**out)
 
 
 FLUCTUATIONS = Study(
-    "fluctuations", "fluctuations", fluctuations,
+    "fluctuations", "fluctuations", fluctuations, result=FluctuationsSection,
     figures=(Figure("fig4_fluctuations", "Fig. 4 analogue: dF/F between consecutive steps of "
                     "one run", "tetrisdrag.plot.paper:fluctuations_figure", "inputs",
                     intervals="one run; grey: +-the rms of its size's runs, no intervals"),

@@ -2,26 +2,47 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..exponents import windowed_power_law
 from ..force import BinnedRuns, MeanForce
 from ..runs import by_size
+from ..section import BySize, Section
 from ..stats import value_at
 from ..study import Figure, Study
 from .curves import curve_dict
 
 
-def force(ctx) -> dict:
+@dataclass(frozen=True, kw_only=True)
+class ForceSection(Section):
+    """The mean force of the primary runs.
+
+    Attributes
+    ----------
+    bin_width : float
+        The depth bins' width (rows).
+    curves : dict
+        ``{str(D): {z, mean, se, n}}``: ``<F>(z)`` per size.
+    F_over_D2 : dict
+        ``{str(D): {str(z/D): [value, se]}}`` at the table's depths.
+    """
+
+    bin_width: float
+    curves: dict
+    F_over_D2: dict
+
+
+def force(ctx) -> ForceSection:
     """``<F>(z)`` per size, and ``F/D^2`` at the table's depths."""
     cfg = ctx.cfg
-    out = {"bin_width": cfg.bin_width, "curves": {}, "F_over_D2": {}}
+    curves, f_d2 = {}, {}
     for D, c in ctx.curves.items():
-        out["curves"][str(D)] = curve_dict(c)
-        out["F_over_D2"][str(D)] = {
-            str(x): list(value_at(x * D, c.z, c.mean / D**2, (c.se / D**2) ** 2))
-            for x in cfg.table_depths_D}
-    return out
+        curves[str(D)] = curve_dict(c)
+        f_d2[str(D)] = {str(x): list(value_at(x * D, c.z, c.mean / D**2, (c.se / D**2) ** 2))
+                        for x in cfg.table_depths_D}
+    return ForceSection(bin_width=cfg.bin_width, curves=curves, F_over_D2=f_d2)
 
 
 def _offset(runs_D, D, depths_D, tolerance):
@@ -46,7 +67,30 @@ def _immersion_fit(runs_D, window, cfg):
             "lambda_z": fz.lambda_, "ci_z": list(fz.ci), "n_runs": len(runs_D)}
 
 
-def immersion(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class ImmersionSection(Section):
+    """``<F>`` against the depth below the heaved surface, per size.
+
+    Attributes
+    ----------
+    curves : dict
+        ``{str(D): curve}`` against the immersion depth.
+    fits : dict
+        ``{str(D): {window, lambda_immersion, ci_immersion, lambda_z, ci_z, n_runs}}``:
+        the power law in the trusted window against either depth.
+    offset : dict
+        ``{str(D): {str(z/D): mean immersion - z}}``.
+    curves_z : dict
+        ``{str(D): curve}`` of the same runs against ``z``.
+    """
+
+    curves: dict
+    fits: dict
+    offset: dict
+    curves_z: dict
+
+
+def immersion(ctx) -> ImmersionSection | None:
     """``<F>`` against the depth below the current (heaved) surface, beside ``<F>(z)``."""
     cfg = ctx.cfg
     with_surf = [r for r in ctx.primary if "surface_y" in r.extras]
@@ -64,7 +108,7 @@ def immersion(ctx) -> dict | None:
             if fit is not None:
                 out["fits"][str(D)] = fit
         out["curves_z"][str(D)] = curve_dict(mfz.curves[D])
-    return out
+    return ImmersionSection(**out)
 
 
 HEAVE_DEFINITION = ("max_heave: max over columns of surface_y - h_s after each step, "
@@ -101,16 +145,29 @@ def _heave_of(runs, D, bin_width, depths_D):
                    for q in depths_D}}
 
 
-def heave(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class HeaveSection(BySize):
+    """The surface heave per size: each entry's ``z, max_heave, max_rise,
+    heave_above_object`` (each with its ``_se``), ``n_runs, baseline, peak, z_at_peak,
+    at``.
+
+    Attributes
+    ----------
+    definition : str
+        What each quantity is.
+    """
+
+    definition: str = HEAVE_DEFINITION
+
+
+def heave(ctx) -> HeaveSection | None:
     """The surface heave per size, from the primary runs that record ``surface_y``."""
     runs = [r for r in ctx.primary if r.has("surface_y") and r.source["surface_y"].ndim == 2]
     if not runs:
         return None
     bw = max(ctx.cfg.heave_bin_width, ctx.cfg.bin_width)
-    out = {str(D): _heave_of(g, D, bw, ctx.cfg.table_depths_D)
-           for D, g in by_size(runs).items()}
-    out["definition"] = HEAVE_DEFINITION
-    return out
+    return HeaveSection(sizes={str(D): _heave_of(g, D, bw, ctx.cfg.table_depths_D)
+                               for D, g in by_size(runs).items()})
 
 
 def force_design(W, H0, sizes, seeds):
@@ -119,7 +176,7 @@ def force_design(W, H0, sizes, seeds):
 
 
 FORCE = Study(
-    "force", "mean force", force, design=force_design,
+    "force", "mean force", force, design=force_design, result=ForceSection,
     figures=(Figure("fig2_snapshots", "Fig. 2 analogue: the lifted cluster, the relaxation, "
                     "the next lift", "tetrisdrag.plot.paper:snapshot_figure", "inputs",
                     intervals="one run, no intervals"),
@@ -128,9 +185,9 @@ FORCE = Study(
                     intervals="bands: +-1 standard error of the mean over runs, no bootstrap")))
 
 IMMERSION = Study(
-    "immersion", "immersion depth", immersion,
+    "immersion", "immersion depth", immersion, result=ImmersionSection,
     figures=(Figure("depth_heave", "force vs the depth below the current surface, and the "
                     "surface heave", "tetrisdrag.plot.history:depth_figure", "inputs",
                     intervals="lines: means over runs, no intervals"),))
 
-HEAVE = Study("heave", "heave", heave)
+HEAVE = Study("heave", "heave", heave, result=HeaveSection)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from ..force import MeanForce
+from ..section import BySize
 from ..stats import value_at
 from ..study import Figure, Study
 from ..windows import agreement_window, deep_windows, default_window
@@ -156,9 +157,16 @@ def depth_windows(selection, groups: dict, cfg, notes: list) -> DepthWindows:
                         MappingProxyType(checked), MappingProxyType(compared), history or None)
 
 
-def history(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class HistorySection(BySize):
+    """Per size with a second fill height: each entry's curves from both fill heights
+    (``curves``), their ``comparisons`` and the ``window`` they agree in."""
+
+
+def history(ctx) -> HistorySection | None:
     """The history section, as the windows stage found it."""
-    return ctx.windows.history
+    h = ctx.windows.history
+    return None if h is None else HistorySection(sizes=h)
 
 
 def history_design(W, H0, sizes, seeds, deep_H0=None, deep_sizes=(), deep_seeds=0):
@@ -173,7 +181,7 @@ def history_design(W, H0, sizes, seeds, deep_H0=None, deep_sizes=(), deep_seeds=
 
 
 HISTORY = Study(
-    "history", "history", history, design=history_design,
+    "history", "history", history, design=history_design, result=HistorySection,
     figures=(Figure("history", "<F>(z) from two fill heights and their difference in standard "
                     "errors (dashed: the history window's threshold |t|)",
                     "tetrisdrag.plot.history:history_figure", "inputs",

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import claims
 from ..interface import InterfaceProfile, lambda_alpha_consistency
 from ..interface_scaling import fit_tied_poweroid, rescaled_profiles
+from ..section import BySize
 from ..stats import normal_quantile, percentile_interval, resample_runs
 from ..study import Figure, Intervals, Study
 from .curves import fit_window
@@ -190,7 +192,13 @@ def interface_fits(groups, windows, cfg) -> dict:
     return out
 
 
-def interface(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class InterfaceSection(BySize):
+    """Per size with an interface: each entry's poweroid ``fits`` per depth, the mean
+    profile (``r, z, z_I, se``) and its ``self_similarity`` between consecutive depths."""
+
+
+def interface(ctx) -> InterfaceSection | None:
     """The primary runs' interface, then the tallest runs' where the primary has none.
 
     The interface's shape is a property of each step's cluster, so where no
@@ -210,7 +218,7 @@ def interface(ctx) -> dict | None:
             f["H0"], f["history_free"] = e["H0"], comp[int(D)]["window"] is not None
     # After the primary profiles, which win for a size with both.
     out.update({D: e for D, e in deep.items() if D not in out})
-    return out or None
+    return InterfaceSection(sizes=out) if out else None
 
 
 def extras_design(W, H0, sizes, seeds, seed0=10_000, tracers=(128, 24)):
@@ -223,6 +231,7 @@ def extras_design(W, H0, sizes, seeds, seed0=10_000, tracers=(128, 24)):
 
 INTERFACE = Study(
     "interface", "interface", interface, claims=(claims.ALPHA,), design=extras_design,
+    result=InterfaceSection,
     figures=(Figure("interface", "interface z_I(r) with poweroid fits (dashed: the object's "
                     "side vertex r = D)", "tetrisdrag.plot.paper:interface_figure", "inputs",
                     intervals=("points and bands: +-1 standard error of the mean over runs",

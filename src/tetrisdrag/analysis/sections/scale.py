@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..designs import scale_sweeps
-from ..scale import scale_study
+from ..scale import ScaleSection, scale_study
 from ..scale_text import scale_summary
 from ..study import Figure, Intervals, Study
 
@@ -18,7 +18,7 @@ def _figure(stem, caption, draw):
 #: column above the object; analysed from whatever of it has finished.
 SCALE = Study(
     "scale", "the scale study", lambda ctx: scale_study(ctx.selection.finished, ctx.cfg),
-    design=lambda W: scale_sweeps(), summary=scale_summary,
+    design=lambda W: scale_sweeps(), summary=scale_summary, result=ScaleSection,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
                 "intervals of the mean; dotted: a = 2), with the one-omega fit's limit y(z/D); below, the "

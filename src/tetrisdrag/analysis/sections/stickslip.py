@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy import stats
 
 from .. import claims
 from ..events import coincidence_test, triggered_average
 from ..runs import by_size
+from ..section import Section, optional
 from ..stats import bootstrap, counts
 from ..stickslip import WakeSlips, local_mean
 from ..study import Figure, Intervals, Study
@@ -149,7 +152,78 @@ def sizes_by_D(ws: WakeSlips, cfg) -> dict:
     return res
 
 
-def stickslip(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class StickSlipSection(Section):
+    """Slips in the trusted windows and their coincidence with wake-void collapses.
+
+    Attributes
+    ----------
+    n_runs, n_steps : int
+        The runs and steps searched.
+    quantile, threshold_relative : float
+        A slip is a drop ``F_k -> F_{k+1}`` beyond this quantile; its
+        threshold relative to the local mean.
+    n_events : int
+    events_per_run : float
+    n_events_tested : int
+        Slips with a wake void either side.
+    coincide_void_collapse : int
+        Those that coincide with a void collapse; ``fraction_coincide`` their
+        share, ``base_rate_void_collapse`` the share of all steps, and
+        ``p_value`` the one-sided binomial test of the excess.
+    fraction_coincide, base_rate_void_collapse, p_value : float
+    coincide_same_step, coincide_next_step : int
+        The coincidences by the step the void shrinks in.
+    module_void_collapse : int or None
+        The void collapses the event module counts (where it records them).
+    alignment : str
+        The coincidence rule, in words.
+    mean_void : float
+    size, relative_size : dict, optional
+        ``{median, mean, ...}`` of the drops (dimers; over the local mean).
+    relative_size_hist : dict, optional
+        ``{edges, density}`` of the relative drops (five slips or more).
+    events_z_D : list, optional
+        Each slip's depth in units of its size.
+    run_level, triggered : dict, optional
+        The test over runs against surrogates; the averages around the slips.
+    per_size : dict, optional
+        ``{str(D): {n_runs, n_events, mean_size, mean_relative, rate}}`` with
+        intervals.
+    size_exponent : float, optional
+        The slope of ``log`` mean drop against ``log D`` (two sizes or more),
+        with ``size_exponent_ci``.
+    size_exponent_ci : list, optional
+    """
+
+    n_runs: int
+    n_steps: int
+    quantile: float
+    threshold_relative: float
+    n_events: int
+    events_per_run: float
+    n_events_tested: int
+    coincide_void_collapse: int
+    fraction_coincide: float
+    base_rate_void_collapse: float
+    p_value: float
+    coincide_same_step: int
+    coincide_next_step: int
+    module_void_collapse: int | None
+    alignment: str
+    mean_void: float
+    size: dict | None = optional()
+    relative_size: dict | None = optional()
+    relative_size_hist: dict | None = optional()
+    events_z_D: list | None = optional()
+    run_level: dict | None = optional()
+    triggered: dict | None = optional()
+    per_size: dict | None = optional()
+    size_exponent: float | None = optional()
+    size_exponent_ci: list | None = optional()
+
+
+def stickslip(ctx) -> StickSlipSection | None:
     """Slip counts and sizes, and their coincidence with wake-void collapses."""
     ws = wake_slips(ctx)
     if not ws.n_candidates:
@@ -187,11 +261,12 @@ def stickslip(ctx) -> dict | None:
         out["run_level"] = run_level_test(ws, ctx.cfg)
         out["triggered"] = triggered(ws, ctx.cfg)
         out.update(sizes_by_D(ws, ctx.cfg))
-    return out
+    return StickSlipSection(**out)
 
 
 STICKSLIP = Study(
     "stickslip", "stick-slip", stickslip, claims=(claims.STICKSLIP,),
+    result=StickSlipSection,
     figures=(Figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around the "
                     "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs",
                     intervals="one run, no intervals"),

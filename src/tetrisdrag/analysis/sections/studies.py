@@ -2,8 +2,8 @@
 
 Each function takes the runs (every finished run of the input, of any
 family: it finds its own ensemble with :mod:`..designs`) or, for the
-fluctuations, the primary sweep's runs, and returns a dict of plain
-values, or ``None`` when the data hold no such ensemble. Each is declared
+fluctuations, the primary sweep's runs, and returns its typed result
+(:mod:`.study_results`), or ``None`` when the data hold no such ensemble. Each is declared
 as a :class:`~tetrisdrag.analysis.study.Study` with its claim, figures and
 the sweeps of its design. The settings are those of the analysis's
 :class:`~tetrisdrag.analysis.config.AnalysisConfig`.
@@ -30,6 +30,8 @@ from ..speed import CapResponse, PairedCaps, band_means
 from ..stats import bootstrap, resampled_means
 from ..stepnoise import ForceDecomposition, RelativeChangeACF
 from ..study import Figure, Intervals, Study
+from .study_results import (AngleSection, HistoryStudySection, ShapeSection, SimilarSection,
+                            SpeedSection, StepChangesSection)
 
 
 def _acf_dict(a: RelativeChangeACF) -> dict:
@@ -37,7 +39,7 @@ def _acf_dict(a: RelativeChangeACF) -> dict:
             "n_runs": a.n_runs}
 
 
-def step_changes(primary, cfg: AnalysisConfig, longer=None) -> dict | None:
+def step_changes(primary, cfg: AnalysisConfig, longer=None) -> StepChangesSection | None:
     """``dF/F``'s pooled autocorrelation (plain, detrended, per size), the decomposition,
     the portmanteau test and the residuals' integrated time (beside that of the runs in
     ``longer``, ``{D: runs}`` of a taller fill height).
@@ -77,7 +79,7 @@ def step_changes(primary, cfg: AnalysisConfig, longer=None) -> dict | None:
             "xi_steps": s.xi_steps, "xi_z_D": s.xi_z_D, "noise_acf": s.noise_acf,
             "noise_band": s.noise_band, "noise_white": s.noise_white,
             "noise_excess_max": float(np.nanmax(s.noise_excess)), "n_runs": s.n_runs}
-    return out
+    return StepChangesSection(**out)
 
 
 def _spread_dict(sp: SizeSpread) -> dict:
@@ -104,7 +106,7 @@ def _size_spread(runs, cfg, z_D):
     return out
 
 
-def similar_collapse(runs, cfg: AnalysisConfig) -> dict | None:
+def similar_collapse(runs, cfg: AnalysisConfig) -> SimilarSection | None:
     """The collapse of the design ``H0 = c D``: spreads, deviations, ``D + d0``."""
     c, runs = similar_design(as_runs(runs))
     if c is None:
@@ -112,9 +114,8 @@ def similar_collapse(runs, cfg: AnalysisConfig) -> dict | None:
     out = _size_spread(runs, cfg, cfg.similar_z_D)
     if out is None:
         return None
-    out.update(H0_over_D=c, z0_D=start_depths_D(runs),
-               n_runs={str(D): len(g) for D, g in by_size(runs).items()})
-    return out
+    return SimilarSection(**out, H0_over_D=c, z0_D=start_depths_D(runs),
+                          n_runs={str(D): len(g) for D, g in by_size(runs).items()})
 
 
 def _start_dict(sd: StartDependence) -> dict:
@@ -125,7 +126,7 @@ def _start_dict(sd: StartDependence) -> dict:
             for D in sd.starts}
 
 
-def history_study(runs, cfg: AnalysisConfig) -> dict | None:
+def history_study(runs, cfg: AnalysisConfig) -> HistoryStudySection | None:
     """``<F>`` from several start depths in each depth variable, and ``f(z/D, z0/D)``."""
     series = start_series(as_runs(runs))
     if not series:
@@ -143,8 +144,7 @@ def history_study(runs, cfg: AnalysisConfig) -> dict | None:
             if sp is not None:
                 scaling[str(c)] = {k: sp[k] for k in ("sizes", "z_D", "value", "spread",
                                                        "spread_ci")}
-    out["scaling"] = scaling
-    return out
+    return HistoryStudySection(**out, scaling=scaling)
 
 
 def _fields(obj, names) -> dict:
@@ -180,7 +180,7 @@ def _cap_size(runs, cfg: AnalysisConfig) -> dict:
     return out
 
 
-def speed_study(runs, cfg: AnalysisConfig) -> dict | None:
+def speed_study(runs, cfg: AnalysisConfig) -> SpeedSection | None:
     """The response to the relaxation cap ``max_sweeps`` at every size of the cap series
     (see :class:`~tetrisdrag.analysis.speed.CapResponse` and
     :class:`~tetrisdrag.analysis.speed.PairedCaps`)."""
@@ -191,12 +191,12 @@ def speed_study(runs, cfg: AnalysisConfig) -> dict | None:
     first = next(iter(series.values()))[0]
     caps = sorted({c for e in sizes.values() for c in e["caps"]},
                   key=lambda c: np.inf if c == -1 else c)
-    return {"caps": caps, "speed": [0.0 if c == -1 else 1.0 / c for c in caps],
-            "at_D": cfg.study_at_D, "H0": first.H0, "W": first.W,
-            "n_runs": sum(e["n_runs"] for e in sizes.values()), "sizes": sizes}
+    return SpeedSection(caps=caps, speed=[0.0 if c == -1 else 1.0 / c for c in caps],
+                        at_D=cfg.study_at_D, H0=first.H0, W=first.W,
+                        n_runs=sum(e["n_runs"] for e in sizes.values()), sizes=sizes)
 
 
-def angle_study(runs, cfg: AnalysisConfig) -> dict | None:
+def angle_study(runs, cfg: AnalysisConfig) -> AngleSection | None:
     """Drives at several angles (see :class:`~tetrisdrag.analysis.geometry.DriveComparison`)."""
     runs = as_runs(runs)
     series = drive_series(runs)
@@ -207,10 +207,10 @@ def angle_study(runs, cfg: AnalysisConfig) -> dict | None:
     out = _fields(dc, ("D", "drives", "angle", "force", "force_ci", "exponent", "exponent_ci",
                        "per_row", "per_row_ci", "relative_per_row", "path_slope", "mirror",
                        "breakout", "breakout_ci", "work", "work_ci", "sideways", "fit_from"))
-    out.update(at_D=cfg.study_at_D, H0=series[0].H0, n_runs=len(series),
-               curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
-               cluster=_cluster(groups, cfg), width=_width_check(runs, series, dc, cfg))
-    return out
+    return AngleSection(
+        **out, at_D=cfg.study_at_D, H0=series[0].H0, n_runs=len(series),
+        curves={d: {"z": z, "per_row": f} for d, (z, f) in zip(dc.drives, dc.curves)},
+        cluster=_cluster(groups, cfg), width=_width_check(runs, series, dc, cfg))
 
 
 def _width_check(runs, series, dc: DriveComparison, cfg: AnalysisConfig) -> dict | None:
@@ -298,7 +298,7 @@ def _shape_group(runs, cfg: AnalysisConfig) -> dict:
     return out
 
 
-def shape_study(runs, cfg: AnalysisConfig) -> dict | None:
+def shape_study(runs, cfg: AnalysisConfig) -> ShapeSection | None:
     """Shapes at one width, at every fill height and size run with several shapes: the
     exponent, its distance to the experiment's, and the prefactor ratios to the diamond
     (see :class:`~tetrisdrag.analysis.geometry.ShapeComparison`)."""
@@ -310,9 +310,9 @@ def shape_study(runs, cfg: AnalysisConfig) -> dict | None:
     nearest = named.pop() if len(named) == 1 and all(g["separated"]
                                                      for g in groups.values()) else None
     first = next(iter(series.values()))[0]
-    return {"target": cfg.experiment_lambda, "at_D": cfg.study_at_D, "W": first.W,
-            "groups": groups, "nearest": nearest,
-            "n_runs": sum(g["n_runs"] for g in groups.values())}
+    return ShapeSection(target=cfg.experiment_lambda, at_D=cfg.study_at_D, W=first.W,
+                        groups=groups, nearest=nearest,
+                        n_runs=sum(g["n_runs"] for g in groups.values()))
 
 
 def _all(ctx):
@@ -336,7 +336,7 @@ STEP_CHANGES = Study(
     "step_changes", "dF/F and the force decomposition",
     lambda ctx: step_changes(ctx.primary, ctx.cfg, taller_runs(ctx)),
     claims=(claims.FLUCTUATIONS,),
-    empty_note=True,
+    empty_note=True, result=StepChangesSection,
     figures=(_figure("study_step_changes", "autocorrelation of dF/F (the paper's Fig. 4 "
                      "quantity) with the white-noise-on-a-trend reference, the {level} white-noise band "
                      "(blue) and the effect the rule calls negligible (grey); the residual's "
@@ -344,7 +344,7 @@ STEP_CHANGES = Study(
 
 SIMILAR = Study(
     "similar", "collapse at H0 = c D", _on_all(similar_collapse), claims=(claims.COLLAPSE,),
-    design=lambda W, designs: similar_sweeps(W, designs), empty_note=True,
+    design=lambda W, designs: similar_sweeps(W, designs), empty_note=True, result=SimilarSection,
     figures=(_figure("study_similar_collapse", "F/D^2 at fixed z/D across sizes started at "
                      "H0 = c D, the exponent a of F ~ D^a between consecutive sizes (dotted: the "
                      "collapse rule's a = 2), and the relative spread (also in D + d0)",
@@ -352,7 +352,7 @@ SIMILAR = Study(
 
 HISTORY_STUDY = Study(
     "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
-    design=start_sweeps, empty_note=True,
+    design=start_sweeps, empty_note=True, result=HistoryStudySection,
     figures=(_figure("study_history", "<F> at fixed depth (one panel per z/D) against the "
                      "start depth z0/D, per size", "history_study_plot", _PERCENTILE),
              _figure("study_history_mismatch", "rms relative difference of consecutive "
@@ -364,7 +364,7 @@ HISTORY_STUDY = Study(
 
 SPEED = Study(
     "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
-    design=speed_sweeps, empty_note=True,
+    design=speed_sweeps, empty_note=True, result=SpeedSection,
     figures=(_figure("study_speed", "the force at each relaxation cap over the uncapped "
                      "force (paired by seed: the same beds at every cap) against the drive "
                      "speed v = 1/cap on a log axis, per size, with the fitted law 1 + A "
@@ -376,7 +376,7 @@ SPEED = Study(
 
 ANGLE = Study(
     "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
-    design=angle_sweeps, empty_note=True,
+    design=angle_sweeps, empty_note=True, result=AngleSection,
     figures=(_figure("study_angle", "work against gravity and force per row of vertical "
                      "progress (log axes) and the exponent before the breakout against the "
                      "drive's angle; open red markers: drives with sideways pushes (2g, 0), outside "
@@ -390,7 +390,7 @@ ANGLE = Study(
 
 SHAPE = Study(
     "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
-    design=shape_sweeps, empty_note=True,
+    design=shape_sweeps, empty_note=True, result=ShapeSection,
     figures=(_figure("study_shape", "exponent of each shape at one width (2D + 1) per fill "
                      "height and size, beside the experiment's (dashed), and its force over the "
                      "diamond's at the comparison depths (runs paired by seed; dashed: 1)",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import claims
@@ -9,6 +11,7 @@ from ..circulation import enclosed_area, turned_back
 from ..cluster import ClusterShape
 from ..errors import AnalysisError
 from ..runs import by_size
+from ..section import BySize
 from ..stats import bootstrap, counts, percentile_interval, resample_runs, resampled_means
 from ..study import Figure, Intervals, Study
 from ..tracers import DisplacementField, tracks
@@ -322,19 +325,33 @@ def _size(g, D, cfg, rng):
     }
 
 
-def tracers(ctx) -> dict | None:
+@dataclass(frozen=True, kw_only=True)
+class TracersSection(BySize):
+    """Per size with tracers: each entry's displacement profile, zones, near/far ratio,
+    field, convective zone and circulation.
+
+    Attributes
+    ----------
+    definition : str
+        What each quantity is.
+    """
+
+    definition: str
+
+
+def tracers(ctx) -> TracersSection | None:
     """Per size with tracers: the displacement profile, zones, near/far ratio, field."""
     runs = [r for r in ctx.primary if "tracer_x" in r.extras and "tracer_x0" in r.extras]
     if not runs:
         return None
     rng = np.random.default_rng(ctx.cfg.seed)
-    out = {str(D): _size(g, D, ctx.cfg, rng) for D, g in by_size(runs).items()}
-    out["definition"] = DEFINITION.format(y0_min_D=ctx.cfg.tracer_y0_min_D)
-    return out
+    return TracersSection(sizes={str(D): _size(g, D, ctx.cfg, rng)
+                                 for D, g in by_size(runs).items()},
+                          definition=DEFINITION.format(y0_min_D=ctx.cfg.tracer_y0_min_D))
 
 
 TRACERS = Study(
-    "tracers", "tracers", tracers, claims=(claims.CONVECTIVE,),
+    "tracers", "tracers", tracers, claims=(claims.CONVECTIVE,), result=TracersSection,
     figures=(Figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the object's "
                     "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs",
                     intervals="one run, no intervals"),
