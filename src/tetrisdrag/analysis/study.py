@@ -131,6 +131,12 @@ class Figure:
         return [i if isinstance(i, str) else i.phrase(cfg) for i in items]
 
 
+def paper_figure(stem: str, caption: str, draw: str, intervals) -> Figure:
+    """A figure drawn from the analysis and the runs (``on="inputs"``) by the function
+    ``draw`` of :mod:`tetrisdrag.plot.paper`, the home of the paper's figures."""
+    return Figure(stem, caption, f"tetrisdrag.plot.paper:{draw}", "inputs", intervals=intervals)
+
+
 @dataclass(frozen=True)
 class Study:
     """A study: its key, its computation, its claims, its figures, its ensemble.

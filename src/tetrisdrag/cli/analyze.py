@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from .errors import UserError
+from .options import finish
 
 
 def add_parser(subparsers):
@@ -41,9 +42,7 @@ def add_parser(subparsers):
                    help="processes reading the files and computing the studies side by side "
                         "(default: the cores this process may use; the numbers are the same "
                         "for any N)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no table, no progress")
-    p.set_defaults(func=cmd_analyze)
-    return p
+    return finish(p, cmd_analyze, "no table, no progress")
 
 
 def _cores() -> int:

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from .errors import UserError
+from .options import finish
 from .replayed import COLOR_MODES, add_run_arguments, load_run
 
 
@@ -35,9 +36,7 @@ def add_parser(subparsers):
                    "(default: the bed about 720 px wide)")
     p.add_argument("--color", default="lifted", metavar="MODE",
                    help=f"colour mode: {COLOR_MODES} (default lifted)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
-    p.set_defaults(func=cmd_animate)
-    return p
+    return finish(p, cmd_animate, "no progress bars")
 
 
 def cmd_animate(args) -> int:

@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 from .errors import UserError
+from .options import finish
 
 FORMATS = ("png", "pdf", "svg")
 
@@ -50,10 +51,7 @@ def add_parser(subparsers):
                    help="bootstrap resamples of the analysis run here (default 200)")
     p.add_argument("--no-snapshot", dest="snapshot", action="store_false",
                    help="skip Fig. 2 (it reruns the smallest size)")
-    p.add_argument("-q", "--quiet", action="store_true",
-                   help="print only the notes on skipped figures and ignored files")
-    p.set_defaults(func=cmd_figures)
-    return p
+    return finish(p, cmd_figures, "print only the notes on skipped figures and ignored files")
 
 
 class _Notes(logging.Handler):

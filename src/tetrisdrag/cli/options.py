@@ -79,6 +79,15 @@ def add_params(group, keys=PARAM_KEYS, *, many: bool = False):
                                             d="default" if many else "run default"))
 
 
+def finish(p, func, quiet: str, **defaults):
+    """``p`` completed as every subcommand ends its parser: its ``-q/--quiet`` flag
+    (``quiet`` says what it leaves out) and the function that runs it (``func``, with any
+    other ``defaults``)."""
+    p.add_argument("-q", "--quiet", action="store_true", help=quiet)
+    p.set_defaults(func=func, **defaults)
+    return p
+
+
 def add_engine(p):
     p.add_argument("--engine", choices=ENGINE_NAMES, help="default fast")
     p.add_argument("--check", action="store_true", default=None,

@@ -17,6 +17,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .errors import UserError
+from .options import finish
 
 
 def add_parser(subparsers):
@@ -50,9 +51,7 @@ def add_parser(subparsers):
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the sweeps on a running dask.distributed scheduler, e.g. "
                         "tcp://head:8786 (its workers see OUT at the same path)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress")
-    p.set_defaults(func=cmd_reproduce, dask_workers=None)
-    return p
+    return finish(p, cmd_reproduce, "no progress", dask_workers=None)
 
 
 def cmd_reproduce(args) -> int:

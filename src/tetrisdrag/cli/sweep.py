@@ -25,8 +25,8 @@ import sys
 from pathlib import Path
 
 from .errors import EXIT_BUG, EXIT_INTERRUPTED, EXIT_OVERFLOW, UserError
-from .options import RECORDING_KEYS, RUN_DEFAULTS, SWEPT_KEYS, add_engine, add_extras, \
-    add_params
+from .options import (RECORDING_KEYS, RUN_DEFAULTS, SWEPT_KEYS, add_engine, add_extras,
+                      add_params, finish)
 
 #: Options whose command-line value, when given, overrides the config's.
 FLAG_KEYS = SWEPT_KEYS + ("seeds", "steps", "engine", "check") + RECORDING_KEYS + ("output",)
@@ -64,9 +64,7 @@ def add_parser(subparsers):
                    help="run only shard I of N (0 <= I < N) of the runs; the N shards may run "
                         "at once into one OUT.  'slurm': the task of a SLURM job array "
                         "(SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
-    p.set_defaults(func=cmd_sweep)
-    return p
+    return finish(p, cmd_sweep, "no progress bar, no summary")
 
 
 def _options(args) -> dict:

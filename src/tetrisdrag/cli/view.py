@@ -19,6 +19,7 @@ import sys
 import webbrowser
 
 from .errors import UserError
+from .options import finish
 from .replayed import COLOR_MODES, add_run_arguments, load_run
 
 LOOPBACK = "127.0.0.1"
@@ -50,9 +51,7 @@ def add_parser(subparsers):
                    help="--export: a frame every N steps (default 1)")
     e.add_argument("--crop", default="auto",
                    help="--export: 'auto' (follows the object), 'full', or x0,x1,y0,y1")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
-    p.set_defaults(func=cmd_view)
-    return p
+    return finish(p, cmd_view, "no progress bars")
 
 
 def cmd_view(args) -> int:

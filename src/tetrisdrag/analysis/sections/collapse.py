@@ -8,7 +8,7 @@ import numpy as np
 
 from ..collapse import Collapse, EffectiveSizeCollapse, collapse_quality
 from ..section import Section, optional
-from ..study import Figure, Intervals, Study
+from ..study import Intervals, Study, paper_figure
 from ..windows import trim_curve
 
 
@@ -123,7 +123,7 @@ def collapse(ctx) -> CollapseSection | None:
 
 COLLAPSE = Study(
     "collapse", "collapse", collapse, result=CollapseSection,
-    figures=(Figure("fig3_collapse_effective", "collapse in the effective size D + d0 "
-                    "(dashed: slope 2)", "tetrisdrag.plot.paper:effective_collapse_figure",
-                    "inputs", intervals=("bands: +-1 standard error of the mean over runs",
-                                         Intervals("d0's interval (title)", method="percentile"))),))
+    figures=(paper_figure(
+        "fig3_collapse_effective", "collapse in the effective size D + d0 (dashed: slope 2)",
+        "effective_collapse_figure", ("bands: +-1 standard error of the mean over runs",
+                                      Intervals("d0's interval (title)", method="percentile"))),))

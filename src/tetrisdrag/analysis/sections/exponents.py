@@ -14,7 +14,7 @@ from ..history import _curve_at, by_start
 from ..runs import select
 from ..section import Section
 from ..stats import percentile_interval, resample_runs
-from ..study import Figure, Intervals, Study
+from ..study import Intervals, Study, paper_figure
 from ..windows import in_windows
 from .curves import fit_window
 
@@ -255,10 +255,10 @@ def lambda_(ctx) -> LambdaSection:
 
 LAMBDA = Study(
     "lambda_", "exponents", lambda_, claims=(claims.LAMBDA,), result=LambdaSection,
-    figures=(Figure("lambda_eff", "local exponent dln<F>/dln z vs z/D (dotted: lambda = 2)",
-                    "tetrisdrag.plot.paper:lambda_eff_figure", "inputs",
-                    intervals=(Intervals("bands", level="band_level", method="percentile"),
-                               Intervals("lambda's intervals (legend)", method="percentile"))),))
+    figures=(paper_figure(
+        "lambda_eff", "local exponent dln<F>/dln z vs z/D (dotted: lambda = 2)",
+        "lambda_eff_figure", (Intervals("bands", level="band_level", method="percentile"),
+                              Intervals("lambda's intervals (legend)", method="percentile"))),))
 
 #: The experiment's exponent beside the model's over each size's whole window.
 EXPERIMENT = Study("experiment", "the experiment's exponent",

@@ -20,7 +20,7 @@ from ..runs import by_size
 from ..section import Section
 from ..stats import bootstrap, counts, normal_quantile, percentile_interval
 from ..stepnoise import change_series
-from ..study import Figure, Study
+from ..study import Study, paper_figure
 from ..windows import in_windows
 
 
@@ -92,12 +92,12 @@ def fluctuations(ctx) -> FluctuationsSection | None:
 
 FLUCTUATIONS = Study(
     "fluctuations", "fluctuations", fluctuations, result=FluctuationsSection,
-    figures=(Figure("fig4_fluctuations", "Fig. 4 analogue: dF/F between consecutive steps of "
-                    "one run", "tetrisdrag.plot.paper:fluctuations_figure", "inputs",
-                    intervals="one run; grey: +-the rms of its size's runs, no intervals"),
-             Figure("residual_acf", "autocorrelation of the force residuals; grey: the {level} "
-                    "white-noise band", "tetrisdrag.plot.paper:residual_acf_figure", "inputs",
-                    intervals="no bootstrap intervals")))
+    figures=(paper_figure("fig4_fluctuations", "Fig. 4 analogue: dF/F between consecutive "
+                          "steps of one run", "fluctuations_figure",
+                          "one run; grey: +-the rms of its size's runs, no intervals"),
+             paper_figure("residual_acf", "autocorrelation of the force residuals; grey: the "
+                          "{level} white-noise band", "residual_acf_figure",
+                          "no bootstrap intervals")))
 
 
 def _residual_series(runs, cfg) -> list:

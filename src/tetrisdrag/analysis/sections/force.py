@@ -11,7 +11,7 @@ from ..force import BinnedRuns, MeanForce
 from ..runs import by_size
 from ..section import BySize, Section
 from ..stats import value_at
-from ..study import Figure, Study
+from ..study import Figure, Study, paper_figure
 from .curves import curve_dict
 
 
@@ -177,12 +177,11 @@ def force_design(W, H0, sizes, seeds):
 
 FORCE = Study(
     "force", "mean force", force, design=force_design, result=ForceSection,
-    figures=(Figure("fig2_snapshots", "Fig. 2 analogue: the lifted cluster, the relaxation, "
-                    "the next lift", "tetrisdrag.plot.paper:snapshot_figure", "inputs",
-                    intervals="one run, no intervals"),
-             Figure("fig3_force_collapse", "Fig. 3 analogue: <F>(z) per size and F/D^2 vs z/D "
-                    "(dashed: slope 2)", "tetrisdrag.plot.paper:force_collapse_figure", "inputs",
-                    intervals="bands: +-1 standard error of the mean over runs, no bootstrap")))
+    figures=(paper_figure("fig2_snapshots", "Fig. 2 analogue: the lifted cluster, the "
+                          "relaxation, the next lift", "snapshot_figure", "one run, no intervals"),
+             paper_figure("fig3_force_collapse", "Fig. 3 analogue: <F>(z) per size and F/D^2 vs "
+                          "z/D (dashed: slope 2)", "force_collapse_figure",
+                          "bands: +-1 standard error of the mean over runs, no bootstrap")))
 
 IMMERSION = Study(
     "immersion", "immersion depth", immersion, result=ImmersionSection,

@@ -12,7 +12,7 @@ from ..interface import InterfaceProfile, lambda_alpha_consistency
 from ..interface_scaling import fit_tied_poweroid, rescaled_profiles
 from ..section import BySize
 from ..stats import normal_quantile, percentile_interval, resample_runs
-from ..study import Figure, Intervals, Study
+from ..study import Intervals, Study, paper_figure
 from .curves import fit_window
 
 
@@ -232,7 +232,8 @@ def extras_design(W, H0, sizes, seeds, seed0=10_000, tracers=(128, 24)):
 INTERFACE = Study(
     "interface", "interface", interface, claims=(claims.ALPHA,), design=extras_design,
     result=InterfaceSection,
-    figures=(Figure("interface", "interface z_I(r) with poweroid fits (dashed: the object's "
-                    "side vertex r = D)", "tetrisdrag.plot.paper:interface_figure", "inputs",
-                    intervals=("points and bands: +-1 standard error of the mean over runs",
-                               Intervals("alpha's intervals (legend)", method="percentile"))),))
+    figures=(paper_figure(
+        "interface", "interface z_I(r) with poweroid fits (dashed: the object's side vertex "
+        "r = D)", "interface_figure",
+        ("points and bands: +-1 standard error of the mean over runs",
+         Intervals("alpha's intervals (legend)", method="percentile"))),))

@@ -13,7 +13,7 @@ from ..runs import by_size
 from ..section import Section, optional
 from ..stats import bootstrap, counts
 from ..stickslip import WakeSlips, local_mean
-from ..study import Figure, Intervals, Study
+from ..study import Figure, Intervals, Study, paper_figure
 
 #: Steps either side of a slip in its triggered averages.
 TRIGGER_SPAN = 10
@@ -267,9 +267,8 @@ def stickslip(ctx) -> StickSlipSection | None:
 STICKSLIP = Study(
     "stickslip", "stick-slip", stickslip, claims=(claims.STICKSLIP,),
     result=StickSlipSection,
-    figures=(Figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around the "
-                    "largest slip", "tetrisdrag.plot.paper:stick_slip_figure", "inputs",
-                    intervals="one run, no intervals"),
+    figures=(paper_figure("fig5_stick_slip", "Fig. 5 analogue: force and wake void around "
+                          "the largest slip", "stick_slip_figure", "one run, no intervals"),
              Figure("stick_slip_triggered", "force over its local mean and the wake void "
                     "under the object averaged over every slip (the drop is from lag 0 to "
                     "1); dotted: the mean over all steps; right: the mean drop per size",

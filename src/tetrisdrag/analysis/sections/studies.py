@@ -320,8 +320,11 @@ def _all(ctx):
     return ctx.selection.finished
 
 
-def _on_all(fn):
-    return lambda ctx: fn(_all(ctx), ctx.cfg)
+def _added_study(key, label, fn, claim, design, result, figures) -> Study:
+    """The study of an ensemble added to the primary sweep: ``fn(runs, cfg)`` finds it among
+    every finished run; where there is none, the analysis notes it."""
+    return Study(key, label, lambda ctx: fn(_all(ctx), ctx.cfg), claims=(claim,),
+                 design=design, empty_note=True, result=result, figures=figures)
 
 
 def _figure(stem, caption, draw, *intervals):
@@ -342,17 +345,17 @@ STEP_CHANGES = Study(
                      "(blue) and the effect the rule calls negligible (grey); the residual's "
                      "slow part and the step noise per size", "step_changes_plot", _PERCENTILE),))
 
-SIMILAR = Study(
-    "similar", "collapse at H0 = c D", _on_all(similar_collapse), claims=(claims.COLLAPSE,),
-    design=lambda W, designs: similar_sweeps(W, designs), empty_note=True, result=SimilarSection,
+SIMILAR = _added_study(
+    "similar", "collapse at H0 = c D", similar_collapse, claims.COLLAPSE, similar_sweeps,
+    SimilarSection,
     figures=(_figure("study_similar_collapse", "F/D^2 at fixed z/D across sizes started at "
                      "H0 = c D, the exponent a of F ~ D^a between consecutive sizes (dotted: the "
                      "collapse rule's a = 2), and the relative spread (also in D + d0)",
                      "similar_collapse_plot", _PERCENTILE),))
 
-HISTORY_STUDY = Study(
-    "history_study", "start depth", _on_all(history_study), claims=(claims.HISTORY,),
-    design=start_sweeps, empty_note=True, result=HistoryStudySection,
+HISTORY_STUDY = _added_study(
+    "history_study", "start depth", history_study, claims.HISTORY, start_sweeps,
+    HistoryStudySection,
     figures=(_figure("study_history", "<F> at fixed depth (one panel per z/D) against the "
                      "start depth z0/D, per size", "history_study_plot", _PERCENTILE),
              _figure("study_history_mismatch", "rms relative difference of consecutive "
@@ -362,9 +365,8 @@ HISTORY_STUDY = Study(
                      "shared by two sizes or more (markers: sizes; lines: their mean)",
                      "history_scaling_plot", "means over runs, no intervals")))
 
-SPEED = Study(
-    "speed", "relaxation cap", _on_all(speed_study), claims=(claims.SPEED,),
-    design=speed_sweeps, empty_note=True, result=SpeedSection,
+SPEED = _added_study(
+    "speed", "relaxation cap", speed_study, claims.SPEED, speed_sweeps, SpeedSection,
     figures=(_figure("study_speed", "the force at each relaxation cap over the uncapped "
                      "force (paired by seed: the same beds at every cap) against the drive "
                      "speed v = 1/cap on a log axis, per size, with the fitted law 1 + A "
@@ -374,9 +376,8 @@ SPEED = Study(
                      Intervals("the exponent's", method="percentile"),
                      Intervals("the wake void's and the heave's")),))
 
-ANGLE = Study(
-    "angle", "drive angle", _on_all(angle_study), claims=(claims.ANGLE,),
-    design=angle_sweeps, empty_note=True, result=AngleSection,
+ANGLE = _added_study(
+    "angle", "drive angle", angle_study, claims.ANGLE, angle_sweeps, AngleSection,
     figures=(_figure("study_angle", "work against gravity and force per row of vertical "
                      "progress (log axes) and the exponent before the breakout against the "
                      "drive's angle; open red markers: drives with sideways pushes (2g, 0), outside "
@@ -388,9 +389,8 @@ ANGLE = Study(
                      "model's applicability)", "angle_detail_plot",
                      "means over runs, no intervals")))
 
-SHAPE = Study(
-    "shape", "object shape", _on_all(shape_study), claims=(claims.SHAPE,),
-    design=shape_sweeps, empty_note=True, result=ShapeSection,
+SHAPE = _added_study(
+    "shape", "object shape", shape_study, claims.SHAPE, shape_sweeps, ShapeSection,
     figures=(_figure("study_shape", "exponent of each shape at one width (2D + 1) per fill "
                      "height and size, beside the experiment's (dashed), and its force over the "
                      "diamond's at the comparison depths (runs paired by seed; dashed: 1)",

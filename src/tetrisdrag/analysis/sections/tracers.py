@@ -13,7 +13,7 @@ from ..errors import AnalysisError
 from ..runs import by_size
 from ..section import BySize
 from ..stats import bootstrap, counts, percentile_interval, resample_runs, resampled_means
-from ..study import Figure, Intervals, Study
+from ..study import Figure, Intervals, Study, paper_figure
 from ..tracers import DisplacementField, tracks
 
 #: Depth bands (equal numbers of tracers) in which the zone's width is compared with the
@@ -352,12 +352,11 @@ def tracers(ctx) -> TracersSection | None:
 
 TRACERS = Study(
     "tracers", "tracers", tracers, claims=(claims.CONVECTIVE,), result=TracersSection,
-    figures=(Figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the object's "
-                    "path", "tetrisdrag.plot.paper:tracer_tracks_figure", "inputs",
-                    intervals="one run, no intervals"),
-             Figure("displacement_field", "mean tracer displacement over initial positions",
-                    "tetrisdrag.plot.paper:displacement_field_figure", "inputs",
-                    intervals="arrows: means over runs, no intervals"),
+    figures=(paper_figure("fig6_tracer_tracks", "Fig. 6 analogue: tracer tracks around the "
+                          "object's path", "tracer_tracks_figure", "one run, no intervals"),
+             paper_figure("displacement_field", "mean tracer displacement over initial "
+                          "positions", "displacement_field_figure",
+                          "arrows: means over runs, no intervals"),
              Figure("convective", "the convective zone's half-width against the lifted "
                     "cluster's half-width at the same depth (bands of initial depth; dashed: "
                     "the rule's bound), and the fraction of tracer paths turning back inside "
