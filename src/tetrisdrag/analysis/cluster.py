@@ -34,7 +34,7 @@ import numpy as np
 
 from .errors import AnalysisError
 from .geometry import parse_drive
-from .grouping import GroupSettings
+from .grouping import GroupSettings, one_size
 from .runs import select
 from .stats import percentile_interval, resample_runs
 
@@ -79,10 +79,7 @@ class ClusterShape(GroupSettings):
 
     def compute(self, groups: dict) -> "ClusterShape":
         """``groups``: ``{"a:b": runs}`` of one size, with ``interface_y``; returns self."""
-        sizes = {r.D for runs in groups.values() for r in runs}
-        if len(sizes) != 1:
-            raise AnalysisError(f"compare drives at one size, got D = {sorted(sizes)}")
-        self.D = sizes.pop()
+        self.D = one_size(groups, "drives")
         self.drives = [str(d) for d in groups]
         per_drive = [self._per_run(groups[d], d) for d in self.drives]
         self.n_runs = np.array([len(u) for u, _ in per_drive])

@@ -31,7 +31,7 @@ import numpy as np
 from .config import EXPERIMENT_LAMBDA
 from .drives import pushes_sideways
 from .errors import AnalysisError
-from .grouping import ForceByGroup, GroupSettings
+from .grouping import ForceByGroup, GroupSettings, one_size
 from .runs import FLOOR_D, Z_MIN_D, select
 
 
@@ -143,10 +143,7 @@ class DriveComparison(GroupSettings):
 
     def compute(self, groups: dict) -> "DriveComparison":
         """``groups``: ``{"a:b": runs}`` of one size; returns self."""
-        sizes = {r.D for runs in groups.values() for r in runs}
-        if len(sizes) != 1:
-            raise AnalysisError(f"compare drives at one size, got D = {sorted(sizes)}")
-        self.D = sizes.pop()
+        self.D = one_size(groups, "drives")
         self.drives = [str(d) for d in groups]
         self.angle = np.array([drive_angle(d) for d in self.drives])
         runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]

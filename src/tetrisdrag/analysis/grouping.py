@@ -50,6 +50,15 @@ def _order(label):
     return (0, label, "")
 
 
+def one_size(groups: dict, what: str = "groups") -> int:
+    """The one size of the runs of ``groups`` (``{label: runs}``); an AnalysisError naming
+    the sizes where they are several (``what`` is compared only at one size)."""
+    sizes = {r.D for runs in groups.values() for r in runs}
+    if len(sizes) != 1:
+        raise AnalysisError(f"compare {what} at one size, got D = {sorted(sizes)}")
+    return sizes.pop()
+
+
 def runs_by_attr(runs, attr: str) -> dict:
     """``{value: [Run, ...]}`` of the runs by their parameter ``attr``.
 
@@ -128,10 +137,7 @@ class ForceByGroup(GroupSettings):
 
     def compute(self, groups: dict) -> "ForceByGroup":
         """``groups``: ``{label: runs}`` (e.g. :func:`runs_by_attr`), one size; returns self."""
-        sizes = {r.D for runs in groups.values() for r in runs}
-        if len(sizes) != 1:
-            raise AnalysisError(f"compare groups at one size, got D = {sorted(sizes)}")
-        self.D = sizes.pop()
+        self.D = one_size(groups)
         self.labels = list(groups)
         self.runs = [[r for r in select(groups[g], self.z_min_D, self.floor_D) if len(r.z)]
                      for g in self.labels]

@@ -40,12 +40,20 @@ def _rules(sec) -> str:
             f"{sec.agree_rel:g}.")
 
 
+def _with_results(L, part: dict, missing):
+    """The entries of ``part`` that hold results, in order; for each other one the lines
+    ``missing(key)`` go to ``L`` in its place."""
+    for key, value in part.items():
+        if value:
+            yield key, value
+        else:
+            L += missing(key)
+
+
 def _fss(sec) -> list:
     L = ["## Finite-size scaling", ""]
-    for c, f in sec.fss.items():
-        if not f:
-            L += [f"- H0 = {c} D: fewer than two sizes finished; nothing to fit.", ""]
-            continue
+    for c, f in _with_results(L, sec.fss, lambda c: [
+            f"- H0 = {c} D: fewer than two sizes finished; nothing to fit.", ""]):
         L.append(f"**H0 = {c} D**, sizes {', '.join(map(str, f['sizes']))} "
                  f"(runs {', '.join(f'{D}: {n}' for D, n in f['n_runs'].items())}).")
         fit = f["fit"]
@@ -84,10 +92,8 @@ def _convergence(part, keys, prefix, name, last) -> tuple:
 
 def _history(sec) -> list:
     L = ["## Start depth", ""]
-    for D, h in sec.history.items():
-        if not h:
-            L += [f"- D = {D}: fewer than two starts finished.", ""]
-            continue
+    for D, h in _with_results(L, sec.history,
+                              lambda D: [f"- D = {D}: fewer than two starts finished.", ""]):
         pairs, verdict, since = _convergence(h, h["starts"], "H0 ", "H0", "the deepest starts")
         lam = ", ".join(f"{u:g}: {_f(v)} {_ci(lo, hi)}" for u, v, lo, hi in zip(
             h["u"], h["lambda_u"], h["lambda_u_ci"][0], h["lambda_u_ci"][1]))
@@ -112,10 +118,8 @@ def _width(sec) -> list:
     L = ["## Width check", ""]
     if not sec.width:
         L.append("- No design has finished runs at twice its width yet.")
-    for name, w in sec.width.items():
-        if not w:
-            L.append(f"- {name}: too few runs at one of the two widths.")
-            continue
+    for name, w in _with_results(L, sec.width, lambda name: [
+            f"- {name}: too few runs at one of the two widths."]):
         vals = "; ".join(f"z = {z:g}: {_f(r)} {_ci(lo, hi)}{' **flagged**' if fl else ''}"
                          for z, r, lo, hi, fl in zip(w["depths"], w["ratio"], w["ratio_ci"][0],
                                                      w["ratio_ci"][1], w["flagged"]))
@@ -127,10 +131,8 @@ def _width(sec) -> list:
 
 def _column(sec) -> list:
     L = ["## The column above the object", ""]
-    for D, c in sec.column.items():
-        if not c:
-            L.append(f"- D = {D}: no start with the column recorded.")
-            continue
+    for D, c in _with_results(L, sec.column,
+                              lambda D: [f"- D = {D}: no start with the column recorded."]):
         L += [f"**D = {D}**: per start and depth, packing fraction phi of the column above "
               f"the object, heave (rows), and the correlation over runs of F with the heave "
               f"and with phi.", "",

@@ -44,12 +44,28 @@ def _band(ax, x, y, ci, color, label=None, marker=None):
     ax.fill_between(x, lo, hi, color=color, alpha=STYLE["band_alpha"], lw=0)
 
 
+def _finished(part, missing: str) -> dict:
+    """The entries of a part of the section that hold results; SkipFigure saying what is
+    ``missing`` where none does."""
+    out = {k: v for k, v in (part or {}).items() if v}
+    if not out:
+        raise SkipFigure(missing)
+    return out
+
+
+def _done(ax, legends: bool = False) -> list:
+    """The axes drawn, their log axes labelled in plain numbers (and each given its legend
+    where ``legends``)."""
+    for a in np.ravel(ax) if legends else ():
+        a.legend()
+    _plain_ticks(ax)
+    return list(np.ravel(ax))
+
+
 @styled
 def fss_plot(section, axes=None):
     """Per family: ``F/D^2`` against ``z/D`` with the fit's limit; ``a`` between sizes."""
-    fams = {c: f for c, f in (section.fss or {}).items() if f}
-    if not fams:
-        raise SkipFigure("no finite-size-scaling family has two finished sizes")
+    fams = _finished(section.fss, "no finite-size-scaling family has two finished sizes")
     ax = _grid(axes, 2, len(fams))
     for k, (c, f) in enumerate(fams.items()):
         colors = size_colors(f["sizes"])
@@ -70,8 +86,7 @@ def fss_plot(section, axes=None):
         bottom.axhline(2.0, color=STYLE["ref_color"], lw=0.8, ls=":")
         bottom.set(xscale="log", xlabel="z / D", ylabel="a  (F ~ D$^a$)", ylim=(1.0, 3.0))
         bottom.legend()
-    _plain_ticks(ax)
-    return list(ax.ravel())
+    return _done(ax)
 
 
 def _plain_ticks(axes):
@@ -91,9 +106,8 @@ def _start_colors(starts):
 @styled
 def history_plot(section, axes=None):
     """Per size (rows): ``<F>(z)`` per start, ``F / z^lambda`` vs ``z/z0``, ``lambda_eff``."""
-    hist = {D: h for D, h in (section.history or {}).items() if h}
-    if not hist:
-        raise SkipFigure("no size of the start-depth design has two finished starts")
+    hist = _finished(section.history, "no size of the start-depth design has two finished "
+                                      "starts")
     ax = _grid(axes, len(hist), 3)
     for row, (D, h) in enumerate(hist.items()):
         colors = _start_colors(h["starts"])
@@ -114,19 +128,15 @@ def history_plot(section, axes=None):
                        ylabel=f"F / z$^{{{lam:.2f}}}$" if lam is not None else "F",
                        title="F / z$^\\lambda$, lambda pooled across starts")
         ax[row, 2].set(xlabel="z / z0", ylabel="lambda_eff", title="local exponent at z/z0")
-        for a in ax[row]:
-            a.legend()
-    _plain_ticks(ax)
-    return list(ax.ravel())
+    return _done(ax, legends=True)
 
 
 @styled
 def column_plot(section, axes=None):
     """Per size (rows): ``phi`` and heave against depth per start, beside the settled bed's
     ``phi`` above the object at the first step (dotted); ``<F>`` against heave."""
-    cols = {D: c for D, c in (section.column or {}).items() if c}
-    if not cols:
-        raise SkipFigure("no start with the column above the object recorded has finished")
+    cols = _finished(section.column, "no start with the column above the object recorded has "
+                                     "finished")
     ax = _grid(axes, len(cols), 3)
     for row, (D, c) in enumerate(cols.items()):
         colors = _start_colors(c["starts"])
@@ -149,18 +159,13 @@ def column_plot(section, axes=None):
         ax[row, 1].axhline(0.0, color=STYLE["ref_color"], lw=0.8, ls=":")
         ax[row, 1].set(xscale="log", xlabel="z", ylabel="heave (rows)")
         ax[row, 2].set(yscale="log", xlabel="heave (rows)", ylabel="<F> at the same depth")
-        for a in ax[row]:
-            a.legend()
-    _plain_ticks(ax)
-    return list(ax.ravel())
+    return _done(ax, legends=True)
 
 
 @styled
 def width_plot(section, axes=None):
     """``F(2W)/F(W) - 1`` against depth, one line per width-check design."""
-    checks = {n: w for n, w in (section.width or {}).items() if w}
-    if not checks:
-        raise SkipFigure("no width-check design and its partner have finished")
+    checks = _finished(section.width, "no width-check design and its partner have finished")
     ax = _grid(axes, 1, 1)[0, 0]
     colors = _start_colors(list(checks))
     for name, w in checks.items():
@@ -172,5 +177,4 @@ def width_plot(section, axes=None):
     ax.axhline(0.0, color=STYLE["ref_color"], lw=0.8, ls=":")
     ax.set(xscale="log", xlabel="z", ylabel="F(2W) / F(W) - 1")
     ax.legend()
-    _plain_ticks(ax)
-    return [ax]
+    return _done(ax)
