@@ -21,11 +21,16 @@ analysis never imports the plotting code.
 
 Examples
 --------
+>>> from dataclasses import dataclass
+>>> from tetrisdrag.analysis.section import Section
 >>> from tetrisdrag.analysis.study import Figure, Study
->>> count = Study("n_primary", "primary runs", lambda ctx: {"n": len(ctx.primary)},
+>>> @dataclass(frozen=True, kw_only=True)
+... class Count(Section):
+...     n: int
+>>> count = Study("n_primary", "primary runs", lambda ctx: Count(n=len(ctx.primary)),
 ...               figures=(Figure("n_primary", "the number of primary runs",
 ...                               "mypackage.plots:n_primary_plot",
-...                               intervals="counts, no intervals"),))
+...                               intervals="counts, no intervals"),), result=Count)
 >>> count.key, count.figures[0].caption_for()
 ('n_primary', 'the number of primary runs; counts, no intervals.')
 >>> from tetrisdrag.analysis.config import AnalysisConfig
