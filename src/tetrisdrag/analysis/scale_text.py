@@ -25,27 +25,35 @@ def _ci(lo, hi, nd=3) -> str:
 def _status(sec) -> list:
     L = ["| sweep | W | H0 | D | runs found | of | complete |", "|---|---|---|---|---|---|---|"]
     L += [f"| {r['sweep']} | {r['W']} | {r['H0']} | {r['D']} | {r['found']} | {r['expected']} | "
-          f"{'yes' if r['complete'] else '**no**'} |" for r in sec["inventory"]]
+          f"{'yes' if r['complete'] else '**no**'} |" for r in sec.inventory]
     return L
 
 
 def _rules(sec) -> str:
-    pct = f"{100 * sec['level']:g} %"
-    return (f"Intervals: {sec['interval']} bootstrap over runs ({sec['n_boot']} resamples, "
+    pct = f"{100 * sec.level:g} %"
+    return (f"Intervals: {sec.interval} bootstrap over runs ({sec.n_boot} resamples, "
             f"each ensemble resampled on its own), {pct}. Two consecutive sizes or starts "
             f"*agree* where the {pct} interval of their mean relative difference d holds 0 "
-            f"or |d| <= {sec['agree_rel']:g}; they *converge* where |d| of the last pair is "
+            f"or |d| <= {sec.agree_rel:g}; they *converge* where |d| of the last pair is "
             f"below that of the first; a width check is *flagged* at a depth where the "
             f"interval of F(2W)/F(W) - 1 excludes 0 and |F(2W)/F(W) - 1| > "
-            f"{sec['agree_rel']:g}.")
+            f"{sec.agree_rel:g}.")
+
+
+def _with_results(L, part: dict, missing):
+    """The entries of ``part`` that hold results, in order; for each other one the lines
+    ``missing(key)`` go to ``L`` in its place."""
+    for key, value in part.items():
+        if value:
+            yield key, value
+        else:
+            L += missing(key)
 
 
 def _fss(sec) -> list:
     L = ["## Finite-size scaling", ""]
-    for c, f in sec["fss"].items():
-        if not f:
-            L += [f"- H0 = {c} D: fewer than two sizes finished; nothing to fit.", ""]
-            continue
+    for c, f in _with_results(L, sec.fss, lambda c: [
+            f"- H0 = {c} D: fewer than two sizes finished; nothing to fit.", ""]):
         L.append(f"**H0 = {c} D**, sizes {', '.join(map(str, f['sizes']))} "
                  f"(runs {', '.join(f'{D}: {n}' for D, n in f['n_runs'].items())}).")
         fit = f["fit"]
@@ -84,10 +92,8 @@ def _convergence(part, keys, prefix, name, last) -> tuple:
 
 def _history(sec) -> list:
     L = ["## Start depth", ""]
-    for D, h in sec["history"].items():
-        if not h:
-            L += [f"- D = {D}: fewer than two starts finished.", ""]
-            continue
+    for D, h in _with_results(L, sec.history,
+                              lambda D: [f"- D = {D}: fewer than two starts finished.", ""]):
         pairs, verdict, since = _convergence(h, h["starts"], "H0 ", "H0", "the deepest starts")
         lam = ", ".join(f"{u:g}: {_f(v)} {_ci(lo, hi)}" for u, v, lo, hi in zip(
             h["u"], h["lambda_u"], h["lambda_u_ci"][0], h["lambda_u_ci"][1]))
@@ -110,12 +116,10 @@ def _history(sec) -> list:
 
 def _width(sec) -> list:
     L = ["## Width check", ""]
-    if not sec["width"]:
+    if not sec.width:
         L.append("- No design has finished runs at twice its width yet.")
-    for name, w in sec["width"].items():
-        if not w:
-            L.append(f"- {name}: too few runs at one of the two widths.")
-            continue
+    for name, w in _with_results(L, sec.width, lambda name: [
+            f"- {name}: too few runs at one of the two widths."]):
         vals = "; ".join(f"z = {z:g}: {_f(r)} {_ci(lo, hi)}{' **flagged**' if fl else ''}"
                          for z, r, lo, hi, fl in zip(w["depths"], w["ratio"], w["ratio_ci"][0],
                                                      w["ratio_ci"][1], w["flagged"]))
@@ -127,10 +131,8 @@ def _width(sec) -> list:
 
 def _column(sec) -> list:
     L = ["## The column above the object", ""]
-    for D, c in sec["column"].items():
-        if not c:
-            L.append(f"- D = {D}: no start with the column recorded.")
-            continue
+    for D, c in _with_results(L, sec.column,
+                              lambda D: [f"- D = {D}: no start with the column recorded."]):
         L += [f"**D = {D}**: per start and depth, packing fraction phi of the column above "
               f"the object, heave (rows), and the correlation over runs of F with the heave "
               f"and with phi.", "",
@@ -172,9 +174,9 @@ def scale_summary(sec) -> str:
     if not sec:
         return "No run of the scale study's designs was found."
     L = []
-    if sec["missing"]:
-        L += [f"**Partial**: {len(sec['missing'])} of {len(sec['inventory'])} sweeps are not "
-              f"complete ({', '.join(sec['missing'])}); what follows uses the finished runs "
+    if sec.missing:
+        L += [f"**Partial**: {len(sec.missing)} of {len(sec.inventory)} sweeps are not "
+              f"complete ({', '.join(sec.missing)}); what follows uses the finished runs "
               f"only.", ""]
     L += [_rules(sec), ""]
     L += _fss(sec) + _history(sec) + _width(sec) + _column(sec)

@@ -21,11 +21,16 @@ analysis never imports the plotting code.
 
 Examples
 --------
+>>> from dataclasses import dataclass
+>>> from tetrisdrag.analysis.section import Section
 >>> from tetrisdrag.analysis.study import Figure, Study
->>> count = Study("n_primary", "primary runs", lambda ctx: {"n": len(ctx.primary)},
+>>> @dataclass(frozen=True, kw_only=True)
+... class Count(Section):
+...     n: int
+>>> count = Study("n_primary", "primary runs", lambda ctx: Count(n=len(ctx.primary)),
 ...               figures=(Figure("n_primary", "the number of primary runs",
 ...                               "mypackage.plots:n_primary_plot",
-...                               intervals="counts, no intervals"),))
+...                               intervals="counts, no intervals"),), result=Count)
 >>> count.key, count.figures[0].caption_for()
 ('n_primary', 'the number of primary runs; counts, no intervals.')
 >>> from tetrisdrag.analysis.config import AnalysisConfig
@@ -131,6 +136,12 @@ class Figure:
         return [i if isinstance(i, str) else i.phrase(cfg) for i in items]
 
 
+def paper_figure(stem: str, caption: str, draw: str, intervals) -> Figure:
+    """A figure drawn from the analysis and the runs (``on="inputs"``) by the function
+    ``draw`` of :mod:`tetrisdrag.plot.paper`, the home of the paper's figures."""
+    return Figure(stem, caption, f"tetrisdrag.plot.paper:{draw}", "inputs", intervals=intervals)
+
+
 @dataclass(frozen=True)
 class Study:
     """A study: its key, its computation, its claims, its figures, its ensemble.
@@ -143,7 +154,7 @@ class Study:
         Its progress line, and how the notes name it.
     compute : callable or None
         ``compute(ctx)`` of a :class:`~.sections.context.Context`: the section
-        as a dict of plain values, or ``None`` where the runs hold no
+        (a ``result``), or ``None`` where the runs hold no
         ensemble for it. None for a study that only designs runs other
         studies read (it has no section).
     claims : tuple of Claim
@@ -159,6 +170,9 @@ class Study:
     summary : callable, optional
         ``summary(section)``: the Markdown of the study's results for the
         report (for a study whose results are more than claim rows).
+    result : type, optional
+        The :class:`~.section.Section` subclass ``compute`` returns, by which
+        a section read back from ``analysis.json`` is rebuilt.
     """
 
     key: str
@@ -169,6 +183,7 @@ class Study:
     design: Callable | None = None
     empty_note: bool = False
     summary: Callable | None = None
+    result: type | None = None
 
     def sweeps(self, W: int, sizing: dict | None) -> tuple:
         """The sweeps of this study at width ``W`` (unless ``sizing`` sets its own) for a
