@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _kernels
+
 
 def unwrap(x, W: int | None) -> np.ndarray:
     """Columns along each path (axis 0) without the jumps of the periodic boundary."""
@@ -70,17 +72,9 @@ def turned_back(y, min_rows: float = 2.0) -> np.ndarray:
     """
     if not min_rows > 0:
         raise ValueError(f"min_rows must be > 0, got {min_rows}")
-    y = np.asarray(y, dtype=float)
-    return np.array([_goes_and_returns(col, min_rows) or _goes_and_returns(-col, min_rows)
-                     for col in y.T], dtype=bool)
-
-
-def _goes_and_returns(z, min_rows) -> bool:
-    """Whether ``z`` rose ``min_rows`` above its lowest point so far, then fell ``min_rows``
-    below its highest point after that."""
-    rise = z - np.minimum.accumulate(z)
-    hit = np.flatnonzero(rise >= min_rows)
-    if not len(hit):
-        return False
-    after = z[hit[0]:]
-    return bool((np.maximum.accumulate(after) - after >= min_rows).any())
+    y = np.ascontiguousarray(y, dtype=float)
+    if y.ndim != 2:
+        raise ValueError(f"y must be (points, tracers), got shape {y.shape}")
+    out = np.empty(y.shape[1], dtype=bool)
+    _kernels.turned_back(y, float(min_rows), out)
+    return out

@@ -31,8 +31,9 @@ import numpy as np
 from .config import EXPERIMENT_LAMBDA
 from .drives import pushes_sideways
 from .errors import AnalysisError
-from .grouping import ForceByGroup, GroupSettings
+from .grouping import ForceByGroup, GroupSettings, one_size
 from .runs import FLOOR_D, Z_MIN_D, select
+from .stats import slope
 
 
 def parse_drive(text: str) -> tuple[int, int]:
@@ -143,10 +144,7 @@ class DriveComparison(GroupSettings):
 
     def compute(self, groups: dict) -> "DriveComparison":
         """``groups``: ``{"a:b": runs}`` of one size; returns self."""
-        sizes = {r.D for runs in groups.values() for r in runs}
-        if len(sizes) != 1:
-            raise AnalysisError(f"compare drives at one size, got D = {sorted(sizes)}")
-        self.D = sizes.pop()
+        self.D = one_size(groups, "drives")
         self.drives = [str(d) for d in groups]
         self.angle = np.array([drive_angle(d) for d in self.drives])
         runs = [[r for r in select(groups[d], self.z_min_D, self.floor_D) if len(r.z) > 1]
@@ -183,7 +181,7 @@ class DriveComparison(GroupSettings):
             z, f = _per_row_curve(sums, rows)
             at = np.interp(v, z, f, left=np.nan, right=np.nan) if len(z) > 1 else v * np.nan
             fit = (z >= lo) & (f > 0)
-            lam = np.polyfit(np.log(z[fit]), np.log(f[fit]), 1)[0] if fit.sum() >= 2 else np.nan
+            lam = slope(np.log(z[fit]), np.log(f[fit])) if fit.sum() >= 2 else np.nan
             F, dy, _, _, work = (x.sum() for x in (sums if rows is None else sums[:, rows]))
             return at, lam, F / dy, work / dy
 
