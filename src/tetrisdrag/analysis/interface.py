@@ -110,14 +110,15 @@ class InterfaceProfile:
     def _run_parts(self, group) -> dict:
         """Each run's contribution at each depth: its mean interface per ``|r|``, its
         lifted and all (step, side) columns, the sum and count of its steps' depths."""
-        Y = [np.asarray(r.extras["interface_y"], float) for r in group]
-        r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(Y[0].shape[1]))))
+        width = group[0].extras["interface_y"].shape[1]
+        r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(width))))
         self.r, col = np.unique(r_abs, return_inverse=True)
         shape = (len(group), len(self.depths), len(self.r))
         parts = {"z_I": np.full(shape, np.nan), "lifted": np.zeros(shape),
                  "total": np.zeros(shape), "zsum": np.zeros(shape[:2]),
                  "zcnt": np.zeros(shape[:2])}
-        for i, (run, y) in enumerate(zip(group, Y)):
+        for i, run in enumerate(group):         # one run's interface in memory at a time
+            y = np.asarray(run.extras["interface_y"], float)
             zi = np.where(y >= 0, run.h_s - y, np.nan)
             for j, d in enumerate(self.depths):
                 steps = np.abs(run.z - d) <= self.tolerance

@@ -194,7 +194,7 @@ def _paths(g, tr, D, y0_min_D):
 
 def _ends(t) -> Tracks:
     """Tracks ``t`` cut to their last step (all a run's final displacement needs)."""
-    return Tracks(t.x0, t.y0, t.dx[-1:], t.dy[-1:])
+    return Tracks(t.x0, t.y0, t.dx[-1:].copy(), t.dy[-1:].copy())   # not views: they hold it all
 
 
 def _boot(stat, n, cfg):
