@@ -109,13 +109,18 @@ def read_variable(path, name: str, dims) -> xr.Variable:
     :func:`~tetrisdrag.io.read_results` reads it: its stored values decoded by
     xarray's CF decoder, an older file's as :func:`~tetrisdrag.io.as_current` reads it."""
     with h5py.File(path, "r") as f:
-        if name not in f or _dimension_only(f[name]):   # made as in a current file
-            with open_results(path) as ds:
-                return ds[name].variable.load()
-        d = f[name]
-        attrs = d.attrs
-        kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
-        values = d[()]
+        if name in f and not _dimension_only(f[name]):
+            return _decoded(f[name], name, dims)
+    with open_results(path) as ds:           # made as in a current file
+        return ds[name].variable.load()
+
+
+def _decoded(d, name, dims) -> xr.Variable:
+    """The dataset ``d``'s values as xarray reads them: decoded by its CF decoder
+    (a file of older code with ``-1`` for a missing entry as if it were declared)."""
+    attrs = d.attrs
+    kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
+    values = d[()]
     if name in LEGACY_FILL and "_FillValue" not in kept:
         kept["_FillValue"] = values.dtype.type(LEGACY_FILL[name])
     var = xr.Variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
@@ -141,8 +146,8 @@ def _header(path, f, members, arrays) -> ResultsHeader:
             data_vars += [name] if name == "xc" else []
     return ResultsHeader(
         path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
-        {name: read_variable(path, name, variables[name]).values if _decoded(datasets[name])
-         else datasets[name][()] for name in arrays}, variables, tuple(data_vars))
+        {name: _decoded(datasets[name], name, variables[name]).values for name in arrays},
+        variables, tuple(data_vars))
 
 
 def _dims(d, name, scales) -> tuple:
@@ -161,12 +166,6 @@ def _dims(d, name, scales) -> tuple:
 def _dimension_only(d) -> bool:
     name = d.attrs.get("NAME", b"")
     return (name.encode() if isinstance(name, str) else bytes(name)).startswith(_DIMENSION_ONLY)
-
-
-def _decoded(d) -> bool:
-    """Whether xarray reads other values than a dataset stores."""
-    attrs = d.attrs
-    return any(name in attrs for name in _DECODED_BY)
 
 
 def _attr(value):

@@ -129,11 +129,12 @@ class _FromDataset:
         return ds[name].values
 
 
-def _extras(source, data_vars, per_step) -> Extras:
+def _extras(source, data_vars, dims) -> Extras:
     """The extras of a run's results (see :meth:`Run.from_dataset`), made when asked for:
-    the per-step ``data_vars`` but the core and the records, the static extras, the
-    records a run hands out."""
-    names = [name for name in data_vars if name not in _CORE + _RECORDS and name in per_step]
+    the ``data_vars`` along ``step`` (``dims``: each variable's dimensions) but the core
+    and the records, the static extras, the records a run hands out."""
+    names = [name for name in data_vars if name not in _CORE + _RECORDS
+             and dims[name][:1] == ("step",)]
     names += [name for name in _STATIC + RECORDED if name in source.variables]
     surface = "surface_above_object" in names and "surface_y0" in source.variables
     if surface:
@@ -241,9 +242,9 @@ class Run:
         settled surface over the object's starting columns; the file's
         ``surface_y`` (every column) is ``surface_columns``.
         """
-        per_step = {name for name in ds.variables if ds[name].dims[:1] == ("step",)}
+        dims = {name: var.dims for name, var in ds.variables.items()}
         run = cls._fields({"z": ds["z"].values, "F": ds["F"].values}, ds.attrs,
-                          _extras(ds, list(ds.data_vars), per_step))
+                          _extras(ds, list(ds.data_vars), dims))
         return dataclasses.replace(run, source=ds)
 
     @classmethod
@@ -265,11 +266,9 @@ class Run:
         the run :meth:`from_dataset` builds from the file's Dataset, its extras
         read from the file when first asked for."""
         source = _FileSource(header)
-        per_step = {name for name, dims in header.variables.items() if dims[:1] == ("step",)}
-        return dataclasses.replace(
-            cls._fields(header.arrays, header.attrs, _extras(source, header.data_vars,
-                                                              per_step)),
-            source=source)
+        extras = _extras(source, header.data_vars, header.variables)
+        return dataclasses.replace(cls._fields(header.arrays, header.attrs, extras),
+                                   source=source)
 
     def has(self, name: str) -> bool:
         """Whether the run's results file holds the variable ``name``."""

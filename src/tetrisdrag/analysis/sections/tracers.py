@@ -52,14 +52,10 @@ def tracer_zones(wedge_D):
             "far": (max(flank, 2 * wedge_D), np.inf)}
 
 
-def _per_run(tr, D, y0_min_D):
-    """Per run's tracks: ``|x0| / D, dx, dy`` of the tracers the object passed under."""
-    out = []
-    for t in tr:
-        # Only tracers the object passed under: below the surface, above its start.
-        keep = t.y0 >= y0_min_D * D
-        out.append((np.abs(t.x0[keep]) / D, t.dx[-1][keep], t.dy[-1][keep]))
-    return out
+def _passed(t, D, y0_min_D):
+    """A run's tracks ``t``: ``|x0| / D, dx, dy`` of the tracers the object passed under."""
+    keep = t.y0 >= y0_min_D * D          # below the surface, above the object's start
+    return np.abs(t.x0[keep]) / D, t.dx[-1][keep], t.dy[-1][keep]
 
 
 def _profile(x, d, dy, edges):
@@ -72,40 +68,44 @@ def _profile(x, d, dy, edges):
     return prof
 
 
-def _zones(parts, zones_D):
-    """Mean |d|, mean dy and count per zone, and the near/far ratio."""
-    xx = np.concatenate([p[0] for p in parts])
-    dd = np.concatenate([np.hypot(p[1], p[2]) for p in parts])
-    yy = np.concatenate([p[2] for p in parts]).astype(float)
-    res = {}
-    for name, (lo, hi) in zones_D.items():
-        m = (xx >= lo) & (xx < hi)
-        res[name] = (dd[m].mean() if m.any() else np.nan,
-                     yy[m].mean() if m.any() else np.nan, int(m.sum()))
-    n_far = res["far"][2]
-    # Floor the far mean at one lattice unit over all far tracers: finite ratio.
-    far = max(res["far"][0], 1.0 / n_far) if n_far else np.nan
-    return res, (res["near"][0] / far if n_far else np.nan)
-
-
-def _boot_zones(per_run, zones_D, idx):
-    """:func:`_zones`' near/far ratio and mean dy per zone (in :data:`ZONES`' order) of
-    each resample of runs ``idx``, from each run's sums per zone."""
-    sums = np.zeros((len(per_run), len(zones_D), 3))     # sum |d|, sum dy, count
+def _zone_sums(per_run, zones_D) -> np.ndarray:
+    """Per run and zone: the sum of ``|d|``, the sum of ``dy`` and the count of tracers."""
+    sums = np.zeros((len(per_run), len(zones_D), 3))
     for i, (x, dx, dy) in enumerate(per_run):
         d, dy = np.hypot(dx, dy), dy.astype(float)
         for k, (lo, hi) in enumerate(zones_D.values()):
             m = (x >= lo) & (x < hi)
             sums[i, k] = d[m].sum(), dy[m].sum(), m.sum()
-    total = np.einsum("bi,izc->bzc", counts(idx, len(per_run)), sums)
+    return sums
+
+
+def _zone_means(total, zones_D):
+    """From sums over runs (``(..., zone, 3)``): mean ``|d|`` and ``dy`` per zone, and the
+    near/far ratio, the far mean floored at one lattice unit over all far tracers."""
     names = list(zones_D)
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = total[..., :2] / total[..., 2:]
-        n_far = total[:, names.index("far"), 2]
-        far = np.where(n_far > 0, np.maximum(mean[:, names.index("far"), 0], 1.0 / n_far),
+        n_far = total[..., names.index("far"), 2]
+        far = np.where(n_far > 0, np.maximum(mean[..., names.index("far"), 0], 1.0 / n_far),
                        np.nan)
-        ratio = mean[:, names.index("near"), 0] / far
-    return ratio, mean[:, [names.index(k) for k in ZONES], 1]
+        return mean, mean[..., names.index("near"), 0] / far
+
+
+def _zones(per_run, zones_D):
+    """Mean |d|, mean dy and count per zone, and the near/far ratio."""
+    total = _zone_sums(per_run, zones_D).sum(axis=0)
+    mean, ratio = _zone_means(total, zones_D)
+    res = {name: (float(mean[k, 0]), float(mean[k, 1]), int(total[k, 2]))
+           for k, name in enumerate(zones_D)}
+    return res, float(ratio)
+
+
+def _boot_zones(per_run, zones_D, idx):
+    """:func:`_zones`' near/far ratio and mean dy per zone (in :data:`ZONES`' order) of
+    each resample of runs ``idx``, from each run's sums per zone."""
+    total = np.einsum("bi,izc->bzc", counts(idx, len(per_run)), _zone_sums(per_run, zones_D))
+    mean, ratio = _zone_means(total, zones_D)
+    return ratio, mean[:, [list(zones_D).index(k) for k in ZONES], 1]
 
 
 def _ci(a, level):
@@ -176,20 +176,17 @@ def _reach(g, D, depths, cfg):
     return half, np.stack([lo, hi])
 
 
-def _paths(g, tr, D, y0_min_D):
-    """Per run (and its tracks): ``|x0| / D``, initial depth ``z0``, the folded enclosed
-    area (D^2), whether the path turned back, and the final ``|d|`` of the tracers the
-    object passed under."""
-    out = []
-    for r, t in zip(g, tr):
-        keep = t.y0 >= y0_min_D * D
-        x = np.vstack([np.zeros(len(t.x0)), t.dx]).astype(float)
-        y = np.vstack([np.zeros(len(t.y0)), t.dy]).astype(float)
-        area = -np.sign(t.x0) * enclosed_area(x, y) / D**2
-        out.append({"x": np.abs(t.x0[keep]) / D, "z0": (r.h_s - t.y0[keep]).astype(float),
-                    "area": area[keep], "back": turned_back(y, 2.0)[keep],
-                    "d": np.hypot(t.dx[-1], t.dy[-1])[keep].astype(float)})
-    return out
+def _path(r, t, D, y0_min_D):
+    """Of run ``r`` and its tracks ``t``: ``|x0| / D``, initial depth ``z0``, the folded
+    enclosed area (D^2), whether the path turned back, and the final ``|d|`` of the
+    tracers the object passed under."""
+    keep = t.y0 >= y0_min_D * D
+    x = np.vstack([np.zeros(len(t.x0)), t.dx]).astype(float)
+    y = np.vstack([np.zeros(len(t.y0)), t.dy]).astype(float)
+    area = -np.sign(t.x0) * enclosed_area(x, y) / D**2
+    return {"x": np.abs(t.x0[keep]) / D, "z0": (r.h_s - t.y0[keep]).astype(float),
+            "area": area[keep], "back": turned_back(y, 2.0)[keep],
+            "d": np.hypot(t.dx[-1], t.dy[-1])[keep].astype(float)}
 
 
 def _ends(t) -> Tracks:
@@ -319,8 +316,8 @@ def _size(g, D, cfg, rng):
     per_run, paths, finals = [], [], []
     for r in g:
         t = tracks(r)
-        per_run += _per_run([t], D, cfg.tracer_y0_min_D)
-        paths += _paths([r], [t], D, cfg.tracer_y0_min_D)
+        per_run.append(_passed(t, D, cfg.tracer_y0_min_D))
+        paths.append(_path(r, t, D, cfg.tracer_y0_min_D))
         finals.append(_ends(t))
     x = np.concatenate([p[0] for p in per_run])
     dx = np.concatenate([p[1] for p in per_run]).astype(float)
