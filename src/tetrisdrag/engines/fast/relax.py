@@ -66,8 +66,17 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
 
     Returns ``(moves, sweeps, n_moved)``; with ``track``, ``moved[:n_moved]``
     lists the dimers moved at least once, each once (their EVENT field set to
-    ``event``).
+    ``event``).  The sweeps are compiled twice, ``track`` a constant in each: the
+    untracked copy keeps no id arrays live in its registers.
     """
+    if track:
+        return _sweeps(bits, cands, True, ids, W, H, max_sweeps, rs, buf, event)
+    return _sweeps(bits, cands, False, ids, W, H, max_sweeps, rs, buf, event)
+
+
+@inline_once
+def _sweeps(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
+    """:func:`relax`'s sweeps."""
     W2 = W // 2
     NW, NS = words(W)
     rowbits = cands[2]

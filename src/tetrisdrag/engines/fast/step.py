@@ -3,7 +3,7 @@
 import numpy as np
 
 from ...model import FREE, OBJECT
-from ._numba import nogc
+from ._numba import inline_once, nogc
 from .candidates import add_candidate, freed, is_candidate, remove_candidate, words
 from .sites import N_FIELDS, X, Y, dimer_at, drop, has, place, put, set_ids, site, wrap
 
@@ -83,8 +83,21 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
 
     The object is kept as its edges: ``freed_off`` (``O \\ (O + push)``) and
     ``new_off`` (``(O + push) \\ O``), offsets from the old centre.  With
-    ``track``, ``lifted[:n]`` gets the lifted dimers' ids.
+    ``track``, ``lifted[:n]`` gets the lifted dimers' ids.  Compiled twice, as
+    :func:`.relax.relax` is, ``track`` a constant in each.
     """
+    if track:
+        _lift(bits, cands, True, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x,
+              push_y, cluster, n)
+    else:
+        _lift(bits, cands, False, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x,
+              push_y, cluster, n)
+
+
+@inline_once
+def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x, push_y,
+          cluster, n):
+    """:func:`lift`'s work."""
     W2 = W // 2
     NW, NS = words(W)
     owner, dim = ids[0], ids[1]
