@@ -26,12 +26,16 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
     low = bits[1] if s > 0 else bits[2]
     p = y & 1
     iu = wrap(xi + p - (1 if s < 0 else 0), W2)
-    if code == DROP:  # new lower site (li, ly), new upper (ui, ly + 1)
-        ly, li, ui = y - 2, xi, iu
-    elif code == ALONG:
-        ly, li, ui = y - 1, wrap(xi + p - (1 if s > 0 else 0), W2), xi
-    else:
-        ly, li, ui = y - 1, iu, wrap(xi + s, W2)
+    ib = wrap(xi + p - (1 if s > 0 else 0), W2)
+    i2 = wrap(xi + s, W2)
+    # The new lower site (li, ly) and upper one (ui, ly + 1), by arithmetic on the
+    # code: a drop (li, ly, ui) = (xi, y - 2, iu), along (ib, y - 1, xi), across
+    # (iu, y - 1, i2).  The code is random, so branches on it mispredict.
+    dr = np.int64(code == DROP)
+    al = np.int64(code == ALONG)
+    ly = y - 1 - dr
+    li = iu + dr * (xi - iu) + al * (ib - iu)
+    ui = i2 + dr * (iu - i2) + al * (xi - i2)
     if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
         remove_candidate(xi, y, cands, NW, NS)
     old = np.uintp(y * W2 + xi)
@@ -55,7 +59,7 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
             n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.
-    moved_away(xi, y, s, 0 if code == ALONG else 1, bits, cands, W2, NW, NS)
+    moved_away(xi, y, s, 1 - al, bits, cands, W2, NW, NS)
     add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 

@@ -86,13 +86,29 @@ def _free_at(occ, i):
     return np.int64(((occ[np.uintp(i) >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
 
 
+def _move_of(diag, side, along, below):
+    """MODEL.md section 2's first allowed move, given which of its sites are free."""
+    if diag and below:
+        return DROP
+    if along:
+        return ALONG
+    return ACROSS if diag and side else NO_MOVE
+
+
+#: :func:`_move_of` of every freedom ``diag | side << 1 | along << 2 | below << 3``:
+#: a load, where selects on the four (random) bits become branches that mispredict.
+MOVE_OF = np.array([_move_of(i & 1, i >> 1 & 1, i >> 2 & 1, i >> 3 & 1) for i in range(16)],
+                   np.int64)
+
+
 @inline_once
 def first_move(occ, x, y, s, W, W2):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
 
     Sites are indexed within their rows (``x >> 1``; a row's parity is
-    ``y & 1``), and all four are read and the move selected without
-    branching on them: the sites are random, so such branches mispredict.
+    ``y & 1``), and all four are read and the move looked up in
+    :data:`MOVE_OF` without branching on them: the sites are random, so such
+    branches mispredict.
     """
     xi = x >> 1
     row = y * W2
@@ -104,9 +120,7 @@ def first_move(occ, x, y, s, W, W2):
         along = _free_at(occ, row - W2 + wrap(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2))
         if y >= 2:
             below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
-    code = ACROSS if diag & side else NO_MOVE
-    code = ALONG if along else code
-    return DROP if diag & below else code
+    return MOVE_OF[np.uintp(diag | side << 1 | along << 2 | below << 3)]
 
 
 @nogc
