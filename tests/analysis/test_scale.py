@@ -1,6 +1,7 @@
 """The scale study: each estimator on synthetic data of known answer, and the section on a
 tiny scale-like directory made by the sweep code, whole and partial."""
 
+import json
 import shutil
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -204,10 +205,15 @@ def test_report_runs_of_the_scale_preset_on_a_partial_directory(tiny_scale, tmp_
                                            "formats": ("png",)})
     path = report_runs(tmp_path / "report", preset, runs_dir=tiny_scale)
     text = path.read_text()
-    assert "## The scale study" in text and "**Partial**" in text and "## Claims" not in text
+    assert "## The scale study" in text and "**Partial**" in text
+    # the claims the study decides again, on its own designs' runs
+    claims = text.split("## Claims")[1].split("\n## ")[0]
+    assert claims.count("| F/D^2 collapses") == 1 and "| lambda slightly above 2" in claims
+    assert "H0 = 25 D, D = 1, 2, 3" in claims
     drawn = {p.stem for p in (tmp_path / "report").glob("*.png")}
     assert {"scale_fss", "scale_history", "scale_column", "scale_width"} <= drawn
     page = publish_study(tmp_path / "report" / "analysis.json", tmp_path / "docs").read_text()
-    assert page.startswith("# The scale study: results (partial)")
+    assert page.startswith("# The scale study: results (partial)\n\n## Verdicts")
+    assert json.loads((tmp_path / "docs" / "claims.json").read_text())[0]["study"] == "scale"
     assert page.count("](scale_") == 4 and "\\<F>" in page
     assert {p.name for p in (tmp_path / "docs").iterdir()} >= {"results.md", "scale_fss.png"}

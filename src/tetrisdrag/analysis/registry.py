@@ -65,8 +65,20 @@ def row(claim, res, studies=STUDIES) -> ClaimRow:
 
 
 def claims(res, studies=STUDIES) -> list[ClaimRow]:
-    """The paper's claims beside the measured values, with a verdict and its rule."""
-    return [c.row(res, s.key) for s in studies for c in s.claims]
+    """The paper's claims beside the measured values, with a verdict and its rule.
+
+    A claim two studies decide (the scale study decides some again on its own
+    designs) has a row for each decision made; one that neither can decide has
+    one row, its first owner's, saying so.
+    """
+    made = [(c, s.key, c.decision(res, s.key)) for s in studies for c in s.claims]
+    decided = {c.key for c, _, d in made if d is not None}
+    rows, listed = [], set()
+    for c, key, d in made:
+        if d is not None or (c.key not in decided and c.key not in listed):
+            rows.append(c.row(res, key, d))
+            listed.add(c.key)
+    return rows
 
 
 def figures(studies=STUDIES) -> list:

@@ -31,7 +31,7 @@ from .dilatancy import ColumnMechanism, has_column
 from .errors import AnalysisError
 from .finite_size import FiniteSizeScaling
 from .runs import as_runs, select
-from .section import Section
+from .section import Section, optional
 from .start_depth import StartConvergence
 from .stats import group_means, percentile_interval
 
@@ -45,7 +45,7 @@ def _key(run):
     return tuple(int(getattr(run, k)) for k in ("W", "H0", "D", "seed"))
 
 
-def _runs(runs) -> dict:
+def design_runs(runs) -> dict:
     """``{(W, H0, D, seed): Run}`` of the finished plain runs, the copy with the most
     variables kept."""
     out = {}
@@ -73,10 +73,15 @@ def _select(runs: dict, keep) -> list:
     return [run for (W, H0, D, _), run in sorted(runs.items()) if keep(W, H0, D)]
 
 
+def family_runs(runs: dict, c: int) -> list:
+    """The runs of the finite-size family ``H0 = c D`` at the design's widths."""
+    return _select(runs, lambda W, H0, D: H0 == c * D and W == lattice_width(H0, D))
+
+
 def _fss(runs, cfg) -> dict:
     out = {}
     for c in FAMILIES:
-        group = _select(runs, lambda W, H0, D: H0 == c * D and W == lattice_width(H0, D))
+        group = family_runs(runs, c)
         try:
             f = FiniteSizeScaling(cfg.scale_bin_D, cfg.scale_z_D, cfg.z_min_D, cfg.floor_D,
                                   cfg.n_boot, cfg.level, cfg.seed,
@@ -98,7 +103,7 @@ def _fss(runs, cfg) -> dict:
     return out
 
 
-def _history_runs(runs, D):
+def history_runs(runs: dict, D: int) -> list:
     """The start-depth design's runs of size ``D``: those that recorded the column, at the
     design's widths."""
     return [r for r in _select(runs, lambda W, H0, D_: D_ == D and W == lattice_width(H0, D))
@@ -111,7 +116,7 @@ def _history(runs, cfg) -> dict:
         try:
             s = StartConvergence(cfg.scale_depths, cfg.scale_u, cfg.scale_tolerance,
                                  cfg.z_min_D, cfg.floor_D, cfg.n_boot, cfg.level, cfg.seed,
-                                 cfg.scale_agree_rel).compute(_history_runs(runs, D))
+                                 cfg.scale_agree_rel).compute(history_runs(runs, D))
         except AnalysisError:
             out[str(D)] = None
             continue
@@ -170,7 +175,7 @@ def _width(runs, cfg) -> dict:
 def _column(runs, cfg) -> dict:
     out = {}
     for D in HISTORY_SIZES:
-        group = _history_runs(runs, D)
+        group = history_runs(runs, D)
         try:
             m = ColumnMechanism(cfg.scale_depths, cfg.scale_tolerance, cfg.z_min_D,
                                 cfg.floor_D, cfg.n_boot, cfg.level, cfg.seed).compute(group)
@@ -204,6 +209,9 @@ class ScaleSection(Section):
         The sweeps not complete.
     fss, history, width, column : dict
         The four parts.
+    verdicts : dict or None
+        The sections the registry's claims that the study decides at its scale read
+        (:mod:`.sections.scale`), each computed from one of its designs.
     """
 
     level: float
@@ -216,12 +224,13 @@ class ScaleSection(Section):
     history: dict
     width: dict
     column: dict
+    verdicts: dict | None = optional()
 
 
 def scale_study(runs, cfg) -> ScaleSection | None:
     """The scale study's section (see the module docstring); None where ``runs`` hold
     no ensemble of any of its designs."""
-    runs = _runs(as_runs(runs))
+    runs = design_runs(as_runs(runs))
     inv = inventory(runs)
     parts = {"fss": _fss(runs, cfg), "history": _history(runs, cfg),
              "width": _width(runs, cfg), "column": _column(runs, cfg)}

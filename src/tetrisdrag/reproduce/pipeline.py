@@ -26,7 +26,7 @@ from pathlib import Path
 from .estimate import estimate_runtime
 from .presets import PRESETS, Preset, ReproduceError
 from .presets import preset as _preset
-from .report import _hms, render_report, versions
+from .report import _hms, render_report, verdict_table, versions
 
 log = logging.getLogger(__name__)
 
@@ -151,21 +151,37 @@ def report_runs(out_dir, preset="quick", runs_dir=None, *, sweeps=None, workers=
     return out / "report.md"
 
 
-def publish_study(analysis, out_dir, key: str = "scale") -> Path:
-    """The page of one study with a ``summary`` (its results and figures, PNG) in
+def publish_study(analysis, out_dir, key: str = "scale", beside=None,
+                  beside_label: str = "full preset") -> Path:
+    """The page of one study with a ``summary`` (its verdicts, results and figures, PNG) in
     ``out_dir/results.md``, from ``analysis`` (``analysis.json``'s path or dict, or the
-    results): what the docs publish of a preset's report."""
-    from ..analysis.registry import study
+    results): what the docs publish of a preset's report.
+
+    ``beside``: another preset's ``claims.json`` (its path or rows), whose verdicts the
+    page's verdict table shows in a column ``beside_label``; ``out_dir/claims.json`` gets
+    the study's own rows.
+    """
+    from ..analysis.registry import claims, study
     from ..analysis.results import AnalysisResults
     from ..plot.figures import draw_study
     if isinstance(analysis, (str, Path)):
         analysis = json.loads(Path(analysis).read_text())
+    if isinstance(beside, (str, Path)):
+        beside = json.loads(Path(beside).read_text())
     res = AnalysisResults.from_dict(analysis) if isinstance(analysis, dict) else analysis
     s, out = study(key), _output_dir(out_dir)
     section = res.read(key)
     partial = " (partial)" if section and section.missing else ""
-    L = [f"# {s.label[0].upper()}{s.label[1:]}: results{partial}", "", s.summary(section), "",
-         "## Figures", ""]
+    L = [f"# {s.label[0].upper()}{s.label[1:]}: results{partial}", ""]
+    rows = claims(res, studies=(s,)) if s.claims else []
+    if rows:
+        L += ["## Verdicts", ""]
+        if partial:
+            L += ["From the finished runs only (the sweeps not complete are named below).", ""]
+        L += verdict_table(rows, beside, beside_label)
+        _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows],
+                                               indent=1) + "\n")
+    L += [s.summary(section), "", "## Figures", ""]
     for path, caption in draw_study(s, res, out):
         caption = caption.replace("<", "\\<")       # <F> is not an HTML tag
         L += [f"![{caption}]({Path(path).name})", "", f"*{caption}*", ""]

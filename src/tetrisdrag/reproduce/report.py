@@ -43,6 +43,25 @@ def _hms(s: float) -> str:
         f"{s // 60}m {s % 60:02d}s"
 
 
+def verdict_table(rows, beside=None, label: str = "beside") -> list:
+    """Markdown lines: the claim rows ``rows`` as a table, each with the verdict of the row
+    of the same key in ``beside`` (rows of another preset's ``claims.json``, as dicts) in
+    the column ``label``, and how each verdict is decided."""
+    others = {r["key"]: r["verdict"] for r in beside or ()}
+    L = ["| claim | measured | interval | verdict |" + (f" {label} |" if beside else ""),
+         "|---|---|---|---|" + ("---|" if beside else "")]
+    for c in rows:
+        L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.measured)} | "
+                 f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |"
+                 + (f" {_md_escape(others.get(c.key, '-'))} |" if beside else ""))
+    L += ["", "How each verdict is decided (the rules of the claims table):", ""]
+    rules = {}
+    for c in rows:
+        rules.setdefault(c.key, (c.claim, c.rule))
+    L += [f"- **{claim}**: {rule}." for claim, rule in rules.values()]
+    return L + [""]
+
+
 def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, estimate=None,
                   sweeps=None, out_dir=None) -> str:
     """The Markdown of ``report.md``."""
@@ -173,7 +192,7 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     L.append(", ".join(f"{k} {v}" for k, v in versions().items()))
     L.append("")
     # details
-    if claim_rows:                # the claims' table of numbers (a study's own page is above)
+    if r.get("force"):            # the force study's table of numbers (a study's own page is above)
         L += ["## The numbers", "", "```", format_table(res), "```", ""]
     if r.get("notes") or timings.get("notes"):
         L.append("## Notes")

@@ -21,7 +21,10 @@ COMPARISONS = {"speed", "angle", "shape", "experiment"}
 def test_claims_rows_and_table(result):
     res, _ = result
     rows = claims(res)
-    assert [c.key for c in rows] == CLAIM_KEYS == [c.key for s in STUDIES for c in s.claims]
+    # the scale study decides four of them again; with no scale section, one row each
+    assert [c.key for c in rows] == CLAIM_KEYS
+    assert [c.key for s in STUDIES for c in s.claims] == CLAIM_KEYS + [
+        "collapse", "collapse", "history", "lambda"]
     for c in rows:
         if c.key in COMPARISONS:
             assert c.verdict.startswith("comparison"), c.verdict

@@ -57,7 +57,8 @@ class Decision:
 
 @dataclass(frozen=True)
 class ClaimRow:
-    """One row of the claims table (a row of ``claims.json``)."""
+    """One row of the claims table (a row of ``claims.json``); ``study``: the key of the
+    study whose section it was decided on."""
 
     key: str
     claim: str
@@ -67,6 +68,7 @@ class ClaimRow:
     verdict: str
     rule: str
     numbers: dict
+    study: str = ""
 
 
 def render(template: str, **values) -> str:
@@ -129,12 +131,20 @@ class Claim:
         more = self.values(cfg) if self.values else {}
         return render(self.template, t=self.thresholds, cfg=cfg, **more)
 
-    def row(self, res, section: str) -> ClaimRow:
+    def decision(self, res, section: str) -> Decision | None:
+        """The :class:`Decision` on the section ``section`` of ``res``; None where ``res``
+        has no such section, or ``decide`` finds nothing in it to decide on."""
+        sec = res.read(section)
+        if not sec:
+            return None
+        return self.decide(self.thresholds, sec, res, AnalysisConfig.from_dict(res.config))
+
+    def row(self, res, section: str, decision: Decision | None = None) -> ClaimRow:
         """The table row of this claim on the section ``section`` of ``res``
         (:class:`~tetrisdrag.analysis.AnalysisResults`): the key of the study that owns the
-        claim (:func:`~tetrisdrag.analysis.registry.row` finds it)."""
+        claim (:func:`~tetrisdrag.analysis.registry.row` finds it). ``decision``: the one
+        :meth:`decision` gave, if made already."""
         cfg = AnalysisConfig.from_dict(res.config)
-        sec = res.read(section)
-        d = self.decide(self.thresholds, sec, res, cfg) if sec else self.missing
+        d = decision or self.decision(res, section) or self.missing
         return ClaimRow(self.key, self.statement, self.paper_text, d.measured, d.interval,
-                        d.text, self.rule(cfg), plain(d.numbers))
+                        d.text, self.rule(cfg), plain(d.numbers), section)

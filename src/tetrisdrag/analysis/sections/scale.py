@@ -1,11 +1,75 @@
-"""The scale study as a registered study: its design, its section, figures and page."""
+"""The scale study as a registered study: its design, its section, its claims, figures
+and page.
+
+The study decides again, at its own scale, the registry's claims its designs
+test: the collapse on each finite-size family ``H0 = c D`` (the similar
+study's section, computed from the family's runs), and the start dependence
+and lambda at fixed ``z / z0`` on the start-depth design (the start-depth
+study's section, the exponent section's ``fixed_start``). Each is the same
+:class:`~..claims.base.Claim`, its rule, thresholds and words unchanged,
+deciding on the section of its own study built from the scale study's runs
+(kept in the scale section's ``verdicts``, so that ``analysis.json`` holds
+what every verdict read).
+"""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+from .. import claims
 from ..designs import scale_sweeps
-from ..scale import ScaleSection, scale_study
+from ..runs import as_runs, by_size
+from ..scale import (FAMILIES, HISTORY_SIZES, ScaleSection, design_runs, family_runs,
+                     history_runs, scale_study)
 from ..scale_text import scale_summary
 from ..study import Figure, Intervals, Study
+from .exponents import LambdaSection, fixed_start
+from .studies import similar_section, start_section
+from .study_results import HistoryStudySection, SimilarSection
+
+
+def verdict_sections(runs, cfg) -> dict:
+    """``{"similar": {str(c): section}, "history_study": section, "lambda_": section}``: the
+    sections the scale study's claims decide on, from its designs' runs (None where a
+    design has too few)."""
+    runs = design_runs(as_runs(runs))
+    similar = {}
+    for c in FAMILIES:
+        group = family_runs(runs, c)
+        similar[str(c)] = similar_section(c, group, cfg) if len(by_size(group)) >= 2 else None
+    series = {D: history_runs(runs, D) for D in HISTORY_SIZES}
+    series = {D: g for D, g in series.items() if len({r.H0 for r in g}) >= 2}
+    starts = {str(D): fs for D, g in series.items() if (fs := fixed_start(g, cfg)) is not None}
+    return {"similar": similar, "history_study": start_section(series, cfg),
+            "lambda_": {"fixed_start": starts} if starts else None}
+
+
+def _compute(ctx):
+    sec = scale_study(ctx.selection.finished, ctx.cfg)
+    return None if sec is None else replace(
+        sec, verdicts=verdict_sections(ctx.selection.finished, ctx.cfg))
+
+
+def _at_scale(claim, result, *path):
+    """``claim`` deciding on the section of type ``result`` at ``path`` in the scale
+    section's ``verdicts``; no decision where that design has no section."""
+    def decide(t, sec, res, cfg):
+        part = sec.verdicts
+        for key in path:
+            part = (part or {}).get(key)
+        if not part:
+            return None
+        alone = type(res)(config=res.config)    # no section but the scale runs' own
+        return claim.decide(t, result.from_plain(part), alone, cfg)
+    return replace(claim, decide=decide)
+
+
+#: The claims the scale study decides again: their words, rules and thresholds are the
+#: registry's.
+SCALE_CLAIMS = tuple(_at_scale(claims.COLLAPSE, SimilarSection, "similar", str(c))
+                     for c in FAMILIES) + (
+    _at_scale(claims.HISTORY, HistoryStudySection, "history_study"),
+    _at_scale(claims.LAMBDA, LambdaSection, "lambda_"))
 
 
 def _figure(stem, caption, draw):
@@ -17,7 +81,7 @@ def _figure(stem, caption, draw):
 #: Sizes to D = 128 at H0 = 25 D and 50 D, starts to H0 = 6400, the width check, and the
 #: column above the object; analysed from whatever of it has finished.
 SCALE = Study(
-    "scale", "the scale study", lambda ctx: scale_study(ctx.selection.finished, ctx.cfg),
+    "scale", "the scale study", _compute, claims=SCALE_CLAIMS,
     design=lambda W: scale_sweeps(), summary=scale_summary, result=ScaleSection,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "

@@ -109,8 +109,11 @@ def _size_spread(runs, cfg, z_D):
 def similar_collapse(runs, cfg: AnalysisConfig) -> SimilarSection | None:
     """The collapse of the design ``H0 = c D``: spreads, deviations, ``D + d0``."""
     c, runs = similar_design(as_runs(runs))
-    if c is None:
-        return None
+    return None if c is None else similar_section(c, runs, cfg)
+
+
+def similar_section(c: int, runs, cfg: AnalysisConfig) -> SimilarSection | None:
+    """The collapse of ``runs``, the design ``H0 = c D`` (one run per size and seed)."""
     out = _size_spread(runs, cfg, cfg.similar_z_D)
     if out is None:
         return None
@@ -128,7 +131,12 @@ def _start_dict(sd: StartDependence) -> dict:
 
 def history_study(runs, cfg: AnalysisConfig) -> HistoryStudySection | None:
     """``<F>`` from several start depths in each depth variable, and ``f(z/D, z0/D)``."""
-    series = start_series(as_runs(runs))
+    return start_section(start_series(as_runs(runs)), cfg)
+
+
+def start_section(series: dict, cfg: AnalysisConfig) -> HistoryStudySection | None:
+    """:func:`history_study` of the series ``{D: runs}`` (each size from two starts or
+    more); None if it is empty."""
     if not series:
         return None
     runs = [r for group in series.values() for r in group]
