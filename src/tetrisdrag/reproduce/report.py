@@ -192,7 +192,7 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
     L.append(", ".join(f"{k} {v}" for k, v in versions().items()))
     L.append("")
     # details
-    if r.get("force"):            # the force study's table of numbers (a study's own page is above)
+    if r.get("force"):            # the force study's numbers (a study's page is above)
         L += ["## The numbers", "", "```", format_table(res), "```", ""]
     if r.get("notes") or timings.get("notes"):
         L.append("## Notes")
