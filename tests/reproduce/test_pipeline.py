@@ -29,6 +29,10 @@ CLAIMS = ["F/D^2 collapses as a function of z/D", "lambda slightly above 2 (asym
           "experiment's withdrawal exponent (for comparison)"]
 
 
+#: The tests of the one tiny reproduce run on one xdist worker, which makes it once.
+ON_TINY = pytest.mark.xdist_group("tiny_reproduce")
+
+
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     out = tmp_path_factory.mktemp("rep") / "report"
@@ -37,6 +41,7 @@ def tiny(tmp_path_factory):
     return out, path, time.perf_counter() - t0
 
 
+@ON_TINY
 def test_tiny_end_to_end(tiny):
     out, path, wall = tiny
     assert path == out / "report.md" and path.is_file()
@@ -100,6 +105,7 @@ def test_tiny_end_to_end(tiny):
     assert meta["sweeps"]["force"]["ran"] == 6 and meta["estimate"]["total_s"] > 0
 
 
+@ON_TINY
 def test_the_figures_command_draws_every_figure_reproduce_draws(tiny, tmp_path):
     out, _, _ = tiny
     drawn = {Path(p).stem for p in json.loads((out / "reproduce.json").read_text())["figures"]}
@@ -112,6 +118,7 @@ def test_the_figures_command_draws_every_figure_reproduce_draws(tiny, tmp_path):
     assert {p.stem for p in (tmp_path / "figs").glob("*.png")} == drawn
 
 
+@ON_TINY
 def test_rerun_resumes_and_survives_broken_figures(tiny, tmp_path, monkeypatch):
     out, _, _ = tiny
     copy = tmp_path / "again"
@@ -134,6 +141,7 @@ def test_rerun_resumes_and_survives_broken_figures(tiny, tmp_path, monkeypatch):
     assert (copy / "claims.json").is_file()
 
 
+@ON_TINY
 def test_make_figures_stub_gets_the_primary_runs(tiny, tmp_path, monkeypatch):
     out, _, _ = tiny
     copy = tmp_path / "stub"
@@ -162,6 +170,7 @@ def _parse(*argv):
     return top.parse_args(list(argv))
 
 
+@ON_TINY
 def test_reproduce_command_hidden_preset(tiny, tmp_path, capsys, monkeypatch):
     out, _, _ = tiny
     copy = tmp_path / "cli"
@@ -183,6 +192,7 @@ def test_reproduce_command_errors(tmp_path):
         cmd_reproduce(_parse("reproduce", "--workers", "0", "-o", str(tmp_path / "r")))
 
 
+@ON_TINY
 def test_a_second_call_reports_the_time_the_sweeps_took_when_they_ran(tiny):
     out, path, _ = tiny
     first = json.loads((out / "runs" / "timings.json").read_text())
