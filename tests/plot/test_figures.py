@@ -50,6 +50,7 @@ def made(full_dir, tmp_path_factory):
     return out, paths
 
 
+@pytest.mark.xdist_group("made_figures")      # one worker makes them once
 def test_make_figures_writes_every_figure_as_png_and_pdf(made):
     out, paths = made
     stems = {p.stem for p in paths}
@@ -63,6 +64,7 @@ def test_make_figures_writes_every_figure_as_png_and_pdf(made):
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporaries left
 
 
+@pytest.mark.xdist_group("made_figures")
 def test_make_figures_png_at_200_dpi(made):
     from PIL import Image
     out, _ = made
