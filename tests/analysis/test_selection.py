@@ -51,3 +51,40 @@ def test_nothing_to_select(make_runs):
     run.attrs["error"] = "stopped"
     with pytest.raises(ValueError, match="no finished runs"):
         select_runs([run])
+
+
+def test_load_results_reads_a_tree_of_sweeps_and_files_in_order(tmp_path):
+    import shutil
+    import warnings
+
+    from tetrisdrag.analysis.selection import load_results
+    from tetrisdrag.model import Params
+    from tetrisdrag.runner import RunSpec, run_to_file
+    from tetrisdrag.sweep.naming import run_file_name
+
+    def run(seed, path):
+        p = Params(W=32, H0=20, D=2, seed=seed)
+        path.mkdir(exist_ok=True)
+        return run_to_file(RunSpec(p), path / run_file_name(p)).path
+
+    sweep = tmp_path / "b-sweep"
+    (sweep / "checkpoints").mkdir(parents=True)
+    done = [run(s, sweep) for s in (3, 1, 2)]
+    run(9, sweep / "checkpoints")                          # a run in flight: not read
+    shutil.copy(done[2], sweep / run_file_name(Params(W=32, H0=20, D=2, seed=4)))
+    run(5, sweep)                                          # on disk, not listed as done
+    lines = [f"{p.name},done" for p in done] + [
+        f"{run_file_name(Params(W=32, H0=20, D=2, seed=4))},done",   # holds seed 2's run
+        f"{run_file_name(Params(W=32, H0=20, D=2, seed=5))},running"]
+    (sweep / "index.csv").write_text("file,status\n" + "\n".join(lines) + "\n")
+    run(6, tmp_path)                                       # loose files, around the sweep
+    run(7, tmp_path / "c-files")
+    (tmp_path / "a-broken.nc").write_bytes(done[0].read_bytes()[:2000])
+    (tmp_path / ".hidden.nc").write_bytes(b"")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        runs = load_results(tmp_path, workers=2)
+    assert [r.seed for r in runs] == [6, 3, 1, 2, 7]
+    said = sorted(str(w.message).split(":")[0] for w in caught)
+    assert said == sorted([f"ignored {tmp_path / 'a-broken.nc'}",
+                           f"ignored {sweep / run_file_name(Params(W=32, H0=20, D=2, seed=4))}"])

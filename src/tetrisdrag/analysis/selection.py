@@ -34,55 +34,63 @@ def load_results(path, workers: int = 1) -> list[Run]:
     its depths and forces read, its extras read when a study asks for them.
 
     ``path`` is a results file, a sweep directory (with ``index.csv``: its
-    finished runs, :func:`~tetrisdrag.sweep.load_sweep`), or a directory
-    holding sweep directories and/or results files at any depth (hidden
-    temporaries and a sweep's checkpoints of runs in flight are skipped).
+    finished runs, as :func:`~tetrisdrag.sweep.load_sweep` finds them), or a
+    directory holding sweep directories and/or results files at any depth
+    (hidden temporaries and a sweep's checkpoints of runs in flight are
+    skipped). All the files are read in one pass of the workers.
     """
     from ..header import read_header, read_headers
     from ..io import ResultsFileError
+    from ..sweep.load import checked_runs
     path = Path(path)
     if path.is_file():
         return [Run.from_header(read_header(path))]
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
-    out = _sweep_runs(path, workers)
-    listed = out is not None
-    from ..sweep.worker import CHECKPOINTS
-    parts = []                        # in name order: a directory's runs, or a file
-    for child in sorted(path.iterdir()):
-        if child.name.startswith(".") or (listed and child.name == CHECKPOINTS):
-            continue                  # a sweep's checkpoints are runs in flight, not results
-        if child.is_dir():
-            parts.append(load_results(child, workers))
-        elif not listed and child.suffix in (".nc", ".h5"):
-            parts.append(child)
-    files = [p for p in parts if isinstance(p, Path)]
-    read = dict(zip(files, read_headers(files, workers)))
-    out = out or []
-    for part in parts:
-        if not isinstance(part, Path):
-            out += part
-        elif isinstance(read[part], ResultsFileError):
-            warnings.warn(f"ignored {part}: {read[part]}")
+    parts = _parts(path)
+    read = iter(read_headers([p for files, _ in parts for p in files], workers))
+    out = []
+    for files, sweep in parts:
+        headers = [next(read) for _ in files]
+        if sweep:
+            out += [Run.from_header(h) for h in checked_runs(files, headers)]
+        elif isinstance(headers[0], ResultsFileError):
+            warnings.warn(f"ignored {files[0]}: {headers[0]}")
         else:
-            out.append(Run.from_header(read[part]))
+            out.append(Run.from_header(headers[0]))
     return out
 
 
-def _sweep_runs(path, workers=1):
-    """The finished runs listed in ``path/index.csv``; None if there is no sweep index."""
-    from ..header import read_header
-    from ..sweep import load_sweep
+def _parts(path) -> list:
+    """What :func:`load_results` reads under the directory ``path``, in order: ``(files,
+    True)`` for a sweep's finished runs, ``([file], False)`` for a results file of no
+    sweep."""
+    from ..sweep.worker import CHECKPOINTS
+    listed = _sweep_files(path)
+    parts = [] if listed is None else [(listed, True)]
+    for child in sorted(path.iterdir()):
+        if child.name.startswith(".") or (listed is not None and child.name == CHECKPOINTS):
+            continue                  # a sweep's checkpoints are runs in flight, not results
+        if child.is_dir():
+            parts += _parts(child)
+        elif listed is None and child.suffix in (".nc", ".h5"):
+            parts.append(([child], False))
+    return parts
+
+
+def _sweep_files(path):
+    """The finished runs' files listed in ``path/index.csv``; None if there is no sweep
+    index."""
+    from ..sweep.load import done_files
     if not (path / "index.csv").is_file():
         return None
     try:
-        headers = load_sweep(path, workers=workers, read=read_header)
+        return done_files(path)
     except (AttributeError, KeyError, ValueError) as e:  # no file/status columns, or unparsable
         warnings.warn(f"ignored {path / 'index.csv'}: not a sweep index ({e}); reading the "
                       f"results files instead")
         return None
-    return [Run.from_header(h) for h in headers]
 
 
 def as_datasets(data) -> list:

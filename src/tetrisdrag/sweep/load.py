@@ -30,21 +30,34 @@ def load_sweep(out_dir, combine: bool = False, workers: int = 1, read=read_resul
     >>> {ds.attrs["D"]: ds.F.mean().item() for ds in runs}    # doctest: +SKIP
     >>> load_sweep("results", combine=True).F.groupby("D").mean()   # doctest: +SKIP
     """
+    paths = done_files(out_dir)
+    runs = checked_runs(paths, read_many(paths, workers, read))
+    if combine:
+        from ..ensemble import combine_runs
+        return combine_runs(runs)
+    return runs
+
+
+def done_files(out_dir) -> list[Path]:
+    """The results files ``out_dir/index.csv`` lists as done, in its order."""
     out = Path(out_dir)
     index = pd.read_csv(out / INDEX)
+    return [out / name for name in index.file[index.status == "done"]]
+
+
+def checked_runs(paths, read) -> list:
+    """Of a sweep's files ``paths`` and what reading each gave (a results object or the
+    :class:`~tetrisdrag.io.ResultsFileError` saying why not), the runs that read and
+    hold the run their name says, in order; a warning names each one left out."""
     runs = []
-    names = list(index.file[index.status == "done"])
-    for name, ds in zip(names, read_many([out / name for name in names], workers, read)):
+    for path, ds in zip(paths, read):
         if isinstance(ds, ResultsFileError):
             warnings.warn(f"ignored {ds}")  # the message starts with the path
             continue
-        if run_file_name(params_from_results(ds)) != name:
-            warnings.warn(f"ignored {out / name}: it holds the run "
+        if run_file_name(params_from_results(ds)) != path.name:
+            warnings.warn(f"ignored {path}: it holds the run "
                           f"{run_file_name(params_from_results(ds))}; rerun the sweep with "
                           f"--resume to redo it")
             continue
         runs.append(ds)
-    if combine:
-        from ..ensemble import combine_runs
-        return combine_runs(runs)
     return runs
