@@ -118,6 +118,25 @@ def read_variable(path, name: str, dims) -> xr.Variable:
 def _decoded(d, name, dims) -> xr.Variable:
     """The dataset ``d``'s values as xarray reads them: decoded by its CF decoder
     (a file of older code with ``-1`` for a missing entry as if it were declared)."""
+    return xr.Variable(dims, d[()]) if _plain(d, name) else _cf_decoded(d, name, dims)
+
+
+def _decoded_values(d, name, dims) -> np.ndarray:
+    """The values of :func:`_decoded`: a dataset with nothing to decode (:func:`_plain`)
+    read as stored, without making a Variable (the first one made imports Dask)."""
+    return d[()] if _plain(d, name) else _cf_decoded(d, name, dims).values
+
+
+def _plain(d, name) -> bool:
+    """Whether xarray's CF decoder leaves the dataset ``d``'s values as stored: numbers
+    in the machine's byte order with none of the attributes it decodes by."""
+    attrs = d.attrs
+    return (d.dtype.kind in "iuf" and d.dtype.isnative and name not in LEGACY_FILL
+            and not any(k in attrs for k in _DECODED_BY))
+
+
+def _cf_decoded(d, name, dims) -> xr.Variable:
+    """:func:`_decoded` through xarray's CF decoder."""
     attrs = d.attrs
     kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
     values = d[()]
@@ -146,7 +165,7 @@ def _header(path, f, members, arrays) -> ResultsHeader:
             data_vars += [name] if name == "xc" else []
     return ResultsHeader(
         path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
-        {name: _decoded(datasets[name], name, variables[name]).values for name in arrays},
+        {name: _decoded_values(datasets[name], name, variables[name]) for name in arrays},
         variables, tuple(data_vars))
 
 
