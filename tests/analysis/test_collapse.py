@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tetrisdrag.analysis import (
     Collapse,
@@ -142,3 +144,21 @@ def test_quality_is_the_naive_quality_to_the_last_bit():
         q, pairs = collapse_quality(curves, a, b, d0)
         q0, pairs0 = _naive_quality(curves, a, b, d0)
         assert pairs == pairs0 and (q == q0 or (np.isnan(q) and np.isnan(q0)))
+
+
+@given(st.lists(st.floats(-1e12, 1e12, allow_nan=False), max_size=1200), st.integers(0, 40))
+@settings(max_examples=300, deadline=None)
+def test_the_pairwise_sum_is_numpys_sum(values, lo):
+    from tetrisdrag.analysis._kernels import pairwise_sum
+    a = np.concatenate([np.full(lo, np.pi), values])
+    assert pairwise_sum(a, lo, len(values)) == np.sum(a[lo:])
+
+
+def test_the_pairwise_sum_adds_in_numpys_order():
+    """Long sums of values of many magnitudes, which a sum in any other order misses."""
+    from tetrisdrag.analysis._kernels import pairwise_sum
+    rng = np.random.default_rng(0)
+    for n in [7, 8, 9, 127, 128, 129, 136, 1000, 8191, 8193, 20000]:
+        a = rng.standard_normal(n) * 10.0 ** rng.uniform(-8, 8, n)
+        assert pairwise_sum(a, 0, n) == np.sum(a)
+        assert pairwise_sum(a, 3, n - 3) == np.sum(a[3:])

@@ -5,9 +5,9 @@ The collapse quality is evaluated thousands of times per fit (Nelder-Mead
 over ``(a, b)`` for every bootstrap resample), each time interpolating every
 pair of sizes' curves onto the union of their abscissae. The kernel does the
 same arithmetic in the same order as the NumPy expression it replaces
-(:func:`~tetrisdrag.analysis.stats.interpolate` on ``numpy.union1d``) and
-leaves the sums to NumPy, so that a fit takes the same path and finds the
-same minimum to the last bit.
+(:func:`~tetrisdrag.analysis.stats.interpolate` on ``numpy.union1d``, then
+``numpy.sum``'s pairwise sums), so that a fit takes the same path and finds
+the same minimum to the last bit.
 """
 
 import numpy as np
@@ -45,56 +45,117 @@ def _union(x, lo1, hi1, lo2, hi2, lo, hi, out):
 
 
 @kernel
-def _at(q, x, f, v, lo, n):
-    """Linear interpolation of ``f`` (variances ``v``) over ``x[lo:lo + n]`` at ``q``, as
-    :func:`~tetrisdrag.analysis.stats.interpolate` computes it."""
-    left, right = lo, lo + n                  # searchsorted(side="right")
-    while left < right:
-        mid = (left + right) // 2
-        if x[mid] <= q:
-            left = mid + 1
-        else:
-            right = mid
-    i = min(max(left - lo - 1, 0), n - 2) + lo
-    t = (q - x[i]) / (x[i + 1] - x[i])
-    u = 1 - t
-    return u * f[i] + t * f[i + 1], u * u * v[i] + t * t * v[i + 1]
+def _interpolated(grid, m, x, f, v, lo, n, fi, wi):
+    """Linear interpolation of ``f`` (variances ``v``) over ``x[lo:lo + n]`` at the sorted
+    ``grid[:m]`` into ``fi, wi``, as :func:`~tetrisdrag.analysis.stats.interpolate`
+    computes it: the segment of each point is ``searchsorted(side="right") - 1``, clipped
+    to the ends, found by walking on from the previous point's."""
+    left = lo
+    for k in range(m):
+        q = grid[k]
+        while left < lo + n and x[left] <= q:
+            left += 1
+        i = min(max(left - lo - 1, 0), n - 2) + lo
+        t = (q - x[i]) / (x[i + 1] - x[i])
+        u = 1 - t
+        fi[k] = u * f[i] + t * f[i + 1]
+        wi[k] = u * u * v[i] + t * t * v[i + 1]
 
 
 @kernel
-def collapse_chi2(z, y, se, start, sizes, a, b, d0, min_overlap):
-    """The chi-square of each point of each pair of the curves ``z[start[k]:start[k+1]]``
-    (means ``y``, errors ``se``) of the sizes ``sizes`` rescaled by ``(D + d0)^(a, b)``.
+def _block_sum(a, lo, n):
+    """The sum of at most 128 values ``a[lo:lo + n]`` as ``numpy.sum`` adds them."""
+    if n < 8:
+        res = 0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    for i in range(lo + 8, lo + n - n % 8, 8):
+        r0 += a[i]
+        r1 += a[i + 1]
+        r2 += a[i + 2]
+        r3 += a[i + 3]
+        r4 += a[i + 4]
+        r5 += a[i + 5]
+        r6 += a[i + 6]
+        r7 += a[i + 7]
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    for i in range(lo + n - n % 8, lo + n):
+        res += a[i]
+    return res
 
-    Returns ``(chi2, bounds)``: pair ``p``'s points are ``chi2[bounds[p]:bounds[p + 1]]``,
-    none where the pair overlaps in fewer than ``min_overlap`` points; pairs in order.
+
+@kernel
+def pairwise_sum(a, lo, n):
+    """The sum of ``a[lo:lo + n]`` as ``numpy.sum`` adds a contiguous float64 array: blocks
+    of at most 128 summed in eight interleaved partial sums (:func:`_block_sum`), a
+    longer run halved at a multiple of eight and its halves' sums added, left + right.
+
+    The halving is walked with a stack (numba's cache does not hold recursive kernels).
+    """
+    if n <= 128:
+        return _block_sum(a, lo, n)
+    runs = np.empty((128, 3), np.int64)       # (start, length, halves summed yet)
+    sums = np.empty(128)
+    runs[0, 0], runs[0, 1], runs[0, 2] = lo, n, 0
+    top, held = 1, 0
+    while top:
+        top -= 1
+        start, length, done = runs[top, 0], runs[top, 1], runs[top, 2]
+        if length <= 128:
+            sums[held] = _block_sum(a, start, length)
+            held += 1
+        elif done:
+            held -= 1
+            sums[held - 1] = sums[held - 1] + sums[held]
+        else:
+            half = length // 2
+            half -= half % 8
+            runs[top, 2] = 1
+            runs[top + 1, 0], runs[top + 1, 1], runs[top + 1, 2] = start + half, length - half, 0
+            runs[top + 2, 0], runs[top + 2, 1], runs[top + 2, 2] = start, half, 0
+            top += 3
+    return sums[0]
+
+
+@kernel
+def collapse_chi2(z, y, se, start, sizes, a, b, d0, min_overlap, pair):
+    """The chi-square per point of the curves ``z[start[k]:start[k+1]]`` (means ``y``,
+    errors ``se``) of the sizes ``sizes`` rescaled by ``(D + d0)^(a, b)``: over all
+    pairs' points (NaN if no pair overlaps), and of each pair into ``pair`` (pairs in
+    order; NaN where a pair overlaps in fewer than ``min_overlap`` points).
+
+    Each pair's points are summed as ``numpy.sum`` sums them (:func:`pairwise_sum`) and
+    the pairs' sums added in order, as the NumPy expressions of the definition do.
     """
     x, f, v = np.empty_like(z), np.empty_like(z), np.empty_like(z)
     _rescale(z, y, se, start, sizes, a, b, d0, x, f, v)
     n = len(sizes)
-    grid = np.empty(len(z))
-    chi2 = np.empty(max(n - 1, 0) * len(z))
-    bounds = np.zeros(n * (n - 1) // 2 + 1, np.int64)
-    p, o = 0, 0
+    work = np.empty((6, len(z)))
+    grid, f1, w1, f2, w2, chi2 = work[0], work[1], work[2], work[3], work[4], work[5]
+    total, count, p = 0.0, 0, 0
     for k1 in range(n):
         for k2 in range(k1 + 1, n):
             lo1, hi1, lo2, hi2 = start[k1], start[k1 + 1], start[k2], start[k2 + 1]
+            pair[p] = np.nan
             p += 1
-            bounds[p] = o
             if hi1 - lo1 < 2 or hi2 - lo2 < 2:
                 continue
             lo, hi = max(x[lo1], x[lo2]), min(x[hi1 - 1], x[hi2 - 1])
             m = _union(x, lo1, hi1, lo2, hi2, lo, hi, grid)
             if m < min_overlap:
                 continue
+            _interpolated(grid, m, x, f, v, lo1, hi1 - lo1, f1, w1)
+            _interpolated(grid, m, x, f, v, lo2, hi2 - lo2, f2, w2)
             for i in range(m):
-                f1, w1 = _at(grid[i], x, f, v, lo1, hi1 - lo1)
-                f2, w2 = _at(grid[i], x, f, v, lo2, hi2 - lo2)
-                d = f1 - f2
-                chi2[o + i] = d * d / (w1 + w2)
-            o += m
-            bounds[p] = o
-    return chi2, bounds
+                d = f1[i] - f2[i]
+                chi2[i] = d * d / (w1[i] + w2[i])
+            s = pairwise_sum(chi2, 0, m)
+            pair[p - 1] = s / m
+            total, count = total + s, count + m
+    return total / count if count else np.nan
 
 
 @kernel

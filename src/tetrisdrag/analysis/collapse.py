@@ -56,15 +56,10 @@ def _packed(curves: dict[int, ForceCurve]) -> tuple:
 def _quality(packed, a, b, d0, min_overlap=3):
     """:func:`collapse_quality` of curves already :func:`_packed`: ``(quality, per pair)``,
     the pairs in order of ``curves``, NaN where a pair does not overlap."""
-    chi2, bounds = collapse_chi2(*packed, float(a), float(b), float(d0), int(min_overlap))
-    total, count, pair = 0.0, 0, np.full(len(bounds) - 1, np.nan)
-    for p in range(len(pair)):
-        points = chi2[bounds[p]:bounds[p + 1]]
-        if len(points):
-            s = points.sum()
-            pair[p] = s / len(points)
-            total, count = total + s, count + len(points)
-    return (total / count if count else np.nan), pair
+    n = len(packed[4])
+    pair = np.empty(n * (n - 1) // 2)
+    q = collapse_chi2(*packed, float(a), float(b), float(d0), int(min_overlap), pair)
+    return q, pair
 
 
 def collapse_quality(curves: dict[int, ForceCurve], a=2.0, b=1.0, d0=0.0, min_overlap=3):
