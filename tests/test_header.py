@@ -9,7 +9,7 @@ import xarray as xr
 
 from tetrisdrag import observables
 from tetrisdrag.analysis.runs import Run
-from tetrisdrag.header import HEADER_ARRAYS, read_header, read_headers
+from tetrisdrag.header import HEADER_ARRAYS, KEPT_BYTES, UNKEPT, read_header, read_headers
 from tetrisdrag.io import ResultsFileError, read_results, with_checksum
 from tetrisdrag.model import Params
 from tetrisdrag.runner import RunSpec, run_to_file
@@ -29,6 +29,11 @@ def files(tmp_path_factory):
     return {"plain": plain.path, "every": every.path, "old": OLD_FILE}
 
 
+def _stored_bytes(path, name):
+    with h5py.File(path, "r") as f:
+        return f[name].nbytes if name in f else 0
+
+
 @pytest.mark.parametrize("name", ["plain", "every", "old"])
 def test_the_header_holds_what_read_results_reads(files, name):
     ds, h = read_results(files[name]), read_header(files[name])
@@ -40,9 +45,14 @@ def test_the_header_holds_what_read_results_reads(files, name):
     for key in HEADER_ARRAYS:
         np.testing.assert_array_equal(h.arrays[key], ds[key].values)
         assert h.arrays[key].dtype == ds[key].dtype
+    assert set(h.kept) == {k for k, v in ds.variables.items() if k not in HEADER_ARRAYS + UNKEPT
+                           and _stored_bytes(files[name], k) <= KEPT_BYTES}
+    assert h.kept
     for key, var in ds.variables.items():
         ours = h.read(key)
         assert ours.dtype == var.dtype
+        np.testing.assert_array_equal(h.values(key), var.values)
+        assert h.values(key).dtype == var.dtype
         xr.testing.assert_identical(xr.Variable(ours.dims, ours.values),
                                     xr.Variable(var.dims, var.values))
 

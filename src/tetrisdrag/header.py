@@ -19,7 +19,7 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
@@ -35,6 +35,13 @@ HEADER_ATTRS = PARAM_ATTRS + tuple(V2_ATTRS) + ("h_s", "finished", "error", "xc0
 
 #: The arrays a header holds by default: the per-step depth and force.
 HEADER_ARRAYS = ("z", "F")
+
+#: A header also keeps the values of every other variable of at most this many bytes
+#: stored (per-step records, offsets, a tracer's start), read with the checksum anyway.
+KEPT_BYTES = 8192
+
+#: Records no reader of a header asks for: the step's index, row and relaxation moves.
+UNKEPT = ("step", "k", "yc", "moves")
 
 # Attributes under which a dataset's stored values are not what xarray reads.
 _DECODED_BY = ("_FillValue", "missing_value", "scale_factor", "add_offset", "_Unsigned")
@@ -60,6 +67,9 @@ class ResultsHeader:
         returns (coordinates too) and its dimensions' names.
     data_vars : tuple of str
         The variables that are not coordinates, in the file's order.
+    kept : dict of str to ndarray
+        The values, as xarray reads them, of the variables but :data:`UNKEPT`
+        of at most :data:`KEPT_BYTES` stored.
     """
 
     path: Path
@@ -67,11 +77,16 @@ class ResultsHeader:
     arrays: dict
     variables: dict
     data_vars: tuple
+    kept: dict = field(default_factory=dict)
 
     def read(self, name: str) -> xr.Variable:
         """The variable ``name`` as :func:`~tetrisdrag.io.read_results` reads it
         (:func:`read_variable`)."""
         return read_variable(self.path, name, self.variables[name])
+
+    def values(self, name: str) -> np.ndarray:
+        """The values of :meth:`read`, kept or read from the file."""
+        return self.kept[name] if name in self.kept else self.read(name).values
 
 
 def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
@@ -89,9 +104,11 @@ def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
         with h5py.File(path, "r") as f:
             members = dict(f.items())
             flat = all(isinstance(obj, h5py.Dataset) for obj in members.values())
-            problem = checksum_problem(f, datasets=members if flat else None)
+            stored = {name: d[()] for name, d in members.items()} if flat else {}
+            problem = checksum_problem(f, datasets=members if flat else None,
+                                       values=stored if flat else None)
             if problem is None:
-                return _header(path, f, members, arrays)
+                return _header(path, f, members, arrays, stored)
     except OSError as e:
         problem = f"HDF5 but damaged ({e})"
     raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
@@ -121,10 +138,12 @@ def _decoded(d, name, dims) -> xr.Variable:
     return xr.Variable(dims, d[()]) if _plain(d, name) else _cf_decoded(d, name, dims)
 
 
-def _decoded_values(d, name, dims) -> np.ndarray:
-    """The values of :func:`_decoded`: a dataset with nothing to decode (:func:`_plain`)
-    read as stored, without making a Variable (the first one made imports Dask)."""
-    return d[()] if _plain(d, name) else _cf_decoded(d, name, dims).values
+def _decoded_values(d, name, dims, stored=None) -> np.ndarray:
+    """The values of :func:`_decoded` (of ``d``'s ``stored`` values, if read already): a
+    dataset with nothing to decode (:func:`_plain`) as stored, without making a Variable
+    (the first one made imports Dask)."""
+    stored = d[()] if stored is None else stored
+    return stored if _plain(d, name) else _cf_decoded(d, name, dims, stored).values
 
 
 def _plain(d, name) -> bool:
@@ -135,11 +154,11 @@ def _plain(d, name) -> bool:
             and not any(k in attrs for k in _DECODED_BY))
 
 
-def _cf_decoded(d, name, dims) -> xr.Variable:
+def _cf_decoded(d, name, dims, values=None) -> xr.Variable:
     """:func:`_decoded` through xarray's CF decoder."""
     attrs = d.attrs
     kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
-    values = d[()]
+    values = d[()] if values is None else values
     if name in LEGACY_FILL and "_FillValue" not in kept:
         kept["_FillValue"] = values.dtype.type(LEGACY_FILL[name])
     var = xr.Variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
@@ -148,7 +167,7 @@ def _cf_decoded(d, name, dims) -> xr.Variable:
                                              decode_timedelta=False)
 
 
-def _header(path, f, members, arrays) -> ResultsHeader:
+def _header(path, f, members, arrays, stored) -> ResultsHeader:
     datasets = {name: obj for name, obj in members.items() if isinstance(obj, h5py.Dataset)}
     scales = {name: d for name, d in datasets.items() if h5py.h5ds.is_scale(d.id)}
     variables = {name: _dims(d, name, scales) for name, d in datasets.items()
@@ -163,10 +182,15 @@ def _header(path, f, members, arrays) -> ResultsHeader:
         if name not in variables:
             variables[name] = ("step",)
             data_vars += [name] if name == "xc" else []
+    def values(name):
+        return _decoded_values(datasets[name], name, variables[name], stored.get(name))
+
+    kept = [name for name in variables if name in datasets and name not in arrays
+            and name not in UNKEPT and datasets[name].nbytes <= KEPT_BYTES]
     return ResultsHeader(
         path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
-        {name: _decoded_values(datasets[name], name, variables[name]) for name in arrays},
-        variables, tuple(data_vars))
+        {name: values(name) for name in arrays}, variables, tuple(data_vars),
+        {name: values(name) for name in kept})
 
 
 def _dims(d, name, scales) -> tuple:

@@ -297,14 +297,15 @@ def _local_locks():
 CHECKSUM_ATTR = "data_sha256"
 
 
-def data_sha256(f: h5py.File, attrs: bool = False, datasets=None) -> str:
+def data_sha256(f: h5py.File, attrs: bool = False, datasets=None, values=None) -> str:
     """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
 
     The datasets are taken in the order of their names, as stored (not as
     xarray decodes them), so that any HDF5 reader can recompute it.  With
     ``attrs``, every group's and dataset's attributes too, but
     :data:`CHECKSUM_ATTR`.  ``datasets``: the file's datasets by name, already
-    opened, where they are all at its root (a results file's).
+    opened, where they are all at its root (a results file's); ``values``: their
+    stored values by name, already read (``dataset[()]``).
     """
     if datasets is None:
         names = []
@@ -314,7 +315,7 @@ def data_sha256(f: h5py.File, attrs: bool = False, datasets=None) -> str:
     for name in [""] * attrs + sorted(datasets):
         obj = datasets[name] if name else f
         if isinstance(obj, h5py.Dataset):
-            data = np.asarray(obj[()])
+            data = np.asarray(obj[()] if values is None else values[name])
             digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
             digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
                           else np.ascontiguousarray(data).tobytes())
@@ -332,9 +333,9 @@ def with_checksum(data) -> bytes:
     return buffer.getvalue()
 
 
-def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None):
+def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None, values=None):
     """Why an open file's contents do not match its stored checksum (see
-    :func:`data_sha256`, which ``datasets`` is handed to), or None.
+    :func:`data_sha256`, which ``datasets`` and ``values`` are handed to), or None.
 
     A file without the attribute (an older file) has nothing to check.
     """
@@ -342,7 +343,7 @@ def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None):
     if stored is None:
         return None
     stored = stored.decode() if isinstance(stored, bytes) else str(stored)
-    if data_sha256(f, attrs, datasets) != stored:
+    if data_sha256(f, attrs, datasets, values) != stored:
         return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
     return None
 

@@ -119,14 +119,18 @@ class _FromDataset:
 
     def __call__(self, name):
         ds = self.ds
+
+        def values(n):
+            return _values(ds, n)
+
         if self.surface and name == "surface_columns":
-            return ds["surface_y"].values
+            return values("surface_y")
         if self.surface and name == "surface_y":
             a = ds.attrs
             D, W = int(a["D"]), int(a["W"])
-            start = ds["surface_y0"].values[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
-            return np.concatenate([[start], ds["surface_above_object"].values[:-1]])
-        return ds[name].values
+            start = values("surface_y0")[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
+            return np.concatenate([[start], values("surface_above_object")[:-1]])
+        return values(name)
 
 
 def _extras(source, data_vars, dims) -> Extras:
@@ -155,6 +159,15 @@ class _FileSource:
 
     def __getitem__(self, name):
         return self.header.read(name)
+
+    def values(self, name):
+        return self.header.values(name)
+
+
+def _values(source, name) -> np.ndarray:
+    """The values of the variable ``name`` of a Dataset or a :class:`_FileSource` (kept in
+    its header, or read from its file)."""
+    return source.values(name) if isinstance(source, _FileSource) else source[name].values
 
 
 @dataclass(frozen=True)
@@ -276,7 +289,7 @@ class Run:
 
     def variable(self, name: str) -> np.ndarray:
         """The results file's variable ``name`` as it is stored (every step)."""
-        return self.source[name].values
+        return _values(self.source, name)
 
     @property
     def n_variables(self) -> int:
