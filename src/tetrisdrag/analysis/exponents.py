@@ -39,15 +39,21 @@ def _log_slope(z, m):
 
 def _fitted_slopes(lz, lm):
     """The least-squares slope of each row of ``lm`` on ``lz``, over its finite points
-    (NaN with fewer than two); rows without a NaN in one fit."""
+    (NaN with fewer than two); rows without a NaN in one fit, the others at once by the
+    closed form (:func:`~.stats.slope` over each row's points, equal to rounding)."""
     out = np.full(lm.shape[0], np.nan)
     whole = np.isfinite(lm).all(axis=1)
     if whole.any() and len(lz) >= 2:
         out[whole] = np.polyfit(lz, lm[whole].T, 1)[0]
-    for k in np.flatnonzero(~whole):
-        ok = np.isfinite(lm[k])
-        if ok.sum() >= 2:
-            out[k] = np.polyfit(lz[ok], lm[k, ok], 1)[0]
+    part = lm[~whole]
+    ok = np.isfinite(part)
+    n = ok.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dx = np.where(ok, lz - np.where(ok, lz, 0.0).sum(axis=1, keepdims=True)
+                      / n[:, None], 0.0)
+        dy = np.where(ok, part - np.where(ok, part, 0.0).sum(axis=1, keepdims=True)
+                      / n[:, None], 0.0)
+        out[~whole] = np.where(n >= 2, (dx * dy).sum(axis=1) / (dx * dx).sum(axis=1), np.nan)
     return out
 
 
@@ -235,7 +241,7 @@ def windowed_power_law(z, F_runs, window, bin_width=2.0, n_boot=500, ci=0.95, se
         return np.polyfit(lz[ok], lm[ok], 1) if ok.sum() >= 2 else (np.nan, np.nan)
 
     lam, logc = fit(c)
-    means = resampled_means(b.F, resample_runs(len(zs), n_boot, seed))[:, sel]
+    means = resampled_means(b.F[:, sel], resample_runs(len(zs), n_boot, seed))
     with np.errstate(invalid="ignore", divide="ignore"):
         samples = _fitted_slopes(np.log(c.z[sel]), np.log(means))
     lo, hi = percentile_interval(samples, ci)
