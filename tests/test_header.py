@@ -98,3 +98,13 @@ def test_read_headers_keeps_the_order_and_the_errors(files, tmp_path):
     assert [type(h) for h in out] == [type(read_header(files["plain"])), ResultsFileError,
                                       type(read_header(files["plain"]))] * 3
     assert [h.path for h in out[::3]] == [files["plain"]] * 3
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_read_headers_calls_meanwhile_once_in_this_process(files, workers):
+    import os
+    called = []
+    paths = [files["plain"], files["every"]] * 4
+    out = read_headers(paths, workers=workers, meanwhile=lambda: called.append(os.getpid()))
+    assert called == [os.getpid()]
+    assert [h.path for h in out] == paths

@@ -114,11 +114,11 @@ def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
     raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
 
 
-def read_headers(paths, workers: int = 1) -> list:
+def read_headers(paths, workers: int = 1, meanwhile=None) -> list:
     """:func:`read_header` of each of ``paths``, in order: a header, or the
     :class:`~tetrisdrag.io.ResultsFileError` saying why the file does not read
-    (``workers`` processes, as :func:`~tetrisdrag.io.read_many`)."""
-    return read_many(paths, workers, read=read_header)
+    (``workers`` processes and ``meanwhile``, as :func:`~tetrisdrag.io.read_many`)."""
+    return read_many(paths, workers, read=read_header, meanwhile=meanwhile)
 
 
 def read_variable(path, name: str, dims) -> xr.Variable:

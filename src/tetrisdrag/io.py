@@ -416,23 +416,30 @@ def _read_or_error(path, read):
         return e
 
 
-def read_many(paths, workers: int = 1, read=read_results) -> list:
+def read_many(paths, workers: int = 1, read=read_results, meanwhile=None) -> list:
     """``read`` (default :func:`read_results`) of each of ``paths``, in order: what it
     returns, or the :class:`ResultsFileError` saying why the file does not read.
 
     With ``workers > 1`` (and many files), forked processes read them side by
     side, where the platform forks (a read opens, checks and closes its file,
-    and numba is not involved); elsewhere one after another.
+    and numba is not involved); elsewhere one after another. ``meanwhile``, if
+    given, is called in this process while the workers read (before the reads
+    where there are none): work of its own, such as importing what comes next.
     """
     import functools
     import multiprocessing
     paths, one = list(paths), functools.partial(_read_or_error, read=read)
     if workers <= 1 or len(paths) < 4 * workers or multiprocessing.current_process().daemon \
             or "fork" not in multiprocessing.get_all_start_methods():
+        if meanwhile is not None:
+            meanwhile()
         return [one(p) for p in paths]
     import concurrent.futures as cf
     with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        return list(pool.map(one, paths, chunksize=max(1, len(paths) // (8 * workers))))
+        out = pool.map(one, paths, chunksize=max(1, len(paths) // (8 * workers)))
+        if meanwhile is not None:
+            meanwhile()
+        return list(out)
 
 
 def _check_stored_checksum(path):

@@ -88,3 +88,14 @@ def test_load_results_reads_a_tree_of_sweeps_and_files_in_order(tmp_path):
     said = sorted(str(w.message).split(":")[0] for w in caught)
     assert said == sorted([f"ignored {tmp_path / 'a-broken.nc'}",
                            f"ignored {sweep / run_file_name(Params(W=32, H0=20, D=2, seed=4))}"])
+
+
+def test_loading_runs_needs_none_of_the_studies_modules():
+    """The analyze command reads the files while it imports SciPy and numba's kernels."""
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", "import sys, tetrisdrag.analysis.selection; "
+                          "print(sorted(m for m in ('scipy', 'numba', 'tetrisdrag.analysis."
+                          "report') if m in sys.modules))"],
+                         capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -13,18 +13,28 @@ the ensemble analysis: :mod:`.selection` (which runs), :mod:`.windows`
 (which depths), :mod:`.config` (every setting), :mod:`.sections` (one
 function per section of the results), :mod:`.report` (``analyze``),
 :mod:`.claims` (the verdicts) and :mod:`.text`.
+
+The names below are imported when first used (PEP 562), so that a command can
+start reading results files (:func:`.selection.load_results`) before the
+modules of the studies, SciPy and numba are imported.
 """
 
-from .collapse import Collapse, EffectiveSizeCollapse, ExponentFit, collapse_quality
-from .exponents import (LocalExponent, PowerLawFit, TwoTermResult, WindowedPowerLaw,
-                        fit_two_term, windowed_power_law)
-from .fluctuations import ResidualAutocorrelation, relative_changes
-from .force import BinnedRuns, ForceCurve, MeanForce
-from .interface import (Consistency, InterfaceProfile, PoweroidFit,
-                        lambda_alpha_consistency)
-from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
-from .stickslip import SlipEvents
-from .tracers import DisplacementField, Tracks, tracks
+import importlib
+
+#: Each public name and the module that defines it.
+_EXPORTS = {
+    "Collapse": "collapse", "EffectiveSizeCollapse": "collapse", "ExponentFit": "collapse",
+    "collapse_quality": "collapse", "LocalExponent": "exponents",
+    "PowerLawFit": "exponents", "TwoTermResult": "exponents",
+    "WindowedPowerLaw": "exponents", "fit_two_term": "exponents",
+    "windowed_power_law": "exponents", "ResidualAutocorrelation": "fluctuations",
+    "relative_changes": "fluctuations", "BinnedRuns": "force", "ForceCurve": "force",
+    "MeanForce": "force", "Consistency": "interface", "InterfaceProfile": "interface",
+    "PoweroidFit": "interface", "lambda_alpha_consistency": "interface", "FLOOR_D": "runs",
+    "Z_MIN_D": "runs", "Run": "runs", "as_runs": "runs", "by_size": "runs",
+    "select": "runs", "SlipEvents": "stickslip", "DisplacementField": "tracers",
+    "Tracks": "tracers", "tracks": "tracers",
+}
 
 __all__ = [
     "BinnedRuns", "Collapse", "Consistency", "DisplacementField", "EffectiveSizeCollapse",
@@ -34,3 +44,16 @@ __all__ = [
     "fit_two_term", "lambda_alpha_consistency", "relative_changes", "select", "tracks",
     "windowed_power_law",
 ]
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'tetrisdrag.analysis' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted([*globals(), *_EXPORTS])

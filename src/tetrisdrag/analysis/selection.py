@@ -28,7 +28,7 @@ FAMILY = ("W", "p_right", "max_sweeps", "steps", "shape", "drive")
 
 # -- input -----------------------------------------------------------------------------
 
-def load_results(path, workers: int = 1) -> list[Run]:
+def load_results(path, workers: int = 1, meanwhile=None) -> list[Run]:
     """The finished runs under ``path``, each a :class:`~.runs.Run` of its file's header
     (:func:`~tetrisdrag.header.read_header`, by ``workers`` processes): the file checked,
     its depths and forces read, its extras read when a study asks for them.
@@ -37,19 +37,22 @@ def load_results(path, workers: int = 1) -> list[Run]:
     finished runs, as :func:`~tetrisdrag.sweep.load_sweep` finds them), or a
     directory holding sweep directories and/or results files at any depth
     (hidden temporaries and a sweep's checkpoints of runs in flight are
-    skipped). All the files are read in one pass of the workers.
+    skipped). All the files are read in one pass of the workers, while this
+    process calls ``meanwhile`` (:func:`~tetrisdrag.io.read_many`).
     """
     from ..header import read_header, read_headers
     from ..io import ResultsFileError
     from ..sweep.load import checked_runs
     path = Path(path)
     if path.is_file():
+        if meanwhile is not None:
+            meanwhile()
         return [Run.from_header(read_header(path))]
     if not path.is_dir():
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
     parts = _parts(path)
-    read = iter(read_headers([p for files, _ in parts for p in files], workers))
+    read = iter(read_headers([p for files, _ in parts for p in files], workers, meanwhile))
     out = []
     for files, sweep in parts:
         headers = [next(read) for _ in files]

@@ -51,8 +51,13 @@ def _cores() -> int:
     return len(affinity(0)) if affinity else os.cpu_count() or 1
 
 
+def _import_analysis():
+    """Import the studies' modules (SciPy, numba's kernels), while the workers read."""
+    import importlib
+    importlib.import_module("tetrisdrag.analysis.report")
+
+
 def cmd_analyze(args) -> int:
-    from ..analysis.report import analyze, format_table
     from ..analysis.selection import load_results
     from ..io import ResultsFileError
     src = Path(args.results)
@@ -70,11 +75,12 @@ def cmd_analyze(args) -> int:
     if not out.parent.is_dir():
         raise UserError(f"-o {out}: the directory {out.parent} does not exist; create it first")
     try:
-        datasets = load_results(src, workers)
+        datasets = load_results(src, workers, meanwhile=_import_analysis)
     except ResultsFileError as e:
         raise UserError(str(e)) from None
     if not datasets:
         raise UserError(f"{src}: no tetrisdrag results files (*.nc, *.h5) found")
+    from ..analysis.report import analyze, format_table
     progress = logging.getLogger("tetrisdrag.analysis").info
     try:
         res = analyze(datasets, n_boot=args.n_boot, n_boot_exponents=args.n_boot_exponents,
