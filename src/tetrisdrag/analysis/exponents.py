@@ -39,22 +39,15 @@ def _log_slope(z, m):
 
 def _fitted_slopes(lz, lm):
     """The least-squares slope of each row of ``lm`` on ``lz``, over its finite points
-    (NaN with fewer than two); rows without a NaN in one fit, the others at once by the
-    closed form (:func:`~.stats.slope` over each row's points, equal to rounding)."""
-    out = np.full(lm.shape[0], np.nan)
-    whole = np.isfinite(lm).all(axis=1)
-    if whole.any() and len(lz) >= 2:
-        out[whole] = np.polyfit(lz, lm[whole].T, 1)[0]
-    part = lm[~whole]
-    ok = np.isfinite(part)
-    n = ok.sum(axis=1)
+    (NaN with fewer than two), all rows at once by the closed form (:func:`~.stats.slope`
+    over each row's points: ``np.polyfit``'s to rounding)."""
+    ok = np.isfinite(lm)
+    n = ok.sum(axis=1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
-        dx = np.where(ok, lz - np.where(ok, lz, 0.0).sum(axis=1, keepdims=True)
-                      / n[:, None], 0.0)
-        dy = np.where(ok, part - np.where(ok, part, 0.0).sum(axis=1, keepdims=True)
-                      / n[:, None], 0.0)
-        out[~whole] = np.where(n >= 2, (dx * dy).sum(axis=1) / (dx * dx).sum(axis=1), np.nan)
-    return out
+        dx = np.where(ok, lz - np.where(ok, lz, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
+        dy = np.where(ok, lm - np.where(ok, lm, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
+        slopes = (dx * dy).sum(axis=1) / (dx * dx).sum(axis=1)
+    return np.where(n[:, 0] >= 2, slopes, np.nan)
 
 
 class LocalExponent:
