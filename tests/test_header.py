@@ -45,9 +45,9 @@ def test_the_header_holds_what_read_results_reads(files, name):
     for key in HEADER_ARRAYS:
         np.testing.assert_array_equal(h.arrays[key], ds[key].values)
         assert h.arrays[key].dtype == ds[key].dtype
-    assert set(h.kept) == {k for k, v in ds.variables.items() if k not in HEADER_ARRAYS + UNKEPT
+    assert set(h.kept) == {k for k in ds.data_vars if k not in HEADER_ARRAYS + UNKEPT
                            and _stored_bytes(files[name], k) <= KEPT_BYTES}
-    assert h.kept
+    assert h.kept or name != "every"          # a file with extras has small ones
     for key, var in ds.variables.items():
         ours = h.read(key)
         assert ours.dtype == var.dtype

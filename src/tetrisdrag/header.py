@@ -26,8 +26,8 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from .io import (LEGACY_FILL, PARAM_ATTRS, REQUIRED_ATTRS, STEP_COORDS, V2_ATTRS,
-                 ResultsFileError, checked_path, checksum_problem, missing_problem,
+from .io import (LEGACY_FILL, PARAM_ATTRS, REQUIRED_ATTRS, STEP_COORDS, V1_RECORDS,
+                 V2_ATTRS, ResultsFileError, checked_path, checksum_problem, missing_problem,
                  open_results, read_many)
 
 #: The attributes a header holds: the parameters and what a run's fields read.
@@ -36,12 +36,14 @@ HEADER_ATTRS = PARAM_ATTRS + tuple(V2_ATTRS) + ("h_s", "finished", "error", "xc0
 #: The arrays a header holds by default: the per-step depth and force.
 HEADER_ARRAYS = ("z", "F")
 
-#: A header also keeps the values of every other variable of at most this many bytes
-#: stored (per-step records, offsets, a tracer's start), read with the checksum anyway.
+#: A header also keeps the values of every other data variable (not a coordinate) of
+#: at most this many bytes stored (a run's small extras: a wake's or the surface's
+#: per-step values, a tracer's start), read with the checksum anyway.
 KEPT_BYTES = 8192
 
-#: Records no reader of a header asks for: the step's index, row and relaxation moves.
-UNKEPT = ("step", "k", "yc", "moves")
+#: Not kept: the records of every step and their index, which every file has and few
+#: readers ask for (an ensemble's headers would hold them all).
+UNKEPT = ("step", "xc") + tuple(name for name in V1_RECORDS if name not in HEADER_ARRAYS)
 
 # Attributes under which a dataset's stored values are not what xarray reads.
 _DECODED_BY = ("_FillValue", "missing_value", "scale_factor", "add_offset", "_Unsigned")
@@ -68,8 +70,8 @@ class ResultsHeader:
     data_vars : tuple of str
         The variables that are not coordinates, in the file's order.
     kept : dict of str to ndarray
-        The values, as xarray reads them, of the variables but :data:`UNKEPT`
-        of at most :data:`KEPT_BYTES` stored.
+        The values, as xarray reads them, of the data variables but
+        :data:`UNKEPT` of at most :data:`KEPT_BYTES` stored.
     """
 
     path: Path
@@ -185,7 +187,7 @@ def _header(path, f, members, arrays, stored) -> ResultsHeader:
     def values(name):
         return _decoded_values(datasets[name], name, variables[name], stored.get(name))
 
-    kept = [name for name in variables if name in datasets and name not in arrays
+    kept = [name for name in data_vars if name in datasets and name not in arrays
             and name not in UNKEPT and datasets[name].nbytes <= KEPT_BYTES]
     return ResultsHeader(
         path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
