@@ -78,13 +78,14 @@ def test_load_results_reads_a_tree_of_sweeps_and_files_in_order(tmp_path):
         f"{run_file_name(Params(W=32, H0=20, D=2, seed=5))},running"]
     (sweep / "index.csv").write_text("file,status\n" + "\n".join(lines) + "\n")
     run(6, tmp_path)                                       # loose files, around the sweep
-    run(7, tmp_path / "c-files")
+    for seed in (7, 8, 10):
+        run(seed, tmp_path / "c-files")
     (tmp_path / "a-broken.nc").write_bytes(done[0].read_bytes()[:2000])
     (tmp_path / ".hidden.nc").write_bytes(b"")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        runs = load_results(tmp_path, workers=2)
-    assert [r.seed for r in runs] == [6, 3, 1, 2, 7]
+        runs = load_results(tmp_path, workers=2)           # 9 files: read by two processes
+    assert [r.seed for r in runs] == [6, 3, 1, 2, 10, 7, 8]   # files in name order
     said = sorted(str(w.message).split(":")[0] for w in caught)
     assert said == sorted([f"ignored {tmp_path / 'a-broken.nc'}",
                            f"ignored {sweep / run_file_name(Params(W=32, H0=20, D=2, seed=4))}"])
