@@ -19,15 +19,15 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
 import numpy as np
 import xarray as xr
 
-from .io import (LEGACY_FILL, PARAM_ATTRS, REQUIRED_ATTRS, STEP_COORDS, V2_ATTRS,
-                 ResultsFileError, checked_path, checksum_problem, missing_problem,
+from .io import (LEGACY_FILL, PARAM_ATTRS, REQUIRED_ATTRS, STEP_COORDS, V1_RECORDS,
+                 V2_ATTRS, ResultsFileError, checked_path, checksum_problem, missing_problem,
                  open_results, read_many)
 
 #: The attributes a header holds: the parameters and what a run's fields read.
@@ -35,6 +35,15 @@ HEADER_ATTRS = PARAM_ATTRS + tuple(V2_ATTRS) + ("h_s", "finished", "error", "xc0
 
 #: The arrays a header holds by default: the per-step depth and force.
 HEADER_ARRAYS = ("z", "F")
+
+#: A header also keeps the values of every other data variable (not a coordinate) of
+#: at most this many bytes stored (a run's small extras: a wake's or the surface's
+#: per-step values, a tracer's start), read with the checksum anyway.
+KEPT_BYTES = 8192
+
+#: Not kept: the records of every step and their index, which every file has and few
+#: readers ask for (an ensemble's headers would hold them all).
+UNKEPT = ("step", "xc") + tuple(name for name in V1_RECORDS if name not in HEADER_ARRAYS)
 
 # Attributes under which a dataset's stored values are not what xarray reads.
 _DECODED_BY = ("_FillValue", "missing_value", "scale_factor", "add_offset", "_Unsigned")
@@ -60,6 +69,9 @@ class ResultsHeader:
         returns (coordinates too) and its dimensions' names.
     data_vars : tuple of str
         The variables that are not coordinates, in the file's order.
+    kept : dict of str to ndarray
+        The values, as xarray reads them, of the data variables but
+        :data:`UNKEPT` of at most :data:`KEPT_BYTES` stored.
     """
 
     path: Path
@@ -67,11 +79,16 @@ class ResultsHeader:
     arrays: dict
     variables: dict
     data_vars: tuple
+    kept: dict = field(default_factory=dict)
 
     def read(self, name: str) -> xr.Variable:
         """The variable ``name`` as :func:`~tetrisdrag.io.read_results` reads it
         (:func:`read_variable`)."""
         return read_variable(self.path, name, self.variables[name])
+
+    def values(self, name: str) -> np.ndarray:
+        """The values of :meth:`read`, kept or read from the file."""
+        return self.kept[name] if name in self.kept else self.read(name).values
 
 
 def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
@@ -89,19 +106,21 @@ def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
         with h5py.File(path, "r") as f:
             members = dict(f.items())
             flat = all(isinstance(obj, h5py.Dataset) for obj in members.values())
-            problem = checksum_problem(f, datasets=members if flat else None)
+            stored = {name: d[()] for name, d in members.items()} if flat else {}
+            problem = checksum_problem(f, datasets=members if flat else None,
+                                       values=stored if flat else None)
             if problem is None:
-                return _header(path, f, members, arrays)
+                return _header(path, f, members, arrays, stored)
     except OSError as e:
         problem = f"HDF5 but damaged ({e})"
     raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
 
 
-def read_headers(paths, workers: int = 1) -> list:
+def read_headers(paths, workers: int = 1, meanwhile=None) -> list:
     """:func:`read_header` of each of ``paths``, in order: a header, or the
     :class:`~tetrisdrag.io.ResultsFileError` saying why the file does not read
-    (``workers`` processes, as :func:`~tetrisdrag.io.read_many`)."""
-    return read_many(paths, workers, read=read_header)
+    (``workers`` processes and ``meanwhile``, as :func:`~tetrisdrag.io.read_many`)."""
+    return read_many(paths, workers, read=read_header, meanwhile=meanwhile)
 
 
 def read_variable(path, name: str, dims) -> xr.Variable:
@@ -118,9 +137,30 @@ def read_variable(path, name: str, dims) -> xr.Variable:
 def _decoded(d, name, dims) -> xr.Variable:
     """The dataset ``d``'s values as xarray reads them: decoded by its CF decoder
     (a file of older code with ``-1`` for a missing entry as if it were declared)."""
+    return xr.Variable(dims, d[()]) if _plain(d, name) else _cf_decoded(d, name, dims)
+
+
+def _decoded_values(d, name, dims, stored=None) -> np.ndarray:
+    """The values of :func:`_decoded` (of ``d``'s ``stored`` values, if read already): a
+    dataset with nothing to decode (:func:`_plain`) as stored, without making a Variable
+    (the first one made imports Dask)."""
+    stored = d[()] if stored is None else stored
+    return stored if _plain(d, name) else _cf_decoded(d, name, dims, stored).values
+
+
+def _plain(d, name) -> bool:
+    """Whether xarray's CF decoder leaves the dataset ``d``'s values as stored: numbers
+    in the machine's byte order with none of the attributes it decodes by."""
+    attrs = d.attrs
+    return (d.dtype.kind in "iuf" and d.dtype.isnative and name not in LEGACY_FILL
+            and not any(k in attrs for k in _DECODED_BY))
+
+
+def _cf_decoded(d, name, dims, values=None) -> xr.Variable:
+    """:func:`_decoded` through xarray's CF decoder."""
     attrs = d.attrs
     kept = {k: attrs[k] for k in _DECODED_BY if k in attrs}
-    values = d[()]
+    values = d[()] if values is None else values
     if name in LEGACY_FILL and "_FillValue" not in kept:
         kept["_FillValue"] = values.dtype.type(LEGACY_FILL[name])
     var = xr.Variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
@@ -129,7 +169,7 @@ def _decoded(d, name, dims) -> xr.Variable:
                                              decode_timedelta=False)
 
 
-def _header(path, f, members, arrays) -> ResultsHeader:
+def _header(path, f, members, arrays, stored) -> ResultsHeader:
     datasets = {name: obj for name, obj in members.items() if isinstance(obj, h5py.Dataset)}
     scales = {name: d for name, d in datasets.items() if h5py.h5ds.is_scale(d.id)}
     variables = {name: _dims(d, name, scales) for name, d in datasets.items()
@@ -144,10 +184,15 @@ def _header(path, f, members, arrays) -> ResultsHeader:
         if name not in variables:
             variables[name] = ("step",)
             data_vars += [name] if name == "xc" else []
+    def values(name):
+        return _decoded_values(datasets[name], name, variables[name], stored.get(name))
+
+    kept = [name for name in data_vars if name in datasets and name not in arrays
+            and name not in UNKEPT and datasets[name].nbytes <= KEPT_BYTES]
     return ResultsHeader(
         path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
-        {name: _decoded(datasets[name], name, variables[name]).values for name in arrays},
-        variables, tuple(data_vars))
+        {name: values(name) for name in arrays}, variables, tuple(data_vars),
+        {name: values(name) for name in kept})
 
 
 def _dims(d, name, scales) -> tuple:

@@ -297,14 +297,15 @@ def _local_locks():
 CHECKSUM_ATTR = "data_sha256"
 
 
-def data_sha256(f: h5py.File, attrs: bool = False, datasets=None) -> str:
+def data_sha256(f: h5py.File, attrs: bool = False, datasets=None, values=None) -> str:
     """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
 
     The datasets are taken in the order of their names, as stored (not as
     xarray decodes them), so that any HDF5 reader can recompute it.  With
     ``attrs``, every group's and dataset's attributes too, but
     :data:`CHECKSUM_ATTR`.  ``datasets``: the file's datasets by name, already
-    opened, where they are all at its root (a results file's).
+    opened, where they are all at its root (a results file's); ``values``: their
+    stored values by name, already read (``dataset[()]``).
     """
     if datasets is None:
         names = []
@@ -314,7 +315,7 @@ def data_sha256(f: h5py.File, attrs: bool = False, datasets=None) -> str:
     for name in [""] * attrs + sorted(datasets):
         obj = datasets[name] if name else f
         if isinstance(obj, h5py.Dataset):
-            data = np.asarray(obj[()])
+            data = np.asarray(obj[()] if values is None else values[name])
             digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
             digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
                           else np.ascontiguousarray(data).tobytes())
@@ -332,9 +333,9 @@ def with_checksum(data) -> bytes:
     return buffer.getvalue()
 
 
-def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None):
+def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None, values=None):
     """Why an open file's contents do not match its stored checksum (see
-    :func:`data_sha256`, which ``datasets`` is handed to), or None.
+    :func:`data_sha256`, which ``datasets`` and ``values`` are handed to), or None.
 
     A file without the attribute (an older file) has nothing to check.
     """
@@ -342,7 +343,7 @@ def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None):
     if stored is None:
         return None
     stored = stored.decode() if isinstance(stored, bytes) else str(stored)
-    if data_sha256(f, attrs, datasets) != stored:
+    if data_sha256(f, attrs, datasets, values) != stored:
         return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
     return None
 
@@ -415,23 +416,30 @@ def _read_or_error(path, read):
         return e
 
 
-def read_many(paths, workers: int = 1, read=read_results) -> list:
+def read_many(paths, workers: int = 1, read=read_results, meanwhile=None) -> list:
     """``read`` (default :func:`read_results`) of each of ``paths``, in order: what it
     returns, or the :class:`ResultsFileError` saying why the file does not read.
 
     With ``workers > 1`` (and many files), forked processes read them side by
     side, where the platform forks (a read opens, checks and closes its file,
-    and numba is not involved); elsewhere one after another.
+    and numba is not involved); elsewhere one after another. ``meanwhile``, if
+    given, is called in this process while the workers read (before the reads
+    where there are none): work of its own, such as importing what comes next.
     """
     import functools
     import multiprocessing
     paths, one = list(paths), functools.partial(_read_or_error, read=read)
     if workers <= 1 or len(paths) < 4 * workers or multiprocessing.current_process().daemon \
             or "fork" not in multiprocessing.get_all_start_methods():
+        if meanwhile is not None:
+            meanwhile()
         return [one(p) for p in paths]
     import concurrent.futures as cf
     with cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        return list(pool.map(one, paths, chunksize=max(1, len(paths) // (8 * workers))))
+        out = pool.map(one, paths, chunksize=max(1, len(paths) // (8 * workers)))
+        if meanwhile is not None:
+            meanwhile()
+        return list(out)
 
 
 def _check_stored_checksum(path):
