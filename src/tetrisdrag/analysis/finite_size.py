@@ -55,6 +55,13 @@ def mean_relative_difference(Y) -> np.ndarray:
         return np.where(n > 0, np.nansum(r, axis=-1) / np.maximum(n, 1), np.nan)
 
 
+def fit_p_value(fit) -> float:
+    """The chi-square p-value of a :class:`~.scaling.CorrectionFit` (NaN without a degree
+    of freedom): below ``1 - level``, the one-omega form does not describe the sizes."""
+    from scipy import stats
+    return float(stats.chi2.sf(fit.chi2, fit.dof)) if fit.dof > 0 else float("nan")
+
+
 class FiniteSizeScaling:
     """``F / D^2`` against ``z / D`` per size, its one-omega fit and the convergence in ``D``.
 

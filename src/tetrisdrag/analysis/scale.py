@@ -29,7 +29,7 @@ from .depths import at_depths
 from .designs import _plain, finished, lattice_width, scale_sweeps
 from .dilatancy import ColumnMechanism, has_column
 from .errors import AnalysisError
-from .finite_size import FiniteSizeScaling
+from .finite_size import FiniteSizeScaling, fit_p_value
 from .runs import as_runs, select
 from .section import Section, optional
 from .start_depth import StartConvergence
@@ -95,7 +95,8 @@ def _fss(runs, cfg) -> dict:
             "z_D": f.x, "F_D2": f.F_D2, "F_D2_ci": f.F_D2_ci,
             "fit": None if fit is None else {
                 "omega": fit.omega, "omega_ci": f.omega_ci, "y": fit.y, "y_ci": f.y_ci,
-                "b": fit.b, "chi2_per_dof": fit.chi2_per_dof, "at_bound": fit.at_bound,
+                "b": fit.b, "chi2_per_dof": fit.chi2_per_dof, "dof": fit.dof,
+                "p_value": fit_p_value(fit), "at_bound": fit.at_bound,
                 "correction": fit.correction(f.sizes)},
             "a": f.a, "a_ci": f.a_ci, "a_table": f.tabulated(),
             "d": f.d, "d_ci": f.d_ci, "agree": f.agree, "converging": f.converging,

@@ -60,9 +60,13 @@ def _fss(sec) -> list:
         if fit:
             bound = " (at the end of its range: the data do not fix it)" if fit["at_bound"] \
                 else ""
+            p = fit.get("p_value")
+            verdict = "" if p is None else (
+                f" (p {_f(p)}: " + ("the form describes the sizes)" if p >= 1 - sec.level
+                                    else "rejected: the form does not describe the sizes)"))
             L.append(f"One-omega fit F/D^2 = y(z/D)(1 + b D^-omega): omega = "
                      f"{_f(fit['omega'])} {_ci(*fit['omega_ci'])}{bound}, chi^2/dof = "
-                     f"{_f(fit['chi2_per_dof'])}.")
+                     f"{_f(fit['chi2_per_dof'])}{verdict}.")
         tab = f["a_table"]
         if tab["z_D"]:
             L += ["", "| sizes | " + " | ".join(f"a at z/D = {x:g}" for x in tab["z_D"]) + " |",

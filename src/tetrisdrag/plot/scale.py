@@ -62,6 +62,12 @@ def _done(ax, legends: bool = False) -> list:
     return list(np.ravel(ax))
 
 
+def _describes(fit, level) -> bool:
+    """Whether the one-omega fit fixes a limit worth drawing: omega inside its range and
+    the fit not rejected at ``level`` (a fit stored without its p-value is not drawn)."""
+    return bool(fit) and not fit["at_bound"] and (fit.get("p_value") or 0.0) >= 1 - level
+
+
 @styled
 def fss_plot(section, axes=None):
     """Per family: ``F/D^2`` against ``z/D`` with the fit's limit; ``a`` between sizes."""
@@ -74,7 +80,7 @@ def fss_plot(section, axes=None):
         for i, D in enumerate(f["sizes"]):
             _band(top, x, f["F_D2"][i], [f["F_D2_ci"][0][i], f["F_D2_ci"][1][i]], colors[D],
                   f"D = {D}")
-        if f["fit"] and not f["fit"]["at_bound"]:  # at its bound omega, y is not fixed
+        if _describes(f["fit"], section.level):
             top.plot(x, _a(f["fit"]["y"]), color=STYLE["ref_color"], ls="--",
                      label=f"limit y, omega = {f['fit']['omega']:.2g}")
         top.set(xscale="log", yscale="log", xlabel="z / D", ylabel="F / D$^2$",

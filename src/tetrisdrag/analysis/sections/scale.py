@@ -85,9 +85,9 @@ SCALE = Study(
     design=lambda W: scale_sweeps(), summary=scale_summary, result=ScaleSection,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
-                "intervals of the mean; dotted: a = 2), with the one-omega fit's limit y(z/D); below, the "
-                "exponent a of F ~ D^a between consecutive sizes (2 where F/D^2 collapses).",
-                "fss_plot"),
+                "intervals of the mean; dotted: a = 2), with the one-omega fit's limit "
+                "y(z/D) where the fit is not rejected; below, the exponent a of F ~ D^a "
+                "between consecutive sizes (2 where F/D^2 collapses).", "fss_plot"),
         _figure("scale_history", "per size, <F>(z) from each start H0; F/z^lambda against "
                 "z/z0 with lambda from the slope across starts; lambda_eff at fixed z/z0 "
                 "per start.", "history_plot"),
