@@ -1,17 +1,13 @@
 """The scale study's figures: what the finite-size panel draws of the one-omega fit."""
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-
-import numpy as np  # noqa: E402
-
-from tetrisdrag.analysis.config import AnalysisConfig  # noqa: E402
-from tetrisdrag.analysis.scale import _fss  # noqa: E402
-from tetrisdrag.analysis.section import plain  # noqa: E402
-from tetrisdrag.plot.scale import fss_plot  # noqa: E402
-from tetrisdrag.analysis import Run  # noqa: E402
-from tetrisdrag.analysis.designs import lattice_width  # noqa: E402
+from tetrisdrag.analysis import Run
+from tetrisdrag.analysis.config import AnalysisConfig
+from tetrisdrag.analysis.designs import lattice_width
+from tetrisdrag.analysis.scale import _fss
+from tetrisdrag.analysis.section import plain
+from tetrisdrag.plot.scale import fss_plot
 
 
 def _section(correction, noise, sizes=(4, 8, 16, 32), n=6):
