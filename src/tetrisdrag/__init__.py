@@ -15,7 +15,7 @@ submodule, as the ``tetrisdrag`` command does first, imports no NumPy yet.
 git commit and the dirty flag that every results file records.
 """
 
-import importlib
+from ._lazy import lazy_exports
 import logging
 
 # The library logs to this logger and prints nothing itself; an application
@@ -38,14 +38,4 @@ _EXPORTS = {
 __all__ = sorted([*_EXPORTS, "__version__"])
 
 
-def __getattr__(name):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'tetrisdrag' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

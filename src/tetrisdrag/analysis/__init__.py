@@ -19,7 +19,7 @@ start reading results files (:func:`.selection.load_results`) before the
 modules of the studies, SciPy and numba are imported.
 """
 
-import importlib
+from .._lazy import lazy_exports
 
 #: Each public name and the module that defines it.
 _EXPORTS = {
@@ -46,14 +46,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'tetrisdrag.analysis' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
