@@ -76,7 +76,7 @@ def claims(res, studies=STUDIES) -> list[ClaimRow]:
     rows, listed = [], set()
     for c, key, d in made:
         if d is not None or (c.key not in decided and c.key not in listed):
-            rows.append(c.row(res, key, d))
+            rows.append(c.row_of(d, res, key))
             listed.add(c.key)
     return rows
 

@@ -139,12 +139,15 @@ class Claim:
             return None
         return self.decide(self.thresholds, sec, res, AnalysisConfig.from_dict(res.config))
 
-    def row(self, res, section: str, decision: Decision | None = None) -> ClaimRow:
+    def row(self, res, section: str) -> ClaimRow:
         """The table row of this claim on the section ``section`` of ``res``
         (:class:`~tetrisdrag.analysis.AnalysisResults`): the key of the study that owns the
-        claim (:func:`~tetrisdrag.analysis.registry.row` finds it). ``decision``: the one
-        :meth:`decision` gave, if made already."""
-        cfg = AnalysisConfig.from_dict(res.config)
-        d = decision or self.decision(res, section) or self.missing
+        claim (:func:`~tetrisdrag.analysis.registry.row` finds it)."""
+        return self.row_of(self.decision(res, section), res, section)
+
+    def row_of(self, decision: Decision | None, res, section: str) -> ClaimRow:
+        """The table row of the :meth:`decision` ``decision`` (None: :attr:`missing`)."""
+        d = decision or self.missing
         return ClaimRow(self.key, self.statement, self.paper_text, d.measured, d.interval,
-                        d.text, self.rule(cfg), plain(d.numbers), section)
+                        d.text, self.rule(AnalysisConfig.from_dict(res.config)),
+                        plain(d.numbers), section)
