@@ -228,9 +228,10 @@ class ScaleSection(Section):
     verdicts: dict | None = optional()
 
 
-def scale_study(runs, cfg) -> ScaleSection | None:
+def scale_study(runs, cfg, verdicts=None) -> ScaleSection | None:
     """The scale study's section (see the module docstring); None where ``runs`` hold
-    no ensemble of any of its designs."""
+    no ensemble of any of its designs. ``verdicts(runs, cfg)``, given the
+    :func:`design_runs`, fills the section's ``verdicts``."""
     runs = design_runs(as_runs(runs))
     inv = inventory(runs)
     parts = {"fss": _fss(runs, cfg), "history": _history(runs, cfg),
@@ -239,4 +240,5 @@ def scale_study(runs, cfg) -> ScaleSection | None:
         return None
     return ScaleSection(level=cfg.level, n_boot=cfg.n_boot, interval="percentile",
                         agree_rel=cfg.scale_agree_rel, inventory=inv,
-                        missing=[row["sweep"] for row in inv if not row["complete"]], **parts)
+                        missing=[row["sweep"] for row in inv if not row["complete"]],
+                        verdicts=None if verdicts is None else verdicts(runs, cfg), **parts)

@@ -11,7 +11,7 @@ from tetrisdrag.analysis.config import AnalysisConfig
 from tetrisdrag.analysis.designs import lattice_width
 from tetrisdrag.analysis.registry import claims
 from tetrisdrag.analysis.results import AnalysisResults
-from tetrisdrag.analysis.scale import ScaleSection
+from tetrisdrag.analysis.scale import ScaleSection, design_runs
 from tetrisdrag.analysis.sections.scale import SCALE, SCALE_CLAIMS, verdict_sections
 from tetrisdrag.analysis.sections.study_results import SimilarSection
 
@@ -51,7 +51,8 @@ def _starts(D=4, starts=(200, 400, 800), n=6, forgets=True, lam=2.1):
 def _results(runs, **sections):
     sec = ScaleSection(level=CFG.level, n_boot=CFG.n_boot, interval="percentile",
                        agree_rel=CFG.scale_agree_rel, inventory=[], missing=[], fss={},
-                       history={}, width={}, column={}, verdicts=verdict_sections(runs, CFG))
+                       history={}, width={}, column={},
+                       verdicts=verdict_sections(design_runs(runs), CFG))
     return AnalysisResults(config=dataclasses.asdict(CFG), sections={"scale": sec, **sections})
 
 
@@ -100,7 +101,7 @@ def test_the_start_dependence_at_scale_is_decided_on_the_start_depth_design():
 
 def test_a_claim_two_studies_decide_has_a_row_for_each_decision():
     runs = _family(50, 0.0)
-    mine = verdict_sections(runs, CFG)["similar"]["50"]
+    mine = verdict_sections(design_runs(runs), CFG)["similar"]["50"]
     both = _results(runs, similar=mine)
     rows = [(r.key, r.study) for r in claims(both) if r.key == "collapse"]
     assert rows == [("collapse", "similar"), ("collapse", "scale")]

@@ -18,9 +18,9 @@ from dataclasses import replace
 
 from .. import claims
 from ..designs import scale_sweeps
-from ..runs import as_runs, by_size
-from ..scale import (FAMILIES, HISTORY_SIZES, ScaleSection, design_runs, family_runs,
-                     history_runs, scale_study)
+from ..runs import by_size
+from ..scale import (FAMILIES, HISTORY_SIZES, ScaleSection, family_runs, history_runs,
+                     scale_study)
 from ..scale_text import scale_summary
 from ..study import Figure, Intervals, Study
 from .exponents import LambdaSection, fixed_start
@@ -28,11 +28,10 @@ from .studies import similar_section, start_section
 from .study_results import HistoryStudySection, SimilarSection
 
 
-def verdict_sections(runs, cfg) -> dict:
+def verdict_sections(runs: dict, cfg) -> dict:
     """``{"similar": {str(c): section}, "history_study": section, "lambda_": section}``: the
-    sections the scale study's claims decide on, from its designs' runs (None where a
-    design has too few)."""
-    runs = design_runs(as_runs(runs))
+    sections the scale study's claims decide on, from its designs' runs (``runs``:
+    :func:`~..scale.design_runs`; None where a design has too few)."""
     similar = {}
     for c in FAMILIES:
         group = family_runs(runs, c)
@@ -42,12 +41,6 @@ def verdict_sections(runs, cfg) -> dict:
     starts = {str(D): fs for D, g in series.items() if (fs := fixed_start(g, cfg)) is not None}
     return {"similar": similar, "history_study": start_section(series, cfg),
             "lambda_": {"fixed_start": starts} if starts else None}
-
-
-def _compute(ctx):
-    sec = scale_study(ctx.selection.finished, ctx.cfg)
-    return None if sec is None else replace(
-        sec, verdicts=verdict_sections(ctx.selection.finished, ctx.cfg))
 
 
 def _at_scale(claim, result, *path):
@@ -81,7 +74,9 @@ def _figure(stem, caption, draw):
 #: Sizes to D = 128 at H0 = 25 D and 50 D, starts to H0 = 6400, the width check, and the
 #: column above the object; analysed from whatever of it has finished.
 SCALE = Study(
-    "scale", "the scale study", _compute, claims=SCALE_CLAIMS,
+    "scale", "the scale study",
+    lambda ctx: scale_study(ctx.selection.finished, ctx.cfg, verdict_sections),
+    claims=SCALE_CLAIMS,
     design=lambda W: scale_sweeps(), summary=scale_summary, result=ScaleSection,
     figures=(
         _figure("scale_fss", "F/D^2 against z/D per size for H0 = 25 D and 50 D (bands: "
