@@ -26,7 +26,7 @@ from pathlib import Path
 from .estimate import estimate_runtime
 from .presets import PRESETS, Preset, ReproduceError
 from .presets import preset as _preset
-from .report import _hms, render_report, verdict_table, versions
+from .report import _hms, claims_table, render_report, versions
 
 log = logging.getLogger(__name__)
 
@@ -173,12 +173,12 @@ def publish_study(analysis, out_dir, key: str = "scale", beside=None,
     section = res.read(key)
     partial = " (partial)" if section and section.missing else ""
     L = [f"# {s.label[0].upper()}{s.label[1:]}: results{partial}", ""]
-    rows = claims(res, studies=(s,)) if s.claims else []
+    rows = claims(res, studies=(s,))
     if rows:
         L += ["## Verdicts", ""]
         if partial:
             L += ["From the finished runs only (the sweeps not complete are named below).", ""]
-        L += verdict_table(rows, beside, beside_label)
+        L += claims_table(rows, beside, beside_label)
         _write(out / "claims.json", json.dumps([dataclasses.asdict(c) for c in rows],
                                                indent=1) + "\n")
     L += [s.summary(section), "", "## Figures", ""]

@@ -43,23 +43,22 @@ def _hms(s: float) -> str:
         f"{s // 60}m {s % 60:02d}s"
 
 
-def verdict_table(rows, beside=None, label: str = "beside") -> list:
+def claims_table(rows, beside=None, label: str = "beside") -> list:
     """Markdown lines: the claim rows ``rows`` as a table, each with the verdict of the row
     of the same key in ``beside`` (rows of another preset's ``claims.json``, as dicts) in
-    the column ``label``, and how each verdict is decided."""
+    a last column ``label``, then how each verdict is decided (once a claim)."""
     others = {r["key"]: r["verdict"] for r in beside or ()}
-    L = ["| claim | measured | interval | verdict |" + (f" {label} |" if beside else ""),
-         "|---|---|---|---|" + ("---|" if beside else "")]
+    L = ["| claim | paper | measured | interval | verdict |" + (f" {label} |" if beside else ""),
+         "|---|---|---|---|---|" + ("---|" if beside else "")]
     for c in rows:
-        L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.measured)} | "
+        L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.paper)} | {_md_escape(c.measured)} | "
                  f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |"
                  + (f" {_md_escape(others.get(c.key, '-'))} |" if beside else ""))
-    L += ["", "How each verdict is decided (the rules of the claims table):", ""]
     rules = {}
     for c in rows:
         rules.setdefault(c.key, (c.claim, c.rule))
-    L += [f"- **{claim}**: {rule}." for claim, rule in rules.values()]
-    return L + [""]
+    return L + ["", "### How each verdict is decided", ""] + [
+        f"- **{claim}**: {rule}." for claim, rule in rules.values()] + [""]
 
 
 def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, estimate=None,
@@ -82,19 +81,7 @@ def render_report(res, claim_rows, *, preset: Preset, figures, timings: dict, es
              f"`analysis.json`, `claims.json`.")
     L.append("")
     if claim_rows:
-        L.append("## Claims")
-        L.append("")
-        L.append("| claim | paper | measured | interval | verdict |")
-        L.append("|---|---|---|---|---|")
-        for c in claim_rows:
-            L.append(f"| {_md_escape(c.claim)} | {_md_escape(c.paper)} | {_md_escape(c.measured)} | "
-                     f"{_md_escape(c.interval)} | **{_md_escape(c.verdict)}** |")
-        L.append("")
-        L.append("### How each verdict is decided")
-        L.append("")
-        for c in claim_rows:
-            L.append(f"- **{c.claim}**: {c.rule}.")
-        L.append("")
+        L += ["## Claims", ""] + claims_table(claim_rows)
         L.append(f"The experiment's exponent, lambda ~ {experiment.lambda_:g}, is the one the "
                  f"paper quotes from {experiment.reference} (a horizontal bar of width D "
                  f"withdrawn from a bed of glass beads); it is shown for comparison, not tested.")
