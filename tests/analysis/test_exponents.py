@@ -86,16 +86,3 @@ def test_default_window_excludes_surface_and_floor(make_runs):
     assert fit.window[0] == 8 and fit.window[1] < 40 * 4 - 16
     raw = WindowedPowerLaw(z_min_D=0.0, floor_D=-2.0, n_boot=200).compute(runs).fits[4]
     assert not raw.ci[0] < 2 < raw.ci[1]
-
-
-def test_fitted_slopes_are_each_rows_polyfit():
-    from tetrisdrag.analysis.exponents import _fitted_slopes
-    rng = np.random.default_rng(4)
-    for _ in range(50):
-        m = int(rng.integers(1, 30))
-        lz = np.sort(rng.uniform(0, 5, m))
-        lm = 1.5 * lz + rng.standard_normal((40, m))
-        lm[rng.random(lm.shape) < rng.uniform(0, 0.5)] = np.nan
-        want = [np.polyfit(lz[np.isfinite(r)], r[np.isfinite(r)], 1)[0]
-                if np.isfinite(r).sum() >= 2 else np.nan for r in lm]
-        np.testing.assert_allclose(_fitted_slopes(lz, lm), want, rtol=1e-10, atol=1e-12)

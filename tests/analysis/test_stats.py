@@ -81,3 +81,15 @@ def test_slope_is_polyfits_to_rounding():
         y = 1.7 * x + rng.normal(size=n)
         assert slope(x, y) == pytest.approx(np.polyfit(x, y, 1)[0], rel=1e-12)
     assert slope([1, 2, 3], [3, 1, -1]) == -2.0
+
+
+def test_row_slopes_are_each_rows_polyfit():
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        m = int(rng.integers(1, 30))
+        lz = np.sort(rng.uniform(0, 5, m))
+        lm = 1.5 * lz + rng.standard_normal((40, m))
+        lm[rng.random(lm.shape) < rng.uniform(0, 0.5)] = np.nan
+        want = [np.polyfit(lz[np.isfinite(r)], r[np.isfinite(r)], 1)[0]
+                if np.isfinite(r).sum() >= 2 else np.nan for r in lm]
+        np.testing.assert_allclose(stats.row_slopes(lz, lm), want, rtol=1e-10, atol=1e-12)

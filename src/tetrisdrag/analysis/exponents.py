@@ -26,7 +26,7 @@ import numpy as np
 from .errors import AnalysisError
 from .force import BinnedRuns, MeanForce
 from .runs import FLOOR_D, Z_MIN_D, as_runs, by_size, floor_edge, select
-from .stats import percentile_interval, resample_runs, resampled_means
+from .stats import percentile_interval, resample_runs, resampled_means, row_slopes
 
 
 def _log_slope(z, m):
@@ -35,19 +35,6 @@ def _log_slope(z, m):
     with np.errstate(invalid="ignore", divide="ignore"):
         lm = np.where(m > 0, np.log(m), np.nan)
     return np.gradient(lm, np.log(z), axis=-1) if len(z) > 1 else np.full(np.shape(m), np.nan)
-
-
-def _fitted_slopes(lz, lm):
-    """The least-squares slope of each row of ``lm`` on ``lz``, over its finite points
-    (NaN with fewer than two), all rows at once by the closed form (:func:`~.stats.slope`
-    over each row's points: ``np.polyfit``'s to rounding)."""
-    ok = np.isfinite(lm)
-    n = ok.sum(axis=1, keepdims=True)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        dx = np.where(ok, lz - np.where(ok, lz, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
-        dy = np.where(ok, lm - np.where(ok, lm, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
-        slopes = (dx * dy).sum(axis=1) / (dx * dx).sum(axis=1)
-    return np.where(n[:, 0] >= 2, slopes, np.nan)
 
 
 class LocalExponent:
@@ -236,7 +223,7 @@ def windowed_power_law(z, F_runs, window, bin_width=2.0, n_boot=500, ci=0.95, se
     lam, logc = fit(c)
     means = resampled_means(b.F[:, sel], resample_runs(len(zs), n_boot, seed))
     with np.errstate(invalid="ignore", divide="ignore"):
-        samples = _fitted_slopes(np.log(c.z[sel]), np.log(means))
+        samples = row_slopes(np.log(c.z[sel]), np.log(means))
     lo, hi = percentile_interval(samples, ci)
     return PowerLawFit(float(lam), float(np.exp(logc)), (float(lo), float(hi)),
                        tuple(window), int(sel.sum()), len(zs), samples)

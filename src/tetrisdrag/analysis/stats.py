@@ -125,6 +125,19 @@ def slope(x, y) -> float:
     return float(dx @ (y - y.mean()) / (dx @ dx))
 
 
+def row_slopes(x, Y) -> np.ndarray:
+    """The least-squares slope of each row of ``Y`` on ``x``, over the row's finite points
+    (NaN with fewer than two), all rows at once: :func:`slope` of each row's points
+    (``np.polyfit``'s to rounding)."""
+    ok = np.isfinite(Y)
+    n = ok.sum(axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dx = np.where(ok, x - np.where(ok, x, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
+        dy = np.where(ok, Y - np.where(ok, Y, 0.0).sum(axis=1, keepdims=True) / n, 0.0)
+        slopes = (dx * dy).sum(axis=1) / (dx * dx).sum(axis=1)
+    return np.where(n[:, 0] >= 2, slopes, np.nan)
+
+
 def interval_phrase(level: float, method: str = "percentile", over: str = "runs",
                     what: str = "intervals") -> str:
     """How intervals were formed, as a caption or a table states it.
