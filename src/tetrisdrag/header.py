@@ -184,6 +184,7 @@ def _header(path, f, members, arrays, stored) -> ResultsHeader:
         if name not in variables:
             variables[name] = ("step",)
             data_vars += [name] if name == "xc" else []
+
     def values(name):
         return _decoded_values(datasets[name], name, variables[name], stored.get(name))
 

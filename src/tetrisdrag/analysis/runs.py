@@ -119,18 +119,14 @@ class _FromDataset:
 
     def __call__(self, name):
         ds = self.ds
-
-        def values(n):
-            return _values(ds, n)
-
         if self.surface and name == "surface_columns":
-            return values("surface_y")
+            return _values(ds, "surface_y")
         if self.surface and name == "surface_y":
             a = ds.attrs
             D, W = int(a["D"]), int(a["W"])
-            start = values("surface_y0")[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
-            return np.concatenate([[start], values("surface_above_object")[:-1]])
-        return values(name)
+            start = _values(ds, "surface_y0")[(int(a["xc0"]) + np.arange(-D, D + 1)) % W].mean()
+            return np.concatenate([[start], _values(ds, "surface_above_object")[:-1]])
+        return _values(ds, name)
 
 
 def _extras(source, data_vars, dims) -> Extras:
