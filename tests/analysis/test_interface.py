@@ -70,3 +70,38 @@ def test_lambda_alpha_consistency():
     assert ok.consistent and ok.lambda_pred == pytest.approx(1 + 1 / 1.5)
     assert ok.lambda_pred_se == pytest.approx(0.03 / 1.5**2)
     assert not lambda_alpha_consistency(2.3, 0.02, 1.0, 0.02).consistent
+
+
+def _curve_fit(r, zi, se, p0, **kw):
+    """The naive oracle: scipy's least squares run to a tight optimum."""
+    from scipy import optimize
+
+    from tetrisdrag.analysis.interface import _poweroid, _poweroid_jacobian
+    tight = dict(ftol=1e-15, xtol=1e-15, gtol=1e-15)
+    return optimize.curve_fit(_poweroid, r, zi, p0=p0, sigma=se, absolute_sigma=True,
+                              jac=_poweroid_jacobian, **tight, **kw)
+
+
+@pytest.mark.parametrize("alpha, n", [(1.3, 12), (0.7, 8), (2.5, 6)])
+def test_bounded_fit_is_the_least_squares_optimum(alpha, n):
+    from tetrisdrag.analysis.interface import _fit_poweroid_bounded
+    rng = np.random.default_rng(n)
+    r = np.arange(4.0, 4.0 + n)
+    se = rng.uniform(0.2, 0.6, n)
+    zi = 80 - 0.6 * r**alpha + rng.normal(0, se)
+    p, cov = _fit_poweroid_bounded(r, zi, se)
+    q, qcov = _curve_fit(r, zi, se, (80, 0.6, alpha), method="lm", maxfev=100_000)
+    np.testing.assert_allclose(p, q, rtol=1e-6)
+    np.testing.assert_allclose(cov, qcov, rtol=1e-5)
+
+
+def test_bounded_fit_finds_an_optimum_on_the_bound():
+    """A profile flatter than any poweroid within the bounds (a logarithm) puts alpha on
+    its lower bound, where the trust region from alpha = 1 needs hundreds of steps."""
+    from tetrisdrag.analysis.interface import _BOUNDS, _fit_poweroid_bounded
+    r = np.arange(5.0, 9.0)
+    zi, se = 60 - 20 * np.log(r), np.full(4, 0.3)
+    p, _ = _fit_poweroid_bounded(r, zi, se)
+    q, _ = _curve_fit(r, zi, se, (zi[0] + 5, 5, 1.0), bounds=_BOUNDS, max_nfev=100_000)
+    assert p[2] == _BOUNDS[0][2] == pytest.approx(q[2], rel=1e-9)
+    np.testing.assert_allclose(p, q, rtol=1e-6)

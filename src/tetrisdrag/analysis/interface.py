@@ -208,22 +208,85 @@ class InterfaceProfile:
 
 #: The free poweroid's bounds on ``(z0, A, alpha)``.
 _BOUNDS = ([-np.inf, 0, 0.05], [np.inf, np.inf, 20])
+#: The alphas the bounded fit compares before refining the best one: geometric, from
+#: bound to bound, fine enough that a minimum's basin holds one of them.
+_ALPHA_GRID = np.geomspace(_BOUNDS[0][2], _BOUNDS[1][2], 121)
 
 
 def _fit_poweroid(r, zi, se, p0, near):
-    """``curve_fit`` of the poweroid from ``p0`` within :data:`_BOUNDS`. ``near``: ``p0``
-    is a nearby optimum (a resample's start at the whole sample's), so the fit first
-    tries Levenberg-Marquardt without bounds, far faster than the bounded trust region
-    at an optimum inside them, and keeps it where it stays inside."""
-    kw = dict(p0=p0, sigma=se, absolute_sigma=True, jac=_poweroid_jacobian)
+    """The poweroid's least-squares fit within :data:`_BOUNDS`: ``(params, cov)``.
+
+    ``near``: ``p0`` is a nearby optimum (a resample's start at the whole sample's), so
+    the fit first tries Levenberg-Marquardt without bounds (``curve_fit``) and keeps
+    it where it stays inside them; otherwise the bounded fit
+    (:func:`_fit_poweroid_bounded`).
+    """
     if near:
         try:
-            p, cov = optimize.curve_fit(_poweroid, r, zi, method="lm", **kw)
+            p, cov = optimize.curve_fit(_poweroid, r, zi, p0=p0, sigma=se, absolute_sigma=True,
+                                        method="lm", jac=_poweroid_jacobian)
             if np.all(p >= _BOUNDS[0]) and np.all(p <= _BOUNDS[1]):
                 return p, cov
         except RuntimeError:
             pass
-    return optimize.curve_fit(_poweroid, r, zi, bounds=_BOUNDS, **kw)
+    return _fit_poweroid_bounded(r, zi, se)
+
+
+def _linear_part(r, zi, w, alphas):
+    """For each of ``alphas``, the best ``(z0, A >= 0)`` of the poweroid (a weighted straight
+    line in ``r^alpha``, weights ``w``) and its chi-square: ``(chi2, z0, A)``, arrays."""
+    x = r[None, :] ** np.asarray(alphas, float)[:, None]
+    sw = w.sum()
+    xm, ym = (x * w).sum(1) / sw, (zi * w).sum() / sw
+    dx = x - xm[:, None]
+    A = np.maximum(-(dx * w * (zi - ym)).sum(1) / (dx * dx * w).sum(1), 0.0)
+    z0 = ym + A * xm
+    chi2 = (w * (zi - z0[:, None] + A[:, None] * x) ** 2).sum(1)
+    return chi2, z0, A
+
+
+def _fit_poweroid_bounded(r, zi, se):
+    """The bounded fit by variable projection: ``z0`` and ``A`` are linear given ``alpha``
+    (:func:`_linear_part`), so the fit is a one-dimensional search over ``alpha``: the
+    best of :data:`_ALPHA_GRID`, refined by bounded Brent between its neighbours. The
+    covariance is ``curve_fit``'s: the pseudo-inverse of ``J^T J``, ``J`` the weighted
+    residuals' Jacobian at the optimum."""
+    w = se ** -2.0
+    grid = _ALPHA_GRID
+    i = int(np.argmin(_linear_part(r, zi, w, grid)[0]))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    res = optimize.minimize_scalar(lambda a: _linear_part(r, zi, w, [a])[0][0],
+                                   bounds=(lo, hi), method="bounded",
+                                   options={"xatol": 1e-12})
+    alphas = np.array([res.x, lo, hi])       # Brent only approaches a minimum on a bound
+    chi2, z0, A = _linear_part(r, zi, w, alphas)
+    k = int(np.argmin(chi2))
+    p = _polished(r, zi, se, np.array([z0[k], A[k], alphas[k]]))
+    return p, _covariance(_poweroid_jacobian(r, *p) / se[:, None])
+
+
+def _polished(r, zi, se, p, steps=3):
+    """``p`` after Gauss-Newton steps that stay within :data:`_BOUNDS` and lower the
+    chi-square: Brent finds ``alpha`` to ``sqrt(eps)``, where the chi-square is flat."""
+    def chi2(q):
+        return float((((zi - _poweroid(r, *q)) / se) ** 2).sum())
+
+    best = chi2(p)
+    for _ in range(steps):
+        jac = _poweroid_jacobian(r, *p) / se[:, None]
+        q = p + np.linalg.lstsq(jac, (zi - _poweroid(r, *p)) / se, rcond=None)[0]
+        if not (np.all(q >= _BOUNDS[0]) and np.all(q <= _BOUNDS[1])) or chi2(q) > best:
+            break
+        p, best = q, chi2(q)
+    return p
+
+
+def _covariance(jac):
+    """``curve_fit``'s covariance of the parameters from the weighted residuals' Jacobian."""
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    keep = s > np.finfo(float).eps * max(jac.shape) * s[0]
+    s, vt = s[keep], vt[keep]
+    return (vt.T / s**2) @ vt
 
 
 def _poweroid(r, z0, A, alpha):
