@@ -9,6 +9,7 @@ import xarray as xr
 from tetrisdrag.analysis import Run, cluster
 from tetrisdrag.analysis.cluster import ClusterShape
 from tetrisdrag.analysis.grouping import runs_by_attr
+from tetrisdrag.analysis.stats import resample_runs
 from tetrisdrag.model import Params
 from tetrisdrag.runner import RunSpec, run_to_file
 
@@ -83,3 +84,40 @@ def test_real_runs_straight_up_and_at_45_degrees(tmp_path):
     # at 45 degrees it leans: it reaches further ahead than straight up, less behind
     assert cs.lead_extent[slant, 0] > cs.lead_extent[up, 0]
     assert cs.trail_extent[slant, 0] < cs.trail_extent[up, 0]
+
+
+def _naive_measures(cs, u, f):
+    """The four measures of one ensemble's mean ``u`` and fraction ``f``, column by column."""
+    out = np.full((4, u.shape[0]), np.nan)
+    for side, sign in enumerate((1, -1)):
+        cols = sorted(np.flatnonzero(sign * cs.r > 0), key=lambda c: sign * cs.r[c])
+        for j in range(u.shape[0]):
+            reach = 0
+            while reach < len(cols) and f[j, cols[reach]] >= cluster.MIN_FRACTION:
+                reach += 1
+            out[side, j] = abs(cs.r[cols[reach - 1]]) / cs.D if reach else 0.0
+            ok = [c for c in cols[:reach] if abs(cs.r[c]) > cs.D and np.isfinite(u[j, c])]
+            if len(ok) >= 2:
+                out[2 + side, j] = np.polyfit(np.abs(cs.r[ok]), u[j, ok], 1)[0]
+    return out
+
+
+@pytest.mark.parametrize("cut", [None, 6])
+def test_resampled_measures_match_a_naive_loop_over_resamples(cut):
+    """``cut``: a column no run lifts, beyond which the reach cannot go."""
+    rng = np.random.default_rng(3)
+    cs = ClusterShape(at_D=(10, 20), n_boot=30, seed=5)
+    cs.D, cs.r = 2, np.arange(-9, 10)
+    u = rng.normal(5, 2, (7, 2, len(cs.r)))
+    u[rng.random(u.shape) < 0.2] = np.nan
+    frac = rng.choice([0.0, 0.25, 0.5, 0.75, 1.0], size=u.shape, p=[0.1, 0.1, 0.2, 0.2, 0.4])
+    if cut is not None:
+        frac[..., np.abs(cs.r) == cut] = 0.25
+        reach = np.abs(cs.r[cs._reachable(frac)])
+        assert reach.min() == 1 and reach.max() == cut
+    boot = cs._boot(u, frac, 1)
+    rows = resample_runs(len(u), 30, 6)
+    naive = np.stack([_naive_measures(cs, cluster._nanmean(u[r]), frac[r].mean(axis=0))
+                      for r in rows])
+    assert boot.shape == (30, 4, 2) and np.isfinite(naive[:, 2:]).any()
+    np.testing.assert_allclose(boot, naive, rtol=1e-12, atol=1e-14)

@@ -72,6 +72,7 @@ def test_a_results_file_is_one_typed_run():
     assert run.finished and run.error is None
     assert list(run.extras) == ["sweeps"] and run.has("surface_y0")
     assert run.variable("surface_y0").tolist() == [5, 5, 5, 5]
+    assert run.dims("surface_y0") == ("x",) and run.dims("sweeps") == ("step",)
     capped = Run.from_dataset(ds.assign_attrs(max_sweeps=4, drive="1:2", error="stopped"))
     assert (capped.max_sweeps, capped.drive, capped.error) == (4, "1:2", "stopped")
 
@@ -88,6 +89,21 @@ def test_extras_are_made_when_first_asked_for_and_masked_with_the_run():
               extras=Extras(("a", "r"), load))
     part = run.masked(np.array([True, False, True, True]))
     assert made == [] and set(part.extras) == {"a", "r"}
+    assert "a" in part.extras and "b" not in part.extras and made == []   # asked, not made
     assert part.extras["a"].tolist() == [0.0, 2.0, 3.0] and made == ["a"]
     assert part.extras["r"].tolist() == [1.0, 1.0]          # static: not cut to the steps
     assert run.extras["a"].tolist() == [0.0, 1.0, 2.0, 3.0] and made == ["a", "r"]
+
+
+def test_a_variables_dimensions_read_alike_from_a_file_and_its_dataset(tmp_path):
+    from tetrisdrag.analysis.runs import Run
+    from tetrisdrag.header import read_header
+    from tetrisdrag.io import read_results
+    from tetrisdrag.model import Params
+    from tetrisdrag.runner import RunSpec, run_to_file
+    path = run_to_file(RunSpec(Params(W=32, H0=20, D=2, seed=1), surface=True),
+                       tmp_path / "run.nc").path
+    a, b = Run.from_header(read_header(path)), Run.from_dataset(read_results(path))
+    for name in ("surface_y", "surface_y0", "F"):
+        assert a.dims(name) == b.dims(name) == read_results(path)[name].dims
+    assert len(a.dims("surface_y")) == 2

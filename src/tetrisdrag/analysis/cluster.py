@@ -36,7 +36,7 @@ from .errors import AnalysisError
 from .geometry import parse_drive
 from .grouping import GroupSettings, one_size
 from .runs import select
-from .stats import percentile_interval, resample_runs, slope
+from .stats import percentile_interval, resample_runs, row_slopes
 
 #: A column belongs to the cluster at a depth if it holds a lifted dimer in at least this
 #: fraction of the steps there.
@@ -99,7 +99,8 @@ class ClusterShape(GroupSettings):
         if not runs or any("interface_y" not in r.extras for r in runs):
             raise AnalysisError(f"drive {drive}: the cluster's shape needs runs with the per-step "
                              f"extra 'interface_y' (record them with --interface)")
-        r = np.asarray(runs[0].extras.get("r", np.arange(runs[0].extras["interface_y"].shape[1])))
+        first = runs[0].extras
+        r = np.asarray(first["r"] if "r" in first else np.arange(first["interface_y"].shape[1]))
         flip = -1 if parse_drive(drive)[0] < 0 else 1
         self.r = flip * r[::flip]
         u = np.full((len(runs), len(self.at_D), len(r)), np.nan)
@@ -120,31 +121,62 @@ class ClusterShape(GroupSettings):
 
     def _measures(self, u, frac):
         """The four measures of the runs' means, each ``(n_at,)``."""
-        u, f = _nanmean(u), frac.mean(axis=0)
-        out = np.full((4, len(self.at_D)), np.nan)
-        for side, sign in enumerate((1, -1)):
-            cols = np.flatnonzero(sign * self.r > 0)
-            cols = cols[np.argsort(sign * self.r[cols])]
-            for j in range(len(self.at_D)):
-                inside = f[j, cols] >= MIN_FRACTION
-                reach = np.argmin(inside) if not inside.all() else len(cols)
-                if reach == 0:           # the cluster does not reach that side at all
-                    out[side, j] = 0.0
-                    continue
-                out[side, j] = abs(self.r[cols[reach - 1]]) / self.D
-                flank = cols[:reach][np.abs(self.r[cols[:reach]]) > self.D]
-                ok = flank[np.isfinite(u[j, flank])]
-                if len(ok) >= 2:
-                    out[2 + side, j] = slope(np.abs(self.r[ok]), u[j, ok])
+        return self._measures_of(_nanmean(u)[None], frac.mean(axis=0)[None], self.r)[:, 0]
+
+    def _sides(self, r):
+        """Per side (leading, trailing): the indices of the columns ``r`` on it, counted
+        out from the object."""
+        out = []
+        for sign in (1, -1):
+            cols = np.flatnonzero(sign * r > 0)
+            out.append(cols[np.argsort(sign * r[cols])])
         return out
 
+    def _measures_of(self, u, f, r):
+        """The four measures of each of ``k`` ensembles' mean ``u`` and fraction ``f``
+        (``(k, n_at, len(r))`` each, at the column offsets ``r``): ``(4, k, n_at)``. The
+        reach ends before the first column below :data:`MIN_FRACTION`, and the flank is
+        the reach's columns beyond ``|r| = D``."""
+        out = np.full((4,) + u.shape[:2], np.nan)
+        for side, cols in enumerate(self._sides(r)):
+            if not len(cols):        # no column on that side: the cluster cannot reach it
+                out[side] = 0.0
+                continue
+            dist = np.abs(r[cols]).astype(float)
+            inside = f[..., cols] >= MIN_FRACTION
+            reach = np.where(inside.all(axis=-1), len(cols), np.argmax(~inside, axis=-1))
+            out[side] = np.where(reach > 0, dist[np.maximum(reach - 1, 0)] / self.D, 0.0)
+            flank = (np.arange(len(cols)) < reach[..., None]) & (dist > self.D)
+            y = np.where(flank, u[..., cols], np.nan).reshape(-1, len(cols))
+            out[2 + side] = row_slopes(dist, y).reshape(u.shape[:2])
+        return out
+
+    def _reachable(self, frac):
+        """The columns some resample's reach can include: on each side, out to the first
+        column that no run lifts in :data:`MIN_FRACTION` of its steps at any depth (a
+        mean over runs is at most their largest; the margin keeps one that rounding
+        could lift to the threshold)."""
+        top = frac.max(axis=0) < MIN_FRACTION - 1e-9
+        keep = []
+        for cols in self._sides(self.r):
+            out = top[:, cols]
+            first = np.where(out.any(axis=1), np.argmax(out, axis=1), len(cols) - 1)
+            keep.append(cols[:first.max() + 1])
+        return np.sort(np.concatenate(keep))
+
     def _boot(self, u, frac, i):
-        return np.stack([self._measures(u[rows], frac[rows])
-                         for rows in resample_runs(len(u), self.n_boot, self.seed + i)])
+        """The measures of every resample of the runs, ``(n_boot, 4, n_at)``: the runs'
+        means over all resamples at once, as :meth:`_measures` takes them, of the
+        columns a reach can include."""
+        idx = resample_runs(len(u), self.n_boot, self.seed + i)
+        cols = self._reachable(frac)
+        u, frac = u[..., cols], frac[..., cols]
+        return np.moveaxis(self._measures_of(_nanmean(u[idx], axis=1),
+                                             frac[idx].mean(axis=1), self.r[cols]), 1, 0)
 
 
-def _nanmean(a):
-    """Mean over axis 0 ignoring NaN, NaN (without a warning) where every value is."""
+def _nanmean(a, axis=0):
+    """Mean over ``axis`` ignoring NaN, NaN (without a warning) where every value is."""
     a = np.asarray(a, float)
-    n = np.isfinite(a).sum(axis=0)
-    return np.where(n > 0, np.nansum(a, axis=0) / np.maximum(n, 1), np.nan)
+    n = np.isfinite(a).sum(axis=axis)
+    return np.where(n > 0, np.nansum(a, axis=axis) / np.maximum(n, 1), np.nan)

@@ -110,8 +110,9 @@ class InterfaceProfile:
     def _run_parts(self, group) -> dict:
         """Each run's contribution at each depth: its mean interface per ``|r|``, its
         lifted and all (step, side) columns, the sum and count of its steps' depths."""
-        width = group[0].extras["interface_y"].shape[1]
-        r_abs = np.abs(np.asarray(group[0].extras.get("r", np.arange(width))))
+        first = group[0].extras
+        r_abs = np.abs(np.asarray(first["r"] if "r" in first
+                                  else np.arange(first["interface_y"].shape[1])))
         self.r, col = np.unique(r_abs, return_inverse=True)
         shape = (len(group), len(self.depths), len(self.r))
         parts = {"z_I": np.full(shape, np.nan), "lifted": np.zeros(shape),

@@ -87,6 +87,10 @@ class Extras(Mapping):
             self._cache[name] = value
         return value
 
+    def __contains__(self, name):
+        """Whether the run has the extra ``name``, without making it."""
+        return name in self._names
+
     def __iter__(self):
         return iter(self._names)
 
@@ -282,6 +286,11 @@ class Run:
     def has(self, name: str) -> bool:
         """Whether the run's results file holds the variable ``name``."""
         return self.source is not None and name in self.source.variables
+
+    def dims(self, name: str) -> tuple:
+        """The dimensions of the results file's variable ``name``, without reading it."""
+        dims = self.source.variables[name]
+        return tuple(dims.dims) if hasattr(dims, "dims") else tuple(dims)
 
     def variable(self, name: str) -> np.ndarray:
         """The results file's variable ``name`` as it is stored (every step)."""

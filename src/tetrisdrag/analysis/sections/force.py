@@ -162,7 +162,7 @@ class HeaveSection(BySize):
 
 def heave(ctx) -> HeaveSection | None:
     """The surface heave per size, from the primary runs that record ``surface_y``."""
-    runs = [r for r in ctx.primary if r.has("surface_y") and r.source["surface_y"].ndim == 2]
+    runs = [r for r in ctx.primary if r.has("surface_y") and len(r.dims("surface_y")) == 2]
     if not runs:
         return None
     bw = max(ctx.cfg.heave_bin_width, ctx.cfg.bin_width)
