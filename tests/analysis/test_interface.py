@@ -105,3 +105,18 @@ def test_bounded_fit_finds_an_optimum_on_the_bound():
     q, _ = _curve_fit(r, zi, se, (zi[0] + 5, 5, 1.0), bounds=_BOUNDS, max_nfev=100_000)
     assert p[2] == _BOUNDS[0][2] == pytest.approx(q[2], rel=1e-9)
     np.testing.assert_allclose(p, q, rtol=1e-6)
+
+
+def test_resampled_alphas_are_each_resamples_own_fit(runs):
+    """The resamples fitted together give the alphas each one's own fit gives (the naive
+    oracle: :meth:`InterfaceProfile.fit` from the whole sample's fits, run by run)."""
+    from tetrisdrag.analysis.interface import resampled_alphas
+    from tetrisdrag.analysis.stats import resample_runs
+    prof = InterfaceProfile(depths=[40.0, 60.0, 150.0]).compute(runs)
+    fits = prof.fit()
+    assert np.isnan(fits[2].alpha)          # nothing lifted that deep: the line start
+    profiles = [prof.resampled(rows) for rows in resample_runs(len(runs), 40, 2)]
+    ours = resampled_alphas(profiles, fits)
+    naive = np.array([[f.alpha for f in p.fit(start=fits)] for p in profiles])
+    assert np.isfinite(ours[:, :2]).all() and ours.shape == (40, 3)
+    np.testing.assert_allclose(ours, naive, rtol=1e-6)

@@ -178,13 +178,10 @@ class InterfaceProfile:
         list of PoweroidFit
             One per depth; ``alpha`` is NaN where fewer than 4 columns qualify.
         """
-        r_min = self.D + 1 if r_min is None else r_min
-        r_max = np.inf if r_max is None else r_max
         zq = stats.norm.ppf(0.5 + ci / 2)
         fits = []
         for j, d in enumerate(self.depths):
-            ok = ((self.r >= r_min) & (self.r <= r_max) & (self.fraction[j] >= min_fraction)
-                  & np.isfinite(self.se[j]) & (self.se[j] > 0))
+            ok = self._columns(j, r_min, r_max, min_fraction)
             r, zi, se = self.r[ok], self.z_I[j, ok], self.se[j, ok]
             nan3 = np.full((3, 3), np.nan)
             failed = PoweroidFit(d, np.nan, np.nan, np.nan, np.nan, (np.nan, np.nan), nan3,
@@ -192,12 +189,8 @@ class InterfaceProfile:
             if len(r) < 4:
                 fits.append(failed)
                 continue
-            slope = max((zi[0] - zi[-1]) / (r[-1] - r[0]), 1e-3)
-            p0 = (zi[0] + slope * r[0], slope, 1.0)
-            if start is not None and np.isfinite(start[j].alpha):
-                p0 = (start[j].z0, start[j].A, start[j].alpha)
             try:
-                p, cov = _fit_poweroid(r, zi, se, p0, start is not None)
+                p, cov = _fit_poweroid(r, zi, se, _start(r, zi, start, j), start is not None)
             except RuntimeError:  # no convergence at this depth: report it as NaN
                 fits.append(failed)
                 continue
@@ -205,6 +198,92 @@ class InterfaceProfile:
             fits.append(PoweroidFit(d, *map(float, p), s, (p[2] - zq * s, p[2] + zq * s), cov,
                                     (float(r[0]), float(r[-1]))))
         return fits
+
+
+    def _columns(self, j, r_min=None, r_max=None, min_fraction=0.9):
+        """The columns :meth:`fit` fits at depth ``j``."""
+        r_min = self.D + 1 if r_min is None else r_min
+        r_max = np.inf if r_max is None else r_max
+        return ((self.r >= r_min) & (self.r <= r_max) & (self.fraction[j] >= min_fraction)
+                & np.isfinite(self.se[j]) & (self.se[j] > 0))
+
+
+def _start(r, zi, start, j):
+    """Where :meth:`InterfaceProfile.fit` starts at depth ``j``: ``start``'s fit there, or
+    the line through the end columns and ``alpha = 1``."""
+    if start is not None and np.isfinite(start[j].alpha):
+        return start[j].z0, start[j].A, start[j].alpha
+    slope = max((zi[0] - zi[-1]) / (r[-1] - r[0]), 1e-3)
+    return zi[0] + slope * r[0], slope, 1.0
+
+
+def resampled_alphas(profiles, start, min_fraction=0.9) -> np.ndarray:
+    """``alpha`` of each profile's :meth:`~InterfaceProfile.fit` from ``start`` (the whole
+    sample's fits) at each depth, ``(len(profiles), n_depths)``, NaN where it fails.
+
+    The profiles (resamples of one profile: the same columns) are fitted together at
+    each depth: Gauss-Newton from where :meth:`~InterfaceProfile.fit` starts, all at
+    once (:func:`_gauss_newton`); a fit that does not converge there, or leaves
+    :data:`_BOUNDS`, is fitted as :meth:`~InterfaceProfile.fit` fits it.
+    """
+    out = np.full((len(profiles), len(start)), np.nan)
+    r = profiles[0].r.astype(float)
+    for j in range(len(start)):
+        ok = np.array([p._columns(j, min_fraction=min_fraction) for p in profiles])
+        rows = np.flatnonzero(ok.sum(axis=1) >= 4)
+        if not len(rows):
+            continue
+        cols = ok[rows].any(axis=0)
+        zi = np.array([profiles[i].z_I[j, cols] for i in rows])
+        se = np.array([profiles[i].se[j, cols] for i in rows])
+        m = ok[rows][:, cols]
+        p0 = np.array([_start(r[cols][k], zi[n, k], start, j) for n, k in enumerate(m)])
+        p, converged = _gauss_newton(r[cols], zi, se, m, p0)
+        out[rows[converged], j] = p[converged, 2]
+        for n in np.flatnonzero(~converged):
+            k = m[n]
+            try:
+                out[rows[n], j] = _fit_poweroid(r[cols][k], zi[n, k], se[n, k], p0[n],
+                                                True)[0][2]
+            except RuntimeError:
+                pass
+    return out
+
+
+def _gauss_newton(r, zi, se, ok, p0, steps=40, rtol=1e-10):
+    """Poweroid fits of the rows of ``zi`` (errors ``se``, the columns ``ok`` of each row)
+    at the columns ``r``, from ``p0`` (one row each), by Gauss-Newton steps: ``(params
+    (k, 3), converged (k,))``. A row has converged when a step moves no parameter by
+    more than ``rtol`` of its size, with the parameters inside :data:`_BOUNDS`: the
+    optimum Levenberg-Marquardt finds from there (to that method's tolerance)."""
+    w = np.where(ok, 1.0 / np.where(ok, se, 1.0), 0.0)
+    y = np.where(ok, zi, 0.0) * w
+    lr = np.log(np.where(r > 0, r, 1.0))       # r = 0 is never fitted (ok is False there)
+    p = np.array(p0, float)
+    converged = np.zeros(len(zi), bool)
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            ra = r ** p[:, 2:3]
+            jac = np.stack([w, -ra * w, -(p[:, 1:2] * ra * lr) * w], axis=2)
+            step = _solve(jac, y - (p[:, 0:1] - p[:, 1:2] * ra) * w)
+            p = p + step
+            converged = np.all(np.abs(step) <= rtol * np.abs(p), axis=1)
+            if np.all(converged | ~np.isfinite(p).all(axis=1)):
+                break
+    inside = np.all((p >= _BOUNDS[0]) & (p <= _BOUNDS[1]), axis=1)
+    return p, converged & inside
+
+
+def _solve(jac, res):
+    """The least-squares step of each row, ``jac (k, n, 3)``, ``res (k, n)``: by QR, NaN
+    for a rank-deficient row (it falls back)."""
+    q, rr = np.linalg.qr(jac)
+    b = np.einsum("kni,kn->ki", q, res)
+    diag = np.abs(np.diagonal(rr, axis1=1, axis2=2))
+    good = diag.min(axis=1) > 1e-12 * diag.max(axis=1)
+    out = np.full(b.shape, np.nan)
+    out[good] = np.linalg.solve(rr[good], b[good][..., None])[..., 0]
+    return out
 
 
 #: The free poweroid's bounds on ``(z0, A, alpha)``.

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import claims
-from ..interface import InterfaceProfile, lambda_alpha_consistency
+from ..interface import InterfaceProfile, lambda_alpha_consistency, resampled_alphas
 from ..interface_scaling import fit_tied_poweroid, rescaled_profiles
 from ..section import BySize
 from ..stats import normal_quantile, percentile_interval, resample_runs
@@ -64,21 +64,14 @@ def _offsets(prof, grids, cfg):
     return out
 
 
-def _measures(prof, cfg, grids, start):
-    """Free and tied alphas at each depth, and the self-similarity offsets, of the
-    profile ``prof`` (its free fits started from ``start``); NaN where a fit fails."""
+def _measures(prof, cfg, grids):
+    """Tied alphas at each depth and the self-similarity offsets of the profile ``prof``;
+    NaN where a fit fails."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        try:
-            free = [f.alpha for f in prof.fit(min_fraction=cfg.interface_min_fraction,
-                                              start=start)]
-        except (RuntimeError, ValueError):
-            return [np.nan] * len(prof.depths), [np.nan] * len(prof.depths), \
-                [np.nan] * len(grids)
         tied = [_tied_alpha(prof, j, cfg, prof.D + cfg.interface_r_mins[0])
                 for j in range(len(prof.depths))]
-        return (free, [np.nan if t is None else t.alpha for t in tied],
-                _offsets(prof, grids, cfg))
+        return [np.nan if t is None else t.alpha for t in tied], _offsets(prof, grids, cfg)
 
 
 def _quiet_alphas(runs, depths, tolerance, **fit_kw):
@@ -165,10 +158,13 @@ def _size(runs, g, D, trusted, cfg, rng):
     alt = _quiet_alphas(runs, depths, cfg.interface_tolerance, r_min=D + cfg.interface_alt_r_min,
                         min_fraction=cfg.interface_min_fraction)
     grids = _grids(prof, cfg)
-    boot = [_measures(prof.resampled(rows), cfg, grids, fits)
-            for rows in resample_runs(len(runs), cfg.n_boot, rng)]
-    free, tied, offsets = (np.array([b[k] for b in boot], float).reshape(len(boot), -1)
-                           for k in range(3))
+    profiles = [prof.resampled(rows) for rows in resample_runs(len(runs), cfg.n_boot, rng)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        free = resampled_alphas(profiles, fits, cfg.interface_min_fraction)
+    boot = [_measures(p, cfg, grids) for p in profiles]
+    tied, offsets = (np.array([b[k] for b in boot], float).reshape(len(boot), -1)
+                     for k in range(2))
     entries = [dict(_fit_entry(f, D, free[:, j], alt[j], len(runs), g, trusted, cfg),
                     tied=_tied_entry(prof, j, tied[:, j], cfg))
                for j, f in enumerate(fits)]
