@@ -1,5 +1,7 @@
 """The statistics module against naive loops (the oracle: one resample at a time)."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -93,3 +95,20 @@ def test_row_slopes_are_each_rows_polyfit():
         want = [np.polyfit(lz[np.isfinite(r)], r[np.isfinite(r)], 1)[0]
                 if np.isfinite(r).sum() >= 2 else np.nan for r in lm]
         np.testing.assert_allclose(stats.row_slopes(lz, lm), want, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("shape, axis", [((200,), 0), ((200, 3, 4), 0), ((5, 200), 1)])
+def test_percentile_interval_is_nanpercentiles(shape, axis):
+    """Equal to the last bit to numpy's nanpercentile (the naive oracle), NaN samples and
+    all-NaN columns included."""
+    rng = np.random.default_rng(4)
+    samples = rng.lognormal(size=shape)
+    if len(shape) > 1:
+        samples[rng.random(shape) < 0.1] = np.nan
+        np.moveaxis(samples, axis, 0)[:, 0] = np.nan
+    lo, hi = stats.percentile_interval(samples, 0.9, axis=axis)
+    q = 50 * (1 - 0.9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        for ours, q in ((lo, q), (hi, 100 - q)):
+            np.testing.assert_array_equal(ours, np.nanpercentile(samples, q, axis=axis))

@@ -67,10 +67,18 @@ def percentile_interval(samples, level: float, axis: int = 0) -> np.ndarray:
     """``(2, ...)``: the central ``level`` percentile interval of ``samples`` over ``axis``,
     NaN samples left out (NaN where every sample is NaN)."""
     q = 50 * (1 - level)
-    with warnings.catch_warnings():  # depths outside a group's window are NaN in every sample
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.stack([np.nanpercentile(samples, q, axis=axis),
-                         np.nanpercentile(samples, 100 - q, axis=axis)])
+    q = [q, 100 - q]
+    samples = np.moveaxis(np.asarray(samples, float), axis, 0)
+    flat = samples.reshape(len(samples), -1)
+    if not len(flat):
+        return np.full((2,) + samples.shape[1:], np.nan)
+    out = np.percentile(flat, q, axis=0)
+    gaps = np.isnan(flat).any(axis=0)
+    if gaps.any():      # numpy's nanpercentile goes column by column: only where it must
+        with warnings.catch_warnings():  # depths outside a group's window: NaN in every one
+            warnings.simplefilter("ignore", RuntimeWarning)
+            out[:, gaps] = np.nanpercentile(flat[:, gaps], q, axis=0)
+    return out.reshape((2,) + samples.shape[1:])
 
 
 def bootstrap(statistic, n_runs: int, *, n_boot: int, seed, level: float = 0.95,
