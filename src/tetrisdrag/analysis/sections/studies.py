@@ -88,14 +88,24 @@ def _spread_dict(sp: SizeSpread) -> dict:
             "deviation_ci": sp.deviation_ci, "step": sp.step, "step_ci": sp.step_ci}
 
 
-def _size_spread(runs, cfg, z_D):
-    """Plain and effective-size spreads of ``runs`` at the depths inside every size's window."""
+def _spread(runs, cfg, z_D):
+    """The :class:`SizeSpread` of ``runs`` at the depths of ``z_D`` inside every size's
+    window, and those depths; None where there are none."""
     top = min(floor_edge(r.h_s, r.D, cfg.floor_D, r.shape) / r.D for r in runs)
     q = tuple(x for x in z_D if x <= top)
     if not q:
         return None
-    sp = SizeSpread(q, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed, z_min_D=cfg.z_min_D,
-                    floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(runs)
+    return SizeSpread(q, n_boot=cfg.n_boot, ci=cfg.level, seed=cfg.seed, z_min_D=cfg.z_min_D,
+                      floor_D=cfg.floor_D, bin_width=cfg.bin_width).compute(runs), q
+
+
+def _size_spread(runs, cfg, z_D):
+    """Plain and effective-size spreads of ``runs`` at the depths inside every size's window,
+    and how ``F / D^2`` scales with the size there."""
+    made = _spread(runs, cfg, z_D)
+    if made is None:
+        return None
+    sp, q = made
     out = {"sizes": sp.sizes, "z_D": q, **_spread_dict(sp),
            "fss": size_scaling(sp.sizes, sp.value, sp.samples, cfg.level)}
     try:
@@ -148,10 +158,11 @@ def start_section(series: dict, cfg: AnalysisConfig) -> HistoryStudySection | No
     scaling = {}
     for c, group in by_start_depth_D(runs).items():
         if len(by_size(group)) >= 2:
-            sp = _size_spread(group, cfg, cfg.similar_z_D)
-            if sp is not None:
-                scaling[str(c)] = {k: sp[k] for k in ("sizes", "z_D", "value", "spread",
-                                                       "spread_ci")}
+            made = _spread(group, cfg, cfg.similar_z_D)
+            if made is not None:
+                sp, q = made
+                scaling[str(c)] = {"sizes": sp.sizes, "z_D": q, "value": sp.value,
+                                   "spread": sp.spread, "spread_ci": sp.spread_ci}
     return HistoryStudySection(**out, scaling=scaling)
 
 
