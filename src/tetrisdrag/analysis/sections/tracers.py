@@ -267,7 +267,11 @@ def reach_at_heights(g, D, z0, cfg):
         u, frac = cs._per_run(g, "0:1")                      # (runs, at, r), u in rows
     except AnalysisError:
         return None
-    r = np.abs(cs.r) / D
+    # Only the columns some resample can count: a mean over runs is at most their
+    # largest (the margin keeps one that rounding could lift to the threshold).
+    cols = np.flatnonzero((frac >= 0.5 - 1e-9).any(axis=(0, 1)))
+    u, frac = u[..., cols], frac[..., cols]
+    r = np.abs(cs.r[cols]) / D
     n = u.shape[0]
     flat_u = u.reshape(n, -1)
     flat_f = frac.reshape(n, -1)
