@@ -112,3 +112,6 @@ def test_percentile_interval_is_nanpercentiles(shape, axis):
         warnings.simplefilter("ignore", RuntimeWarning)
         for ours, q in ((lo, q), (hi, 100 - q)):
             np.testing.assert_array_equal(ours, np.nanpercentile(samples, q, axis=axis))
+        qs = [50 * (1 - 0.9), 50, 50 * (1 + 0.9)]
+        np.testing.assert_array_equal(stats.nan_percentiles(samples, qs, axis),
+                                      np.nanpercentile(samples, qs, axis=axis))

@@ -39,7 +39,7 @@ from scipy.optimize import curve_fit
 
 from .grouping import ForceByGroup, GroupSettings
 from .runs import select
-from .stats import bootstrap, resampled_means
+from .stats import bootstrap, nan_percentiles, resampled_means
 
 
 def _run_means(runs, key, reduce):
@@ -247,10 +247,7 @@ class PairedCaps(GroupSettings):
         return self
 
     def _percentiles(self, samples):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return np.stack([np.nanpercentile(samples, q, axis=0)
-                             for q in (50 * (1 - self.ci), 50 * (1 + self.ci))])
+        return nan_percentiles(samples, [50 * (1 - self.ci), 50 * (1 + self.ci)])
 
     def _interval(self, statistic, n):
         return bootstrap(statistic, n, n_boot=self.n_boot, seed=self.seed, level=self.ci,

@@ -67,18 +67,25 @@ def percentile_interval(samples, level: float, axis: int = 0) -> np.ndarray:
     """``(2, ...)``: the central ``level`` percentile interval of ``samples`` over ``axis``,
     NaN samples left out (NaN where every sample is NaN)."""
     q = 50 * (1 - level)
-    q = [q, 100 - q]
+    return nan_percentiles(samples, [q, 100 - q], axis)
+
+
+def nan_percentiles(samples, q, axis: int = 0) -> np.ndarray:
+    """``numpy.nanpercentile(samples, q, axis)`` for a sequence ``q``, to the last bit: one
+    ``numpy.percentile`` over the columns without a NaN sample (numpy's nanpercentile
+    goes column by column), nanpercentile over the others."""
     samples = np.moveaxis(np.asarray(samples, float), axis, 0)
     flat = samples.reshape(len(samples), -1)
+    shape = (len(q),) + samples.shape[1:]
     if not len(flat):
-        return np.full((2,) + samples.shape[1:], np.nan)
+        return np.full(shape, np.nan)
     out = np.percentile(flat, q, axis=0)
     gaps = np.isnan(flat).any(axis=0)
-    if gaps.any():      # numpy's nanpercentile goes column by column: only where it must
+    if gaps.any():
         with warnings.catch_warnings():  # depths outside a group's window: NaN in every one
             warnings.simplefilter("ignore", RuntimeWarning)
             out[:, gaps] = np.nanpercentile(flat[:, gaps], q, axis=0)
-    return out.reshape((2,) + samples.shape[1:])
+    return out.reshape(shape)
 
 
 def bootstrap(statistic, n_runs: int, *, n_boot: int, seed, level: float = 0.95,
