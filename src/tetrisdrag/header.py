@@ -104,16 +104,55 @@ def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
     path = checked_path(path)
     try:
         with h5py.File(path, "r") as f:
-            members = dict(f.items())
-            flat = all(isinstance(obj, h5py.Dataset) for obj in members.values())
-            stored = {name: d[()] for name, d in members.items()} if flat else {}
-            problem = checksum_problem(f, datasets=members if flat else None,
-                                       values=stored if flat else None)
+            stored, flat = _root_datasets(f)
+            problem = checksum_problem(f, values={n: d.values for n, d in stored.items()}
+                                       if flat else None)
             if problem is None:
-                return _header(path, f, members, arrays, stored)
+                return _header(path, f, stored, arrays)
     except OSError as e:
         problem = f"HDF5 but damaged ({e})"
     raise ResultsFileError(f"{path}: {problem}; rerun the run (a sweep's --resume redoes it)")
+
+
+@dataclass(frozen=True)
+class _Stored:
+    """A dataset at a file's root, opened and read once (through h5py's low-level
+    interface: its high-level objects cost more than a small file's reading)."""
+
+    id: h5py.h5d.DatasetID
+    dtype: np.dtype
+    shape: tuple
+    attr_names: frozenset
+    values: np.ndarray
+
+    @classmethod
+    def open(cls, f, name: bytes) -> "_Stored":
+        d = h5py.h5d.open(f.id, name)
+        dtype, shape = d.dtype, d.shape
+        if dtype.kind in "iuf" and shape is not None:
+            values = np.empty(shape, dtype)
+            if values.size:
+                d.read(h5py.h5s.ALL, h5py.h5s.ALL, values)
+        else:
+            values = h5py.Dataset(d)[()]
+        return cls(d, dtype, shape, _attr_names(d), values)
+
+    @property
+    def attrs(self):
+        return h5py.Dataset(self.id).attrs
+
+
+def _root_datasets(f) -> tuple[dict, bool]:
+    """``({name: _Stored}, flat)``: the datasets at the file's root, and whether it holds
+    nothing else."""
+    root = h5py.h5g.open(f.id, b"/")
+    stored, flat = {}, True
+    for i, name in enumerate(root):
+        if root.get_objtype_by_idx(i) == h5py.h5g.DATASET:
+            stored[name.decode()] = _Stored.open(f, name)
+        else:
+            flat = False
+    return stored, flat
 
 
 def read_headers(paths, workers: int = 1, meanwhile=None) -> list:
@@ -137,23 +176,25 @@ def read_variable(path, name: str, dims) -> xr.Variable:
 def _decoded(d, name, dims) -> xr.Variable:
     """The dataset ``d``'s values as xarray reads them: decoded by its CF decoder
     (a file of older code with ``-1`` for a missing entry as if it were declared)."""
-    return xr.Variable(dims, d[()]) if _plain(d, name) else _cf_decoded(d, name, dims)
+    return (xr.Variable(dims, d[()]) if _plain(d.dtype, d.attrs, name)
+            else _cf_decoded(d, name, dims))
 
 
-def _decoded_values(d, name, dims, stored=None) -> np.ndarray:
-    """The values of :func:`_decoded` (of ``d``'s ``stored`` values, if read already): a
-    dataset with nothing to decode (:func:`_plain`) as stored, without making a Variable
-    (the first one made imports Dask)."""
-    stored = d[()] if stored is None else stored
-    return stored if _plain(d, name) else _cf_decoded(d, name, dims, stored).values
+def _decoded_values(d: _Stored, name, dims) -> np.ndarray:
+    """The values of :func:`_decoded` of a dataset read already: one with nothing to decode
+    (:func:`_plain`) as stored, without making a Variable (the first one made imports
+    Dask)."""
+    if _plain(d.dtype, d.attr_names, name):
+        return d.values
+    return _cf_decoded(d, name, dims, d.values).values
 
 
-def _plain(d, name) -> bool:
-    """Whether xarray's CF decoder leaves the dataset ``d``'s values as stored: numbers
-    in the machine's byte order with none of the attributes it decodes by."""
-    attrs = d.attrs
-    return (d.dtype.kind in "iuf" and d.dtype.isnative and name not in LEGACY_FILL
-            and not any(k in attrs for k in _DECODED_BY))
+def _plain(dtype, attr_names, name) -> bool:
+    """Whether xarray's CF decoder leaves the values of a dataset of type ``dtype``, with
+    attributes named ``attr_names``, as stored: numbers in the machine's byte order with
+    none of the attributes it decodes by."""
+    return (dtype.kind in "iuf" and dtype.isnative and name not in LEGACY_FILL
+            and not any(k in attr_names for k in _DECODED_BY))
 
 
 def _cf_decoded(d, name, dims, values=None) -> xr.Variable:
@@ -169,13 +210,12 @@ def _cf_decoded(d, name, dims, values=None) -> xr.Variable:
                                              decode_timedelta=False)
 
 
-def _header(path, f, members, arrays, stored) -> ResultsHeader:
-    datasets = {name: obj for name, obj in members.items() if isinstance(obj, h5py.Dataset)}
+def _header(path, f, datasets, arrays) -> ResultsHeader:
     scales = {name: d for name, d in datasets.items() if h5py.h5ds.is_scale(d.id)}
     variables = {name: _dims(d, name, scales) for name, d in datasets.items()
                  if name not in scales or not _dimension_only(d)}
-    attrs = f.attrs                   # made anew at each access
-    problem = missing_problem([a for a in REQUIRED_ATTRS if a not in attrs], variables)
+    attr_names = _attr_names(f.id)
+    problem = missing_problem([a for a in REQUIRED_ATTRS if a not in attr_names], variables)
     if problem:
         raise ResultsFileError(f"{path}: {problem}")
     coords = (set(scales) & set(variables)) | set(STEP_COORDS)
@@ -186,14 +226,22 @@ def _header(path, f, members, arrays, stored) -> ResultsHeader:
             data_vars += [name] if name == "xc" else []
 
     def values(name):
-        return _decoded_values(datasets[name], name, variables[name], stored.get(name))
+        return _decoded_values(datasets[name], name, variables[name])
 
     kept = [name for name in data_vars if name in datasets and name not in arrays
-            and name not in UNKEPT and datasets[name].nbytes <= KEPT_BYTES]
+            and name not in UNKEPT and datasets[name].values.nbytes <= KEPT_BYTES]
+    attrs = f.attrs
     return ResultsHeader(
-        path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attrs},
+        path, {name: _attr(attrs[name]) for name in HEADER_ATTRS if name in attr_names},
         {name: values(name) for name in arrays}, variables, tuple(data_vars),
         {name: values(name) for name in kept})
+
+
+def _attr_names(obj_id) -> frozenset:
+    """The names of an HDF5 object's attributes."""
+    names = []
+    h5py.h5a.iterate(obj_id, lambda attr, *_: names.append(attr.decode()))
+    return frozenset(names)
 
 
 def _dims(d, name, scales) -> tuple:

@@ -297,32 +297,38 @@ def _local_locks():
 CHECKSUM_ATTR = "data_sha256"
 
 
-def data_sha256(f: h5py.File, attrs: bool = False, datasets=None, values=None) -> str:
+def data_sha256(f: h5py.File, attrs: bool = False, values=None) -> str:
     """SHA-256 over every dataset of an open HDF5 file: its name, dtype, shape and values.
 
     The datasets are taken in the order of their names, as stored (not as
     xarray decodes them), so that any HDF5 reader can recompute it.  With
     ``attrs``, every group's and dataset's attributes too, but
-    :data:`CHECKSUM_ATTR`.  ``datasets``: the file's datasets by name, already
-    opened, where they are all at its root (a results file's); ``values``: their
-    stored values by name, already read (``dataset[()]``).
+    :data:`CHECKSUM_ATTR`.  ``values``: every dataset's stored values by name,
+    already read (``dataset[()]``), where they are all at the file's root (a
+    results file's) and ``attrs`` is not asked for.
     """
-    if datasets is None:
-        names = []
-        f.visit(names.append)
-        datasets = {name: f[name] for name in names}
     digest = hashlib.sha256()
-    for name in [""] * attrs + sorted(datasets):
-        obj = datasets[name] if name else f
+    if values is not None:
+        for name in sorted(values):
+            _digest_dataset(digest, name, values[name])
+        return digest.hexdigest()
+    names = []
+    f.visit(names.append)
+    for name in [""] * attrs + sorted(names):
+        obj = f[name] if name else f
         if isinstance(obj, h5py.Dataset):
-            data = np.asarray(obj[()] if values is None else values[name])
-            digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
-            digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
-                          else np.ascontiguousarray(data).tobytes())
+            _digest_dataset(digest, name, obj[()])
         if attrs:
             digest.update(repr(sorted((k, np.asarray(v).tolist()) for k, v in obj.attrs.items()
                                       if k != CHECKSUM_ATTR)).encode())
     return digest.hexdigest()
+
+
+def _digest_dataset(digest, name: str, data) -> None:
+    data = np.asarray(data)
+    digest.update(f"{name}\0{data.dtype.str}\0{data.shape}\0".encode())
+    digest.update("\0".join(map(str, data.ravel())).encode() if data.dtype.kind == "O"
+                  else np.ascontiguousarray(data).tobytes())
 
 
 def with_checksum(data) -> bytes:
@@ -333,9 +339,9 @@ def with_checksum(data) -> bytes:
     return buffer.getvalue()
 
 
-def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None, values=None):
+def checksum_problem(f: h5py.File, attrs: bool = False, values=None):
     """Why an open file's contents do not match its stored checksum (see
-    :func:`data_sha256`, which ``datasets`` and ``values`` are handed to), or None.
+    :func:`data_sha256`, which ``values`` is handed to), or None.
 
     A file without the attribute (an older file) has nothing to check.
     """
@@ -343,7 +349,7 @@ def checksum_problem(f: h5py.File, attrs: bool = False, datasets=None, values=No
     if stored is None:
         return None
     stored = stored.decode() if isinstance(stored, bytes) else str(stored)
-    if data_sha256(f, attrs, datasets, values) != stored:
+    if data_sha256(f, attrs, values) != stored:
         return f"its data do not match its {CHECKSUM_ATTR} (the file was altered or damaged)"
     return None
 
