@@ -1,8 +1,12 @@
 """The benchmark command's arithmetic on tiny workloads (speed itself is not tested)."""
 
 import io
+import statistics
+
+import pytest
 
 from tetrisdrag.bench import QUICK, Workload, run_benchmarks, time_once
+from tetrisdrag.bench_sweep import run_sweep_benchmark
 
 
 def test_time_once_counts_the_work():
@@ -22,3 +26,14 @@ def test_table_and_ratios():
     assert "ns per processed dimer (e)/(c)" in text and "ns per processed dimer (f)/(c)" in text
     assert "(disk, drive 1:1)" in text
     assert abs(results["e"][0].n_steps - 2 * results["c"][0].n_steps) <= 2
+
+
+@pytest.mark.slow
+def test_the_sweep_benchmark_reports_the_median_of_its_rounds(capsys):
+    out = run_sweep_benchmark(W=64, H0=40, D=4, runs=4, repeats=2)
+    assert set(out["runs_per_s"]) == {1, 2} and all(r > 0 for r in out["runs_per_s"].values())
+    assert len(out["ratios"]) == 2 and out["ratio"] == statistics.median(out["ratios"])
+    text = capsys.readouterr().out
+    assert "median of 2 rounds, sweeps of 4 runs, W=64 H0=40 D=4" in text
+    assert f"2 vs 1 workers: {out['ratio']:.2f}x" in text
+    assert ", ".join(f"{x:.2f}" for x in out["ratios"]) in text
