@@ -60,3 +60,55 @@ def test_a_law_of_immersion_depth_collapses_in_it():
 def test_a_single_start_is_not_compared():
     sd = StartDependence(n_boot=5).compute(runs_of(lambda z, z0, i: z, fill_heights=(200,)))
     assert sd.value == {}
+
+
+@pytest.mark.parametrize("n_x", [5, 80])       # fewer points than the curve's, and more
+def test_the_interp_kernel_is_numpys_interp(n_x):
+    """To the last bit, both ways numpy computes the slopes, at the curve's own points,
+    outside it and at NaN."""
+    from tetrisdrag.analysis._kernels import interp
+    rng = np.random.default_rng(n_x)
+    xp = np.sort(rng.uniform(0, 100, 30))
+    fp = rng.standard_normal(30) * 10.0 ** rng.uniform(-3, 3, 30)
+    x = np.concatenate([rng.uniform(-10, 110, n_x - 3), xp[[0, 7]], [np.nan]])
+    for left, right in ((np.nan, np.nan), (fp[0], fp[-1])):
+        out = np.empty(len(x))
+        interp(x, xp, fp, left, right, out)
+        assert np.array_equal(out, np.interp(x, xp, fp, left=left, right=right), equal_nan=True)
+
+
+def test_the_resamples_measures_are_each_resamples_own():
+    """The kernel's values and mismatches of every resample, against each resample's curves
+    made and compared one at a time with NumPy (the naive oracle), to the last bit."""
+    from tetrisdrag.analysis.force import BinnedRuns
+    from tetrisdrag.analysis.history import _mismatch, _resampled, _value_at
+    from tetrisdrag.analysis.stats import resample_runs
+    runs = runs_of(lambda z, z0, i: z * (z0 / 100) ** -0.2, fill_heights=(100, 200, 300),
+                   n_runs=6, seed=3)
+    binned = [BinnedRuns([r.z for r in g], [r.F for r in g], 2.0)
+              for g in by_start(runs).values()]
+    v = np.array([20.0, 40.0, 150.0])
+    val, mis = _resampled(binned, v, 25, 7)
+    rng = np.random.default_rng(7)
+    for k in range(25):
+        curves = [b.curve(resample_runs(b.F.shape[0], 1, rng)[0]) for b in binned]
+        assert np.array_equal(val[k], np.stack([_value_at(c, v) for c in curves], -1),
+                              equal_nan=True)
+        assert np.array_equal(mis[k], [_mismatch(a, b) for a, b in zip(curves, curves[1:])])
+    assert np.isnan(val[:, 2, 0]).all() and np.isfinite(val[:, :2]).all()
+
+
+def test_the_slopes_over_starts_are_each_rows_least_squares():
+    from tetrisdrag.analysis.history import _slopes
+    from tetrisdrag.analysis.stats import slope
+    rng = np.random.default_rng(5)
+    log_z0 = np.log([50.0, 100.0, 200.0, 400.0])
+    val = rng.lognormal(size=(30, 3, 4))
+    val[rng.random(val.shape) < 0.3] = np.nan
+    val[0, 0] = [1.0, -1.0, np.nan, np.nan]                  # one usable start: no slope
+    out = _slopes(log_z0, val)
+    for k in np.ndindex(val.shape[:2]):
+        ok = np.isfinite(val[k]) & (val[k] > 0)
+        want = slope(log_z0[ok], np.log(val[k][ok])) if ok.sum() >= 2 else np.nan
+        np.testing.assert_allclose(out[k], want, rtol=1e-12)
+    assert np.isnan(out[0, 0])

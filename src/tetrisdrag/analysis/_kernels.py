@@ -225,3 +225,85 @@ def turned_back(y, min_rows, out):
             elif not out[j]:
                 lo_dn[j] = min(lo_dn[j], z)
                 out[j] = z - lo_dn[j] >= min_rows
+
+
+@kernel
+def interp(x, xp, fp, left, right, out):
+    """``numpy.interp(x, xp, fp, left, right)`` into ``out`` (``xp`` increasing, two points
+    or more), with numpy's arithmetic: each point's segment found by bisection, the
+    segments' slopes computed first where there are no more of them than points."""
+    n = len(xp)
+    pre = n <= len(x)
+    slopes = np.empty(n - 1)
+    if pre:
+        for i in range(n - 1):
+            slopes[i] = (fp[i + 1] - fp[i]) / (xp[i + 1] - xp[i])
+    for i in range(len(x)):
+        q = x[i]
+        if np.isnan(q):
+            out[i] = q
+        elif q > xp[n - 1]:
+            out[i] = right
+        elif q < xp[0]:
+            out[i] = left
+        else:
+            j = np.searchsorted(xp, q, side="right") - 1
+            if j == n - 1 or xp[j] == q:
+                out[i] = fp[j]
+            else:
+                s = slopes[j] if pre else (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+                r = s * (q - xp[j]) + fp[j]
+                if np.isnan(r):
+                    r = s * (q - xp[j + 1]) + fp[j + 1]
+                    if np.isnan(r) and fp[j] == fp[j + 1]:
+                        r = fp[j]
+                out[i] = r
+
+
+@kernel
+def _mismatch(z1, f1, z2, f2):
+    """:func:`~tetrisdrag.analysis.history._mismatch` of two curves, the same arithmetic."""
+    lo, hi = max(z1[0], z2[0]), min(z1[-1], z2[-1])
+    grid = np.empty(len(z1) + len(z2))
+    m = _union(np.concatenate((z1, z2)), 0, len(z1), len(z1), len(z1) + len(z2), lo, hi, grid)
+    if m < 3:
+        return np.nan
+    v = grid[:m]
+    a, b = np.empty(m), np.empty(m)
+    interp(v, z1, f1, f1[0], f1[-1], a)
+    interp(v, z2, f2, f2[0], f2[-1], b)
+    rel = np.empty(m)
+    k = 0
+    for i in range(m):
+        s = a[i] + b[i]
+        if s > 0:
+            d = 2 * (a[i] - b[i]) / s
+            rel[k] = d * d
+            k += 1
+    return np.sqrt(pairwise_sum(rel, 0, k) / k) if k else np.nan
+
+
+@kernel
+def start_measures(F, z, n_runs, n_bins, idx, v, val, mis):
+    """Per resample ``b`` (``idx[b, s, :n_runs[s]]`` the runs drawn of each start ``s``):
+    each start's mean force at the depths ``v`` into ``val[b, :, s]`` and each pair of
+    consecutive starts' mismatch into ``mis[b, s]``, as
+    :meth:`~tetrisdrag.analysis.history.StartDependence` measures one resample with
+    NumPy. Start ``s``'s binned forces are ``F[s, :n_runs[s], :n_bins[s]]`` at the bins'
+    depths ``z[s, :n_bins[s]]``."""
+    n_starts = len(n_runs)
+    for b in range(idx.shape[0]):
+        zs, fs = [], []
+        for s in range(n_starts):
+            n, mean, _ = binned_curve(F[s, :n_runs[s], :n_bins[s]], idx[b, s, :n_runs[s]])
+            keep = n > 0
+            zc, fc = z[s, :n_bins[s]][keep], mean[keep]
+            ok = np.isfinite(fc)
+            if ok.sum() < 2:
+                val[b, :, s] = np.nan
+            else:
+                interp(v, zc[ok], fc[ok], np.nan, np.nan, val[b, :, s])
+            zs.append(zc)
+            fs.append(fc)
+        for s in range(n_starts - 1):
+            mis[b, s] = _mismatch(zs[s], fs[s], zs[s + 1], fs[s + 1])

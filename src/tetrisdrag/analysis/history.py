@@ -37,7 +37,8 @@ from .errors import AnalysisError
 from .force import BinnedRuns
 from .grouping import GroupSettings
 from .runs import FLOOR_D, Z_MIN_D, Run, as_runs, by_size, select
-from .stats import percentile_interval, resample_runs, slope
+from ._kernels import start_measures
+from .stats import percentile_interval, resample_runs
 
 VARIABLES = ("z", "travelled", "immersion")
 
@@ -162,23 +163,47 @@ class StartDependence(GroupSettings):
             return val, val[:, 1:] / val[:, :-1], _slopes(log_z0, val), mis
 
         full = measure([None] * len(binned))
-        # Each resample draws each start's runs independently, from one generator.
-        rng = np.random.default_rng(self.seed)
-        boot = [measure([resample_runs(b.F.shape[0], 1, rng)[0] for b in binned])
-                for _ in range(self.n_boot)]
+        val, mis = _resampled(binned, v, self.n_boot, self.seed)
+        boot = (val, val[..., 1:] / val[..., :-1], _slopes(log_z0, val), mis)
         for i, name in enumerate(("value", "ratio", "slope", "mismatch")):
             getattr(self, name)[D] = full[i]
-            getattr(self, name + "_ci")[D] = percentile_interval(np.array([b[i] for b in boot]), self.ci)
+            getattr(self, name + "_ci")[D] = percentile_interval(boot[i], self.ci)
+
+
+def _resampled(binned, v, n_boot, seed):
+    """Each start's mean force at the depths ``v`` and each consecutive pair's mismatch,
+    ``(n_boot, len(v), n_starts)`` and ``(n_boot, n_starts - 1)``, over resamples that
+    draw each start's runs independently from one generator (start by start within a
+    resample), all in one kernel (:func:`~._kernels.start_measures`)."""
+    rng = np.random.default_rng(seed)
+    n_runs = np.array([b.F.shape[0] for b in binned])
+    n_bins = np.array([b.F.shape[1] for b in binned])
+    idx = np.zeros((n_boot, len(binned), n_runs.max()), np.int64)
+    for k in range(n_boot):
+        for s, n in enumerate(n_runs):
+            idx[k, s, :n] = resample_runs(n, 1, rng)[0]
+    F = np.full((len(binned), n_runs.max(), n_bins.max()), np.nan)
+    z = np.full((len(binned), n_bins.max()), np.nan)
+    for s, b in enumerate(binned):
+        F[s, :n_runs[s], :n_bins[s]], z[s, :n_bins[s]] = b.F, b.z
+    val = np.empty((n_boot, len(v), len(binned)))
+    mis = np.empty((n_boot, len(binned) - 1))
+    start_measures(F, z, n_runs, n_bins, idx, np.asarray(v, float), val, mis)
+    return val, mis
 
 
 def _slopes(log_z0, val):
-    """Per depth, the least-squares slope of ``log val`` on ``log z0`` over the finite starts."""
-    out = np.full(val.shape[0], np.nan)
-    for i, row in enumerate(val):
-        ok = np.isfinite(row) & (row > 0)
-        if ok.sum() >= 2:
-            out[i] = slope(log_z0[ok], np.log(row[ok]))
-    return out
+    """Per depth (each row of ``val``, ``(..., n_at, n_starts)``), the least-squares slope of
+    ``log val`` on ``log z0`` over the finite starts (NaN with fewer than two)."""
+    ok = np.isfinite(val) & (val > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        y = np.log(np.where(ok, val, 1.0))
+        x = np.broadcast_to(log_z0, val.shape)
+        n = ok.sum(axis=-1, keepdims=True)
+        dx = np.where(ok, x - np.where(ok, x, 0.0).sum(axis=-1, keepdims=True) / n, 0.0)
+        dy = np.where(ok, y - np.where(ok, y, 0.0).sum(axis=-1, keepdims=True) / n, 0.0)
+        out = (dx * dy).sum(axis=-1) / (dx * dx).sum(axis=-1)
+    return np.where(n[..., 0] >= 2, out, np.nan)
 
 
 def by_start_depth_D(runs) -> dict[int, list[Run]]:
