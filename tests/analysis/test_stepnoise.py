@@ -101,3 +101,18 @@ def test_decomposition_leaves_out_sizes_with_short_runs():
     fd = ForceDecomposition(smooth=9).compute(runs_of(7, n_runs=5, n_steps=12, D=2)
                                               + runs_of(8, n_runs=5, n_steps=80, D=4))
     assert list(fd.sizes) == [4] and fd.skipped == [2]
+
+
+def test_the_acfs_of_all_resamples_are_each_resamples_own():
+    from tetrisdrag.analysis.stats import resample_runs
+    from tetrisdrag.analysis.stepnoise import _Pool
+    rng = np.random.default_rng(2)
+    series = [rng.standard_normal(rng.integers(5, 40)) for _ in range(9)]
+    series[3][[1, 4]] = np.nan
+    pool = _Pool.of(series, 8)
+    idx = resample_runs(len(series), 30, 1)
+    acf, n = pool.acf(idx)
+    naive = [pool.acf(rows) for rows in idx]
+    assert acf.shape == (30, 8)
+    assert np.array_equal(acf, np.array([a for a, _ in naive]), equal_nan=True)
+    assert np.array_equal(n, np.array([c for _, c in naive]))

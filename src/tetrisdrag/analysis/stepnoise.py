@@ -87,22 +87,23 @@ class _Pool:
         return cls(mom.reshape(-1, 3), np.array([_lag_sums(x, max_lag) for x in series]))
 
     def acf(self, rows=None):
-        """Autocorrelation about the pool's mean, and the pairs per lag, of the runs ``rows``."""
+        """Autocorrelation about the pool's mean, and the pairs per lag, of the runs ``rows``
+        (indices; a ``(k, n)`` array of them gives each row's, ``(k, max_lag)`` each)."""
         m = self.moments if rows is None else self.moments[rows]
         g = self.lags if rows is None else self.lags[rows]
-        s, s2, n = m.sum(axis=0)
+        s, s2, n = np.moveaxis(m.sum(axis=-2), -1, 0)[..., None]
         mu = s / n
         c0 = s2 / n - mu * mu
-        p, a, b, cnt = np.moveaxis(g.sum(axis=0), 1, 0)
+        p, a, b, cnt = np.moveaxis(g.sum(axis=-3), -1, 0)
         with np.errstate(invalid="ignore", divide="ignore"):
             cov = (p - mu * (a + b) + cnt * mu * mu) / cnt
             return cov / c0, cnt.astype(np.int64)
 
 
 def _bootstrap(pool: _Pool, n_boot: int, ci: float, seed: int):
+    """The pool's autocorrelation's interval over resamples of its runs, all at once."""
     with np.errstate(invalid="ignore", divide="ignore"):  # a lag no resampled run reaches
-        samples = np.array([pool.acf(rows)[0]
-                            for rows in resample_runs(len(pool.moments), n_boot, seed)])
+        samples = pool.acf(resample_runs(len(pool.moments), n_boot, seed))[0]
     return percentile_interval(samples, ci)
 
 
