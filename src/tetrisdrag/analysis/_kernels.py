@@ -29,16 +29,21 @@ def _rescale(z, y, se, start, sizes, a, b, d0, x, f, v):
 @kernel
 def _union(x, lo1, hi1, lo2, hi2, lo, hi, out):
     """The sorted distinct values of ``x[lo1:hi1]`` and ``x[lo2:hi2]`` (each sorted) in
-    ``[lo, hi]`` into ``out``; returns how many."""
-    i, j, m = lo1, lo2, 0
-    while i < hi1 or j < hi2:
-        if j >= hi2 or (i < hi1 and x[i] <= x[j]):
+    ``[lo, hi]`` into ``out``; returns how many. Each range is merged from its first value
+    in ``[lo, hi]`` to its last, found by bisection."""
+    i = lo1 + np.searchsorted(x[lo1:hi1], lo)
+    j = lo2 + np.searchsorted(x[lo2:hi2], lo)
+    end1 = lo1 + np.searchsorted(x[lo1:hi1], hi, side="right")
+    end2 = lo2 + np.searchsorted(x[lo2:hi2], hi, side="right")
+    m = 0
+    while i < end1 or j < end2:
+        if j >= end2 or (i < end1 and x[i] <= x[j]):
             val = x[i]
             i += 1
         else:
             val = x[j]
             j += 1
-        if lo <= val <= hi and (m == 0 or val != out[m - 1]):
+        if m == 0 or val != out[m - 1]:
             out[m] = val
             m += 1
     return m
