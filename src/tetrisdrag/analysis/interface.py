@@ -199,7 +199,6 @@ class InterfaceProfile:
                                     (float(r[0]), float(r[-1]))))
         return fits
 
-
     def _columns(self, j, r_min=None, r_max=None, min_fraction=0.9):
         """The columns :meth:`fit` fits at depth ``j``."""
         r_min = self.D + 1 if r_min is None else r_min
@@ -245,7 +244,7 @@ def resampled_alphas(profiles, start, min_fraction=0.9) -> np.ndarray:
             try:
                 out[rows[n], j] = _fit_poweroid(r[cols][k], zi[n, k], se[n, k], p0[n],
                                                 True)[0][2]
-            except RuntimeError:
+            except (RuntimeError, ValueError):  # no fit of this resample: NaN, as before
                 pass
     return out
 
