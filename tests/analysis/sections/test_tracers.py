@@ -92,3 +92,22 @@ def test_the_convective_rule_on_paths_of_known_answer(roll, interface, verdict):
         ax1, ax2 = convective_plot(sec.read())
         assert ax1.get_lines()[-1].get_label() == "zone = reach"
         assert len(ax1.containers) == 1 and len(ax2.containers) == 2
+
+
+@pytest.mark.parametrize("lifted", [True, False])
+def test_the_reach_at_heights_of_a_wedge_and_of_nothing_lifted(lifted):
+    """The wedge reaches 12 columns at most (D = 1); where nothing is lifted, 0."""
+    from tetrisdrag.analysis.config import AnalysisConfig
+    from tetrisdrag.analysis.sections.tracers import reach_at_heights
+    rng = np.random.default_rng(1)
+    runs = [_tracer_run(rng, True) for _ in range(6)]
+    if not lifted:
+        runs = [Run(z=r.z, F=r.F, D=1, W=r.W, h_s=r.h_s,
+                    extras={**r.extras, "interface_y": np.full_like(r.extras["interface_y"], -1)})
+                for r in runs]
+    value, ci = reach_at_heights(runs, 1, [20.0, 40.0], AnalysisConfig(n_boot=20))
+    assert value.shape == (2,) and ci.shape == (2, 2)
+    if lifted:
+        assert 0 < value.max() <= 12
+    else:
+        assert not value.any() and not ci.any()

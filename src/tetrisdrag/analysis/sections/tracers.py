@@ -268,8 +268,11 @@ def reach_at_heights(g, D, z0, cfg):
     except AnalysisError:
         return None
     # Only the columns some resample can count: a mean over runs is at most their
-    # largest (the margin keeps one that rounding could lift to the threshold).
-    cols = np.flatnonzero((frac >= 0.5 - 1e-9).any(axis=(0, 1)))
+    # largest (the margin keeps one that rounding could lift to the threshold); the
+    # first column too, so that a reach of none reads 0.
+    keep = (frac >= 0.5 - 1e-9).any(axis=(0, 1))
+    keep[:1] = True
+    cols = np.flatnonzero(keep)
     u, frac = u[..., cols], frac[..., cols]
     r = np.abs(cs.r[cols]) / D
     n = u.shape[0]
