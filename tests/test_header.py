@@ -108,3 +108,14 @@ def test_read_headers_calls_meanwhile_once_in_this_process(files, workers):
     out = read_headers(paths, workers=workers, meanwhile=lambda: called.append(os.getpid()))
     assert called == [os.getpid()]
     assert [h.path for h in out] == paths
+
+
+def test_a_plain_file_is_read_without_importing_dask(files):
+    import subprocess
+    import sys
+    code = ("import sys; from tetrisdrag.header import read_header; "
+            f"h = read_header({str(files['plain'])!r}); "
+            "[(h.values(k), h.read(k)) for k in h.variables]; "
+            "print('dask' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

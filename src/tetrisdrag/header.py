@@ -87,8 +87,10 @@ class ResultsHeader:
         return read_variable(self.path, name, self.variables[name])
 
     def values(self, name: str) -> np.ndarray:
-        """The values of :meth:`read`, kept or read from the file."""
-        return self.kept[name] if name in self.kept else self.read(name).values
+        """The values of :meth:`read`, kept or read from the file (:func:`read_values`)."""
+        if name in self.kept:
+            return self.kept[name]
+        return read_values(self.path, name, self.variables[name])
 
 
 def read_header(path, arrays=HEADER_ARRAYS) -> ResultsHeader:
@@ -173,17 +175,32 @@ def read_variable(path, name: str, dims) -> xr.Variable:
         return ds[name].variable.load()
 
 
+def read_values(path, name: str, dims) -> np.ndarray:
+    """The values of :func:`read_variable` (a dataset with nothing to decode,
+    :func:`_plain`, as stored)."""
+    with h5py.File(path, "r") as f:
+        if name in f and not _dimension_only(f[name]):
+            d = f[name]
+            return d[()] if _plain(d.dtype, d.attrs, name) else _cf_decoded(d, name, dims).values
+    return read_variable(path, name, dims).values
+
+
 def _decoded(d, name, dims) -> xr.Variable:
     """The dataset ``d``'s values as xarray reads them: decoded by its CF decoder
     (a file of older code with ``-1`` for a missing entry as if it were declared)."""
-    return (xr.Variable(dims, d[()]) if _plain(d.dtype, d.attrs, name)
+    return (_variable(dims, d[()]) if _plain(d.dtype, d.attrs, name)
             else _cf_decoded(d, name, dims))
+
+
+def _variable(dims, values, attrs=None) -> xr.Variable:
+    """A Variable of the array ``values`` as it is (xarray's fast path: a Variable made
+    otherwise looks for a Dask array among its types, which imports Dask)."""
+    return xr.Variable(dims, values, attrs, fastpath=isinstance(values, np.ndarray))
 
 
 def _decoded_values(d: _Stored, name, dims) -> np.ndarray:
     """The values of :func:`_decoded` of a dataset read already: one with nothing to decode
-    (:func:`_plain`) as stored, without making a Variable (the first one made imports
-    Dask)."""
+    (:func:`_plain`) as stored."""
     if _plain(d.dtype, d.attr_names, name):
         return d.values
     return _cf_decoded(d, name, dims, d.values).values
@@ -204,8 +221,8 @@ def _cf_decoded(d, name, dims, values=None) -> xr.Variable:
     values = d[()] if values is None else values
     if name in LEGACY_FILL and "_FillValue" not in kept:
         kept["_FillValue"] = values.dtype.type(LEGACY_FILL[name])
-    var = xr.Variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
-                                     for k, v in kept.items()})
+    var = _variable(dims, values, {k: np.asarray(v).item() if np.size(v) == 1 else v
+                                   for k, v in kept.items()})
     return xr.conventions.decode_cf_variable(name, var, decode_times=False,
                                              decode_timedelta=False)
 
