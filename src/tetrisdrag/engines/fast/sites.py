@@ -71,6 +71,18 @@ def drop(bits, i):
 
 
 @nogc
+def put_lean(bits, i, s):
+    """Set bit ``i`` of the leaning bitmap of ``s`` (``rgt`` if ``s > 0``, else ``lft``).
+
+    Both words are or-ed, one with 0, instead of choosing the bitmap: ``s`` is
+    random, and LLVM makes the choice a branch, which mispredicts.
+    """
+    w, b = i >> 6, np.uint64(i & 63)
+    bits[1][w] |= np.uint64(s > 0) << b
+    bits[2][w] |= np.uint64(s < 0) << b
+
+
+@nogc
 def lean(bits, i):
     """The leaning of the dimer whose lower site is site ``i``; 0 if none."""
     if has(bits[1], i):
@@ -149,7 +161,7 @@ def place(x, y, s, bits, W, W2):
     lo = site(x, y, W, W2)
     put(bits[0], lo)
     put(bits[0], site(x + s, y + 1, W, W2))
-    put(bits[1] if s > 0 else bits[2], lo)
+    put_lean(bits, lo, s)
 
 
 @nogc
