@@ -5,7 +5,7 @@ import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ._numba import inline_once, nogc
-from .sites import ALL, NO_MOVE, U1, first_move, wrap
+from .sites import ALL, NO_MOVE, U1, first_move, wrap, wrap_if
 
 
 @nogc
@@ -181,10 +181,11 @@ def _mark(xi, y, t, cand, csum, NW, NS):
 
 
 @inline_once
-def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS):
+def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS, edge):
     """The dimer with lower site ``(xi, y)`` and leaning ``s`` left its upper site and,
     if ``lower_freed`` (1, else 0: it slid along its axis onto it), its lower site:
-    every dimer that needs one of them may now move.
+    every dimer that needs one of them may now move.  Unless ``edge``, ``xi`` is
+    at least two sites from either end of its row, and no index here wraps.
 
     :func:`_freed` of both sites names ten lower sites, of which three are the same
     twice or the freed upper site itself; these are the seven others, in rows ``y``
@@ -198,22 +199,22 @@ def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS):
     rgt, lft = bits[1], bits[2]
     same, other = (rgt, lft) if s > 0 else (lft, rgt)
     p = y & 1
-    iu = wrap(xi + p - (1 if s < 0 else 0), W2)   # column x + s in rows y +- 1
-    ib = wrap(xi + p - (1 if s > 0 else 0), W2)   # column x - s
+    iu = wrap_if(xi + p - (1 if s < 0 else 0), W2, edge)   # column x + s in rows y +- 1
+    ib = wrap_if(xi + p - (1 if s > 0 else 0), W2, edge)   # column x - s
     keep = np.uint64(lower_freed)
     t = _at(rgt, y + 2, xi, W2) | _at(lft, y + 2, xi, W2)
     _mark(xi, y + 2, t, cand, csum, NW, NS)
-    i2 = wrap(xi + s, W2)
+    i2 = wrap_if(xi + s, W2, edge)
     t2 = _at(rgt, y + 2, i2, W2) | _at(lft, y + 2, i2, W2)
     _mark(i2, y + 2, t2, cand, csum, NW, NS)
     t3 = _at(rgt, y + 3, iu, W2) | _at(lft, y + 3, iu, W2)
     _mark(iu, y + 3, t3, cand, csum, NW, NS)
-    iw = wrap(iu + s, W2)
+    iw = wrap_if(iu + s, W2, edge)
     t1 = _at(other, y + 1, iw, W2)
     _mark(iw, y + 1, t1, cand, csum, NW, NS)
     tb = _at(same, y + 1, ib, W2) | (_at(other, y + 1, ib, W2) & keep)
     _mark(ib, y + 1, tb, cand, csum, NW, NS)
-    il, ir = wrap(xi - 1, W2), wrap(xi + 1, W2)
+    il, ir = wrap_if(xi - 1, W2, edge), wrap_if(xi + 1, W2, edge)
     tl = _at(rgt, y, il, W2) & keep
     _mark(il, y, tl, cand, csum, NW, NS)
     tr = _at(lft, y, ir, W2) & keep

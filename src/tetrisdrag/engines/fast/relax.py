@@ -9,25 +9,26 @@ from .candidates import (
 )
 from .pcg import shuffle
 from .sites import (
-    ALONG, DROP, EVENT, N_FIELDS, NO_MOVE, X, Y, drop, first_move, put, set_ids, wrap,
+    ALONG, DROP, EVENT, N_FIELDS, NO_MOVE, X, Y, drop, first_move_at, put, set_ids, wrap_if,
 )
 
 
 @inline_once
-def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS):
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS, edge):
     """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
     return the number of dimers in ``moved``.
 
     Sites by their index in the row: rows ``y - 1`` and ``y + 1`` have the same
     parity, so column ``x + s`` has the same index ``iu`` in both (``ib`` for
-    ``x - s``); ``x + 2s`` in row ``y`` is ``xi + s``.
+    ``x - s``); ``x + 2s`` in row ``y`` is ``xi + s``.  Unless ``edge``, ``xi`` is at
+    least two sites from either end of its row, and no index wraps.
     """
     occ = bits[0]
     low = bits[1] if s > 0 else bits[2]
     p = y & 1
-    iu = wrap(xi + p - (1 if s < 0 else 0), W2)
-    ib = wrap(xi + p - (1 if s > 0 else 0), W2)
-    i2 = wrap(xi + s, W2)
+    iu = wrap_if(xi + p - (1 if s < 0 else 0), W2, edge)
+    ib = wrap_if(xi + p - (1 if s > 0 else 0), W2, edge)
+    i2 = wrap_if(xi + s, W2, edge)
     # The new lower site (li, ly) and upper one (ui, ly + 1), by arithmetic on the
     # code: a drop (li, ly, ui) = (xi, y - 2, iu), along (ib, y - 1, xi), across
     # (iu, y - 1, i2).  The code is random, so branches on it mispredict.
@@ -59,7 +60,7 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
             n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.
-    moved_away(xi, y, s, 1 - al, bits, cands, W2, NW, NS)
+    moved_away(xi, y, s, 1 - al, bits, cands, W2, NW, NS, edge)
     add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
@@ -97,11 +98,18 @@ def _sweeps(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
                 xi = buf[i] >> 1
                 s = 1 if buf[i] & 1 else -1
                 # A move lands below the row, so each entry's dimer is still there.
-                code = first_move(bits[0], 2 * xi + (y & 1), y, s, W, W2)
-                if code != NO_MOVE:
-                    n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
-                                         n_moved, W, W2, NW, NS)
-                    applied += 1
+                if 2 <= xi < W2 - 2:  # nothing it moves or wakes is across the boundary
+                    code = first_move_at(bits[0], xi, y, s, W2, False)
+                    if code != NO_MOVE:
+                        n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
+                                             n_moved, W, W2, NW, NS, False)
+                        applied += 1
+                else:
+                    code = first_move_at(bits[0], xi, y, s, W2, True)
+                    if code != NO_MOVE:
+                        n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
+                                             n_moved, W, W2, NW, NS, True)
+                        applied += 1
             y = next_row(rowbits, y + 1, H)
         if applied == 0:
             break

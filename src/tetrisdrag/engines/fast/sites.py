@@ -48,6 +48,13 @@ def wrap(x, W):
 
 
 @nogc
+def wrap_if(x, W, edge):
+    """:func:`wrap` if ``edge``, else ``x`` as it is: away from a row's ends a
+    dimer's neighbours need no wrap (a constant ``edge`` folds the test away)."""
+    return wrap(x, W) if edge else x
+
+
+@nogc
 def site(x, y, W, W2):
     """The index of site ``(x, y)``, unsigned: numba then skips the check for
     negative indices on every access (callers never pass ``y < 0``)."""
@@ -115,21 +122,26 @@ MOVE_OF = np.array([_move_of(i & 1, i >> 1 & 1, i >> 2 & 1, i >> 3 & 1) for i in
 
 @inline_once
 def first_move(occ, x, y, s, W, W2):
-    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE.
+    """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
+    return first_move_at(occ, x >> 1, y, s, W2, True)
 
-    Sites are indexed within their rows (``x >> 1``; a row's parity is
-    ``y & 1``), and all four are read and the move looked up in
-    :data:`MOVE_OF` without branching on them: the sites are random, so such
-    branches mispredict.
+
+@inline_once
+def first_move_at(occ, xi, y, s, W2, edge):
+    """:func:`first_move` of the dimer at index ``xi`` in its row; ``edge``: whether
+    ``xi`` may be a row's first or last site (its neighbours then wrap).
+
+    All four sites are read and the move looked up in :data:`MOVE_OF` without
+    branching on them: the sites are random, so such branches mispredict.
     """
-    xi = x >> 1
     row = y * W2
-    side = _free_at(occ, row + wrap(xi + s, W2))  # (x + 2s, y)
+    side = _free_at(occ, row + wrap_if(xi + s, W2, edge))  # (x + 2s, y)
     diag = along = below = 0
     if y >= 1:  # (x +- 1, y - 1) has index xi + (y & 1) - (1 if leftwards else 0)
         up = (y & 1) - (1 if s < 0 else 0)
-        diag = _free_at(occ, row - W2 + wrap(xi + up, W2))             # (x + s, y - 1)
-        along = _free_at(occ, row - W2 + wrap(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2))
+        diag = _free_at(occ, row - W2 + wrap_if(xi + up, W2, edge))     # (x + s, y - 1)
+        along = _free_at(occ, row - W2 + wrap_if(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2,
+                                                 edge))                  # (x - s, y - 1)
         if y >= 2:
             below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
     return MOVE_OF[np.uintp(diag | side << 1 | along << 2 | below << 3)]
