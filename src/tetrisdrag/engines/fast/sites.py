@@ -58,7 +58,13 @@ def wrap_if(x, W, edge):
 def site(x, y, W, W2):
     """The index of site ``(x, y)``, unsigned: numba then skips the check for
     negative indices on every access (callers never pass ``y < 0``)."""
-    return np.uintp(y * W2 + (wrap(x, W) >> 1))
+    return index(wrap(x, W), y, W2)
+
+
+@nogc
+def index(x, y, W2):
+    """:func:`site` of a column ``x`` already in ``0 .. W - 1``."""
+    return np.uintp(y * W2 + (x >> 1))
 
 
 @nogc
@@ -154,16 +160,18 @@ def dimer_at(bits, x, y, W, W2):
     a site is a dimer's lower site, or the upper site of the dimer leaning onto
     it from below, or neither."""
     x = wrap(x, W)
-    i = site(x, y, W, W2)
+    i = index(x, y, W2)
     if has(bits[1], i):
         return x, y, 1
     if has(bits[2], i):
         return x, y, -1
     if y > 0:
-        if has(bits[1], site(x - 1, y - 1, W, W2)):
-            return wrap(x - 1, W), y - 1, 1
-        if has(bits[2], site(x + 1, y - 1, W, W2)):
-            return wrap(x + 1, W), y - 1, -1
+        xl = wrap(x - 1, W)
+        if has(bits[1], index(xl, y - 1, W2)):
+            return xl, y - 1, 1
+        xr = wrap(x + 1, W)
+        if has(bits[2], index(xr, y - 1, W2)):
+            return xr, y - 1, -1
     return x, y, 0
 
 

@@ -5,7 +5,7 @@ import numpy as np
 from ...model import FREE, OBJECT
 from ._numba import inline_once, nogc
 from .candidates import add_candidate, freed, is_candidate, remove_candidate, words
-from .sites import N_FIELDS, X, Y, dimer_at, drop, has, place, put, set_ids, site, wrap
+from .sites import N_FIELDS, X, Y, dimer_at, drop, has, index, place, put, set_ids, site, wrap
 
 
 @nogc
@@ -31,7 +31,7 @@ def _tag_site(x, y, bits, W, W2, cluster, n):
     if s == 0:
         return n
     if n < cluster.shape[0]:  # else the caller grows ``cluster`` and tags again
-        drop(bits[1] if s > 0 else bits[2], site(x0, y0, W, W2))
+        drop(bits[1] if s > 0 else bits[2], index(x0, y0, W2))
         cluster[n] = _entry(x0, y0, s)
     return n + 1
 
@@ -105,10 +105,10 @@ def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, pus
         x, y, s = _lower_of(cluster[i])
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
-        drop(bits[0], site(x, y, W, W2))
+        drop(bits[0], index(x, y, W2))  # a cluster entry's column is in range
         drop(bits[0], site(x + s, y + 1, W, W2))
         if track:
-            lifted[i] = owner[site(x, y, W, W2)] >> 2
+            lifted[i] = owner[index(x, y, W2)] >> 2
             set_ids(x, y, s, FREE, owner, W, W2)
     for i in range(freed_off.shape[0]):
         fs = site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)
