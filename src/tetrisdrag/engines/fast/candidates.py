@@ -143,9 +143,10 @@ def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
     rowbits[np.uintp(y >> 6)] |= t << np.uint64(y & 63)
 
 
-def _freed(ai, b, bits, cands, W2, NW, NS):
+def _freed(ai, b, bits, cands, W2, NW, NS, edge):
     """Site ``ai`` of row ``b`` (index in its row) became free: every dimer that
-    needs it may now move.
+    needs it may now move.  Unless ``edge``, ``ai`` is not a row's first or last
+    site, and no index here wraps.
 
     A dimer with lower site ``(x, y)`` needs ``(x, y-2)``, ``(x±1, y-1)`` and
     ``(x+2s, y)``, so those needing ``(a, b)`` have their lower site at
@@ -156,13 +157,13 @@ def _freed(ai, b, bits, cands, W2, NW, NS):
     p = b & 1
     rgt, lft = bits[1], bits[2]
     _wake(ai, b + 2, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap(ai + p - 1, W2), b + 1, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap(ai + p, W2), b + 1, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap(ai - 1, W2), b, rgt, rgt, cands, W2, NW, NS)
-    _wake(wrap(ai + 1, W2), b, lft, lft, cands, W2, NW, NS)
+    _wake(wrap_if(ai + p - 1, W2, edge), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap_if(ai + p, W2, edge), b + 1, rgt, lft, cands, W2, NW, NS)
+    _wake(wrap_if(ai - 1, W2, edge), b, rgt, rgt, cands, W2, NW, NS)
+    _wake(wrap_if(ai + 1, W2, edge), b, lft, lft, cands, W2, NW, NS)
 
 
-_freed_at = nogc(_freed)
+_freed_at = inline_once(_freed)
 
 
 @nogc
@@ -229,7 +230,11 @@ def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS, edge):
 @nogc
 def freed(a, b, bits, cands, W, W2, NW, NS):
     """Site ``(a, b)`` became free: :func:`_freed` by its column ``a``."""
-    _freed_at(wrap(a, W) >> 1, b, bits, cands, W2, NW, NS)
+    ai = wrap(a, W) >> 1
+    if 1 <= ai < W2 - 1:  # every neighbour is in the row
+        _freed_at(ai, b, bits, cands, W2, NW, NS, False)
+    else:
+        _freed_at(ai, b, bits, cands, W2, NW, NS, True)
 
 
 @nogc

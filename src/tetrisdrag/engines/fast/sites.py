@@ -178,9 +178,16 @@ def dimer_at(bits, x, y, W, W2):
 @nogc
 def place(x, y, s, bits, W, W2):
     """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
-    lo = site(x, y, W, W2)
+    place_at(wrap(x, W), y, s, bits, W, W2, True)
+
+
+@nogc
+def place_at(x, y, s, bits, W, W2, edge):
+    """:func:`place` of a column ``x`` already in ``0 .. W - 1``; unless ``edge``,
+    ``x`` is not a row's first or last column, and the upper site's does not wrap."""
+    lo = index(x, y, W2)
     put(bits[0], lo)
-    put(bits[0], site(x + s, y + 1, W, W2))
+    put(bits[0], index(wrap_if(x + s, W, edge), y + 1, W2))
     put_lean(bits, lo, s)
 
 

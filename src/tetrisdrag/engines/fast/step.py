@@ -5,7 +5,7 @@ import numpy as np
 from ...model import FREE, OBJECT
 from ._numba import inline_once, nogc
 from .candidates import add_candidate, freed, is_candidate, remove_candidate, words
-from .sites import N_FIELDS, X, Y, dimer_at, drop, has, index, place, put, set_ids, site, wrap
+from .sites import N_FIELDS, X, Y, dimer_at, drop, has, index, place_at, put, set_ids, site, wrap
 
 
 @nogc
@@ -118,7 +118,10 @@ def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, pus
     for i in range(n):
         x, y, s = _lower_of(cluster[i])
         x, y = wrap(x + push_x, W), y + push_y
-        place(x, y, s, bits, W, W2)
+        if 1 <= x < W - 1:  # its upper site's column needs no wrap
+            place_at(x, y, s, bits, W, W2, False)
+        else:
+            place_at(x, y, s, bits, W, W2, True)
         cluster[i] = _entry(x, y, s)
         if track:
             d = lifted[i]
