@@ -38,16 +38,17 @@ def add_candidate(xi, y, cands, NW, NS):
 def remove_candidate(xi, y, cands, NW, NS):
     cand, csum, rowbits = cands
     w = xi >> 6
-    cw = y * NW + w
+    cw = np.uintp(y * NW + w)  # unsigned, as in add_candidate
     cand[cw] &= ~(U1 << np.uint64(xi & 63))
     if cand[cw] != 0:
         return
-    sw = y * NS + (w >> 6)
+    sw = np.uintp(y * NS + (w >> 6))
     csum[sw] &= ~(U1 << np.uint64(w & 63))
-    for i in range(y * NS, y * NS + NS):
-        if csum[i] != 0:
+    row = np.uintp(y * NS)
+    for i in range(NS):
+        if csum[row + np.uintp(i)] != 0:
             return
-    rowbits[y >> 6] &= ~(U1 << np.uint64(y & 63))
+    rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
 
 
 @nogc
