@@ -1,8 +1,10 @@
 """Ensemble throughput of the local pool: runs per second with 1 and 2 workers.
 
-Each round starts a fresh pool of each size and warms every worker (imports,
-loading the compiled kernels: paid once per sweep, not per run, and not what
-this measures) before one timed sweep (a fresh directory, every run written).
+Each round starts a fresh pool of each size and warms every worker with a
+tiny run written to a results file, as a sweep's run is (imports, loading
+the compiled kernels, the file writers' first use: paid once per worker,
+not per run, and not what this measures), before one timed sweep (a fresh
+directory, every run written).
 A process's speed on a virtual machine depends on more than its code (where
 its memory and code land, which core it gets), and a pool's workers keep
 theirs for the whole sweep: fresh pools each round sample it anew, where
@@ -31,8 +33,9 @@ import tempfile
 import time
 
 from .model import Params
-from .simulation import Simulation
+from .runner import RunSpec
 from .sweep import Sweep, local_pool
+from .sweep.worker import run_one
 
 
 def run_sweep_benchmark(W: int = 1024, H0: int = 400, D: int = 16, runs: int = 16,
@@ -43,9 +46,8 @@ def run_sweep_benchmark(W: int = 1024, H0: int = 400, D: int = 16, runs: int = 1
     ----------
     W, H0, D : int
         One run's bed; big enough that the per-run overhead (writing the
-        results file, about 0.04 s; sending the task) and the last run's
-        wait for the slowest worker are small.  At W=512 H0=200 D=8 a run
-        simulates in 0.05 s, and 2 workers give only about 1.7x.
+        results file, sending the task) and the last run's wait for the
+        slowest worker are small beside the run.
     runs : int
         Seeds per sweep: 8 a worker or more keep the last runs' wait small.
     repeats : int
@@ -92,10 +94,12 @@ def _timed_sweep(sweep: Sweep, workers: int) -> float:
 
 
 def _warm(hold: float = 0.2) -> int:
-    """This worker's process id, once it has loaded the engine's kernels with a tiny run and
-    held on for ``hold`` seconds (so that the pool's other workers take the other
-    warm-up tasks)."""
-    Simulation(Params(W=64, H0=40, D=4, seed=0), ids=False).run()
+    """This worker's process id, once it has made a tiny run to a results file as a
+    sweep's run is made (the kernels loaded, the file writers imported) and held on
+    for ``hold`` seconds (so that the pool's other workers take the other warm-up
+    tasks)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        run_one(RunSpec(Params(W=64, H0=40, D=4, seed=0)), f"{tmp}/warm.nc")
     time.sleep(hold)
     return os.getpid()
 
