@@ -16,6 +16,36 @@ from . import loop, pcg
 #: Bytes of configuration text hashed at a time (a large bed's is far larger).
 HASH_CHUNK = 1 << 20
 
+#: A transparent huge page (x86-64), and the size from which NumPy asks the
+#: kernel for them (``madvise``) when it allocates.
+HUGE_PAGE, NUMPY_HUGE_FROM = 1 << 21, 1 << 22
+
+#: Arrays of words are put on huge pages from this many bytes together: a step
+#: touches a few words of each of their rows, over many rows, and on 4 KiB
+#: pages those spread over more pages than the processor's first-level
+#: translation buffer holds (64 entries, 256 KiB).
+HUGE_FROM = 1 << 19
+
+
+def zeroed_words(sizes) -> tuple[np.ndarray, ...]:
+    """Zeroed ``uint64`` arrays of ``sizes`` words, views of one buffer that starts
+    on a huge page if they hold :data:`HUGE_FROM` bytes or more (else apart).
+
+    Where the system gives no huge pages (``transparent_hugepage`` ``never``) the
+    buffer is ordinary memory; the arrays are the same either way.  Pages never
+    written are never resident, so the padding costs address space, not memory.
+    """
+    total = 8 * sum(sizes)
+    if total < HUGE_FROM:
+        return tuple(np.zeros(n, np.uint64) for n in sizes)
+    buf = np.zeros(max(total + HUGE_PAGE, NUMPY_HUGE_FROM + HUGE_PAGE) // 8, np.uint64)
+    at = (-buf.ctypes.data % HUGE_PAGE) // 8
+    out = []
+    for n in sizes:
+        out.append(buf[at:at + n])
+        at += n
+    return tuple(out)
+
 
 class FastEngine:
     """Event-driven engine over bitmaps; same runs as the reference, bit for bit.
@@ -62,7 +92,12 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        self.bits = tuple(np.zeros(K.site_words(W, H), np.uint64) for _ in range(3))
+        # The bitmaps and the candidates (:mod:`.kernels`), in one buffer.
+        NW, NS = K.words(W)
+        rows = K.rows_allocated(H)
+        sizes = (K.site_words(W, H),) * 3 + (rows * NW, rows * NS, (rows + 63) // 64)
+        words = zeroed_words(sizes)
+        self.bits, self.cands = words[:3], words[3:]
         # Untracked, the kernels get empty id arrays they never touch.
         self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
         self._place_object()
@@ -115,14 +150,12 @@ class FastEngine:
     def _index(self, n, flat, ext, int_of):
         """Adopt ``n`` dimers (records ``flat``, ids ``ext``, inverse ``int_of``);
         find the movable."""
-        H, m = self.H, n if self.tracks_ids else 0
+        m = n if self.tracks_ids else 0
         self._n = n
         self.flat, self.ext, self.int_of = flat, ext, int_of
         self.dim = flat.reshape(m, K.N_FIELDS)
-        NW, NS = K.words(self.W)
-        rows = K.rows_allocated(H)
-        self.cands = (np.zeros(rows * NW, np.uint64), np.zeros(rows * NS, np.uint64),
-                      np.zeros((rows + 63) // 64, np.uint64))
+        for c in self.cands:
+            c[:] = 0
         self.tagged = np.empty(1024, np.int64)  # the cluster's dimers (K.tag), while a step runs
         self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0
