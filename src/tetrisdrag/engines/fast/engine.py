@@ -154,8 +154,6 @@ class FastEngine:
         self._n = n
         self.flat, self.ext, self.int_of = flat, ext, int_of
         self.dim = flat.reshape(m, K.N_FIELDS)
-        for c in self.cands:
-            c[:] = 0
         self.tagged = np.empty(1024, np.int64)  # the cluster's dimers (K.tag), while a step runs
         self.cluster = np.zeros(m, np.int32)
         self.n_cluster = 0
@@ -326,7 +324,7 @@ class FastEngine:
     def load(self, x, y, s, xc, yc, X, Y, h_s, last_cluster=(), last_moved=()):
         self.xc, self.yc, self.X, self.Y, self.h_s = int(xc), int(yc), int(X), int(Y), float(h_s)
         self.owner[:] = FREE
-        for b in self.bits:
+        for b in self.bits + self.cands:
             b[:] = 0
         self._place_object()
         self._records(*(np.asarray(a, dtype=np.int32) for a in (x, y, s)))
