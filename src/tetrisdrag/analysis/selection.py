@@ -40,7 +40,8 @@ def load_results(path, workers: int = 1, meanwhile=None) -> list[Run]:
     skipped). All the files are read in one pass of the workers, while this
     process calls ``meanwhile`` (:func:`~tetrisdrag.io.read_many`).
     """
-    from ..header import read_header, read_headers
+    from .._header_cache import read_headers_kept
+    from ..header import read_header
     from ..io import ResultsFileError
     from ..sweep.load import checked_runs
     path = Path(path)
@@ -52,7 +53,7 @@ def load_results(path, workers: int = 1, meanwhile=None) -> list[Run]:
         raise ResultsFileError(f"{path}: no such file or directory; give a results file or a "
                                f"directory of them (a sweep's output)")
     parts = _parts(path)
-    read = iter(read_headers([p for files, _ in parts for p in files], workers, meanwhile))
+    read = iter(read_headers_kept([p for files, _ in parts for p in files], workers, meanwhile))
     out = []
     for files, sweep in parts:
         headers = [next(read) for _ in files]

@@ -1,0 +1,170 @@
+"""The headers of a directory's results files kept between analyses.
+
+A header costs one open, one checksum over every dataset and one read of
+what it keeps (:func:`~tetrisdrag.header.read_header`); an analysis run again
+on the same files reads them again. The headers read are kept in one file per
+results directory under the cache directory (:func:`cache_dir`), and one is
+used again only for a file whose identity is unchanged: the same inode, size,
+modification and status-change time. The status-change time cannot be set
+back by a user, so a file rewritten, copied, moved or touched in any way is
+read and checked again. A cache file that is missing, damaged or written by
+another version of tetrisdrag is ignored (and replaced); one that cannot be
+written is not.
+
+A cache file is a NumPy ``.npz`` archive: ``index``, the JSON text of each
+file's name, identity and header, and the header's arrays as
+``<file>/<arrays|kept>/<name>``. It holds no pickled objects.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .header import HEADER_ARRAYS, HEADER_ATTRS, KEPT_BYTES, UNKEPT, ResultsHeader, read_headers
+
+#: The environment variable naming the cache directory; set empty, no cache is kept.
+CACHE_ENV = "TETRISDRAG_CACHE"
+
+# What a cache file's headers were made by: another value is another header.
+_MADE_BY = json.dumps([__version__, HEADER_ATTRS, HEADER_ARRAYS, KEPT_BYTES, UNKEPT])
+
+
+def read_headers_kept(paths, workers: int = 1, meanwhile=None) -> list:
+    """:func:`~tetrisdrag.header.read_headers` of ``paths`` (a header, or the error
+    saying why a file does not read), each unchanged file's header kept from an
+    earlier call, and the headers read kept for the next."""
+    paths = list(paths)
+    kept = cached(paths)
+    missed = [p for p in paths if p not in kept]
+    read = dict(zip(missed, read_headers(missed, workers, meanwhile)))
+    if missed:
+        keep([kept.get(p) or read[p] for p in dict.fromkeys(paths)])
+    return [kept[p] if p in kept else read[p] for p in paths]
+
+
+def cache_dir() -> Path | None:
+    """``$TETRISDRAG_CACHE``, else ``$XDG_CACHE_HOME/tetrisdrag``, else
+    ``~/.cache/tetrisdrag``; None if ``$TETRISDRAG_CACHE`` is set empty."""
+    if CACHE_ENV in os.environ:
+        return Path(os.environ[CACHE_ENV]) if os.environ[CACHE_ENV] else None
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "tetrisdrag"
+
+
+def identity(path) -> list:
+    """What must be unchanged for a file's kept header to be its header."""
+    st = os.stat(path)
+    return [st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns]
+
+
+def cached(paths) -> dict:
+    """``{path: header}`` for those of ``paths`` whose header is kept and whose file is
+    unchanged."""
+    out = {}
+    for directory, group in _by_directory(paths).items():
+        kept = _load(_cache_file(directory))
+        for path in group:
+            entry = kept.get(Path(path).name)
+            if entry is not None and entry[0] == _identity_or_none(path):
+                out[path] = _with_path(entry[1], path)
+    return out
+
+
+def keep(headers) -> None:
+    """Write the cache files of the directories of ``headers`` (each file's header, or
+    an error, which is not kept), each atomically."""
+    good = {h.path: h for h in headers if isinstance(h, ResultsHeader) and _storable(h)}
+    for directory, group in _by_directory(good).items():
+        target = _cache_file(directory)
+        if target is not None:
+            _write(target, {Path(p).name: good[p] for p in group})
+
+
+def _by_directory(paths) -> dict:
+    out = {}
+    for path in paths:
+        out.setdefault(Path(path).resolve().parent, []).append(path)
+    return out
+
+
+def _cache_file(directory) -> Path | None:
+    base = cache_dir()
+    if base is None:
+        return None
+    return base / "headers" / (hashlib.sha256(str(directory).encode()).hexdigest() + ".npz")
+
+
+def _identity_or_none(path):
+    try:
+        return identity(path)
+    except OSError:
+        return None
+
+
+def _load(target) -> dict:
+    """``{name: (identity, header)}`` of the cache file ``target``; empty if it is
+    missing, damaged or not this version's."""
+    if target is None:
+        return {}
+    try:
+        with np.load(target, allow_pickle=False) as npz:
+            index = json.loads(bytes(npz["index"]).decode())
+            if index["made_by"] != _MADE_BY:
+                return {}
+            return {name: (e["identity"], _header(e, npz, name))
+                    for name, e in index["files"].items()}
+    except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile):
+        return {}
+
+
+def _header(entry, npz, name) -> ResultsHeader:
+    def arrays(kind):
+        return {k: npz[f"{name}/{kind}/{k}"] for k in entry[kind]}
+    return ResultsHeader(Path(name), entry["attrs"], arrays("arrays"),
+                         {k: tuple(v) for k, v in entry["variables"].items()},
+                         tuple(entry["data_vars"]), arrays("kept"))
+
+
+def _with_path(header, path) -> ResultsHeader:
+    return ResultsHeader(Path(path), header.attrs, header.arrays, header.variables,
+                         header.data_vars, header.kept)
+
+
+def _storable(header) -> bool:
+    """Whether ``header`` is kept without loss: no object arrays (which would need
+    pickling)."""
+    return not any(a.dtype.hasobject for a in (*header.arrays.values(), *header.kept.values()))
+
+
+def _write(target, headers) -> None:
+    """The cache file ``target`` of ``{name: header}``, replaced atomically; nothing if
+    it cannot be written (a cache only saves time)."""
+    files, arrays = {}, {}
+    for name, h in headers.items():
+        ident = _identity_or_none(h.path)
+        if ident is None:
+            continue
+        files[name] = {"identity": ident, "attrs": h.attrs, "variables": h.variables,
+                       "data_vars": h.data_vars, "arrays": list(h.arrays), "kept": list(h.kept)}
+        arrays.update({f"{name}/arrays/{k}": v for k, v in h.arrays.items()})
+        arrays.update({f"{name}/kept/{k}": v for k, v in h.kept.items()})
+    index = json.dumps({"made_by": _MADE_BY, "files": files}).encode()
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=".", suffix=".npz")
+    except OSError:
+        return
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, index=np.frombuffer(index, np.uint8), **arrays)
+        os.replace(tmp, target)
+    except OSError:
+        Path(tmp).unlink(missing_ok=True)
