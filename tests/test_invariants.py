@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from tetrisdrag import invariants
+from tetrisdrag.engines.fast import kernels as K
 from tetrisdrag.invariants import DIMER_COUNT, FORCE, MOVABLE_LEFT, OBJECT_SHAPE, \
     SITE_COVERED_TWICE, InvariantViolation
 from tetrisdrag.model import FREE, OBJECT, Params, WrapWarning
@@ -121,7 +122,7 @@ def test_occupancy_disagreeing_with_the_arrays(engine):
     e, st = sim._engine, sim.state
     free_y, free_x = np.argwhere(st.occupancy() == FREE)[-1]
     if engine == "fast":
-        e.owner[free_y * (st.W // 2) + free_x // 2] = 0
+        e.owner[free_y * K.row_bits(st.W) + free_x // 2] = 0
     else:
         e.occ[(int(free_x), int(free_y))] = 0
     assert_names(violation(sim), SITE_COVERED_TWICE)
@@ -238,7 +239,7 @@ def test_object_value_written_into_a_free_site(engine):
     e, st = sim._engine, sim.state
     free_y, free_x = np.argwhere(st.occupancy() == FREE)[0]
     if engine == "fast":
-        e.owner[free_y * (st.W // 2) + free_x // 2] = OBJECT
+        e.owner[free_y * K.row_bits(st.W) + free_x // 2] = OBJECT
     else:
         e.occ[(int(free_x), int(free_y))] = OBJECT
     assert_names(violation(sim), OBJECT_SHAPE)
@@ -250,7 +251,7 @@ def test_object_site_freed(engine):
     e, st = sim._engine, sim.state
     bx, by = st.xc, st.yc - st.D  # the bottom vertex
     if engine == "fast":
-        e.owner[by * (st.W // 2) + bx // 2] = FREE
+        e.owner[by * K.row_bits(st.W) + bx // 2] = FREE
     else:
         del e.occ[(bx, by)]
     assert_names(violation(sim, uncapped=False), OBJECT_SHAPE)

@@ -33,6 +33,15 @@ def test_small_word_arrays_are_their_own():
     assert all(a.base is None and not a.any() for a in words)
 
 
+def test_rows_are_padded_where_they_fill_a_power_of_two_of_words():
+    """The row stride: the sites of a row, and one word more where those are a power
+    of two of words (whose rows would be a power of two of bytes apart)."""
+    for W in (8, 64, 100, 4032, 8128):
+        assert K.row_bits(W) == W // 2
+    for W in (128, 256, 2048, 4096, 8192):
+        assert K.row_bits(W) == W // 2 + 64
+
+
 def test_a_wide_beds_bitmaps_and_candidates_share_the_buffer():
     p = Params(W=4096, H=600, H0=10, D=4, seed=1)
     e = FastEngine(p, np.random.default_rng(1), ids=False)

@@ -125,11 +125,18 @@ def lockstep(p: Params) -> dict:
 P_RIGHT = st.one_of(st.sampled_from([0.0, 1.0, 0.5]), st.floats(0.0, 1.0))
 
 
+#: Widths whose bitmap rows are padded (``K.row_bits(W) > W // 2``): one row a
+#: word, and rows of several words.
+PADDED_WIDTHS = (128, 256)
+
+
 @st.composite
-def small_params(draw):
+def small_params(draw, widths=None, max_H0=40):
+    """Small runs: ``W`` even, 8..64 and >= 2D + 4, or one of ``widths``."""
     D = draw(st.integers(1, 6))
-    W = 2 * draw(st.integers(max(4, D + 2), 32))            # even, 8..64, >= 2D + 4
-    H0 = draw(st.integers(2 * D + 2, 40))
+    W = 2 * draw(st.integers(max(4, D + 2), 32)) if widths is None else \
+        draw(st.sampled_from(widths))
+    H0 = draw(st.integers(2 * D + 2, max_H0))
     H_min, H_def = H0 + 2 * D + 2, default_H(H0, D)
     # Small H provokes LatticeOverflow often enough to test it.
     H = draw(st.one_of(st.integers(H_min, min(H_min + 3, H_def)), st.integers(H_min, H_def),
@@ -156,9 +163,9 @@ def drives(draw):
 
 
 @st.composite
-def v2_params(draw):
+def v2_params(draw, widths=None, max_H0=40):
     """Protocol v2 runs: any shape, any drive; small beds, small and minimal heights."""
-    p = draw(small_params())
+    p = draw(small_params(widths, max_H0))
     a, b = drive = draw(drives())
     steps = p.steps
     if abs(a) > b and (steps is None or steps > 24):
@@ -206,6 +213,15 @@ def test_engines_agree_step_by_step(p):
 @example(Params(W=8, H0=4, D=1, H=8, seed=2, shape="plate", drive=(1000, 1), steps=20))
 @example(Params(W=40, H0=20, D=5, seed=3, shape="disk", drive=(3, 10)))    # disk != diamond
 def test_engines_agree_on_shapes_and_drives(p):
+    lockstep(p)
+
+
+@lockstep_settings(60)
+@given(st.one_of(small_params(PADDED_WIDTHS, 24), v2_params(PADDED_WIDTHS, 24)))
+@example(Params(W=128, H0=20, D=3, seed=1))
+@example(Params(W=256, H0=12, D=2, seed=2, drive=(3, 1), shape="disk"))
+def test_engines_agree_with_padded_rows(p):
+    """Widths whose bitmap rows are padded past their sites."""
     lockstep(p)
 
 
@@ -260,6 +276,13 @@ def test_engine_without_ids_agrees(p):
 @example(Params(W=20, H0=30, D=2, H=54, seed=1, drive=(4, 1), steps=30))   # wraps around W
 @example(Params(W=32, H0=20, D=2, H=26, seed=1, drive=(1, 1)))             # overflows
 def test_engine_without_ids_agrees_on_shapes_and_drives(p):
+    untracked_lockstep(p)
+
+
+@lockstep_settings(60)
+@given(st.one_of(small_params(PADDED_WIDTHS, 24), v2_params(PADDED_WIDTHS, 24)))
+@example(Params(W=128, H0=20, D=3, seed=1))
+def test_engine_without_ids_agrees_with_padded_rows(p):
     untracked_lockstep(p)
 
 
@@ -379,9 +402,10 @@ def test_engines_agree_on_a_larger_bed(W, H0, D, seed, max_sweeps):
 # -- unphysical configurations: both engines, and the kernels against brute force ----------
 
 @st.composite
-def packings(draw, max_half_W=20, max_H=30, start=False, shapes=None):
+def packings(draw, max_half_W=20, max_H=30, start=False, shapes=None, widths=None):
     """A random unphysical configuration (lots of movable dimers) and the object.
 
+    ``W`` is even, 8 to ``2 max_half_W``, or one of ``widths``.
     With ``start`` the object is at its start position (``yc = D``), else anywhere
     on its lattice (``yc - D`` even, so that its bottom vertex is a site).  Without
     ``shapes`` it is the diamond at the start column; with ``shapes`` it is one of
@@ -390,7 +414,8 @@ def packings(draw, max_half_W=20, max_H=30, start=False, shapes=None):
     """
     shape = "diamond" if shapes is None else draw(st.sampled_from(shapes))
     D = draw(st.integers(1, 4))
-    W = 2 * draw(st.integers(max(4, D + 2), max_half_W))
+    W = 2 * draw(st.integers(max(4, D + 2), max_half_W)) if widths is None else \
+        draw(st.sampled_from(widths))
     H = draw(st.integers(4 * D + 4, max(4 * D + 4, max_H)))
     xc0, yc0 = naive.start_xc(W), naive.start_yc(shape, D)
     if shapes is None:
@@ -482,6 +507,16 @@ def test_engines_agree_on_unphysical_configurations_any_shape_and_drive(case, se
     unphysical_lockstep(fast, ref, obj, cap)
 
 
+@settings(max_examples=30, deadline=None, print_blob=True)
+@given(packings(max_H=16, shapes=list(SHAPES), widths=PADDED_WIDTHS), st.integers(0, 2**32),
+       st.sampled_from([None, 1, 2]), drives())
+def test_engines_agree_on_unphysical_configurations_with_padded_rows(case, seed, cap, drive):
+    """The same on widths whose bitmap rows are padded past their sites."""
+    shape, xc, W, H, D, yc, obj, x, y, s = case
+    fast, ref = (loaded(name, W, H, D, yc, x, y, s, seed, shape, xc, drive) for name in ENGINES)
+    unphysical_lockstep(fast, ref, obj, cap)
+
+
 def unphysical_lockstep(fast, ref, obj, cap):
     """Sweep by sweep, then three steps: both engines agree, the candidates stay sound."""
     p = ref.p
@@ -528,11 +563,21 @@ def test_engines_agree_on_a_long_movable_row(W, s):
 @settings(max_examples=150, deadline=None, print_blob=True)
 @given(packings())
 def test_first_move_and_candidates_match_brute_force(case):
+    first_move_and_candidates_match_brute_force(case)
+
+
+@settings(max_examples=40, deadline=None, print_blob=True)
+@given(packings(max_H=20, widths=PADDED_WIDTHS))
+def test_first_move_and_candidates_match_brute_force_with_padded_rows(case):
+    first_move_and_candidates_match_brute_force(case)
+
+
+def first_move_and_candidates_match_brute_force(case):
     W, H, D, yc, obj, x, y, s = case
     occ = naive.occupancy(x, y, s, W, obj)
     grid = kernel_site_map(K.first_move, occ, x, y, s, W, H)
     for d in range(len(x)):
-        assert K.first_move(grid, x[d], y[d], s[d], W, W // 2) == \
+        assert K.first_move(grid, x[d], y[d], s[d], W, K.row_bits(W)) == \
             naive.first_move(occ, x[d], y[d], s[d], W), f"dimer {(x[d], y[d], s[d])}"
     e = loaded("fast", W, H, D, yc, x, y, s)
     assert_candidates_cover_movable(e, obj)
@@ -542,26 +587,27 @@ def kernel_site_map(kernel, occ, x, y, s, W, H):
     """The site array ``kernel`` reads (its first argument), built from ``occ``.
 
     Layouts known (kernels.py's docstring), by the argument's name: ``owner``,
-    int32 per site ``y * W/2 + x // 2`` holding an id, FREE or OBJECT; ``occ``,
+    int32 per site ``y * R + x // 2`` (``R = K.row_bits(W)``) holding an id, FREE
+    or OBJECT; ``occ``,
     one bit per site (1: covered) in uint64 words; ``cell``, uint8 per site:
     EMPTY, LOWER_L / LOWER_R (a dimer's lower site by leaning), COVERED.
     """
-    W2 = W // 2
-    owner = np.full(H * W2, FREE, np.int32)
+    R = K.row_bits(W)
+    owner = np.full(H * R, FREE, np.int32)
     for (sx, sy), o in occ.items():
-        owner[sy * W2 + sx // 2] = OBJECT if o == naive.OBJ else o
+        owner[sy * R + sx // 2] = OBJECT if o == naive.OBJ else o
     first = next(iter(inspect.signature(kernel.py_func).parameters))
     if first == "owner":
         return owner
     if first == "occ":
-        bits = np.zeros((H * W2 + 63) // 64, np.uint64)
+        bits = np.zeros((H * R + 63) // 64, np.uint64)
         for i in np.flatnonzero(owner != FREE):
             bits[i >> 6] |= np.uint64(1) << np.uint64(i & 63)
         return bits
     if first == "cell":
         cell = np.where(owner == FREE, K.EMPTY, K.COVERED).astype(np.uint8)
         for a, b, c in zip(x, y, s):
-            cell[b * W2 + a // 2] = K.LOWER_R if c > 0 else K.LOWER_L
+            cell[b * R + a // 2] = K.LOWER_R if c > 0 else K.LOWER_L
         return cell
     pytest.fail(f"{kernel.__name__} reads sites as {first!r}, a layout this test does not "
                 f"know: update kernel_site_map")
@@ -586,6 +632,17 @@ def test_tag_matches_brute_force(case, cap):
 def test_tag_matches_brute_force_any_shape_and_push(case, push):
     """Tagging for each of the five push vectors, from any shape anywhere: brute
     force's cluster on both engines, and the object moves by the push."""
+    tag_matches_brute_force_any_shape_and_push(case, push)
+
+
+@settings(max_examples=40, deadline=None, print_blob=True)
+@given(packings(max_H=20, shapes=list(SHAPES), widths=PADDED_WIDTHS),
+       st.sampled_from(sorted(FIRST_PUSH)))
+def test_tag_matches_brute_force_with_padded_rows(case, push):
+    tag_matches_brute_force_any_shape_and_push(case, push)
+
+
+def tag_matches_brute_force_any_shape_and_push(case, push):
     shape, xc, W, H, D, yc, obj, x, y, s = case
     want = naive.tag(naive.occupancy(x, y, s, W, obj), x, y, s, obj, W, push)
     for name in ENGINES:

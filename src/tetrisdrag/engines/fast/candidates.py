@@ -5,7 +5,7 @@ import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ._numba import inline_once, nogc
-from .sites import ALL, NO_MOVE, U1, first_move, wrap, wrap_if
+from .sites import ALL, NO_MOVE, U1, first_move, row_bits, wrap, wrap_if
 
 
 @nogc
@@ -65,7 +65,7 @@ def _chunk(bits, at):
 
 
 @inline_once
-def _movable_word(y, c, cw, bits, W, W2):
+def _movable_word(y, c, cw, bits, W, W2, R):
     """Which of the candidates ``cw`` (a word of row ``y``'s candidate bits, the
     sites ``xi = 64 c ...``) can move now, 64 at a time.
 
@@ -75,10 +75,11 @@ def _movable_word(y, c, cw, bits, W, W2):
     ``(x + s, y - 1)`` and ``(x - s, y - 1)`` are ``xi + (y & 1) - 1`` and
     ``xi + (y & 1)`` (by leaning), ``(x, y - 2)`` is ``xi``.  Only the row's
     first and last sites have neighbours across the periodic boundary, where
-    the offsets read the next or previous row: those two are decided one by one.
+    the offsets read a neighbouring row or its padding: those two are decided one
+    by one.
     """
     occ = bits[0]
-    at = y * W2 + 64 * c
+    at = y * R + 64 * c
     right = _chunk(bits[1], at) & cw
     left = _chunk(bits[2], at) & cw
     side_r = ~_chunk(occ, at + 1)
@@ -86,17 +87,17 @@ def _movable_word(y, c, cw, bits, W, W2):
     lo = hi = below = np.uint64(0)
     if y >= 1:
         p = y & 1
-        lo = ~_chunk(occ, at - W2 + p - 1)   # xi + p - 1: diag of the left-leaning
-        hi = ~_chunk(occ, at - W2 + p)       # xi + p: diag of the right-leaning
+        lo = ~_chunk(occ, at - R + p - 1)   # xi + p - 1: diag of the left-leaning
+        hi = ~_chunk(occ, at - R + p)       # xi + p: diag of the right-leaning
         if y >= 2:
-            below = ~_chunk(occ, at - 2 * W2)
+            below = ~_chunk(occ, at - 2 * R)
     mov = right & ((hi & (below | side_r)) | lo) | left & ((lo & (below | side_l)) | hi)
     if c == 0 or c == (W2 - 1) >> 6:  # the words of the first and last sites
         for xi in (0, W2 - 1):  # across the boundary: one by one
             b = xi - 64 * c
             if 0 <= b < 64 and cw & (U1 << np.uint64(b)) != 0:
                 s = 1 if right & (U1 << np.uint64(b)) != 0 else -1
-                if first_move(occ, 2 * xi + (y & 1), y, s, W, W2) != NO_MOVE:
+                if first_move(occ, 2 * xi + (y & 1), y, s, W, R) != NO_MOVE:
                     mov |= U1 << np.uint64(b)
                 else:
                     mov &= ~(U1 << np.uint64(b))
@@ -104,7 +105,7 @@ def _movable_word(y, c, cw, bits, W, W2):
 
 
 @inline_once
-def take_row(y, cands, NW, NS, bits, W, W2, buf):
+def take_row(y, cands, NW, NS, bits, W, W2, R, buf):
     """Empty row ``y``'s candidates; list the movable ones in ``buf`` as
     ``xi << 1 | (s > 0)``, by ascending ``x`` (MODEL.md's ``M``); return how many."""
     cand, csum, rowbits = cands
@@ -118,7 +119,7 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
             sw &= sw - U1
             cw = cand[np.uintp(y * NW + w)]
             cand[np.uintp(y * NW + w)] = 0
-            mov, right = _movable_word(y, w, cw, bits, W, W2)
+            mov, right = _movable_word(y, w, cw, bits, W, W2, R)
             while mov != 0:
                 b = np.int64(trailing_zeros(mov))
                 mov &= mov - U1
@@ -128,7 +129,7 @@ def take_row(y, cands, NW, NS, bits, W, W2, buf):
 
 
 @inline_once
-def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
+def _wake(xi, y, low_a, low_b, cands, R, NW, NS):
     """Make the dimer with lower site ``(xi, y)`` (index in its row), if it has one
     in ``low_a`` or ``low_b`` (the leaning bitmaps it may be in), a candidate:
     whether it can move is left to the sweep that reaches its row, which checks
@@ -137,14 +138,14 @@ def _wake(xi, y, low_a, low_b, cands, W2, NW, NS):
     hold nothing (:func:`rows_allocated`), so a wake above the top needs no test.
     """
     cand, csum, rowbits = cands
-    i = np.uintp(y * W2 + xi)
+    i = np.uintp(y * R + xi)
     t = ((low_a[i >> 6] | low_b[i >> 6]) >> np.uint64(i & 63)) & U1
     cand[np.uintp(y * NW + (xi >> 6))] |= t << np.uint64(xi & 63)
     csum[np.uintp(y * NS + (xi >> 12))] |= t << np.uint64((xi >> 6) & 63)
     rowbits[np.uintp(y >> 6)] |= t << np.uint64(y & 63)
 
 
-def _freed(ai, b, bits, cands, W2, NW, NS, edge):
+def _freed(ai, b, bits, cands, W2, R, NW, NS, edge):
     """Site ``ai`` of row ``b`` (index in its row) became free: every dimer that
     needs it may now move.  Unless ``edge``, ``ai`` is not a row's first or last
     site, and no index here wraps.
@@ -157,20 +158,20 @@ def _freed(ai, b, bits, cands, W2, NW, NS, edge):
     """
     p = b & 1
     rgt, lft = bits[1], bits[2]
-    _wake(ai, b + 2, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap_if(ai + p - 1, W2, edge), b + 1, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap_if(ai + p, W2, edge), b + 1, rgt, lft, cands, W2, NW, NS)
-    _wake(wrap_if(ai - 1, W2, edge), b, rgt, rgt, cands, W2, NW, NS)
-    _wake(wrap_if(ai + 1, W2, edge), b, lft, lft, cands, W2, NW, NS)
+    _wake(ai, b + 2, rgt, lft, cands, R, NW, NS)
+    _wake(wrap_if(ai + p - 1, W2, edge), b + 1, rgt, lft, cands, R, NW, NS)
+    _wake(wrap_if(ai + p, W2, edge), b + 1, rgt, lft, cands, R, NW, NS)
+    _wake(wrap_if(ai - 1, W2, edge), b, rgt, rgt, cands, R, NW, NS)
+    _wake(wrap_if(ai + 1, W2, edge), b, lft, lft, cands, R, NW, NS)
 
 
 _freed_at = inline_once(_freed)
 
 
 @nogc
-def _at(bits, row, xi, W2):
+def _at(bits, row, xi, R):
     """Bit ``xi`` (index in its row) of row ``row`` of the bitmap ``bits``, as 0 or 1."""
-    i = np.uintp(row * W2 + xi)
+    i = np.uintp(row * R + xi)
     return (bits[i >> 6] >> np.uint64(i & 63)) & U1
 
 
@@ -183,7 +184,7 @@ def _mark(xi, y, t, cand, csum, NW, NS):
 
 
 @inline_once
-def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS, edge):
+def moved_away(xi, y, s, lower_freed, bits, cands, W2, R, NW, NS, edge):
     """The dimer with lower site ``(xi, y)`` and leaning ``s`` left its upper site and,
     if ``lower_freed`` (1, else 0: it slid along its axis onto it), its lower site:
     every dimer that needs one of them may now move.  Unless ``edge``, ``xi`` is
@@ -204,22 +205,22 @@ def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS, edge):
     iu = wrap_if(xi + p - (1 if s < 0 else 0), W2, edge)   # column x + s in rows y +- 1
     ib = wrap_if(xi + p - (1 if s > 0 else 0), W2, edge)   # column x - s
     keep = np.uint64(lower_freed)
-    t = _at(rgt, y + 2, xi, W2) | _at(lft, y + 2, xi, W2)
+    t = _at(rgt, y + 2, xi, R) | _at(lft, y + 2, xi, R)
     _mark(xi, y + 2, t, cand, csum, NW, NS)
     i2 = wrap_if(xi + s, W2, edge)
-    t2 = _at(rgt, y + 2, i2, W2) | _at(lft, y + 2, i2, W2)
+    t2 = _at(rgt, y + 2, i2, R) | _at(lft, y + 2, i2, R)
     _mark(i2, y + 2, t2, cand, csum, NW, NS)
-    t3 = _at(rgt, y + 3, iu, W2) | _at(lft, y + 3, iu, W2)
+    t3 = _at(rgt, y + 3, iu, R) | _at(lft, y + 3, iu, R)
     _mark(iu, y + 3, t3, cand, csum, NW, NS)
     iw = wrap_if(iu + s, W2, edge)
-    t1 = _at(other, y + 1, iw, W2)
+    t1 = _at(other, y + 1, iw, R)
     _mark(iw, y + 1, t1, cand, csum, NW, NS)
-    tb = _at(same, y + 1, ib, W2) | (_at(other, y + 1, ib, W2) & keep)
+    tb = _at(same, y + 1, ib, R) | (_at(other, y + 1, ib, R) & keep)
     _mark(ib, y + 1, tb, cand, csum, NW, NS)
     il, ir = wrap_if(xi - 1, W2, edge), wrap_if(xi + 1, W2, edge)
-    tl = _at(rgt, y, il, W2) & keep
+    tl = _at(rgt, y, il, R) & keep
     _mark(il, y, tl, cand, csum, NW, NS)
-    tr = _at(lft, y, ir, W2) & keep
+    tr = _at(lft, y, ir, R) & keep
     _mark(ir, y, tr, cand, csum, NW, NS)
     rows = (tl | tr) | (t1 | tb) << U1 | (t | t2) << np.uint64(2) | t3 << np.uint64(3)
     sh = np.uint64(y & 63)
@@ -229,26 +230,26 @@ def moved_away(xi, y, s, lower_freed, bits, cands, W2, NW, NS, edge):
 
 
 @nogc
-def freed(a, b, bits, cands, W, W2, NW, NS):
+def freed(a, b, bits, cands, W, W2, R, NW, NS):
     """Site ``(a, b)`` became free: :func:`_freed` by its column ``a``."""
     ai = wrap(a, W) >> 1
     if 1 <= ai < W2 - 1:  # every neighbour is in the row
-        _freed_at(ai, b, bits, cands, W2, NW, NS, False)
+        _freed_at(ai, b, bits, cands, W2, R, NW, NS, False)
     else:
-        _freed_at(ai, b, bits, cands, W2, NW, NS, True)
+        _freed_at(ai, b, bits, cands, W2, R, NW, NS, True)
 
 
 @nogc
 def add_movable(bits, cands, W):
     """Make every dimer a candidate (the first sweep tests them, 64 at a time):
     row by row, a word of the leaning bitmaps at a time."""
-    W2 = W // 2
+    W2, R = W // 2, row_bits(W)
     NW, NS = words(W)
     cand, csum, rowbits = cands
     last = ALL if W2 & 63 == 0 else (U1 << np.uint64(W2 & 63)) - U1  # the row's last word
     for y in range(cand.shape[0] // NW):
         for c in range(NW):
-            at = y * W2 + 64 * c
+            at = y * R + 64 * c
             word = (_chunk(bits[1], at) | _chunk(bits[2], at)) & (last if c == NW - 1 else ALL)
             if word != 0:
                 cand[np.uintp(y * NW + c)] |= word

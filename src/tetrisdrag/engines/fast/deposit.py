@@ -4,7 +4,7 @@ import numpy as np
 
 from ._numba import nogc
 from .pcg import IH, IL, SH, SL, advance, shuffled
-from .sites import EVENT, N_FIELDS, S, X, Y, has, lean, put, set_ids, wrap
+from .sites import EVENT, N_FIELDS, S, X, Y, has, lean, put, row_bits, set_ids, wrap
 
 
 @nogc
@@ -18,7 +18,7 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
     order) of internal dimer ``i``, ``int_of`` the inverse, ``dim`` their
     records and ``owner`` their sites; ``pid`` (``W2`` entries) is scratch.
     """
-    W2 = W // 2
+    W2, R = W // 2, row_bits(W)
     occ = bits[0]
     n = 0
     c = 0
@@ -30,12 +30,12 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
         sh, sl = shuffled(row, W2, sh, sl, ih, il)
         for i in range(W2):
             xi = row[i]
-            lo = np.uintp(y * W2 + xi)
+            lo = np.uintp(y * R + xi)
             if has(occ, lo):
                 continue
             sh, sl, u = advance(sh, sl, ih, il)
             s = 1 if u < p_right else -1
-            up = np.uintp((y + 1) * W2 + wrap(xi + p - (1 if s < 0 else 0), W2))  # (x + s, y + 1)
+            up = np.uintp((y + 1) * R + wrap(xi + p - (1 if s < 0 else 0), W2))  # (x + s, y + 1)
             if not has(occ, up):
                 put(occ, lo)
                 put(occ, up)
@@ -45,10 +45,10 @@ def deposit(bits, W, H0, p_right, rs, row, track, owner, dim, ext, int_of, pid):
                 n += 1
         if track:  # the row's new dimers (the only lower sites on it yet), by ascending x
             for xi in range(W2):
-                s = lean(bits, np.uintp(y * W2 + xi))
+                s = lean(bits, np.uintp(y * R + xi))
                 if s != 0:
                     x = 2 * xi + (y & 1)
-                    set_ids(x, y, s, c, owner, W, W2)
+                    set_ids(x, y, s, c, owner, W, R)
                     dim[c * N_FIELDS + X] = x
                     dim[c * N_FIELDS + Y] = y
                     dim[c * N_FIELDS + S] = s

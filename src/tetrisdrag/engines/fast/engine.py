@@ -99,7 +99,7 @@ class FastEngine:
         words = zeroed_words(sizes)
         self.bits, self.cands = words[:3], words[3:]
         # Untracked, the kernels get empty id arrays they never touch.
-        self.owner = np.full(H * (W // 2) if ids else 0, FREE, dtype=np.int32)
+        self.owner = np.full(H * K.row_bits(W) if ids else 0, FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
         self.record_lifted = False  # keep lifted_positions(): costs a copy of the cluster
@@ -111,9 +111,8 @@ class FastEngine:
             self._records(np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.int32))
 
     def _place_object(self):
-        W2 = self.W // 2
         x = (self.xc + self.obj_off[:, 0]) % self.W
-        i = (self.yc + self.obj_off[:, 1]) * W2 + x // 2
+        i = (self.yc + self.obj_off[:, 1]) * K.row_bits(self.W) + x // 2
         occ = self.bits[0]
         np.bitwise_or.at(occ, i // 64, np.uint64(1) << (i % 64).astype(np.uint64))
         if self.tracks_ids:
@@ -311,7 +310,7 @@ class FastEngine:
         x0, x1, y0, y1 = (0, W, 0, H) if window is None else window
         ys = np.arange(y0, y1)[:, None]
         xs = np.arange(x0, x1)[None, :] % W
-        grid = self.owner[ys * (W // 2) + xs // 2]
+        grid = self.owner[ys * K.row_bits(W) + xs // 2]
         covered = grid >= 0
         grid[covered] = self.ext[grid[covered] >> 2]
         grid[(xs + ys) % 2 == 1] = NOT_A_SITE

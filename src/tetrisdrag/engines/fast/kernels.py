@@ -1,7 +1,10 @@
 """Numba kernels of the fast engine: flat arrays and scalars in, nothing else.
 
-Layout (shared by every kernel).  Sites are numbered ``y * W2 + (x >> 1)``
-with ``W2 = W // 2`` (only ``x + y`` even is a site, so each row has ``W2``).
+Layout (shared by every kernel).  Sites are numbered ``y * R + (x >> 1)``:
+only ``x + y`` even is a site, so each row has ``W2 = W // 2``, and ``R``, the
+row stride (:func:`.sites.row_bits`), is ``W2`` or, where that is a power of
+two of words, more; the sites past a row's ``W2`` hold nothing, and the
+neighbours of a row's ends wrap within its ``W2`` sites.
 
 - ``bits = (occ, rgt, lft)``: three bitmaps over the sites, flat (site ``i``
   is bit ``i & 63`` of word ``i >> 6``): covered (by a dimer or the object),
@@ -43,7 +46,7 @@ from .pcg import shuffle
 from .relax import relax
 from .sites import (
     EVENT, N_FIELDS, S, X, Y, column_tops, column_tops_from, cover_all, first_move, load_dimers,
-    lower_sites, rows_allocated, site_words,
+    lower_sites, row_bits, rows_allocated, site_words,
 )
 from .step import lift, tag, untag
 from .text import MAX_LINE, config_text_bits
@@ -51,6 +54,6 @@ from .text import MAX_LINE, config_text_bits
 __all__ = [
     "add_movable", "next_row", "words", "deposit", "shuffle", "relax", "EVENT", "N_FIELDS", "S",
     "X", "Y", "column_tops", "column_tops_from", "cover_all", "first_move", "load_dimers",
-    "lower_sites", "rows_allocated", "site_words", "lift", "tag", "untag", "MAX_LINE",
+    "lower_sites", "row_bits", "rows_allocated", "site_words", "lift", "tag", "untag", "MAX_LINE",
     "config_text_bits",
 ]

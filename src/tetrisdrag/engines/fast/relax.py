@@ -9,12 +9,14 @@ from .candidates import (
 )
 from .pcg import shuffle
 from .sites import (
-    ALONG, DROP, EVENT, N_FIELDS, NO_MOVE, X, Y, drop, first_move_at, put, set_ids, wrap_if,
+    ALONG, DROP, EVENT, N_FIELDS, NO_MOVE, X, Y, drop, first_move_at, put, row_bits, set_ids,
+    wrap_if,
 )
 
 
 @inline_once
-def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, NW, NS, edge):
+def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, R, NW, NS,
+               edge):
     """Move the dimer with lower site ``(xi, y)`` by its first allowed move ``code``;
     return the number of dimers in ``moved``.
 
@@ -39,28 +41,28 @@ def apply_move(xi, y, s, code, bits, cands, track, ids, event, n_moved, W, W2, N
     ui = i2 + dr * (iu - i2) + al * (xi - i2)
     if is_candidate(xi, y, cands[0], NW):  # re-added by an earlier move of this row: it leaves
         remove_candidate(xi, y, cands, NW, NS)
-    old = np.uintp(y * W2 + xi)
+    old = np.uintp(y * R + xi)
     drop(low, old)
     drop(occ, old)
-    drop(occ, np.uintp((y + 1) * W2 + iu))
-    new = np.uintp(ly * W2 + li)
+    drop(occ, np.uintp((y + 1) * R + iu))
+    new = np.uintp(ly * R + li)
     put(occ, new)
-    put(occ, np.uintp((ly + 1) * W2 + ui))
+    put(occ, np.uintp((ly + 1) * R + ui))
     put(low, new)
     if track:
         owner, dim, moved = ids
         x, nx = 2 * xi + p, 2 * li + (ly & 1)
         d = owner[old] >> 2
-        set_ids(x, y, s, FREE, owner, W, W2)
+        set_ids(x, y, s, FREE, owner, W, R)
         dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = nx, ly
-        set_ids(nx, ly, s, d, owner, W, W2)
+        set_ids(nx, ly, s, d, owner, W, R)
         if dim[d * N_FIELDS + EVENT] != event:
             dim[d * N_FIELDS + EVENT] = event
             moved[n_moved] = d
             n_moved += 1
     # The freed sites: the old upper one, and the old lower one unless sliding along
     # made it the new upper one.
-    moved_away(xi, y, s, 1 - al, bits, cands, W2, NW, NS, edge)
+    moved_away(xi, y, s, 1 - al, bits, cands, W2, R, NW, NS, edge)
     add_candidate(li, ly, cands, NW, NS)  # the sweep that reaches its row tests it
     return n_moved
 
@@ -82,7 +84,7 @@ def relax(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
 @inline_once
 def _sweeps(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
     """:func:`relax`'s sweeps."""
-    W2 = W // 2
+    W2, R = W // 2, row_bits(W)
     NW, NS = words(W)
     rowbits = cands[2]
     moves = 0
@@ -92,23 +94,23 @@ def _sweeps(bits, cands, track, ids, W, H, max_sweeps, rs, buf, event):
         applied = 0
         y = next_row(rowbits, 0, H)
         while y >= 0:
-            m = take_row(y, cands, NW, NS, bits, W, W2, buf)
+            m = take_row(y, cands, NW, NS, bits, W, W2, R, buf)
             shuffle(buf, m, rs)
             for i in range(m):
                 xi = buf[i] >> 1
                 s = 1 if buf[i] & 1 else -1
                 # A move lands below the row, so each entry's dimer is still there.
                 if 2 <= xi < W2 - 2:  # nothing it moves or wakes is across the boundary
-                    code = first_move_at(bits[0], xi, y, s, W2, False)
+                    code = first_move_at(bits[0], xi, y, s, W2, R, False)
                     if code != NO_MOVE:
                         n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
-                                             n_moved, W, W2, NW, NS, False)
+                                             n_moved, W, W2, R, NW, NS, False)
                         applied += 1
                 else:
-                    code = first_move_at(bits[0], xi, y, s, W2, True)
+                    code = first_move_at(bits[0], xi, y, s, W2, R, True)
                     if code != NO_MOVE:
                         n_moved = apply_move(xi, y, s, code, bits, cands, track, ids, event,
-                                             n_moved, W, W2, NW, NS, True)
+                                             n_moved, W, W2, R, NW, NS, True)
                         applied += 1
             y = next_row(rowbits, y + 1, H)
         if applied == 0:

@@ -29,10 +29,29 @@ def rows_allocated(H):
     return H + GHOST_ROWS
 
 
+#: Sites (bits) of padding after a row whose sites fill a power of two of words.
+ROW_PAD = 64
+
+
+@nogc
+def row_bits(W):
+    """The sites' row stride ``R``: site ``(x, y)`` is bit ``y * R + (x >> 1)``.
+
+    ``W // 2``, the sites of a row, unless they fill a power of two of whole
+    words: then :data:`ROW_PAD` more, which hold nothing.  Rows a power of two
+    of bytes apart put the sites of one column, which tagging and lifting walk
+    row by row, in a few of the first-level cache's sets, which then miss.
+    """
+    W2 = W // 2
+    if W2 >= 64 and W2 & (W2 - 1) == 0:
+        return W2 + ROW_PAD
+    return W2
+
+
 def site_words(W, H):
     """Words of each site bitmap: the rows allocated, and two words more, which
     :func:`_chunk` may read past the last site."""
-    return (rows_allocated(H) * (W // 2) + 63) // 64 + 2
+    return (rows_allocated(H) * row_bits(W) + 63) // 64 + 2
 
 
 # -- sites -------------------------------------------------------------------
@@ -55,16 +74,16 @@ def wrap_if(x, W, edge):
 
 
 @nogc
-def site(x, y, W, W2):
-    """The index of site ``(x, y)``, unsigned: numba then skips the check for
-    negative indices on every access (callers never pass ``y < 0``)."""
-    return index(wrap(x, W), y, W2)
+def site(x, y, W, R):
+    """The index of site ``(x, y)`` (``R``: :func:`row_bits`), unsigned: numba then
+    skips the check for negative indices on every access (callers never pass ``y < 0``)."""
+    return index(wrap(x, W), y, R)
 
 
 @nogc
-def index(x, y, W2):
+def index(x, y, R):
     """:func:`site` of a column ``x`` already in ``0 .. W - 1``."""
-    return np.uintp(y * W2 + (x >> 1))
+    return np.uintp(y * R + (x >> 1))
 
 
 @nogc
@@ -127,75 +146,76 @@ MOVE_OF = np.array([_move_of(i & 1, i >> 1 & 1, i >> 2 & 1, i >> 3 & 1) for i in
 
 
 @inline_once
-def first_move(occ, x, y, s, W, W2):
+def first_move(occ, x, y, s, W, R):
     """The first allowed falling move (MODEL.md section 2's table), or NO_MOVE."""
-    return first_move_at(occ, x >> 1, y, s, W2, True)
+    return first_move_at(occ, x >> 1, y, s, W // 2, R, True)
 
 
 @inline_once
-def first_move_at(occ, xi, y, s, W2, edge):
-    """:func:`first_move` of the dimer at index ``xi`` in its row; ``edge``: whether
-    ``xi`` may be a row's first or last site (its neighbours then wrap).
+def first_move_at(occ, xi, y, s, W2, R, edge):
+    """:func:`first_move` of the dimer at index ``xi`` in its row (of ``W2`` sites,
+    ``R`` apart); ``edge``: whether ``xi`` may be a row's first or last site (its
+    neighbours then wrap).
 
     All four sites are read and the move looked up in :data:`MOVE_OF` without
     branching on them: the sites are random, so such branches mispredict.
     """
-    row = y * W2
+    row = y * R
     side = _free_at(occ, row + wrap_if(xi + s, W2, edge))  # (x + 2s, y)
     diag = along = below = 0
     if y >= 1:  # (x +- 1, y - 1) has index xi + (y & 1) - (1 if leftwards else 0)
         up = (y & 1) - (1 if s < 0 else 0)
-        diag = _free_at(occ, row - W2 + wrap_if(xi + up, W2, edge))     # (x + s, y - 1)
-        along = _free_at(occ, row - W2 + wrap_if(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2,
+        diag = _free_at(occ, row - R + wrap_if(xi + up, W2, edge))     # (x + s, y - 1)
+        along = _free_at(occ, row - R + wrap_if(xi + (y & 1) - 1 + (1 if s < 0 else 0), W2,
                                                  edge))                  # (x - s, y - 1)
         if y >= 2:
-            below = _free_at(occ, row - 2 * W2 + xi)                   # (x, y - 2)
+            below = _free_at(occ, row - 2 * R + xi)                   # (x, y - 2)
     return MOVE_OF[np.uintp(diag | side << 1 | along << 2 | below << 3)]
 
 
 @nogc
-def dimer_at(bits, x, y, W, W2):
+def dimer_at(bits, x, y, W, R):
     """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
     if none does (a free site or the object's).  Only the leaning bits are read:
     a site is a dimer's lower site, or the upper site of the dimer leaning onto
     it from below, or neither."""
     x = wrap(x, W)
-    i = index(x, y, W2)
+    i = index(x, y, R)
     if has(bits[1], i):
         return x, y, 1
     if has(bits[2], i):
         return x, y, -1
     if y > 0:
         xl = wrap(x - 1, W)
-        if has(bits[1], index(xl, y - 1, W2)):
+        if has(bits[1], index(xl, y - 1, R)):
             return xl, y - 1, 1
         xr = wrap(x + 1, W)
-        if has(bits[2], index(xr, y - 1, W2)):
+        if has(bits[2], index(xr, y - 1, R)):
             return xr, y - 1, -1
     return x, y, 0
 
 
 @nogc
-def place(x, y, s, bits, W, W2):
+def place(x, y, s, bits, W, R):
     """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
-    place_at(wrap(x, W), y, s, bits, W, W2, True)
+    place_at(wrap(x, W), y, s, bits, W, R, True)
 
 
 @nogc
-def place_at(x, y, s, bits, W, W2, edge):
+def place_at(x, y, s, bits, W, R, edge):
     """:func:`place` of a column ``x`` already in ``0 .. W - 1``; unless ``edge``,
     ``x`` is not a row's first or last column, and the upper site's does not wrap."""
-    lo = index(x, y, W2)
+    lo = index(x, y, R)
     put(bits[0], lo)
-    put(bits[0], index(wrap_if(x + s, W, edge), y + 1, W2))
+    put(bits[0], index(wrap_if(x + s, W, edge), y + 1, R))
     put_lean(bits, lo, s)
 
 
 @nogc
-def remove(x, y, s, bits, W, W2):
-    lo = site(x, y, W, W2)
+def remove(x, y, s, bits, W, R):
+    lo = site(x, y, W, R)
     drop(bits[0], lo)
-    drop(bits[0], site(x + s, y + 1, W, W2))
+    drop(bits[0], site(x + s, y + 1, W, R))
     drop(bits[1] if s > 0 else bits[2], lo)
 
 
@@ -206,33 +226,33 @@ def cover(d, upper, s):
 
 
 @nogc
-def set_ids(x, y, s, d, owner, W, W2):
+def set_ids(x, y, s, d, owner, W, R):
     """Write dimer ``d`` on its sites in ``owner``, or free them if ``d`` is FREE."""
-    owner[site(x, y, W, W2)] = FREE if d == FREE else cover(d, 0, s)
-    owner[site(x + s, y + 1, W, W2)] = FREE if d == FREE else cover(d, 1, s)
+    owner[site(x, y, W, R)] = FREE if d == FREE else cover(d, 0, s)
+    owner[site(x + s, y + 1, W, R)] = FREE if d == FREE else cover(d, 1, s)
 
 
 @nogc
 def load_dimers(bits, x, y, s, W):
     """Cover the sites of the dimers ``x, y, s`` in ``bits``."""
-    W2 = W // 2
+    R = row_bits(W)
     for d in range(x.shape[0]):
-        place(x[d], y[d], s[d], bits, W, W2)
+        place(x[d], y[d], s[d], bits, W, R)
 
 
 @nogc
 def cover_all(owner, dim, n, W):
     """Write dimers ``0..n-1`` (records already filled) on their sites in ``owner``."""
-    W2 = W // 2
+    R = row_bits(W)
     for d in range(n):
         set_ids(dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y], dim[d * N_FIELDS + S], d,
-                owner, W, W2)
+                owner, W, R)
 
 
 @kernel
 def column_tops(bits, W):
     """Per column, 1 + the highest row covered by a dimer (0 if none)."""
-    W2 = W // 2
+    R = row_bits(W)
     rgt, lft = bits[1], bits[2]
     top = np.zeros(W, np.int64)
     for w in range(rgt.shape[0]):
@@ -240,8 +260,8 @@ def column_tops(bits, W):
         while word != 0:
             i = w * 64 + np.int64(trailing_zeros(word))
             word &= word - U1
-            y = i // W2
-            x = 2 * (i - y * W2) + (y & 1)
+            y = i // R
+            x = 2 * (i - y * R) + (y & 1)
             if y + 1 > top[x]:
                 top[x] = y + 1
             xu = wrap(x + (1 if has(rgt, i) else -1), W)
@@ -253,14 +273,14 @@ def column_tops(bits, W):
 @kernel
 def column_tops_from(bits, W, cols, start):
     """Per column in ``cols``: 1 + the highest row ``<= start`` covered by a dimer (0 if none)."""
-    W2 = W // 2
+    R = row_bits(W)
     out = np.zeros(cols.shape[0], np.int64)
     for i in range(cols.shape[0]):
         x = cols[i]
         y = start[i]
         if (x + y) & 1:
             y -= 1
-        while y >= 0 and dimer_at(bits, x, y, W, W2)[2] == 0:
+        while y >= 0 and dimer_at(bits, x, y, W, R)[2] == 0:
             y -= 2
         out[i] = y + 1 if y >= 0 else 0
     return out
@@ -269,7 +289,7 @@ def column_tops_from(bits, W, cols, start):
 @kernel
 def lower_sites(bits, W, n):
     """``x, y, s`` of every dimer, by row, then column."""
-    W2 = W // 2
+    R = row_bits(W)
     rgt, lft = bits[1], bits[2]
     x, y, s = np.empty(n, np.int32), np.empty(n, np.int32), np.empty(n, np.int32)
     d = 0
@@ -278,8 +298,8 @@ def lower_sites(bits, W, n):
         while word != 0:
             i = w * 64 + np.int64(trailing_zeros(word))
             word &= word - U1
-            y[d] = i // W2
-            x[d] = 2 * (i - y[d] * W2) + (y[d] & 1)
+            y[d] = i // R
+            x[d] = 2 * (i - y[d] * R) + (y[d] & 1)
             s[d] = 1 if has(rgt, i) else -1
             d += 1
     return x, y, s

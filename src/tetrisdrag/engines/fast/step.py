@@ -5,7 +5,9 @@ import numpy as np
 from ...model import FREE, OBJECT
 from ._numba import inline_once, nogc
 from .candidates import add_candidate, freed, is_candidate, remove_candidate, words
-from .sites import N_FIELDS, X, Y, dimer_at, drop, has, index, place_at, put, set_ids, site, wrap
+from .sites import (
+    N_FIELDS, X, Y, dimer_at, drop, has, index, place_at, put, row_bits, set_ids, site, wrap,
+)
 
 
 @nogc
@@ -21,17 +23,17 @@ def _lower_of(e):
 
 
 @nogc
-def _tag_site(x, y, bits, W, W2, cluster, n):
+def _tag_site(x, y, bits, W, R, cluster, n):
     """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
 
     A tagged dimer's leaning bit is cleared (its sites stay covered), so that
     its sites no longer name it: that is its mark.
     """
-    x0, y0, s = dimer_at(bits, x, y, W, W2)
+    x0, y0, s = dimer_at(bits, x, y, W, R)
     if s == 0:
         return n
     if n < cluster.shape[0]:  # else the caller grows ``cluster`` and tags again
-        drop(bits[1] if s > 0 else bits[2], index(x0, y0, W2))
+        drop(bits[1] if s > 0 else bits[2], index(x0, y0, R))
         cluster[n] = _entry(x0, y0, s)
     return n + 1
 
@@ -47,12 +49,12 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
     beyond ``len(cluster)`` says that ``cluster`` was too short: untag, grow
     it, tag again.
     """
-    W2 = W // 2
+    R = row_bits(W)
     n = 0
     for i in range(new_off.shape[0]):
         y = yc + new_off[i, 1]
         if y < H:
-            n = _tag_site(xc + new_off[i, 0], y, bits, W, W2, cluster, n)
+            n = _tag_site(xc + new_off[i, 0], y, bits, W, R, cluster, n)
     head = 0
     top = -1
     while head < min(n, cluster.shape[0]):
@@ -63,17 +65,17 @@ def tag(bits, W, H, xc, yc, new_off, push_x, push_y, cluster):
         for k in range(2):
             ty = y + k + push_y
             if ty < H:
-                n = _tag_site(x + k * s + push_x, ty, bits, W, W2, cluster, n)
+                n = _tag_site(x + k * s + push_x, ty, bits, W, R, cluster, n)
     return n, top
 
 
 @nogc
 def untag(bits, W, cluster, n):
     """Undo :func:`tag` (a refused step changes nothing)."""
-    W2 = W // 2
+    R = row_bits(W)
     for i in range(min(n, cluster.shape[0])):
         x, y, s = _lower_of(cluster[i])
-        put(bits[1] if s > 0 else bits[2], site(x, y, W, W2))
+        put(bits[1] if s > 0 else bits[2], site(x, y, W, R))
 
 
 @nogc
@@ -98,20 +100,20 @@ def lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push
 def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, push_x, push_y,
           cluster, n):
     """:func:`lift`'s work."""
-    W2 = W // 2
+    W2, R = W // 2, row_bits(W)
     NW, NS = words(W)
     owner, dim = ids[0], ids[1]
     for i in range(n):  # their rows change: leave the candidates first
         x, y, s = _lower_of(cluster[i])
         if is_candidate(x >> 1, y, cands[0], NW):
             remove_candidate(x >> 1, y, cands, NW, NS)
-        drop(bits[0], index(x, y, W2))  # a cluster entry's column is in range
-        drop(bits[0], site(x + s, y + 1, W, W2))
+        drop(bits[0], index(x, y, R))  # a cluster entry's column is in range
+        drop(bits[0], site(x + s, y + 1, W, R))
         if track:
-            lifted[i] = owner[index(x, y, W2)] >> 2
-            set_ids(x, y, s, FREE, owner, W, W2)
+            lifted[i] = owner[index(x, y, R)] >> 2
+            set_ids(x, y, s, FREE, owner, W, R)
     for i in range(freed_off.shape[0]):
-        fs = site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, W2)
+        fs = site(xc + freed_off[i, 0], yc + freed_off[i, 1], W, R)
         drop(bits[0], fs)
         if track:
             owner[fs] = FREE
@@ -119,16 +121,16 @@ def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, pus
         x, y, s = _lower_of(cluster[i])
         x, y = wrap(x + push_x, W), y + push_y
         if 1 <= x < W - 1:  # its upper site's column needs no wrap
-            place_at(x, y, s, bits, W, W2, False)
+            place_at(x, y, s, bits, W, R, False)
         else:
-            place_at(x, y, s, bits, W, W2, True)
+            place_at(x, y, s, bits, W, R, True)
         cluster[i] = _entry(x, y, s)
         if track:
             d = lifted[i]
             dim[d * N_FIELDS + X], dim[d * N_FIELDS + Y] = x, y
-            set_ids(x, y, s, d, owner, W, W2)
+            set_ids(x, y, s, d, owner, W, R)
     for i in range(new_off.shape[0]):
-        ns = site(xc + new_off[i, 0], yc + new_off[i, 1], W, W2)
+        ns = site(xc + new_off[i, 0], yc + new_off[i, 1], W, R)
         put(bits[0], ns)
         if track:
             owner[ns] = OBJECT
@@ -138,9 +140,9 @@ def _lift(bits, cands, track, ids, lifted, W, H, xc, yc, freed_off, new_off, pus
         add_candidate(x >> 1, y, cands, NW, NS)  # tested by the sweep, 64 at a time
         for k in range(2):
             fx, fy = x + k * s - push_x, y + k - push_y
-            if not has(bits[0], site(fx, fy, W, W2)):
-                freed(fx, fy, bits, cands, W, W2, NW, NS)
+            if not has(bits[0], site(fx, fy, W, R)):
+                freed(fx, fy, bits, cands, W, W2, R, NW, NS)
     for i in range(freed_off.shape[0]):
         x, y = xc + freed_off[i, 0], yc + freed_off[i, 1]
-        if not has(bits[0], site(x, y, W, W2)):
-            freed(x, y, bits, cands, W, W2, NW, NS)
+        if not has(bits[0], site(x, y, W, R)):
+            freed(x, y, bits, cands, W, W2, R, NW, NS)

@@ -4,7 +4,7 @@ import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ._numba import nogc
-from .sites import U1, has
+from .sites import U1, has, row_bits
 
 
 @nogc
@@ -40,8 +40,9 @@ def config_text_bits(bits, W, start, buf):
     """Write the lines ``"{x} {y} {s}\\n"`` of the dimers whose lower sites are in
     words ``start, start + 1, ...`` of the leaning bitmaps into ``buf``, in
     ``(y, x)`` order (site order is that order), while they surely fit; return
-    ``(next word, bytes written)``."""
-    W2 = W // 2
+    ``(next word, bytes written)``.  The rows' padding holds no dimer, so the
+    text is the same whatever the row stride."""
+    R = row_bits(W)
     rgt, lft = bits[1], bits[2]
     at = 0
     w = start
@@ -50,8 +51,8 @@ def config_text_bits(bits, W, start, buf):
         while word != 0:
             i = w * 64 + np.int64(trailing_zeros(word))
             word &= word - U1
-            y = i // W2
-            at = _write_int(buf, at, 2 * (i - y * W2) + (y & 1))
+            y = i // R
+            at = _write_int(buf, at, 2 * (i - y * R) + (y & 1))
             buf[at] = 32
             at = _write_int(buf, at + 1, y)
             buf[at] = 32
