@@ -11,9 +11,11 @@ read and checked again. A cache file that is missing, damaged or written by
 another version of tetrisdrag is ignored (and replaced); one that cannot be
 written is not.
 
-A cache file is a NumPy ``.npz`` archive: ``index``, the JSON text of each
-file's name, identity and header, and the header's arrays as
-``<file>/<arrays|kept>/<name>``. It holds no pickled objects.
+A cache file is a NumPy ``.npz`` archive of two byte arrays: ``index``, the
+JSON text of each file's name, identity and header, with each of the header's
+arrays as its type, shape and place in ``data``, which holds their bytes one
+after another (one member to read, however many arrays). It holds no pickled
+objects.
 """
 
 from __future__ import annotations
@@ -117,20 +119,27 @@ def _load(target) -> dict:
     try:
         with np.load(target, allow_pickle=False) as npz:
             index = json.loads(bytes(npz["index"]).decode())
-            if index["made_by"] != _MADE_BY:
-                return {}
-            return {name: (e["identity"], _header(e, npz, name))
-                    for name, e in index["files"].items()}
+            data = npz["data"]
+        if index["made_by"] != _MADE_BY:
+            return {}
+        return {name: (e["identity"], _header(e, data, name))
+                for name, e in index["files"].items()}
     except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile):
         return {}
 
 
-def _header(entry, npz, name) -> ResultsHeader:
+def _header(entry, data, name) -> ResultsHeader:
     def arrays(kind):
-        return {k: npz[f"{name}/{kind}/{k}"] for k in entry[kind]}
+        return {k: _array(data, *where) for k, where in entry[kind].items()}
     return ResultsHeader(Path(name), entry["attrs"], arrays("arrays"),
                          {k: tuple(v) for k, v in entry["variables"].items()},
                          tuple(entry["data_vars"]), arrays("kept"))
+
+
+def _array(data, dtype, shape, start) -> np.ndarray:
+    dtype = np.dtype(dtype)
+    n = dtype.itemsize * int(np.prod(shape, dtype=np.int64))
+    return data[start:start + n].view(dtype).reshape(shape).copy()
 
 
 def _with_path(header, path) -> ResultsHeader:
@@ -139,24 +148,35 @@ def _with_path(header, path) -> ResultsHeader:
 
 
 def _storable(header) -> bool:
-    """Whether ``header`` is kept without loss: no object arrays (which would need
-    pickling)."""
-    return not any(a.dtype.hasobject for a in (*header.arrays.values(), *header.kept.values()))
+    """Whether ``header`` is kept without loss: every array of a type its type's text
+    names (numbers and fixed-width text; not objects, which would need pickling)."""
+    return all(not a.dtype.hasobject and np.dtype(a.dtype.str) == a.dtype
+               for a in (*header.arrays.values(), *header.kept.values()))
 
 
 def _write(target, headers) -> None:
     """The cache file ``target`` of ``{name: header}``, replaced atomically; nothing if
     it cannot be written (a cache only saves time)."""
-    files, arrays = {}, {}
+    files, chunks, size = {}, [], 0
+
+    def placed(values):
+        nonlocal size
+        out = {}
+        for k, a in values.items():
+            a = np.ascontiguousarray(a)
+            out[k] = [a.dtype.str, list(a.shape), size]
+            chunks.append(a.reshape(-1).view(np.uint8))
+            size += a.nbytes
+        return out
+
     for name, h in headers.items():
         ident = _identity_or_none(h.path)
-        if ident is None:
-            continue
-        files[name] = {"identity": ident, "attrs": h.attrs, "variables": h.variables,
-                       "data_vars": h.data_vars, "arrays": list(h.arrays), "kept": list(h.kept)}
-        arrays.update({f"{name}/arrays/{k}": v for k, v in h.arrays.items()})
-        arrays.update({f"{name}/kept/{k}": v for k, v in h.kept.items()})
+        if ident is not None:
+            files[name] = {"identity": ident, "attrs": h.attrs, "variables": h.variables,
+                           "data_vars": h.data_vars, "arrays": placed(h.arrays),
+                           "kept": placed(h.kept)}
     index = json.dumps({"made_by": _MADE_BY, "files": files}).encode()
+    data = np.concatenate(chunks) if chunks else np.zeros(0, np.uint8)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=".", suffix=".npz")
@@ -164,7 +184,7 @@ def _write(target, headers) -> None:
         return
     try:
         with os.fdopen(fd, "wb") as f:
-            np.savez(f, index=np.frombuffer(index, np.uint8), **arrays)
+            np.savez(f, index=np.frombuffer(index, np.uint8), data=data)
         os.replace(tmp, target)
     except OSError:
         Path(tmp).unlink(missing_ok=True)
