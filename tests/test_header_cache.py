@@ -129,3 +129,18 @@ def test_the_cache_directory_follows_the_environment(monkeypatch, tmp_path):
     assert _header_cache.cache_dir() == Path.home() / ".cache" / "tetrisdrag"
     monkeypatch.setenv("TETRISDRAG_CACHE", "")
     assert _header_cache.cache_dir() is None
+
+
+def test_a_file_changed_while_its_header_is_read_is_read_again(runs, monkeypatch):
+    real, target = header.read_header, runs[1]
+
+    def read_then_touch(p, **k):
+        out = real(p, **k)
+        if Path(p) == target:
+            os.utime(target, ns=(0, 0))            # changed after its header was read
+        return out
+    monkeypatch.setattr(header, "read_header", read_then_touch)
+    read_headers_kept(runs)
+    read = _reads(monkeypatch)
+    read_headers_kept(runs)
+    assert read == [target]

@@ -45,11 +45,13 @@ def read_headers_kept(paths, workers: int = 1, meanwhile=None) -> list:
     earlier call, and the headers read kept for the next."""
     paths = list(paths)
     kept = cached(paths)
-    missed = [p for p in paths if p not in kept]
+    missed = list(dict.fromkeys(p for p in paths if p not in kept))
+    before = [_identity_or_none(p) for p in missed]    # a file changed while read is not kept
     read = dict(zip(missed, read_headers(missed, workers, meanwhile)))
     if missed:
-        keep([kept.get(p) or read[p] for p in dict.fromkeys(paths)])
-    return [kept[p] if p in kept else read[p] for p in paths]
+        keep([(h, identity) for h, identity in kept.values()]
+             + [(read[p], identity) for p, identity in zip(missed, before)])
+    return [kept[p][0] if p in kept else read[p] for p in paths]
 
 
 def cache_dir() -> Path | None:
@@ -68,22 +70,25 @@ def identity(path) -> list:
 
 
 def cached(paths) -> dict:
-    """``{path: header}`` for those of ``paths`` whose header is kept and whose file is
-    unchanged."""
+    """``{path: (header, identity)}`` for those of ``paths`` whose header is kept and
+    whose file is unchanged (:func:`identity`)."""
     out = {}
     for directory, group in _by_directory(paths).items():
         kept = _load(_cache_file(directory))
         for path in group:
             entry = kept.get(Path(path).name)
-            if entry is not None and entry[0] == _identity_or_none(path):
-                out[path] = _with_path(entry[1], path)
+            now = _identity_or_none(path)
+            if entry is not None and entry[0] == now:
+                out[path] = (_with_path(entry[1], path), now)
     return out
 
 
 def keep(headers) -> None:
-    """Write the cache files of the directories of ``headers`` (each file's header, or
-    an error, which is not kept), each atomically."""
-    good = {h.path: h for h in headers if isinstance(h, ResultsHeader) and _storable(h)}
+    """Write the cache files of the directories of ``headers``, pairs of a file's header
+    (or the error saying why it does not read, which is not kept) and the file's
+    :func:`identity` taken before it was read; each file written atomically."""
+    good = {h.path: (h, identity) for h, identity in headers
+            if isinstance(h, ResultsHeader) and identity is not None and _storable(h)}
     for directory, group in _by_directory(good).items():
         target = _cache_file(directory)
         if target is not None:
@@ -155,8 +160,8 @@ def _storable(header) -> bool:
 
 
 def _write(target, headers) -> None:
-    """The cache file ``target`` of ``{name: header}``, replaced atomically; nothing if
-    it cannot be written (a cache only saves time)."""
+    """The cache file ``target`` of ``{name: (header, identity)}``, replaced atomically;
+    nothing if it cannot be written (a cache only saves time)."""
     files, chunks, size = {}, [], 0
 
     def placed(values):
@@ -169,12 +174,10 @@ def _write(target, headers) -> None:
             size += a.nbytes
         return out
 
-    for name, h in headers.items():
-        ident = _identity_or_none(h.path)
-        if ident is not None:
-            files[name] = {"identity": ident, "attrs": h.attrs, "variables": h.variables,
-                           "data_vars": h.data_vars, "arrays": placed(h.arrays),
-                           "kept": placed(h.kept)}
+    for name, (h, ident) in headers.items():
+        files[name] = {"identity": ident, "attrs": h.attrs, "variables": h.variables,
+                       "data_vars": h.data_vars, "arrays": placed(h.arrays),
+                       "kept": placed(h.kept)}
     index = json.dumps({"made_by": _MADE_BY, "files": files}).encode()
     data = np.concatenate(chunks) if chunks else np.zeros(0, np.uint8)
     try:
