@@ -15,7 +15,7 @@ from tetrisdrag.analysis.designs import lattice_width
 from tetrisdrag.analysis.dilatancy import ColumnMechanism
 from tetrisdrag.analysis.finite_size import FiniteSizeScaling
 from tetrisdrag.analysis.scale import scale_study, width_ratio
-from tetrisdrag.analysis.scale_text import scale_summary
+from tetrisdrag.analysis.scale_text import partial_note, scale_summary
 from tetrisdrag.analysis.selection import load_results
 from tetrisdrag.analysis.start_depth import StartConvergence
 from tetrisdrag.sweep import Sweep
@@ -217,3 +217,11 @@ def test_report_runs_of_the_scale_preset_on_a_partial_directory(tiny_scale, tmp_
     assert json.loads((tmp_path / "docs" / "claims.json").read_text())[0]["study"] == "scale"
     assert page.count("](scale_") == 4 and "\\<F>" in page
     assert {p.name for p in (tmp_path / "docs").iterdir()} >= {"results.md", "scale_fss.png"}
+
+
+def test_the_partial_note_agrees_in_number_with_the_sweeps_it_names():
+    assert partial_note(["z0-D4-H0-6400"], 28) == (
+        "**Partial**: 1 of 28 sweeps is not complete (z0-D4-H0-6400); what follows uses the "
+        "finished runs only.")
+    assert partial_note(["a", "b"], 28).startswith(
+        "**Partial**: 2 of 28 sweeps are not complete (a, b)")

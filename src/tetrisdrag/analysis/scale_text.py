@@ -173,15 +173,21 @@ def _column_per_start(c) -> list:
     return L + [""]
 
 
+def partial_note(missing, n_sweeps: int) -> str:
+    """The line that opens a partial summary: how many of the ``n_sweeps`` are not complete,
+    and which."""
+    verb = "is" if len(missing) == 1 else "are"
+    return (f"**Partial**: {len(missing)} of {n_sweeps} sweeps {verb} not complete "
+            f"({', '.join(missing)}); what follows uses the finished runs only.")
+
+
 def scale_summary(sec) -> str:
     """The Markdown of the scale study's results (partial where designs are missing)."""
     if not sec:
         return "No run of the scale study's designs was found."
     L = []
     if sec.missing:
-        L += [f"**Partial**: {len(sec.missing)} of {len(sec.inventory)} sweeps are not "
-              f"complete ({', '.join(sec.missing)}); what follows uses the finished runs "
-              f"only.", ""]
+        L += [partial_note(sec.missing, len(sec.inventory)), ""]
     L += [_rules(sec), ""]
     L += _fss(sec) + _history(sec) + _width(sec) + _column(sec)
     L += ["## Sweeps", ""] + _status(sec)
