@@ -1,4 +1,5 @@
-"""The stored claim rows of the quick and the full preset never state opposite verdicts.
+"""The stored claim rows of the quick, the full and the scale preset never state opposite
+verdicts.
 
 Opposite means ``supported`` against ``not supported`` and nothing else:
 ``inconclusive`` opposes nothing (a smaller ensemble may leave undecided what a
@@ -23,6 +24,16 @@ def test_the_quick_preset_never_contradicts_the_full_preset():
                    for name in ("quick", "full"))
     assert {row["key"] for row in quick} == {row["key"] for row in full}
     problems = contradictions(quick, full)
+    assert not problems, "\n".join(problems)
+
+
+def test_the_scale_preset_never_contradicts_the_full_preset():
+    """The scale study decides again, on its own designs, claims the full preset decides:
+    each of its rows (one per family or design) by the same rule, never the opposite."""
+    scale, full = (json.loads((DOCS / name / "claims.json").read_text())
+                   for name in ("scale", "full"))
+    assert scale and {row["key"] for row in scale} <= {row["key"] for row in full}
+    problems = contradictions(scale, full, names=("scale", "full"))
     assert not problems, "\n".join(problems)
 
 
