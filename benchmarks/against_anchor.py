@@ -12,9 +12,11 @@ falls on both alike.  Workloads:
 - ``start``: W=64, H=80, H0=40, D=4, seed 1: a whole tiny ``trace`` process,
   which is start-up (interpreter, imports, numba's cache) and nothing else.
 
-Per phase it prints the median wall time of each side, the spread (min-max)
-and the ratio tetrisdrag / anchor; the same for CPU time (user + system), which
-other work on the machine disturbs less.  The anchor's phases come from its
+Per phase it prints the median wall time of each side, the spread (min-max),
+the ratio tetrisdrag / anchor of the medians and its 95 % bootstrap interval,
+paired by repeat (the repeats resampled with their two sides together,
+:func:`tetrisdrag.analysis.stats.bootstrap`); the same for CPU time (user +
+system), which other work on the machine disturbs less.  The anchor's phases come from its
 ``--bench`` line; tetrisdrag's from a process that times the API's calls
 (``Simulation(..., ids=False)`` deposits, ``settle()``, ``run()``).  Whole processes are
 ``run.sh`` (with ``TETRIS_C_SEED=1``, no Python) and ``tetrisdrag trace``,
@@ -34,6 +36,11 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
+
+#: Resamples of the repeats for a ratio's interval.
+BOOTSTRAP_DRAWS = 4000
 
 WORKLOADS = {
     "c": dict(W=4096, H=1744, H0=1600, D=32, seed=1),
@@ -126,10 +133,24 @@ def summary(rows: list[dict], key: str) -> tuple[float, float, float] | None:
     return (statistics.median(vals), min(vals), max(vals)) if vals else None
 
 
+def ratio_interval(anchor_rows: list[dict], ours_rows: list[dict], key: str) -> tuple:
+    """The 95 % bootstrap interval of the ratio of medians, the repeats resampled in pairs
+    (NaN for fewer than two pairs)."""
+    from tetrisdrag.analysis.stats import bootstrap
+    pairs = np.array([(a[key], o[key]) for a, o in zip(anchor_rows, ours_rows)
+                      if a.get(key) is not None and o.get(key) is not None], float)
+    if len(pairs) < 2:
+        return float("nan"), float("nan")
+    lo, hi = bootstrap(lambda idx: (np.median(pairs[idx, 1], axis=1)
+                                    / np.median(pairs[idx, 0], axis=1)),
+                       len(pairs), n_boot=BOOTSTRAP_DRAWS, seed=0)
+    return float(lo), float(hi)
+
+
 def report(name: str, params: dict, anchor_rows: list[dict], ours_rows: list[dict]):
     print(f"\nworkload {name}: " + " ".join(f"{k}={v}" for k, v in params.items()))
     print(f"  {'phase':32} {'anchor median [min-max]':>26} "
-          f"{'tetrisdrag median [min-max]':>30} {'ratio':>6}")
+          f"{'tetrisdrag median [min-max]':>30} {'ratio [95 % interval, paired]':>29}")
     keys = ["deposit", "settle", "steps", "ns per processed dimer", "whole process",
             "whole process (CPU)"]
     if name == "bed":
@@ -144,7 +165,8 @@ def report(name: str, params: dict, anchor_rows: list[dict], ours_rows: list[dic
         unit = "ns" if key.startswith("ns") else "s"
         fmt = (lambda v: f"{v:.1f}") if unit == "ns" else (lambda v: f"{v:.3f}")
         cell = lambda t: f"{fmt(t[0])} [{fmt(t[1])}-{fmt(t[2])}] {unit}"
-        print(f"  {key:32} {cell(a):>26} {cell(o):>30} {o[0] / a[0]:6.2f}")
+        lo, hi = ratio_interval(anchor_rows, ours_rows, key)
+        print(f"  {key:32} {cell(a):>26} {cell(o):>30} {o[0] / a[0]:8.2f} [{lo:.2f}-{hi:.2f}]")
     for key in ("deposit (CPU)", "settle (CPU)", "steps (CPU)", "ns per processed dimer (CPU)"):
         o = summary(ours_rows, key)
         if o is not None and (name == "c" or name == "bed" and "steps" not in key
@@ -183,7 +205,8 @@ def main(argv=None) -> int:
             loads.append(os.getloadavg()[0])
     for name in names:
         report(name, table[name], *results[name])
-    print(f"\nmedians over {args.reps} interleaved repeats; ratio = tetrisdrag / anchor; "
+    print(f"\nmedians over {args.reps} interleaved repeats; ratio = tetrisdrag / anchor, of the "
+          f"medians, its interval over {BOOTSTRAP_DRAWS} resamples of the repeats in pairs; "
           f"load average during the sitting {min(loads):.2f}-{max(loads):.2f} "
           f"(on {os.cpu_count()} cpus: other work shared the machine)")
     return 0
