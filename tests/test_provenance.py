@@ -134,3 +134,12 @@ def test_report_versions_name_the_commit():
     from tetrisdrag.reproduce import versions
     v = versions()
     assert {k: v[k] for k in tetrisdrag.provenance()} == tetrisdrag.provenance()
+
+
+def test_report_versions_name_tetrisdrag_once():
+    """The report names the version of the code imported, never the metadata an editable
+    install wrote when it was installed beside it."""
+    from tetrisdrag.reproduce import versions
+    v = versions()
+    assert [k for k in v if k.startswith("tetrisdrag")] == ["tetrisdrag_version"]
+    assert v["tetrisdrag_version"] == tetrisdrag.__version__

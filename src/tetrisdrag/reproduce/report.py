@@ -16,8 +16,10 @@ from ..analysis.registry import figures as registered_figures
 from ..analysis.text import format_table
 from .presets import Preset
 
-VERSIONS = ("tetrisdrag", "numpy", "scipy", "numba", "xarray", "h5py", "h5netcdf", "pandas",
-            "matplotlib")
+#: The packages whose installed versions a report names. tetrisdrag's own is its
+#: provenance's (the version, commit and dirty flag of the code imported), not the
+#: package metadata's, which an editable install wrote when it was installed.
+VERSIONS = ("numpy", "scipy", "numba", "xarray", "h5py", "h5netcdf", "pandas", "matplotlib")
 
 
 def versions() -> dict:
