@@ -16,9 +16,10 @@ Per phase it prints the median wall time of each side, the spread (min-max),
 the ratio tetrisdrag / anchor of the medians and its 95 % bootstrap interval,
 paired by repeat (the repeats resampled with their two sides together,
 :func:`tetrisdrag.analysis.stats.bootstrap`); the same for CPU time (user +
-system), which other work on the machine disturbs less.  The anchor's phases come from its
-``--bench`` line; tetrisdrag's from a process that times the API's calls
-(``Simulation(..., ids=False)`` deposits, ``settle()``, ``run()``).  Whole processes are
+system), which other work on the machine disturbs less.  The anchor's phases
+come from its ``--bench`` line; tetrisdrag's from a process that times the
+API's calls (``Simulation(..., ids=False)`` deposits, ``settle()``,
+``run()``).  Whole processes are
 ``run.sh`` (with ``TETRIS_C_SEED=1``, no Python) and ``tetrisdrag trace``,
 their traces compared line for line.
 """
