@@ -92,14 +92,17 @@ class FastEngine:
         self._edges = {}  # push vector -> the object's edges for it (object_edges)
         self.obj_top = int(self.obj_off[:, 1].max())
         self.obj_bot = int(self.obj_off[:, 1].min())
-        # The bitmaps and the candidates (:mod:`.kernels`), in one buffer.
-        NW, NS = K.words(W)
+        # The bitmaps and the candidates (:mod:`.kernels`), in one buffer.  The
+        # layout's sizes come from the kernels' own functions run by Python
+        # (``py_func``), which loads no compiled code for them.
+        NW, NS = K.words.py_func(W)
+        self.R = K.row_bits.py_func(W)  # the sites' row stride
         rows = K.rows_allocated(H)
         sizes = (K.site_words(W, H),) * 3 + (rows * NW, rows * NS, (rows + 63) // 64)
         words = zeroed_words(sizes)
         self.bits, self.cands = words[:3], words[3:]
         # Untracked, the kernels get empty id arrays they never touch.
-        self.owner = np.full(H * K.row_bits(W) if ids else 0, FREE, dtype=np.int32)
+        self.owner = np.full(H * self.R if ids else 0, FREE, dtype=np.int32)
         self._place_object()
         self.h_s = 0.0
         self.record_lifted = False  # keep lifted_positions(): costs a copy of the cluster
@@ -112,7 +115,7 @@ class FastEngine:
 
     def _place_object(self):
         x = (self.xc + self.obj_off[:, 0]) % self.W
-        i = (self.yc + self.obj_off[:, 1]) * K.row_bits(self.W) + x // 2
+        i = (self.yc + self.obj_off[:, 1]) * self.R + x // 2
         occ = self.bits[0]
         np.bitwise_or.at(occ, i // 64, np.uint64(1) << (i % 64).astype(np.uint64))
         if self.tracks_ids:
@@ -310,7 +313,7 @@ class FastEngine:
         x0, x1, y0, y1 = (0, W, 0, H) if window is None else window
         ys = np.arange(y0, y1)[:, None]
         xs = np.arange(x0, x1)[None, :] % W
-        grid = self.owner[ys * K.row_bits(W) + xs // 2]
+        grid = self.owner[ys * self.R + xs // 2]
         covered = grid >= 0
         grid[covered] = self.ext[grid[covered] >> 2]
         grid[(xs + ys) % 2 == 1] = NOT_A_SITE

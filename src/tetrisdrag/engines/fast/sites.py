@@ -50,8 +50,8 @@ def row_bits(W):
 
 def site_words(W, H):
     """Words of each site bitmap: the rows allocated, and two words more, which
-    :func:`_chunk` may read past the last site."""
-    return (rows_allocated(H) * row_bits(W) + 63) // 64 + 2
+    :func:`_chunk` may read past the last site (Python: ``row_bits`` runs uncompiled)."""
+    return (rows_allocated(H) * row_bits.py_func(W) + 63) // 64 + 2
 
 
 # -- sites -------------------------------------------------------------------
