@@ -53,6 +53,13 @@ def test_the_model_s_shapes_default_first():
             assert shape.start_row(D) == naive.start_yc(name, D)
 
 
+def test_the_model_s_shapes_pass_the_registration_check():
+    """They are added without :func:`shapes.register`'s checks, which are made here."""
+    for shape in SHAPES.values():
+        for D in shapes.CHECKED_SIZES:
+            assert shapes._misfit(shape, D) == "", (shape.name, D)
+
+
 def test_a_new_shape_is_one_entry(roof):
     """Its parameters validate, its sites are the oracle's, and it is 2D + 1 wide."""
     p = Params(W=32, H0=12, D=4, shape="roof")

@@ -147,16 +147,23 @@ def _circle(r: float, n: int = 128) -> np.ndarray:
     return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
 
 
-register(Shape("diamond", rule="abs(dx) + abs(dy) <= D",
+def _builtin(shape: Shape) -> Shape:
+    """Add one of MODEL.md's shapes to :data:`SHAPES` as it is: the tests make
+    :func:`register`'s checks on these (``tests/test_shapes.py``), not every import."""
+    _REGISTRY[shape.name] = shape
+    return shape
+
+
+_builtin(Shape("diamond", rule="abs(dx) + abs(dy) <= D",
                inside=lambda dx, dy, D: abs(dx) + abs(dy) <= D,
                start_row=lambda D: D,
                outline=lambda D, pad: [(-D - pad, 0), (0, -D - pad), (D + pad, 0), (0, D + pad)]))
-register(Shape("disk", rule="dx^2 + dy^2 <= D^2",
+_builtin(Shape("disk", rule="dx^2 + dy^2 <= D^2",
                inside=lambda dx, dy, D: dx * dx + dy * dy <= D * D,
                start_row=lambda D: D,
                outline=lambda D, pad: _circle(D + pad)))
 # One site thick: a zigzag of 2D + 1 sites between rows yc and yc + 1, which no dimer passes.
-register(Shape("plate", rule="abs(dx) <= D and 0 <= dy <= 1",
+_builtin(Shape("plate", rule="abs(dx) <= D and 0 <= dy <= 1",
                inside=lambda dx, dy, D: abs(dx) <= D and 0 <= dy <= 1,
                start_row=lambda D: 0,
                outline=lambda D, pad: [(-D - pad, -pad), (D + pad, -pad), (D + pad, 1 + pad),
