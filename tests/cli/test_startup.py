@@ -14,7 +14,7 @@ PROBE = """
 import gc, json, os, sys
 sys.argv = ["tetrisdrag", "trace", "--W", "32", "--H0", "12", "--D", "2", "--seed", "1"]
 from tetrisdrag.cli import console
-rc = console()
+rc = console(leave=False)
 print(json.dumps({"rc": rc, "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
                   "frozen": gc.get_freeze_count(),
                   "openblas": os.environ.get("OPENBLAS_NUM_THREADS"),
@@ -76,3 +76,74 @@ def test_help_lists_every_subcommand(capsys):
         main(["--help"])
     out = capsys.readouterr().out
     assert all(name in out for name in COMMANDS)
+
+
+#: The console entry point as the installed script calls it, after an atexit function.
+SCRIPT = """
+import atexit, sys
+from pathlib import Path
+marker, sys.argv = Path(sys.argv[1]), ["tetrisdrag"] + sys.argv[2:]
+atexit.register(marker.write_text, "atexit ran")
+from tetrisdrag.cli import console
+sys.exit(console())
+"""
+
+
+def console_script(tmp_path, *args, **kwargs):
+    marker = tmp_path / "marker"
+    done = subprocess.run([sys.executable, "-c", SCRIPT, str(marker), *args], cwd=tmp_path,
+                          capture_output=True, text=True, **kwargs)
+    return done, marker
+
+
+def test_the_console_script_ends_with_the_status_the_output_and_atexit(tmp_path):
+    done, marker = console_script(tmp_path, "trace", "--W", "32", "--H0", "12", "--D", "2",
+                                  "--seed", "1")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout.splitlines()[-1])["kind"] == "final"
+    assert marker.read_text() == "atexit ran"
+
+
+def test_the_console_script_under_a_profiler_exits_as_usual(tmp_path):
+    """cProfile writes its statistics after the script returns: the script must return."""
+    script = tmp_path / "script.py"
+    script.write_text(SCRIPT)
+    done = subprocess.run([sys.executable, "-m", "cProfile", "-o", "prof.out", str(script),
+                           str(tmp_path / "marker"), "trace", "--W", "32", "--H0", "12", "--D",
+                           "2", "--seed", "1"], cwd=tmp_path, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "prof.out").stat().st_size > 0
+
+
+def test_the_console_script_keeps_a_user_error_status(tmp_path):
+    done, marker = console_script(tmp_path, "trace", "--W", "3", "--H0", "12", "--D", "2")
+    assert done.returncode == 2
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+    assert marker.read_text() == "atexit ran"
+
+
+def test_a_results_file_from_the_console_script_is_whole(tmp_path):
+    import xarray as xr
+
+    from tetrisdrag.io import read_results
+
+    done, _ = console_script(tmp_path, "run", "--W", "32", "--H0", "12", "--D", "2",
+                             "--seed", "1", "-o", "run.nc", "--no-png", "-q")
+    assert done.returncode == 0, done.stderr
+    ds = read_results(tmp_path / "run.nc")          # checksum over every dataset verified
+    assert ds.sizes["step"] > 0
+    with xr.open_dataset(tmp_path / "run.nc", engine="h5netcdf") as outside:
+        assert outside["F"].shape == ds["F"].shape
+
+
+def test_the_console_script_into_a_closed_pipe_ends_with_one_line(tmp_path):
+    read, write = os.pipe()
+    os.close(read)                       # the reader has gone: every write fails
+    try:
+        done = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path / "marker"), "trace",
+                               "--W", "64", "--H0", "40", "--D", "4", "--seed", "1"],
+                              stdout=write, stderr=subprocess.PIPE, text=True)
+    finally:
+        os.close(write)
+    assert done.returncode == 2
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr

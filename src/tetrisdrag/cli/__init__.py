@@ -121,10 +121,10 @@ def _import_numba_lightly():
             del sys.modules[module]
 
 
-def console() -> int:
-    """Entry point of the ``tetrisdrag`` console script: :func:`main`, started fast.
+def console(*, leave: bool = True) -> int:
+    """Entry point of the ``tetrisdrag`` console script: :func:`main`, started and ended fast.
 
-    Two settings for this process alone (not on ``import tetrisdrag``, nor in
+    Three settings for this process alone (not on ``import tetrisdrag``, nor in
     :func:`main`, which tests and other programs call in-process):
 
     - the garbage collector is off until the command starts: start-up creates
@@ -135,11 +135,56 @@ def console() -> int:
     - OpenBLAS gets one thread unless ``OPENBLAS_NUM_THREADS`` says otherwise:
       nothing here multiplies large matrices, its threads cost CPU at start,
       and a sweep's parallelism is one run per process (Dask's workers set the
-      same).
+      same);
+    - with ``leave``, the process ends when the command is done (:func:`_leave`),
+      without freeing those objects one by one; without, the command's exit
+      status is returned.
     """
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     gc.disable()
-    return main(gc_started=True)
+    status = main(gc_started=True)
+    return _leave(status) if leave else status
+
+
+#: The exit status of an interpreter whose standard output cannot be flushed at exit.
+_UNFLUSHED = 120
+
+
+def _leave(status: int) -> int:
+    """End the process with ``status`` as the interpreter's exit does, but for its last
+    step: freeing every object one at a time, which after numba's start-up is a
+    sizeable part of a small command.
+
+    What an exit promises is done first: the standard streams are flushed and the
+    functions registered with :mod:`atexit` run; then the C library's ``exit`` runs
+    what is registered at that level (HDF5 closes what is still open, C streams are
+    flushed). Where another thread is alive, a profiler or tracer is attached (it
+    writes its results after the script returns: ``python -m cProfile``), a stream
+    does not flush (a closed pipe) or the platform is not POSIX, ``status`` is
+    returned for the interpreter's own exit.
+    """
+    import atexit
+    import threading
+
+    watched = sys.getprofile() is not None or sys.gettrace() is not None
+    if os.name != "posix" or threading.active_count() > 1 or watched or not _flushed():
+        return status
+    atexit._run_exitfuncs()
+    if not _flushed():
+        status = status or _UNFLUSHED
+    import ctypes
+    ctypes.CDLL(None).exit(status)
+
+
+def _flushed() -> bool:
+    """Whether the standard streams flushed."""
+    try:
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+    except (OSError, ValueError):
+        return False
+    return True
 
 
 def main(argv=None, *, gc_started: bool = False) -> int:
