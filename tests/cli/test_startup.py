@@ -15,7 +15,13 @@ import gc, json, os, sys
 sys.argv = ["tetrisdrag", "trace", "--W", "32", "--H0", "12", "--D", "2", "--seed", "1"]
 from tetrisdrag.cli import console
 rc = console(leave=False)
+from numba.core.registry import CPUDispatcher
+compiled = sorted({f"{f.py_func.__module__}.{f.py_func.__name__}"
+                   for name, module in list(sys.modules.items()) if name.startswith("tetrisdrag")
+                   for f in vars(module).values()
+                   if isinstance(f, CPUDispatcher) and f.stats.cache_misses})
 print(json.dumps({"rc": rc, "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
+                  "compiled": compiled,
                   "frozen": gc.get_freeze_count(),
                   "openblas": os.environ.get("OPENBLAS_NUM_THREADS"),
                   "numba_colors": __import__("numba").core.config.COLOR_SCHEME}))
@@ -45,6 +51,12 @@ def test_trace_imports_no_other_subcommand_and_no_heavy_library(trace_process):
         assert heavy not in modules, heavy
     # The version was fixed at build time: no git, no metadata scan (tetrisdrag.provenance).
     assert "tetrisdrag._version" in modules and "tetrisdrag._provenance" not in modules
+
+
+def test_a_second_trace_compiles_nothing(trace_process):
+    """Every kernel that Python calls is loaded from numba's cache, and the helpers
+    that only compiled code calls (``_numba.inner``) are never compiled on their own."""
+    assert probe()["compiled"] == []
 
 
 def test_trace_collects_garbage_again_with_start_up_frozen(trace_process):

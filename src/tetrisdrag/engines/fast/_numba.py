@@ -6,7 +6,9 @@ sources, else the user's cache directory (``$XDG_CACHE_HOME/numba`` or
 ``~/.cache/numba``), which is where a read-only install (a system or shared
 site-packages) caches.  Where none is writable the kernels are compiled
 without a cache, in every process, after one warning saying to set
-``NUMBA_CACHE_DIR``, instead of failing.
+``NUMBA_CACHE_DIR``, instead of failing.  The helpers that only compiled code
+calls (:func:`inner`, :func:`inline_once`) have no cache of their own: each
+caller's holds their code.
 """
 
 import functools
@@ -29,6 +31,8 @@ class NoCacheWarning(UserWarning):
 
 def _jit(fn, **extra):
     """``njit(**JIT_OPTIONS, **extra)(fn)``, uncached where nothing can hold the cache."""
+    if not extra.get("cache", True):
+        return njit(**{**JIT_OPTIONS, **extra})(fn)
     try:
         return njit(**JIT_OPTIONS, **extra)(fn)
     except RuntimeError as e:
@@ -60,10 +64,18 @@ def nogc(fn):
     return _jit(fn, _nrt=False)
 
 
+def inner(fn):
+    """Like :func:`nogc`, for a function that only compiled code calls: without a
+    disk cache of its own, which its callers' caches make useless (each holds the
+    code it calls), and whose set-up costs every process at import.
+    """
+    return _jit(fn, _nrt=False, cache=False)
+
+
 def inline_once(fn):
-    """Like :func:`nogc`, and inlined by numba where it is called: for the hot
+    """Like :func:`inner`, and inlined by numba where it is called: for the hot
     helpers LLVM finds too big to inline (the relaxation's move and what it
     frees: 16% of workload c).  Sparingly: numba re-types every inlined copy,
     and inlining every helper everywhere took 85 s to compile cold.
     """
-    return _jit(fn, _nrt=False, inline="always")
+    return _jit(fn, _nrt=False, inline="always", cache=False)

@@ -4,7 +4,7 @@ events that add to it, and a sweep's test of a row's candidates, 64 at a time.""
 import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from ._numba import inline_once, nogc
+from ._numba import inline_once, inner, nogc
 from .sites import ALL, NO_MOVE, U1, first_move, row_bits, wrap, wrap_if
 
 
@@ -15,12 +15,12 @@ def words(W):
     return nw, (nw + 63) >> 6
 
 
-@nogc
+@inner
 def is_candidate(xi, y, cand, NW):
     return cand[np.uintp(y * NW + (xi >> 6))] & (U1 << np.uint64(xi & 63)) != 0
 
 
-@nogc
+@inner
 def add_candidate(xi, y, cands, NW, NS):
     """Make the dimer with lower site ``(2 xi or 2 xi + 1, y)`` a candidate.
 
@@ -34,7 +34,7 @@ def add_candidate(xi, y, cands, NW, NS):
     rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
-@nogc
+@inner
 def remove_candidate(xi, y, cands, NW, NS):
     cand, csum, rowbits = cands
     w = xi >> 6
@@ -51,7 +51,7 @@ def remove_candidate(xi, y, cands, NW, NS):
     rowbits[np.uintp(y >> 6)] &= ~(U1 << np.uint64(y & 63))
 
 
-@nogc
+@inner
 def _chunk(bits, at):
     """Bits ``at .. at + 63`` of the bitmap ``bits`` as one word (``at >= -1``;
     bit ``-1`` reads as 0).  The words past the last site exist
@@ -168,14 +168,14 @@ def _freed(ai, b, bits, cands, W2, R, NW, NS, edge):
 _freed_at = inline_once(_freed)
 
 
-@nogc
+@inner
 def _at(bits, row, xi, R):
     """Bit ``xi`` (index in its row) of row ``row`` of the bitmap ``bits``, as 0 or 1."""
     i = np.uintp(row * R + xi)
     return (bits[i >> 6] >> np.uint64(i & 63)) & U1
 
 
-@nogc
+@inner
 def _mark(xi, y, t, cand, csum, NW, NS):
     """Set the candidate bit of ``(xi, y)`` and its word's summary bit to ``t`` (0 or
     1; 0 sets nothing); the row's bit is the caller's."""
@@ -229,7 +229,7 @@ def moved_away(xi, y, s, lower_freed, bits, cands, W2, R, NW, NS, edge):
         rowbits[np.uintp((y >> 6) + 1)] |= rows >> (np.uint64(64) - sh)
 
 
-@nogc
+@inner
 def freed(a, b, bits, cands, W, W2, R, NW, NS):
     """Site ``(a, b)`` became free: :func:`_freed` by its column ``a``."""
     ai = wrap(a, W) >> 1
@@ -257,7 +257,7 @@ def add_movable(bits, cands, W):
                 rowbits[np.uintp(y >> 6)] |= U1 << np.uint64(y & 63)
 
 
-@nogc
+@inner
 def next_row(rowbits, y, H):
     """The lowest row ``>= y`` with a candidate, or -1."""
     if y >= H:

@@ -18,7 +18,7 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
-from ._numba import nogc
+from ._numba import inner
 
 #: PCG's default 128-bit multiplier, as NumPy's ``pcg64.h`` has it.
 MULT_HI = np.uint64(0x2360ED051FC65DA4)
@@ -42,7 +42,7 @@ def _mulhi(typingctx, a, b):
     return types.uint64(types.uint64, types.uint64), codegen
 
 
-@nogc
+@inner
 def advance(sh, sl, ih, il):
     """One draw from the state ``(sh, sl)`` with increment ``(ih, il)``: the new state
     and the ``Generator.random()`` it gives, ``(sh, sl, u)``."""
@@ -56,7 +56,7 @@ def advance(sh, sl, ih, il):
     return nh, nl, np.float64(out >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@nogc
+@inner
 def random(rs):
     """The next ``Generator.random()`` of the generator whose state is ``rs``."""
     rs[SH], rs[SL], u = advance(rs[SH], rs[SL], rs[IH], rs[IL])
@@ -81,7 +81,7 @@ def store(rs: np.ndarray, rng: np.random.Generator) -> None:
     rng.bit_generator.state = st
 
 
-@nogc
+@inner
 def shuffled(a, n, sh, sl, ih, il):
     """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the state ``(sh, sl)``
     (increment ``(ih, il)``), held in locals; returns the new state ``(sh, sl)``."""
@@ -94,7 +94,7 @@ def shuffled(a, n, sh, sl, ih, il):
     return sh, sl
 
 
-@nogc
+@inner
 def shuffle(a, n, rs):
     """MODEL.md section 4's shuffle of ``a[:n]``, drawing from the PCG64 state ``rs``.
 

@@ -5,7 +5,7 @@ import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
 from ...model import FREE
-from ._numba import inline_once, kernel, nogc
+from ._numba import inline_once, inner, kernel, nogc
 
 
 U1 = np.uint64(1)
@@ -56,7 +56,7 @@ def site_words(W, H):
 
 # -- sites -------------------------------------------------------------------
 
-@nogc
+@inner
 def wrap(x, W):
     """``x mod W`` for ``-W <= x < 2W`` (offsets here are small)."""
     if x < 0:
@@ -66,43 +66,43 @@ def wrap(x, W):
     return x
 
 
-@nogc
+@inner
 def wrap_if(x, W, edge):
     """:func:`wrap` if ``edge``, else ``x`` as it is: away from a row's ends a
     dimer's neighbours need no wrap (a constant ``edge`` folds the test away)."""
     return wrap(x, W) if edge else x
 
 
-@nogc
+@inner
 def site(x, y, W, R):
     """The index of site ``(x, y)`` (``R``: :func:`row_bits`), unsigned: numba then
     skips the check for negative indices on every access (callers never pass ``y < 0``)."""
     return index(wrap(x, W), y, R)
 
 
-@nogc
+@inner
 def index(x, y, R):
     """:func:`site` of a column ``x`` already in ``0 .. W - 1``."""
     return np.uintp(y * R + (x >> 1))
 
 
-@nogc
+@inner
 def has(bits, i):
     """Bit ``i`` of the bitmap ``bits``."""
     return bits[i >> 6] & (U1 << np.uint64(i & 63)) != 0
 
 
-@nogc
+@inner
 def put(bits, i):
     bits[i >> 6] |= U1 << np.uint64(i & 63)
 
 
-@nogc
+@inner
 def drop(bits, i):
     bits[i >> 6] &= ~(U1 << np.uint64(i & 63))
 
 
-@nogc
+@inner
 def put_lean(bits, i, s):
     """Set bit ``i`` of the leaning bitmap of ``s`` (``rgt`` if ``s > 0``, else ``lft``).
 
@@ -114,7 +114,7 @@ def put_lean(bits, i, s):
     bits[2][w] |= np.uint64(s < 0) << b
 
 
-@nogc
+@inner
 def lean(bits, i):
     """The leaning of the dimer whose lower site is site ``i``; 0 if none."""
     if has(bits[1], i):
@@ -124,7 +124,7 @@ def lean(bits, i):
     return 0
 
 
-@nogc
+@inner
 def _free_at(occ, i):
     """Site ``i`` is free, as 0 or 1 (for arithmetic without branches)."""
     return np.int64(((occ[np.uintp(i) >> 6] >> np.uint64(i & 63)) & U1) ^ U1)
@@ -173,7 +173,7 @@ def first_move_at(occ, xi, y, s, W2, R, edge):
     return MOVE_OF[np.uintp(diag | side << 1 | along << 2 | below << 3)]
 
 
-@nogc
+@inner
 def dimer_at(bits, x, y, W, R):
     """``(x0, y0, s)``: the dimer ``(x0, y0, s)`` covering site ``(x, y)``; ``s`` is 0
     if none does (a free site or the object's).  Only the leaning bits are read:
@@ -195,13 +195,13 @@ def dimer_at(bits, x, y, W, R):
     return x, y, 0
 
 
-@nogc
+@inner
 def place(x, y, s, bits, W, R):
     """Cover the sites of dimer ``(x, y, s)`` in ``bits``."""
     place_at(wrap(x, W), y, s, bits, W, R, True)
 
 
-@nogc
+@inner
 def place_at(x, y, s, bits, W, R, edge):
     """:func:`place` of a column ``x`` already in ``0 .. W - 1``; unless ``edge``,
     ``x`` is not a row's first or last column, and the upper site's does not wrap."""
@@ -211,7 +211,7 @@ def place_at(x, y, s, bits, W, R, edge):
     put_lean(bits, lo, s)
 
 
-@nogc
+@inner
 def remove(x, y, s, bits, W, R):
     lo = site(x, y, W, R)
     drop(bits[0], lo)
@@ -219,13 +219,13 @@ def remove(x, y, s, bits, W, R):
     drop(bits[1] if s > 0 else bits[2], lo)
 
 
-@nogc
+@inner
 def cover(d, upper, s):
     """The ``owner`` value of a site covered by dimer ``d`` (its upper site or not)."""
     return (d << 2) | (upper << 1) | (1 if s > 0 else 0)
 
 
-@nogc
+@inner
 def set_ids(x, y, s, d, owner, W, R):
     """Write dimer ``d`` on its sites in ``owner``, or free them if ``d`` is FREE."""
     owner[site(x, y, W, R)] = FREE if d == FREE else cover(d, 0, s)

@@ -3,26 +3,26 @@
 import numpy as np
 
 from ...model import FREE, OBJECT
-from ._numba import inline_once, nogc
+from ._numba import inline_once, inner, nogc
 from .candidates import add_candidate, freed, is_candidate, remove_candidate, words
 from .sites import (
     N_FIELDS, X, Y, dimer_at, drop, has, index, place_at, put, row_bits, set_ids, site, wrap,
 )
 
 
-@nogc
+@inner
 def _entry(x, y, s):
     """A cluster entry: dimer ``(x, y, s)`` packed in an int64 (no division to unpack)."""
     return np.int64(y) << 32 | np.int64(x) << 1 | (1 if s > 0 else 0)
 
 
-@nogc
+@inner
 def _lower_of(e):
     """``(x, y, s)`` of a cluster entry."""
     return (e >> 1) & 0x7FFFFFFF, e >> 32, 1 if e & 1 else -1
 
 
-@nogc
+@inner
 def _tag_site(x, y, bits, W, R, cluster, n):
     """Tag the dimer covering ``(x, y)``, if any not yet tagged; return the count.
 

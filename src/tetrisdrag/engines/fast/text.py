@@ -3,11 +3,11 @@
 import numpy as np
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from ._numba import nogc
+from ._numba import inner, nogc
 from .sites import U1, has, row_bits
 
 
-@nogc
+@inner
 def _write_int(buf, at, v):
     """Write ``v`` in decimal at ``buf[at:]``; return the position after it.
 
