@@ -159,3 +159,4 @@ def test_the_console_script_into_a_closed_pipe_ends_with_one_line(tmp_path):
         os.close(write)
     assert done.returncode == 2
     assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+    assert "reader closed the pipe" in done.stderr and "permissions" not in done.stderr

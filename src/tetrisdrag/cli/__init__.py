@@ -226,6 +226,11 @@ def _run(args) -> int:
     except TetrisError as e:
         print(one_line(f"tetrisdrag {args.command}: error: {e}"), file=sys.stderr)
         return EXIT_USER_ERROR
+    except BrokenPipeError:
+        print(one_line(f"tetrisdrag {args.command}: error: the output's reader closed the pipe "
+                       f"(Broken pipe); let it read to the end, or redirect the output to a "
+                       f"file"), file=sys.stderr)
+        return EXIT_USER_ERROR
     except OSError as e:
         where = f" {e.filename}:" if e.filename else ""
         print(one_line(f"tetrisdrag {args.command}: error:{where} {e.strerror or e}; check the "
