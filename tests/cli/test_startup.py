@@ -13,6 +13,9 @@ from tetrisdrag.cli import COMMANDS, main
 PROBE = """
 import gc, json, os, sys
 sys.argv = ["tetrisdrag", "trace", "--W", "32", "--H0", "12", "--D", "2", "--seed", "1"]
+import importlib.metadata as metadata
+looked_up, entry_points = [], metadata.entry_points
+metadata.entry_points = lambda *a, **k: looked_up.append(a or k) or entry_points(*a, **k)
 from tetrisdrag.cli import console
 rc = console(leave=False)
 from numba.core.registry import CPUDispatcher
@@ -21,7 +24,7 @@ compiled = sorted({f"{f.py_func.__module__}.{f.py_func.__name__}"
                    for f in vars(module).values()
                    if isinstance(f, CPUDispatcher) and f.stats.cache_misses})
 print(json.dumps({"rc": rc, "modules": sorted(sys.modules), "gc_enabled": gc.isenabled(),
-                  "compiled": compiled,
+                  "compiled": compiled, "entry_points_read": len(looked_up),
                   "frozen": gc.get_freeze_count(),
                   "openblas": os.environ.get("OPENBLAS_NUM_THREADS"),
                   "numba_colors": __import__("numba").core.config.COLOR_SCHEME}))
@@ -53,6 +56,10 @@ def test_trace_imports_no_other_subcommand_and_no_heavy_library(trace_process):
     assert "tetrisdrag._version" in modules and "tetrisdrag._provenance" not in modules
 
 
+def test_trace_does_not_look_for_numba_extensions(trace_process):
+    assert trace_process["entry_points_read"] == 0
+
+
 def test_a_second_trace_compiles_nothing(trace_process):
     """Every kernel that Python calls is loaded from numba's cache, and the helpers
     that only compiled code calls (``_numba.inner``) are never compiled on their own."""
@@ -61,7 +68,7 @@ def test_a_second_trace_compiles_nothing(trace_process):
 
 def test_trace_collects_garbage_again_with_start_up_frozen(trace_process):
     assert trace_process["gc_enabled"]
-    assert trace_process["frozen"] > 100_000  # numba's and NumPy's objects
+    assert trace_process["frozen"] > 50_000  # numba's and NumPy's objects (0 unfrozen)
 
 
 def test_openblas_gets_one_thread_unless_the_user_says(trace_process):

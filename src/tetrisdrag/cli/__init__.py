@@ -121,10 +121,24 @@ def _import_numba_lightly():
             del sys.modules[module]
 
 
+def _skip_numba_extensions():
+    """Mark numba's extensions as loaded, so that numba does not look for them.
+
+    Before its first compilation or cached load numba looks up the
+    ``numba_extensions`` entry points, reading the metadata of every installed
+    distribution, to load third-party extensions; no kernel here uses one.  For
+    the console script's process alone: a program that calls :func:`main` keeps
+    the extensions it has installed.
+    """
+    from numba.core import entrypoints
+
+    entrypoints._already_initialized = True
+
+
 def console(*, leave: bool = True) -> int:
     """Entry point of the ``tetrisdrag`` console script: :func:`main`, started and ended fast.
 
-    Three settings for this process alone (not on ``import tetrisdrag``, nor in
+    Four settings for this process alone (not on ``import tetrisdrag``, nor in
     :func:`main`, which tests and other programs call in-process):
 
     - the garbage collector is off until the command starts: start-up creates
@@ -136,13 +150,14 @@ def console(*, leave: bool = True) -> int:
       nothing here multiplies large matrices, its threads cost CPU at start,
       and a sweep's parallelism is one run per process (Dask's workers set the
       same);
+    - numba's extensions are not looked for (:func:`_skip_numba_extensions`);
     - with ``leave``, the process ends when the command is done (:func:`_leave`),
       without freeing those objects one by one; without, the command's exit
       status is returned.
     """
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     gc.disable()
-    status = main(gc_started=True)
+    status = main(own_process=True)
     return _leave(status) if leave else status
 
 
@@ -187,19 +202,22 @@ def _flushed() -> bool:
     return True
 
 
-def main(argv=None, *, gc_started: bool = False) -> int:
+def main(argv=None, *, own_process: bool = False) -> int:
     """Run ``tetrisdrag argv`` (default ``sys.argv[1:]``); return the exit status.
 
-    ``gc_started``: :func:`console` turned the garbage collector off, to be
-    turned on, with start-up's objects frozen, once the command is parsed.
+    ``own_process``: :func:`console` runs it, in a process of its own, with the
+    garbage collector off, to be turned on, with start-up's objects frozen, once
+    the command is parsed; numba's extensions are not looked for.
     """
     from .options import show_warning
 
     warnings.showwarning = show_warning
     _import_numba_lightly()
+    if own_process:
+        _skip_numba_extensions()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
-    if gc_started:
+    if own_process:
         gc.freeze()
         gc.enable()
     log = logging.getLogger("tetrisdrag")
