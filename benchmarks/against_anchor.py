@@ -19,9 +19,8 @@ paired by repeat (the repeats resampled with their two sides together,
 system), which other work on the machine disturbs less.  The anchor's phases
 come from its ``--bench`` line; tetrisdrag's from a process that times the
 API's calls (``Simulation(..., ids=False)`` deposits, ``settle()``,
-``run()``).  Whole processes are
-``run.sh`` (with ``TETRIS_C_SEED=1``, no Python) and ``tetrisdrag trace``,
-their traces compared line for line.
+``run()``).  Whole processes are ``run.sh`` (with ``TETRIS_C_SEED=1``, no
+Python) and ``tetrisdrag trace``, their traces compared line for line.
 """
 
 from __future__ import annotations

@@ -147,11 +147,10 @@ def _circle(r: float, n: int = 128) -> np.ndarray:
     return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
 
 
-def _builtin(shape: Shape) -> Shape:
+def _builtin(shape: Shape) -> None:
     """Add one of MODEL.md's shapes to :data:`SHAPES` as it is: the tests make
     :func:`register`'s checks on these (``tests/test_shapes.py``), not every import."""
     _REGISTRY[shape.name] = shape
-    return shape
 
 
 _builtin(Shape("diamond", rule="abs(dx) + abs(dy) <= D",

@@ -213,11 +213,10 @@ def main(argv=None, *, own_process: bool = False) -> int:
 
     warnings.showwarning = show_warning
     _import_numba_lightly()
-    if own_process:
-        _skip_numba_extensions()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
     if own_process:
+        _skip_numba_extensions()
         gc.freeze()
         gc.enable()
     log = logging.getLogger("tetrisdrag")

@@ -30,11 +30,10 @@ class NoCacheWarning(UserWarning):
 
 
 def _jit(fn, **extra):
-    """``njit(**JIT_OPTIONS, **extra)(fn)``, uncached where nothing can hold the cache."""
-    if not extra.get("cache", True):
-        return njit(**{**JIT_OPTIONS, **extra})(fn)
+    """``njit`` of ``fn`` with :data:`JIT_OPTIONS`, ``extra`` over them; uncached where
+    nothing can hold the cache."""
     try:
-        return njit(**JIT_OPTIONS, **extra)(fn)
+        return njit(**{**JIT_OPTIONS, **extra})(fn)
     except RuntimeError as e:
         if _NO_LOCATOR not in str(e):
             raise
